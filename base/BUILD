@@ -1,0 +1,60 @@
+# Cross-cutting helpers: checks, status macros and matchers, the seeded RNG, the progress bar.
+package(default_visibility = ["//:__subpackages__"])
+
+cc_library(
+    name = "check",
+    srcs = ["check.cc"],
+    hdrs = ["check.h"],
+)
+
+cc_library(
+    name = "status_macros",
+    hdrs = ["status_macros.h"],
+    deps = [
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+    ],
+)
+
+cc_library(
+    name = "status_matchers",
+    testonly = True,
+    hdrs = ["status_matchers.h"],
+    deps = [
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_googletest//:gtest",
+    ],
+)
+
+cc_test(
+    name = "check_test",
+    size = "small",
+    srcs = ["check_test.cc"],
+    deps = [
+        ":check",
+        ":status_macros",
+        ":status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "rng",
+    srcs = ["rng.cc"],
+    hdrs = ["rng.h"],
+    deps = [
+        ":check",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "rng_test",
+    size = "small",
+    srcs = ["rng_test.cc"],
+    deps = [
+        ":rng",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
