@@ -1,0 +1,79 @@
+#include "envs/env.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/ascii.h"
+
+namespace ctxrl::envs {
+
+double Context::Get(const std::string& name, double fallback) const {
+  for (const auto& [key, value] : values) {
+    if (key == name) return value;
+  }
+  return fallback;
+}
+
+std::string Context::ToString() const {
+  std::vector<std::string> parts;
+  for (const auto& [key, value] : values) parts.push_back(absl::StrCat(key, "=", value));
+  return absl::StrJoin(parts, ",");
+}
+
+absl::StatusOr<Context> ParseContext(const std::string& text) {
+  Context context;
+  if (absl::StripAsciiWhitespace(text).empty()) return context;
+  for (absl::string_view part : absl::StrSplit(text, ',')) {
+    std::vector<std::string> kv = absl::StrSplit(part, '=');
+    double value = 0.0;
+    if (kv.size() != 2 || absl::StripAsciiWhitespace(kv[0]).empty() ||
+        !absl::SimpleAtod(absl::StripAsciiWhitespace(kv[1]), &value)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("malformed context entry '", part, "' in '", text,
+                       "'; expected name=value pairs separated by commas"));
+    }
+    context.values.emplace_back(std::string(absl::StripAsciiWhitespace(kv[0])), value);
+  }
+  return context;
+}
+
+absl::Status ValidateContext(const EnvSpec& spec, const Context& context) {
+  for (const auto& [key, value] : context.values) {
+    const ContextParameter* parameter = nullptr;
+    for (const ContextParameter& p : spec.context_parameters) {
+      if (p.name == key) parameter = &p;
+    }
+    if (parameter == nullptr) {
+      std::vector<std::string> known;
+      for (const ContextParameter& p : spec.context_parameters) known.push_back(p.name);
+      return absl::InvalidArgumentError(absl::StrCat("unknown context key '", key, "' for ",
+                                                     spec.name, "; known: ",
+                                                     absl::StrJoin(known, ", ")));
+    }
+    if (!parameter->allowed_values.empty()) {
+      bool allowed = false;
+      for (double v : parameter->allowed_values) allowed |= (v == value);
+      if (!allowed) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("context ", key, "=", value, " for ", spec.name, " must be one of {",
+                         absl::StrJoin(parameter->allowed_values, ", "), "}"));
+      }
+      continue;
+    }
+    const bool below = parameter->min_exclusive ? value <= parameter->min_value
+                                                : value < parameter->min_value;
+    if (!std::isfinite(value) || below || value > parameter->max_value) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "context ", key, "=", value, " for ", spec.name, " is outside its domain ",
+          parameter->min_exclusive ? "(" : "[", parameter->min_value, ", ",
+          parameter->max_value, "]"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace ctxrl::envs
