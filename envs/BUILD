@@ -1,4 +1,7 @@
 # Contextual environments (DESIGN.md §3). Depends on nothing of ctxrl but base/.
+#
+# Env libraries register themselves by name (registry.h) and are `alwayslink = 1`: link one
+# into a binary and MakeEnv / RegisteredNames see its envs.
 package(default_visibility = ["//:__subpackages__"])
 
 cc_library(
@@ -6,9 +9,159 @@ cc_library(
     srcs = ["env.cc"],
     hdrs = ["env.h"],
     deps = [
+        "//base:check",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
         "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "env_test",
+    size = "small",
+    srcs = ["env_test.cc"],
+    deps = [
+        ":env",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "registry",
+    srcs = ["registry.cc"],
+    hdrs = ["registry.h"],
+    deps = [
+        ":env",
+        "//base:check",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/synchronization",
+    ],
+)
+
+cc_test(
+    name = "registry_test",
+    size = "small",
+    srcs = ["registry_test.cc"],
+    deps = [
+        ":env",
+        ":fake_env",
+        ":registry",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+# A configurable test double (acme's fakes); deliberately not registered.
+cc_library(
+    name = "fake_env",
+    testonly = True,
+    srcs = ["fake_env.cc"],
+    hdrs = ["fake_env.h"],
+    deps = [
+        ":env",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_library(
+    name = "double_integrator",
+    srcs = ["double_integrator.cc"],
+    hdrs = ["double_integrator.h"],
+    alwayslink = 1,
+    deps = [
+        ":env",
+        ":registry",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "double_integrator_test",
+    size = "small",
+    srcs = ["double_integrator_test.cc"],
+    deps = [
+        ":double_integrator",
+        ":env",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_binary(
+    name = "double_integrator_benchmark",
+    testonly = True,
+    srcs = ["double_integrator_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":double_integrator",
+        ":env",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
+
+cc_library(
+    name = "ode",
+    srcs = ["ode.cc"],
+    hdrs = ["ode.h"],
+    alwayslink = 1,
+    deps = [
+        ":env",
+        ":registry",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "ode_test",
+    size = "small",
+    srcs = ["ode_test.cc"],
+    deps = [
+        ":env",
+        ":ode",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_binary(
+    name = "ode_benchmark",
+    testonly = True,
+    srcs = ["ode_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":env",
+        ":ode",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
+
+# The envs of this package, for binaries that want all of them.
+cc_library(
+    name = "builtin_envs",
+    deps = [
+        ":double_integrator",
+        ":ode",
     ],
 )

@@ -1,13 +1,15 @@
 #include "envs/env.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "absl/strings/numbers.h"
-#include "absl/strings/ascii.h"
+#include "base/check.h"
 
 namespace ctxrl::envs {
 
@@ -42,7 +44,15 @@ absl::StatusOr<Context> ParseContext(const std::string& text) {
 }
 
 absl::Status ValidateContext(const EnvSpec& spec, const Context& context) {
-  for (const auto& [key, value] : context.values) {
+  for (size_t i = 0; i < context.values.size(); ++i) {
+    const auto& [key, value] = context.values[i];
+    for (size_t j = 0; j < i; ++j) {
+      if (context.values[j].first == key) {
+        return absl::InvalidArgumentError(absl::StrCat("context key '", key, "' for ", spec.name,
+                                                       " is given twice in '",
+                                                       context.ToString(), "'"));
+      }
+    }
     const ContextParameter* parameter = nullptr;
     for (const ContextParameter& p : spec.context_parameters) {
       if (p.name == key) parameter = &p;
@@ -74,6 +84,51 @@ absl::Status ValidateContext(const EnvSpec& spec, const Context& context) {
     }
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<Context> CompleteContext(const EnvSpec& spec, const Context& context) {
+  if (absl::Status status = ValidateContext(spec, context); !status.ok()) return status;
+  Context complete;
+  for (const ContextParameter& p : spec.context_parameters) {
+    complete.values.emplace_back(p.name, context.Get(p.name, p.default_value));
+  }
+  return complete;
+}
+
+absl::Status ValidateAction(const EnvSpec& spec, absl::Span<const double> action) {
+  if (action.size() != static_cast<size_t>(spec.action.dim)) {
+    return absl::InvalidArgumentError(absl::StrCat("action for ", spec.name, " has ",
+                                                   action.size(), " elements; expected ",
+                                                   spec.action.dim));
+  }
+  for (size_t i = 0; i < action.size(); ++i) {
+    if (!std::isfinite(action[i])) {
+      return absl::InvalidArgumentError(absl::StrCat("action[", i, "] = ", action[i], " for ",
+                                                     spec.name, " is not finite"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+void ClipToBounds(const BoundedSpec& bounds, absl::Span<const double> values,
+                  absl::Span<double> out) {
+  CTXRL_CHECK_EQ(values.size(), static_cast<size_t>(bounds.dim)) << "ClipToBounds values";
+  CTXRL_CHECK_EQ(out.size(), static_cast<size_t>(bounds.dim)) << "ClipToBounds out";
+  for (size_t i = 0; i < values.size(); ++i) {
+    out[i] = std::clamp(values[i], bounds.minimum[i], bounds.maximum[i]);
+  }
+}
+
+const char* StepTypeName(StepType type) {
+  switch (type) {
+    case StepType::kFirst:
+      return "first";
+    case StepType::kMid:
+      return "mid";
+    case StepType::kLast:
+      return "last";
+  }
+  return "unknown";
 }
 
 }  // namespace ctxrl::envs

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -50,8 +51,13 @@ absl::StatusOr<Context> ParseContext(const std::string& text);
 struct EnvSpec;
 
 // Checks `context` against `spec`'s parameters: InvalidArgument naming the key and the allowed
-// range (or the known keys) for an unknown key, a non-finite value or one outside the domain.
+// range (or the known keys) for an unknown key, a key given twice, a non-finite value or one
+// outside the domain.
 absl::Status ValidateContext(const EnvSpec& spec, const Context& context);
+
+// Validates `context` and returns it completed: every parameter of `spec`, in spec order, with
+// the default value for those `context` does not name. The errors of ValidateContext.
+absl::StatusOr<Context> CompleteContext(const EnvSpec& spec, const Context& context);
 
 struct BoundedSpec {
   int dim = 0;
@@ -69,7 +75,20 @@ struct EnvSpec {
   std::vector<ContextParameter> context_parameters;
 };
 
+// Checks an action against `spec.action`: InvalidArgument naming the sizes for a wrong-sized
+// action, or the index and value for a NaN or infinite element. Finite out-of-bounds values
+// pass (environments clip them with ClipToBounds).
+absl::Status ValidateAction(const EnvSpec& spec, absl::Span<const double> action);
+
+// out[i] = clamp(values[i], bounds.minimum[i], bounds.maximum[i]).
+// REQUIRES: values.size() == out.size() == bounds.dim.
+void ClipToBounds(const BoundedSpec& bounds, absl::Span<const double> values,
+                  absl::Span<double> out);
+
 enum class StepType { kFirst, kMid, kLast };
+
+// "first", "mid", "last".
+const char* StepTypeName(StepType type);
 
 // What the agent sees after Reset or Step.
 struct TimeStep {
@@ -90,10 +109,11 @@ class Env {
 
   virtual const EnvSpec& spec() const = 0;
 
-  // Sets the context used from the next Reset on. InvalidArgument naming the key and the
-  // allowed range for an unknown key or a value outside the parameter's domain; the previous
-  // context is kept then.
+  // Sets the context used from the next Reset on; parameters `context` does not name take
+  // their default. InvalidArgument naming the key and the allowed range for an unknown key or
+  // a value outside the parameter's domain; the previous context is kept then.
   virtual absl::Status SetContext(const Context& context) = 0;
+  // The current context, completed (CompleteContext): every parameter, in spec order.
   virtual const Context& context() const = 0;
 
   // Starts an episode under the current context. The same context and seed give the same
