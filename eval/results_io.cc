@@ -1,0 +1,224 @@
+#include "eval/results_io.h"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <map>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
+#include "base/status_macros.h"
+#include "eval/results.pb.h"
+
+namespace ctxrl::eval {
+namespace {
+
+absl::Status ErrnoError(int error, absl::string_view what, absl::string_view path) {
+  return absl::ErrnoToStatus(error, absl::StrCat(what, " '", path, "'"));
+}
+
+std::string DirName(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string JoinPath(absl::string_view dir, absl::string_view name) {
+  if (dir.empty() || absl::EndsWith(dir, "/")) return absl::StrCat(dir, name);
+  return absl::StrCat(dir, "/", name);
+}
+
+// write(2) until done: it may write less than asked, or be interrupted
+absl::Status WriteAll(int fd, absl::string_view contents, const std::string& path) {
+  while (!contents.empty()) {
+    const ssize_t written = ::write(fd, contents.data(), contents.size());
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      return ErrnoError(errno, "cannot write", path);
+    }
+    contents.remove_prefix(static_cast<size_t>(written));
+  }
+  return absl::OkStatus();
+}
+
+std::string EscapeName(absl::string_view name) {
+  std::string out;
+  for (char c : name) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                       c == '_' || c == '-' || c == '.';
+    if (plain) {
+      out.push_back(c);
+    } else if (c == '*') {
+      out += "-star";
+    } else {
+      out.push_back('_');
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+absl::Status WriteFileAtomically(const std::string& path, absl::string_view contents) {
+  static std::atomic<int> counter{0};
+  const std::string temp = absl::StrCat(path, ".tmp.", ::getpid(), ".", counter++);
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return ErrnoError(errno, "cannot create a temporary file for", path);
+
+  absl::Status status = WriteAll(fd, contents, temp);
+  // the data must be on disk before the rename makes it visible
+  if (status.ok() && ::fsync(fd) != 0) status = ErrnoError(errno, "cannot fsync", temp);
+  if (::close(fd) != 0 && status.ok()) status = ErrnoError(errno, "cannot close", temp);
+  if (status.ok() && ::rename(temp.c_str(), path.c_str()) != 0) {
+    status = ErrnoError(errno, "cannot rename temporary file onto", path);
+  }
+  if (!status.ok()) {
+    ::unlink(temp.c_str());
+    return status;
+  }
+  // persist the rename itself
+  const std::string dir = DirName(path);
+  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd < 0) return ErrnoError(errno, "cannot open directory", dir);
+  const int sync_result = ::fsync(dir_fd);
+  const int sync_errno = errno;
+  ::close(dir_fd);
+  if (sync_result != 0) return ErrnoError(sync_errno, "cannot fsync directory", dir);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::string> ReadFile(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return ErrnoError(errno, "cannot open", path);
+  std::string contents;
+  char buffer[1 << 16];
+  while (true) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      return ErrnoError(error, "cannot read", path);
+    }
+    if (n == 0) break;
+    contents.append(buffer, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return contents;
+}
+
+absl::Status WriteRunResult(const RunResult& result, const std::string& path) {
+  std::string bytes;
+  if (!result.SerializeToString(&bytes)) {
+    return absl::InternalError(absl::StrCat("cannot serialise the run result for '", path, "'"));
+  }
+  return WriteFileAtomically(path, bytes);
+}
+
+absl::StatusOr<RunResult> ReadRunResult(const std::string& path) {
+  CTXRL_ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
+  RunResult result;
+  if (!result.ParseFromString(bytes)) {
+    return absl::DataLossError(
+        absl::StrCat("'", path, "' is not a RunResult (", bytes.size(), " bytes do not parse)"));
+  }
+  return result;
+}
+
+std::string RunResultFileName(const RunResult& result) {
+  return absl::StrCat(EscapeName(result.env()), "__", EscapeName(result.method()), "__seed",
+                      result.seed(), kRunResultSuffix);
+}
+
+absl::StatusOr<std::string> WriteRunResultToDir(const RunResult& result, const std::string& dir) {
+  std::string path = JoinPath(dir, RunResultFileName(result));
+  CTXRL_RETURN_IF_ERROR(WriteRunResult(result, path));
+  return path;
+}
+
+absl::StatusOr<ResultsDir> ResultsDir::Open(const std::string& dir) {
+  DIR* handle = ::opendir(dir.c_str());
+  if (handle == nullptr) return ErrnoError(errno, "cannot list results directory", dir);
+  std::vector<std::string> names;
+  while (const dirent* entry = ::readdir(handle)) {
+    const absl::string_view name = entry->d_name;
+    if (name == "." || name == "..") continue;
+    names.emplace_back(name);
+  }
+  ::closedir(handle);
+  std::sort(names.begin(), names.end());
+
+  ResultsDir results;
+  results.dir_ = dir;
+  std::map<std::tuple<std::string, std::string, int64_t>, std::string> taken;
+  for (const std::string& name : names) {
+    const std::string path = JoinPath(dir, name);
+    struct stat info;
+    if (::stat(path.c_str(), &info) != 0) {
+      results.skipped_.push_back({path, absl::StrCat("corrupt: cannot stat (errno ", errno, ")")});
+      continue;
+    }
+    if (S_ISDIR(info.st_mode)) continue;
+    if (absl::StrContains(name, absl::StrCat(kRunResultSuffix, ".tmp."))) {
+      results.skipped_.push_back(
+          {path, "partial: temporary file of an interrupted or ongoing write"});
+      continue;
+    }
+    if (!absl::EndsWith(name, kRunResultSuffix)) {
+      results.skipped_.push_back(
+          {path, absl::StrCat("unrecognised: name does not end in ", kRunResultSuffix)});
+      continue;
+    }
+    absl::StatusOr<RunResult> run = ReadRunResult(path);
+    if (!run.ok()) {
+      results.skipped_.push_back({path, absl::StrCat("corrupt: ", run.status().message())});
+      continue;
+    }
+    if (run->env().empty() || run->method().empty()) {
+      results.skipped_.push_back({path, "corrupt: env or method is empty"});
+      continue;
+    }
+    if (!run->complete()) {
+      results.skipped_.push_back(
+          {path, "partial: run is not marked complete (still running, or truncated)"});
+      continue;
+    }
+    auto key = std::make_tuple(run->env(), run->method(), run->seed());
+    auto [it, inserted] = taken.emplace(key, path);
+    if (!inserted) {
+      results.skipped_.push_back({path, absl::StrCat("duplicate: same env, method and seed as '",
+                                                     it->second, "'")});
+      continue;
+    }
+    results.runs_.push_back(*std::move(run));
+  }
+  std::sort(results.runs_.begin(), results.runs_.end(),
+            [](const RunResult& a, const RunResult& b) {
+              return std::make_tuple(a.env(), a.method(), a.seed()) <
+                     std::make_tuple(b.env(), b.method(), b.seed());
+            });
+  return results;
+}
+
+std::string ResultsDir::SkippedReport() const {
+  std::string report;
+  for (const SkippedFile& file : skipped_) {
+    absl::StrAppend(&report, "skipped ", file.path, ": ", file.reason, "\n");
+  }
+  return report;
+}
+
+}  // namespace ctxrl::eval
