@@ -1,0 +1,167 @@
+# The CPU tensor core (DESIGN.md §2): float32 tensors (double for gradient checks), Eigen
+# kernels, a caching allocator and a thread pool.
+package(default_visibility = ["//:__subpackages__"])
+
+cc_library(
+    name = "shape",
+    srcs = ["shape.cc"],
+    hdrs = ["shape.h"],
+    deps = [
+        "//base:check",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_library(
+    name = "allocator",
+    srcs = ["allocator.cc"],
+    hdrs = ["allocator.h"],
+    deps = ["//base:check"],
+)
+
+cc_library(
+    name = "tensor",
+    srcs = ["tensor.cc"],
+    hdrs = ["tensor.h"],
+    deps = [
+        ":allocator",
+        ":shape",
+        "//base:check",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "tensor_test",
+    size = "small",
+    srcs = ["tensor_test.cc"],
+    deps = [
+        ":allocator",
+        ":tensor",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "gemm",
+    srcs = ["gemm.cc"],
+    hdrs = ["gemm.h"],
+    deps = [
+        ":tensor",
+        "//base:check",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "gemm_test",
+    size = "small",
+    srcs = ["gemm_test.cc"],
+    deps = [
+        ":gemm",
+        ":random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_binary(
+    name = "gemm_benchmark",
+    testonly = True,
+    srcs = ["gemm_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":gemm",
+        ":random",
+        "@com_github_google_benchmark//:benchmark_main",
+        "@openblas",
+    ],
+)
+
+cc_library(
+    name = "broadcast",
+    srcs = ["broadcast.cc"],
+    hdrs = ["broadcast.h"],
+    deps = [
+        ":tensor",
+        "//base:check",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "reduce",
+    srcs = ["reduce.cc"],
+    hdrs = ["reduce.h"],
+    deps = [
+        ":broadcast",
+        ":tensor",
+        "//base:check",
+    ],
+)
+
+cc_library(
+    name = "softmax",
+    srcs = ["softmax.cc"],
+    hdrs = ["softmax.h"],
+    deps = [
+        ":broadcast",
+        ":reduce",
+        ":tensor",
+    ],
+)
+
+cc_library(
+    name = "shape_ops",
+    srcs = ["shape_ops.cc"],
+    hdrs = ["shape_ops.h"],
+    deps = [
+        ":reduce",
+        ":tensor",
+        "//base:check",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "kernels_test",
+    size = "small",
+    srcs = ["kernels_test.cc"],
+    deps = [
+        ":broadcast",
+        ":random",
+        ":reduce",
+        ":shape_ops",
+        ":softmax",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "random",
+    srcs = ["random.cc"],
+    hdrs = ["random.h"],
+    deps = [
+        ":tensor",
+        "//base:rng",
+    ],
+)
+
+cc_library(
+    name = "thread_pool",
+    srcs = ["thread_pool.cc"],
+    hdrs = ["thread_pool.h"],
+    deps = ["//base:check"],
+)
+
+cc_test(
+    name = "thread_pool_test",
+    size = "small",
+    srcs = ["thread_pool_test.cc"],
+    deps = [
+        ":thread_pool",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

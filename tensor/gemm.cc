@@ -1,0 +1,123 @@
+#include "tensor/gemm.h"
+
+#include "base/check.h"
+
+namespace ctxrl::tensor {
+namespace {
+
+template <typename T>
+using ConstMatrixMap =
+    Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+template <typename T>
+using MatrixMap = Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+
+// one product on raw row-major pointers; the four transpose cases are four Eigen expressions
+template <typename T>
+void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows,
+             int64_t b_cols, bool tb, T alpha, T beta, T* out, int64_t m, int64_t n) {
+  ConstMatrixMap<T> A(a, a_rows, a_cols), B(b, b_rows, b_cols);
+  MatrixMap<T> C(out, m, n);
+  if (beta == T(0)) {
+    C.setZero();
+  } else if (beta != T(1)) {
+    C *= beta;
+  }
+  if (!ta && !tb) {
+    C.noalias() += alpha * A * B;
+  } else if (!ta && tb) {
+    C.noalias() += alpha * A * B.transpose();
+  } else if (ta && !tb) {
+    C.noalias() += alpha * A.transpose() * B;
+  } else {
+    C.noalias() += alpha * A.transpose() * B.transpose();
+  }
+}
+
+}  // namespace
+
+Shape GemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b) {
+  CTXRL_CHECK(a.rank() == 2 && b.rank() == 2)
+      << "Gemm needs rank-2 operands: a " << a.ToString() << " b " << b.ToString();
+  const int64_t m = transpose_a ? a.dim(1) : a.dim(0), ka = transpose_a ? a.dim(0) : a.dim(1);
+  const int64_t kb = transpose_b ? b.dim(1) : b.dim(0), n = transpose_b ? b.dim(0) : b.dim(1);
+  CTXRL_CHECK_EQ(ka, kb) << "Gemm inner dimensions differ: a " << a.ToString()
+                         << (transpose_a ? "ᵀ" : "") << " b " << b.ToString()
+                         << (transpose_b ? "ᵀ" : "");
+  return Shape({m, n});
+}
+
+template <typename T>
+void Gemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>& b, bool transpose_b,
+          T alpha, T beta, const BasicTensor<T>& out) {
+  const Shape expected = GemmShape(a.shape(), transpose_a, b.shape(), transpose_b);
+  CTXRL_CHECK(out.shape() == expected) << "Gemm output " << out.ShapeString() << " for a "
+                                       << a.ShapeString() << " b " << b.ShapeString();
+  GemmRaw(a.data(), a.dim(0), a.dim(1), transpose_a, b.data(), b.dim(0), b.dim(1), transpose_b,
+          alpha, beta, out.data(), expected.dim(0), expected.dim(1));
+}
+
+Shape BatchedGemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b) {
+  CTXRL_CHECK((a.rank() == 3 || a.rank() == 2) && (b.rank() == 3 || b.rank() == 2) &&
+              (a.rank() == 3 || b.rank() == 3))
+      << "BatchedGemm needs rank-3 operands (one may be rank 2): a " << a.ToString() << " b "
+      << b.ToString();
+  const int64_t batch = a.rank() == 3 ? a.dim(0) : b.dim(0);
+  if (a.rank() == 3 && b.rank() == 3) {
+    CTXRL_CHECK_EQ(a.dim(0), b.dim(0))
+        << "BatchedGemm batch sizes differ: a " << a.ToString() << " b " << b.ToString();
+  }
+  const Shape a2 = a.rank() == 3 ? Shape({a.dim(1), a.dim(2)}) : a;
+  const Shape b2 = b.rank() == 3 ? Shape({b.dim(1), b.dim(2)}) : b;
+  const Shape mn = GemmShape(a2, transpose_a, b2, transpose_b);
+  return Shape({batch, mn.dim(0), mn.dim(1)});
+}
+
+template <typename T>
+void BatchedGemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>& b,
+                 bool transpose_b, T alpha, T beta, const BasicTensor<T>& out) {
+  const Shape expected = BatchedGemmShape(a.shape(), transpose_a, b.shape(), transpose_b);
+  CTXRL_CHECK(out.shape() == expected) << "BatchedGemm output " << out.ShapeString()
+                                       << " for a " << a.ShapeString() << " b "
+                                       << b.ShapeString();
+  const int64_t batch = expected.dim(0), m = expected.dim(1), n = expected.dim(2);
+  const int ra = a.rank(), rb = b.rank();
+  const int64_t a_rows = a.dim(ra - 2), a_cols = a.dim(ra - 1);
+  const int64_t b_rows = b.dim(rb - 2), b_cols = b.dim(rb - 1);
+  const int64_t a_stride = ra == 3 ? a_rows * a_cols : 0, b_stride = rb == 3 ? b_rows * b_cols : 0;
+  for (int64_t i = 0; i < batch; ++i) {
+    GemmRaw(a.data() + i * a_stride, a_rows, a_cols, transpose_a, b.data() + i * b_stride, b_rows,
+            b_cols, transpose_b, alpha, beta, out.data() + i * m * n, m, n);
+  }
+}
+
+template <typename T>
+BasicTensor<T> MatMul(const BasicTensor<T>& a, const BasicTensor<T>& b, bool transpose_a,
+                      bool transpose_b) {
+  BasicTensor<T> out = BasicTensor<T>::Empty(GemmShape(a.shape(), transpose_a, b.shape(),
+                                                       transpose_b));
+  Gemm(a, transpose_a, b, transpose_b, T(1), T(0), out);
+  return out;
+}
+
+template <typename T>
+BasicTensor<T> BatchedMatMul(const BasicTensor<T>& a, const BasicTensor<T>& b, bool transpose_a,
+                             bool transpose_b) {
+  BasicTensor<T> out =
+      BasicTensor<T>::Empty(BatchedGemmShape(a.shape(), transpose_a, b.shape(), transpose_b));
+  BatchedGemm(a, transpose_a, b, transpose_b, T(1), T(0), out);
+  return out;
+}
+
+#define CTXRL_INSTANTIATE_GEMM(T)                                                              \
+  template void Gemm<T>(const BasicTensor<T>&, bool, const BasicTensor<T>&, bool, T, T,        \
+                        const BasicTensor<T>&);                                                \
+  template void BatchedGemm<T>(const BasicTensor<T>&, bool, const BasicTensor<T>&, bool, T, T, \
+                               const BasicTensor<T>&);                                         \
+  template BasicTensor<T> MatMul<T>(const BasicTensor<T>&, const BasicTensor<T>&, bool, bool); \
+  template BasicTensor<T> BatchedMatMul<T>(const BasicTensor<T>&, const BasicTensor<T>&, bool, \
+                                           bool);
+CTXRL_INSTANTIATE_GEMM(float)
+CTXRL_INSTANTIATE_GEMM(double)
+#undef CTXRL_INSTANTIATE_GEMM
+
+}  // namespace ctxrl::tensor

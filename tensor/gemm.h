@@ -1,0 +1,43 @@
+// File: tensor/gemm.h
+//
+// Matrix products on Eigen's GEMM (see BENCHMARKS.md for why Eigen and not OpenBLAS).
+//
+//   Gemm(a, /*transpose_a=*/false, b, /*transpose_b=*/true, 1.0f, 0.0f, out);  // out = a·bᵀ
+//   BatchedGemm(w, false, h, false, 1.0f, 0.0f, y);  // y[i] = w[i]·h[i] for every i
+#ifndef CTXRL_TENSOR_GEMM_H_
+#define CTXRL_TENSOR_GEMM_H_
+
+#include "tensor/tensor.h"
+
+namespace ctxrl::tensor {
+
+// out = alpha · op(a) · op(b) + beta · out, with op(x) = x or xᵀ.
+// a: [m, k] ([k, m] if transpose_a); b: [k, n] ([n, k] if transpose_b); out: [m, n].
+// beta == 0 ignores out's previous values (NaNs included). CHECK-fails on shape mismatch,
+// naming all three shapes. REQUIRES: out does not alias a or b.
+template <typename T>
+void Gemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>& b, bool transpose_b,
+          T alpha, T beta, const BasicTensor<T>& out);
+
+// Batched: out[i] = alpha · op(a[i]) · op(b[i]) + beta · out[i].
+// a: [batch, m, k] (or [batch, k, m]); b: [batch, k, n] (or [batch, n, k]); either may
+// instead be rank 2, shared by every batch entry; out: [batch, m, n].
+template <typename T>
+void BatchedGemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>& b,
+                 bool transpose_b, T alpha, T beta, const BasicTensor<T>& out);
+
+// Result shapes of the two products; CHECK-fail with both shapes on mismatch.
+Shape GemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b);
+Shape BatchedGemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b);
+
+// Allocating forms.
+template <typename T>
+BasicTensor<T> MatMul(const BasicTensor<T>& a, const BasicTensor<T>& b, bool transpose_a = false,
+                      bool transpose_b = false);
+template <typename T>
+BasicTensor<T> BatchedMatMul(const BasicTensor<T>& a, const BasicTensor<T>& b,
+                             bool transpose_a = false, bool transpose_b = false);
+
+}  // namespace ctxrl::tensor
+
+#endif  // CTXRL_TENSOR_GEMM_H_

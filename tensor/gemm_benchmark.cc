@@ -1,0 +1,80 @@
+// GEMM throughput at the shapes that dominate an update: Eigen (what ctxrl uses) against
+// OpenBLAS's sgemm (what EIGEN_USE_BLAS would call), both on one thread, in the same run.
+// The OpenBLAS side runs with this machine's OPENBLAS_CORETYPE, as tests and CI do.
+#include <openblas-pthread/cblas.h>
+
+#include "base/rng.h"
+#include "benchmark/benchmark.h"
+#include "tensor/gemm.h"
+#include "tensor/random.h"
+
+namespace ctxrl::tensor {
+namespace {
+
+void SetFlops(benchmark::State& state, int64_t m, int64_t k, int64_t n) {
+  state.counters["GFLOP/s"] = benchmark::Counter(
+      static_cast<double>(2 * m * k * n) * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// args: m, k, n, transpose_b
+void BM_GemmEigen(benchmark::State& state) {
+  const int64_t m = state.range(0), k = state.range(1), n = state.range(2);
+  const bool tb = state.range(3) != 0;
+  Rng rng(0);
+  Tensor a = RandomNormal<float>({m, k}, rng);
+  Tensor b = RandomNormal<float>(tb ? Shape({n, k}) : Shape({k, n}), rng);
+  Tensor c = Tensor::Empty({m, n});
+  for (auto _ : state) {
+    Gemm(a, false, b, tb, 1.0f, 0.0f, c);
+    benchmark::DoNotOptimize(c.data());
+    benchmark::ClobberMemory();
+  }
+  SetFlops(state, m, k, n);
+}
+
+void BM_GemmOpenBlas(benchmark::State& state) {
+  const int64_t m = state.range(0), k = state.range(1), n = state.range(2);
+  const bool tb = state.range(3) != 0;
+  openblas_set_num_threads(1);
+  state.SetLabel(openblas_get_corename());
+  Rng rng(0);
+  Tensor a = RandomNormal<float>({m, k}, rng);
+  Tensor b = RandomNormal<float>(tb ? Shape({n, k}) : Shape({k, n}), rng);
+  Tensor c = Tensor::Empty({m, n});
+  for (auto _ : state) {
+    cblas_sgemm(CblasRowMajor, CblasNoTrans, tb ? CblasTrans : CblasNoTrans, static_cast<int>(m),
+                static_cast<int>(n), static_cast<int>(k), 1.0f, a.data(), static_cast<int>(k),
+                b.data(), static_cast<int>(tb ? k : n), 0.0f, c.data(), static_cast<int>(n));
+    benchmark::DoNotOptimize(c.data());
+    benchmark::ClobberMemory();
+  }
+  SetFlops(state, m, k, n);
+}
+
+// batch of per-sample adapter products: [240, 32, 256] x [240, 256, 1]
+void BM_BatchedGemmAdapter(benchmark::State& state) {
+  const int64_t batch = state.range(0), m = state.range(1), k = state.range(2);
+  Rng rng(0);
+  Tensor w = RandomNormal<float>({batch, m, k}, rng);
+  Tensor h = RandomNormal<float>({batch, k, 1}, rng);
+  Tensor out = Tensor::Empty({batch, m, 1});
+  for (auto _ : state) {
+    BatchedGemm(w, false, h, false, 1.0f, 0.0f, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  SetFlops(state, batch * m, k, 1);
+  state.SetBytesProcessed(state.iterations() * batch * m * k * 4);
+}
+
+#define CTXRL_GEMM_SHAPES                                              \
+  ->Args({240, 256, 256, 0})   /* hidden layer, forward */            \
+      ->Args({240, 256, 256, 1}) /* same, weight transposed */         \
+      ->Args({240, 64, 16672, 0}) /* hypernetwork output layer */      \
+      ->Args({1024, 1024, 1024, 0}) /* large square: the machine's peak */
+
+BENCHMARK(BM_GemmEigen) CTXRL_GEMM_SHAPES;
+BENCHMARK(BM_GemmOpenBlas) CTXRL_GEMM_SHAPES;
+BENCHMARK(BM_BatchedGemmAdapter)->Args({240, 32, 256})->Args({240, 256, 32});
+
+}  // namespace
+}  // namespace ctxrl::tensor

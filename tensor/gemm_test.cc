@@ -1,0 +1,79 @@
+#include "tensor/gemm.h"
+
+#include "base/rng.h"
+#include "gtest/gtest.h"
+#include "tensor/random.h"
+
+namespace ctxrl::tensor {
+namespace {
+
+// reference product by the definition, element by element
+DTensor NaiveProduct(const DTensor& a, bool ta, const DTensor& b, bool tb) {
+  const int64_t m = ta ? a.dim(1) : a.dim(0), k = ta ? a.dim(0) : a.dim(1);
+  const int64_t n = tb ? b.dim(0) : b.dim(1);
+  DTensor out = DTensor::Zeros({m, n});
+  for (int64_t i = 0; i < m; ++i)
+    for (int64_t j = 0; j < n; ++j)
+      for (int64_t p = 0; p < k; ++p)
+        out.at(i, j) += (ta ? a.at(p, i) : a.at(i, p)) * (tb ? b.at(j, p) : b.at(p, j));
+  return out;
+}
+
+TEST(GemmTest, MatchesDefinitionForAllTransposes) {
+  Rng rng(1);
+  for (bool ta : {false, true}) {
+    for (bool tb : {false, true}) {
+      DTensor a = RandomNormal<double>(ta ? Shape({5, 3}) : Shape({3, 5}), rng);
+      DTensor b = RandomNormal<double>(tb ? Shape({4, 5}) : Shape({5, 4}), rng);
+      DTensor c = RandomNormal<double>({3, 4}, rng);
+      DTensor expected = NaiveProduct(a, ta, b, tb);
+      DTensor out = c.Clone();
+      Gemm(a, ta, b, tb, 2.0, 0.5, out);
+      for (int64_t i = 0; i < out.size(); ++i) {
+        EXPECT_NEAR(out[i], 2.0 * expected[i] + 0.5 * c[i], 1e-12) << ta << tb;
+      }
+    }
+  }
+}
+
+TEST(GemmTest, BetaZeroIgnoresGarbageInOutput) {
+  Rng rng(2);
+  Tensor a = RandomNormal<float>({4, 6}, rng), b = RandomNormal<float>({6, 2}, rng);
+  Tensor out = Tensor::Full({4, 2}, std::numeric_limits<float>::quiet_NaN());
+  Gemm(a, false, b, false, 1.0f, 0.0f, out);
+  for (int64_t i = 0; i < out.size(); ++i) EXPECT_TRUE(std::isfinite(out[i]));
+}
+
+TEST(GemmTest, BatchedMatchesPerEntryProductsAndSharedOperand) {
+  Rng rng(3);
+  DTensor a = RandomNormal<double>({7, 3, 5}, rng);
+  DTensor b = RandomNormal<double>({7, 5, 1}, rng);  // per-sample matrix-vector products
+  DTensor shared = RandomNormal<double>({5, 2}, rng);
+  DTensor out = BatchedMatMul(a, b);
+  DTensor out_shared = BatchedMatMul(a, shared);
+  for (int64_t i = 0; i < 7; ++i) {
+    DTensor ai = a.Rows(i, 1).Reshape({3, 5});
+    DTensor e = NaiveProduct(ai, false, b.Rows(i, 1).Reshape({5, 1}), false);
+    DTensor es = NaiveProduct(ai, false, shared, false);
+    for (int64_t j = 0; j < 3; ++j) {
+      EXPECT_NEAR(out.data()[i * 3 + j], e[j], 1e-12);
+      for (int64_t c = 0; c < 2; ++c) EXPECT_NEAR(out_shared.data()[(i * 3 + j) * 2 + c], es.at(j, c), 1e-12);
+    }
+  }
+  // transposed batched operands
+  DTensor at = RandomNormal<double>({2, 5, 3}, rng), bt = RandomNormal<double>({2, 4, 5}, rng);
+  DTensor o = BatchedMatMul(at, bt, true, true);
+  EXPECT_EQ(o.shape(), Shape({2, 3, 4}));
+  DTensor e1 = NaiveProduct(at.Rows(1, 1).Reshape({5, 3}), true, bt.Rows(1, 1).Reshape({4, 5}), true);
+  for (int64_t j = 0; j < 12; ++j) EXPECT_NEAR(o.data()[12 + j], e1[j], 1e-12);
+}
+
+TEST(GemmDeathTest, MismatchNamesBothShapes) {
+  Tensor a = Tensor::Zeros({2, 3}), b = Tensor::Zeros({4, 5});
+  EXPECT_DEATH(MatMul(a, b), "inner dimensions differ: a \\[2, 3\\] b \\[4, 5\\]");
+  Tensor x = Tensor::Zeros({3, 2, 3}), y = Tensor::Zeros({4, 3, 1});
+  EXPECT_DEATH(BatchedMatMul(x, y), "batch sizes differ: a \\[3, 2, 3\\] b \\[4, 3, 1\\]");
+}
+
+}  // namespace
+}  // namespace ctxrl::tensor
