@@ -165,3 +165,29 @@ cc_library(
         ":ode",
     ],
 )
+
+cc_library(
+    name = "context_sets",
+    srcs = ["context_sets.cc"],
+    hdrs = ["context_sets.h"],
+    # numpy-exact linspace: no fused multiply-add in i * step + start
+    copts = ["-ffp-contract=off"],
+    deps = [
+        ":env",
+        "//base:check",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "context_sets_test",
+    size = "small",
+    srcs = ["context_sets_test.cc"],
+    deps = [
+        ":context_sets",
+        ":env",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
