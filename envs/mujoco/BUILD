@@ -1,0 +1,113 @@
+# MuJoCo 2.2.2 contextual environments (DESIGN.md §3): cartpole, ball_in_cup, walker, with our
+# own MJCF files beside the code (Bazel `data`, read through runfiles). Each env library
+# registers itself (envs/registry.h), hence `alwayslink = 1`; :all_envs links all three.
+package(default_visibility = ["//:__subpackages__"])
+
+cc_library(
+    name = "model",
+    srcs = ["model.cc"],
+    hdrs = ["model.h"],
+    deps = [
+        "//base:check",
+        "@bazel_tools//tools/cpp/runfiles",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@mujoco",
+    ],
+)
+
+cc_test(
+    name = "model_test",
+    size = "small",
+    srcs = ["model_test.cc"],
+    data = ["cartpole.xml"],
+    deps = [
+        ":model",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+        "@mujoco",
+    ],
+)
+
+cc_library(
+    name = "tolerance",
+    srcs = ["tolerance.cc"],
+    hdrs = ["tolerance.h"],
+    deps = ["//base:check"],
+)
+
+cc_test(
+    name = "tolerance_test",
+    size = "small",
+    srcs = ["tolerance_test.cc"],
+    deps = [
+        ":tolerance",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "mujoco_env",
+    srcs = ["mujoco_env.cc"],
+    hdrs = ["mujoco_env.h"],
+    deps = [
+        ":model",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:env",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@mujoco",
+    ],
+)
+
+cc_library(
+    name = "cartpole",
+    srcs = ["cartpole.cc"],
+    hdrs = ["cartpole.h"],
+    data = ["cartpole.xml"],
+    alwayslink = 1,
+    deps = [
+        ":model",
+        ":mujoco_env",
+        ":tolerance",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:env",
+        "//envs:registry",
+        "//envs/mujoco/internal:mjcf_edit",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@mujoco",
+    ],
+)
+
+cc_test(
+    name = "cartpole_test",
+    size = "small",
+    srcs = ["cartpole_test.cc"],
+    deps = [
+        ":cartpole",
+        ":model",
+        "//base:check",
+        "//base:status_matchers",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_googletest//:gtest_main",
+        "@mujoco",
+    ],
+)
+
+cc_library(
+    name = "all_envs",
+    deps = [
+        ":cartpole",
+    ],
+)

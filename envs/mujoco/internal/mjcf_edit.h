@@ -1,0 +1,39 @@
+// File: envs/mujoco/internal/mjcf_edit.h
+//
+// Minimal text edits of an MJCF document: read or set one attribute of the element identified
+// by its tag and `name` attribute. Used to regenerate a model for a context whose change must
+// go through MuJoCo's compiler (a geom's size, from which the compiler derives the inertia).
+// It is not a general XML parser: it handles the documents in this directory (elements with
+// quoted attributes, comments), not CDATA sections or '>' inside attribute values.
+#ifndef CTXRL_ENVS_MUJOCO_INTERNAL_MJCF_EDIT_H_
+#define CTXRL_ENVS_MUJOCO_INTERNAL_MJCF_EDIT_H_
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+
+namespace ctxrl::envs::mujoco::internal {
+
+// The value of `attribute` on the element <tag name="name" ...>. NotFound if there is no such
+// element or it lacks the attribute; InvalidArgument if several elements match or the element's
+// text is malformed.
+absl::StatusOr<std::string> GetMjcfAttribute(absl::string_view xml, absl::string_view tag,
+                                             absl::string_view name,
+                                             absl::string_view attribute);
+
+// `xml` with `attribute` of the element <tag name="name" ...> set to `value` (replaced if
+// present, appended to the element's attributes otherwise). NotFound / InvalidArgument as
+// GetMjcfAttribute for the element. REQUIRES: `value` contains no quote character.
+absl::StatusOr<std::string> SetMjcfAttribute(absl::string_view xml, absl::string_view tag,
+                                             absl::string_view name,
+                                             absl::string_view attribute,
+                                             absl::string_view value);
+
+// Formats `values` as an MJCF number list ("0 0 1.25"), each with 17 significant digits so
+// the value is reproduced exactly.
+std::string MjcfNumbers(std::initializer_list<double> values);
+
+}  // namespace ctxrl::envs::mujoco::internal
+
+#endif  // CTXRL_ENVS_MUJOCO_INTERNAL_MJCF_EDIT_H_
