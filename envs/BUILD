@@ -191,3 +191,22 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+# The contract test over every registered env (RegisteredNames()); each env library in deps
+# joins it.
+cc_test(
+    name = "env_contract_test",
+    size = "medium",
+    srcs = ["env_contract_test.cc"],
+    deps = [
+        ":builtin_envs",
+        ":context_sets",
+        ":env",
+        ":registry",
+        "//base:rng",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+        # TODO(envs/mujoco): add "//envs/mujoco:all_envs" here once that target exists, so that
+        # cartpole, ball_in_cup and walker run the same contract.
+    ],
+)
