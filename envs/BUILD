@@ -205,8 +205,7 @@ cc_test(
         ":registry",
         "//base:rng",
         "//base:status_matchers",
+        "//envs/mujoco:all_envs",  # cartpole, ball_in_cup, walker as envs/mujoco adds them
         "@com_google_googletest//:gtest_main",
-        # TODO(envs/mujoco): add "//envs/mujoco:all_envs" here once that target exists, so that
-        # cartpole, ball_in_cup and walker run the same contract.
     ],
 )
