@@ -106,8 +106,49 @@ cc_test(
 )
 
 cc_library(
+    name = "walker",
+    srcs = ["walker.cc"],
+    hdrs = ["walker.h"],
+    data = ["walker.xml"],
+    alwayslink = 1,
+    deps = [
+        ":model",
+        ":mujoco_env",
+        ":tolerance",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@mujoco",
+    ],
+)
+
+cc_test(
+    name = "walker_test",
+    size = "small",
+    srcs = ["walker_test.cc"],
+    deps = [
+        ":model",
+        ":walker",
+        "//base:check",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_googletest//:gtest_main",
+        "@mujoco",
+    ],
+)
+
+cc_library(
     name = "all_envs",
     deps = [
         ":cartpole",
+        ":walker",
     ],
 )
