@@ -209,3 +209,52 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "vector_env",
+    srcs = ["vector_env.cc"],
+    hdrs = ["vector_env.h"],
+    deps = [
+        ":context_sets",
+        ":env",
+        ":registry",
+        "//base:check",
+        "//base:rng",
+        "//envs/internal:thread_pool",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "vector_env_test",
+    size = "small",
+    srcs = ["vector_env_test.cc"],
+    deps = [
+        ":builtin_envs",
+        ":context_sets",
+        ":env",
+        ":fake_env",
+        ":registry",
+        ":vector_env",
+        "//base:rng",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_binary(
+    name = "vector_env_benchmark",
+    testonly = True,
+    srcs = ["vector_env_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":builtin_envs",
+        ":context_sets",
+        ":vector_env",
+        "//base:rng",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
