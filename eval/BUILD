@@ -30,6 +30,18 @@ cc_test(
     ],
 )
 
+cc_binary(
+    name = "statistics_benchmark",
+    testonly = True,
+    srcs = ["statistics_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":statistics",
+        "//base:rng",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
+
 proto_library(
     name = "results_proto",
     srcs = ["results.proto"],
@@ -64,5 +76,55 @@ cc_test(
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/strings",
         "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "representation",
+    srcs = ["representation.cc"],
+    hdrs = ["representation.h"],
+    # -fopenmp-simd: honour `#pragma omp simd` (vectorised float reductions in the t-SNE
+    # loops) without the OpenMP runtime. -Wno-maybe-uninitialized: gcc 12 false positive
+    # inside Eigen's AVX-512 reductions (avx512fintrin.h '__Y').
+    copts = [
+        "-fopenmp-simd",
+        "-Wno-maybe-uninitialized",
+    ],
+    linkopts = ["-pthread"],
+    deps = [
+        "//base:check",
+        "//base:rng",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "representation_test",
+    size = "small",
+    srcs = ["representation_test.cc"],
+    deps = [
+        ":representation",
+        "//base:rng",
+        "//base:status_matchers",
+        "@com_google_absl//absl/status",
+        "@com_google_googletest//:gtest_main",
+        "@eigen",
+    ],
+)
+
+cc_binary(
+    name = "representation_benchmark",
+    testonly = True,
+    srcs = ["representation_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":representation",
+        "//base:rng",
+        "@com_github_google_benchmark//:benchmark_main",
+        "@eigen",
     ],
 )
