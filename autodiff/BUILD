@@ -1,0 +1,53 @@
+# Reverse-mode autodiff (DESIGN.md §2): the eager engine, op definitions in ops/, and the
+# finite-difference gradient check every op is tested with.
+package(default_visibility = ["//:__subpackages__"])
+
+# Var/Node, Backward, NoGradScope (var.h) and the op-definition API (op.h): one engine.
+cc_library(
+    name = "var",
+    srcs = [
+        "op.cc",
+        "var.cc",
+    ],
+    hdrs = [
+        "op.h",
+        "var.h",
+    ],
+    deps = [
+        "//base:check",
+        "//tensor",
+        "//tensor:broadcast",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "var_test",
+    size = "small",
+    srcs = ["var_test.cc"],
+    deps = [
+        ":var",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "gradient_check",
+    testonly = True,
+    srcs = ["gradient_check.cc"],
+    hdrs = ["gradient_check.h"],
+    deps = [
+        ":var",
+        "//autodiff/ops:arithmetic",
+        "//autodiff/ops:reduce",
+        "//base:check",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest",
+    ],
+)

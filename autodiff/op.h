@@ -1,0 +1,107 @@
+// File: autodiff/op.h
+//
+// How an op is defined. Every op is a free function that evaluates its output now and, only
+// if an input requires a gradient, records a backward rule:
+//
+//   CTXRL_AUTODIFF_OP(kTanh, "tanh");
+//   template <typename T> BasicVar<T> Tanh(const BasicVar<T>& x) {
+//     return MakeOp<T>(kTanh, x.shape(), {x},
+//         [](const OpInputs<T>& in, const Tensor& y) { y.array() = in.value(0).array().tanh(); },
+//         [](const OpInputs<T>& in, const Tensor& y, const Tensor& gy, GradSink<T>& sink) {
+//           if (sink.needs(0)) sink.grad(0).array() += gy.array() * (1 - y.array().square());
+//         });
+//   }
+//
+// Forward and backward read their operands only through `OpInputs`/`GradSink` and write into
+// buffers they are given (never capturing input tensors), so the same definitions can later be
+// replayed by a traced, preplanned graph. Backward rules always *accumulate*.
+#ifndef CTXRL_AUTODIFF_OP_H_
+#define CTXRL_AUTODIFF_OP_H_
+
+#include <functional>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "absl/types/span.h"
+#include "autodiff/var.h"
+#include "tensor/broadcast.h"
+#include "tensor/tensor.h"
+
+namespace ctxrl::autodiff {
+
+// The identity of an op kind. Constructing one registers its name (see RegisteredOps), which
+// lets the gradient-check coverage test find ops that have no check.
+struct OpDef {
+  // `registered` = false keeps a test-only op out of RegisteredOps().
+  explicit OpDef(const char* op_name, bool registered = true);
+  const char* name;
+};
+
+// Sorted names of every op linked into this binary.
+std::vector<std::string> RegisteredOps();
+
+#define CTXRL_AUTODIFF_OP(symbol, op_name) static const ::ctxrl::autodiff::OpDef symbol(op_name)
+
+// Read access to an op's input values.
+template <typename T>
+class OpInputs {
+ public:
+  explicit OpInputs(absl::Span<const std::shared_ptr<Node<T>>> nodes) : nodes_(nodes) {}
+  const tensor::BasicTensor<T>& value(int i) const { return nodes_[static_cast<size_t>(i)]->value; }
+  int size() const { return static_cast<int>(nodes_.size()); }
+
+ private:
+  absl::Span<const std::shared_ptr<Node<T>>> nodes_;
+};
+
+// Where a backward rule accumulates its input gradients.
+template <typename T>
+class GradSink {
+ public:
+  explicit GradSink(absl::Span<const std::shared_ptr<Node<T>>> nodes) : nodes_(nodes) {}
+  // Whether input i needs a gradient; rules skip the work for inputs that don't.
+  bool needs(int i) const { return nodes_[static_cast<size_t>(i)]->requires_grad; }
+  // Input i's gradient buffer (zeros the first time), shaped like input i. Add into it.
+  // REQUIRES: needs(i).
+  const tensor::BasicTensor<T>& grad(int i) const;
+
+ private:
+  absl::Span<const std::shared_ptr<Node<T>>> nodes_;
+};
+
+template <typename T>
+using ForwardFn =
+    std::function<void(const OpInputs<T>& inputs, const tensor::BasicTensor<T>& output)>;
+
+// Allocates the output (`shape`), runs `forward` into it, and records `backward` when some
+// input requires a gradient and gradients are enabled.
+template <typename T>
+BasicVar<T> MakeOp(const OpDef& op, const tensor::Shape& shape,
+                   std::initializer_list<BasicVar<T>> inputs, const ForwardFn<T>& forward,
+                   BackwardFn<T> backward);
+template <typename T>
+BasicVar<T> MakeOp(const OpDef& op, const tensor::Shape& shape, std::vector<BasicVar<T>> inputs,
+                   const ForwardFn<T>& forward, BackwardFn<T> backward);
+// For ops whose output aliases an input's buffer (Reshape): `value` is that view.
+template <typename T>
+BasicVar<T> MakeViewOp(const OpDef& op, tensor::BasicTensor<T> value, const BasicVar<T>& input,
+                       BackwardFn<T> backward);
+
+// grad (+)= the sum over broadcast dimensions of f(x, y), where f(x, y) broadcasts to
+// `full_shape`: the one place where backward rules un-broadcast.
+template <typename T, typename F>
+void AccumulateUnbroadcast(const tensor::BasicTensor<T>& grad, const tensor::BasicTensor<T>& x,
+                           const tensor::BasicTensor<T>& y, const tensor::Shape& full_shape, F f) {
+  if (grad.shape() == full_shape) {
+    tensor::BroadcastBinary(x, y, grad, /*accumulate=*/true, f);
+    return;
+  }
+  tensor::BasicTensor<T> full = tensor::BasicTensor<T>::Empty(full_shape);
+  tensor::BroadcastBinary(x, y, full, /*accumulate=*/false, f);
+  tensor::SumToShape(full, grad, /*accumulate=*/true);
+}
+
+}  // namespace ctxrl::autodiff
+
+#endif  // CTXRL_AUTODIFF_OP_H_
