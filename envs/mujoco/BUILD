@@ -146,8 +146,49 @@ cc_test(
 )
 
 cc_library(
+    name = "ball_in_cup",
+    srcs = ["ball_in_cup.cc"],
+    hdrs = ["ball_in_cup.h"],
+    data = ["ball_in_cup.xml"],
+    alwayslink = 1,
+    deps = [
+        ":model",
+        ":mujoco_env",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:env",
+        "//envs:registry",
+        "//envs/mujoco/internal:mjcf_edit",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@mujoco",
+    ],
+)
+
+cc_test(
+    name = "ball_in_cup_test",
+    size = "small",
+    srcs = ["ball_in_cup_test.cc"],
+    deps = [
+        ":ball_in_cup",
+        ":model",
+        "//base:check",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_googletest//:gtest_main",
+        "@mujoco",
+    ],
+)
+
+cc_library(
     name = "all_envs",
     deps = [
+        ":ball_in_cup",
         ":cartpole",
         ":walker",
     ],
