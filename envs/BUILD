@@ -258,3 +258,36 @@ cc_binary(
         "@com_github_google_benchmark//:benchmark_main",
     ],
 )
+
+# bazel run //envs:rollout -- --env=di --context=mass=0.5,action_factor=-1 --episodes=3
+cc_binary(
+    name = "rollout",
+    srcs = ["rollout_main.cc"],
+    deps = [
+        ":builtin_envs",
+        ":env",
+        ":registry",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs/mujoco:all_envs",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/flags:parse",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+# bazel run //envs:print_context_sets -- --env=di   (the library already owns :context_sets)
+cc_binary(
+    name = "print_context_sets",
+    srcs = ["print_context_sets_main.cc"],
+    deps = [
+        ":context_sets",
+        ":env",
+        "//base:status_macros",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/flags:parse",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)

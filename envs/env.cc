@@ -79,8 +79,9 @@ absl::Status ValidateContext(const EnvSpec& spec, const Context& context) {
     if (!std::isfinite(value) || below || value > parameter->max_value) {
       return absl::InvalidArgumentError(absl::StrCat(
           "context ", key, "=", value, " for ", spec.name, " is outside its domain ",
-          parameter->min_exclusive ? "(" : "[", parameter->min_value, ", ",
-          parameter->max_value, "]"));
+          parameter->min_exclusive || std::isinf(parameter->min_value) ? "(" : "[",
+          parameter->min_value, ", ", parameter->max_value,
+          std::isinf(parameter->max_value) ? ")" : "]"));
     }
   }
   return absl::OkStatus();
