@@ -128,3 +128,56 @@ cc_binary(
         "@eigen",
     ],
 )
+
+cc_library(
+    name = "report",
+    srcs = ["report.cc"],
+    hdrs = ["report.h"],
+    copts = ["-Wno-maybe-uninitialized"],  # gcc 12 false positive in Eigen's AVX-512 code
+    deps = [
+        ":representation",
+        ":results_cc_proto",
+        ":results_io",
+        ":statistics",
+        "//base:status_macros",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
+        "@com_google_absl//absl/types:span",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "report_test",
+    size = "small",
+    srcs = ["report_test.cc"],
+    deps = [
+        ":report",
+        ":results_cc_proto",
+        ":results_io",
+        ":synthetic_results",
+        "//base:status_matchers",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "synthetic_results",
+    testonly = True,
+    srcs = ["synthetic_results.cc"],
+    hdrs = ["synthetic_results.h"],
+    deps = [
+        ":results_cc_proto",
+        ":results_io",
+        ":statistics",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)

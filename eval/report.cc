@@ -1,0 +1,518 @@
+#include "eval/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "Eigen/Core"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/string_view.h"
+#include "absl/types/span.h"
+#include "base/status_macros.h"
+#include "eval/representation.h"
+#include "eval/results.pb.h"
+#include "eval/results_io.h"
+#include "eval/statistics.h"
+
+namespace ctxrl::eval {
+namespace {
+
+constexpr const char* kPaperMethods[] = {"DR",        "Amago", "Concat", "DA",
+                                         "DMA",       "DMA-Pearl", "DMA*", "DMA*-SH"};
+
+std::string RunName(const RunResult& run) {
+  return absl::StrCat("(", run.env(), ", ", run.method(), ", seed ", run.seed(), ")");
+}
+
+// Per-set AER at every evaluation and the run score, for one run.
+struct ScoredRun {
+  int64_t seed = 0;
+  std::map<ContextSet, std::vector<std::pair<int64_t, double>>> aer_by_step;
+  std::map<ContextSet, double> score;
+  const RunResult* run = nullptr;
+};
+
+absl::StatusOr<ScoredRun> ScoreRun(const RunResult& run) {
+  ScoredRun scored;
+  scored.seed = run.seed();
+  scored.run = &run;
+  for (const Evaluation& evaluation : run.evaluations()) {
+    for (const SetEvaluation& set : evaluation.sets()) {
+      if (set.contexts().empty()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("run ", RunName(run), ": set ", ContextSetName(set.set()),
+                         " at step ", evaluation.step(), " has no contexts"));
+      }
+      std::vector<double> context_means;
+      for (const ContextReturns& context : set.contexts()) {
+        if (context.episode_returns().empty()) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              "run ", RunName(run), ": set ", ContextSetName(set.set()), " at step ",
+              evaluation.step(), ", context ", context.context_index(), " has no episode returns"));
+        }
+        double sum = 0.0;
+        for (double r : context.episode_returns()) sum += r;
+        context_means.push_back(sum / static_cast<double>(context.episode_returns_size()));
+      }
+      scored.aer_by_step[set.set()].emplace_back(evaluation.step(),
+                                                 AverageEpisodicReturn(context_means));
+    }
+  }
+  for (ContextSet set : PaperContextSets()) {
+    auto it = scored.aer_by_step.find(set);
+    if (it == scored.aer_by_step.end()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("run ", RunName(run), " has no evaluation of set ", ContextSetName(set)));
+    }
+    std::stable_sort(it->second.begin(), it->second.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<double> aers;
+    for (const auto& [step, aer] : it->second) aers.push_back(aer);
+    scored.score[set] = RunScore(aers);
+  }
+  return scored;
+}
+
+// numpy's mean and std (ddof = 0)
+std::pair<double, double> MeanStd(const std::vector<double>& values) {
+  double mean = 0.0;
+  for (double v : values) mean += v;
+  mean /= static_cast<double>(values.size());
+  double var = 0.0;
+  for (double v : values) var += (v - mean) * (v - mean);
+  return {mean, std::sqrt(var / static_cast<double>(values.size()))};
+}
+
+absl::Status AddRepresentation(const RunResult& run, const ReportOptions& options,
+                               bool want_tsne, std::vector<double>& r2_out,
+                               std::vector<TsnePoint>& tsne_out) {
+  const RepresentationSamples& samples = run.representation();
+  const int z_dim = samples.z_dim();
+  const int n = samples.context_index_size();
+  if (z_dim <= 0 || n == 0 || static_cast<int64_t>(samples.z_size()) != int64_t{n} * z_dim) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "run ", RunName(run), ": representation has z_dim ", z_dim, ", ", samples.z_size(),
+        " z values and ", n, " context indices; expected z_dim > 0 and z = num_samples * z_dim"));
+  }
+  const int context_dim = samples.context_names_size();
+  if (static_cast<int64_t>(samples.context_values_size()) != int64_t{n} * context_dim) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "run ", RunName(run), ": representation has ", samples.context_values_size(),
+        " context values; expected num_samples * context_dim = ", n, " * ", context_dim));
+  }
+  Eigen::MatrixXd z(n, z_dim);
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < z_dim; ++d) z(i, d) = samples.z(i * z_dim + d);
+  }
+  if (context_dim > 0) {
+    Eigen::MatrixXd context(n, context_dim);
+    for (int i = 0; i < n; ++i) {
+      for (int d = 0; d < context_dim; ++d) context(i, d) = samples.context_values(i * context_dim + d);
+    }
+    absl::StatusOr<LinearProbe> probe = LinearProbeR2(z, context);
+    if (!probe.ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("run ", RunName(run), ": ", probe.status().message()));
+    }
+    r2_out.push_back(probe->r2);
+  }
+  if (want_tsne && options.tsne_max_points > 0) {
+    const int stride = (n + options.tsne_max_points - 1) / options.tsne_max_points;
+    std::vector<int> rows;
+    for (int i = 0; i < n; i += stride) rows.push_back(i);
+    Eigen::MatrixXd subset(static_cast<Eigen::Index>(rows.size()), z_dim);
+    for (size_t k = 0; k < rows.size(); ++k) subset.row(static_cast<Eigen::Index>(k)) = z.row(rows[k]);
+    TsneOptions tsne_options;
+    tsne_options.seed = options.tsne_seed;
+    tsne_options.num_threads = options.tsne_threads;
+    // small runs: keep the perplexity valid
+    tsne_options.perplexity =
+        std::min(tsne_options.perplexity, std::max(1.0, (static_cast<double>(rows.size()) - 1) / 3.0));
+    absl::StatusOr<Eigen::MatrixXd> embedding = Tsne(subset, tsne_options);
+    if (!embedding.ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("run ", RunName(run), ": ", embedding.status().message()));
+    }
+    for (size_t k = 0; k < rows.size(); ++k) {
+      TsnePoint point;
+      point.env = run.env();
+      point.method = run.method();
+      point.seed = run.seed();
+      point.x = (*embedding)(static_cast<Eigen::Index>(k), 0);
+      point.y = (*embedding)(static_cast<Eigen::Index>(k), 1);
+      point.context_index = samples.context_index(rows[k]);
+      tsne_out.push_back(point);
+    }
+  }
+  return absl::OkStatus();
+}
+
+// ---- file formatting ----
+
+std::string Num(double v) { return absl::StrFormat("%.10g", v); }
+
+std::string CsvField(absl::string_view s) {
+  if (s.find_first_of(",\"\n") == absl::string_view::npos) return std::string(s);
+  std::string quoted = "\"";
+  for (char c : s) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+std::string MarkdownRow(const std::vector<std::string>& cells) {
+  return absl::StrCat("| ", absl::StrJoin(cells, " | "), " |\n");
+}
+
+std::string MarkdownHeader(const std::vector<std::string>& cells) {
+  std::vector<std::string> rule(cells.size(), "---");
+  return MarkdownRow(cells) + MarkdownRow(rule);
+}
+
+std::string AerMarkdown(const Report& report) {
+  std::map<std::tuple<std::string, std::string, std::string>, const AerRow*> cells;
+  for (const AerRow& row : report.aer) cells[{row.env, row.method, row.set}] = &row;
+  std::string md =
+      "# AER (paper Table 2)\n\nMean ± std over seeds of each run's score (max of the last two "
+      "evaluations). Bold: within 99% of the best in the row. *Norm. Mean*: mean over envs of "
+      "the min-max normalised mean.\n";
+  std::vector<std::string> sets;
+  for (ContextSet set : PaperContextSets()) sets.push_back(ContextSetName(set));
+  sets.push_back("all");
+  for (const std::string& set : sets) {
+    absl::StrAppend(&md, "\n## ", set, "\n\n");
+    std::vector<std::string> header = {"Env"};
+    header.insert(header.end(), report.methods.begin(), report.methods.end());
+    md += MarkdownHeader(header);
+    std::map<std::string, std::vector<double>> normalised;
+    for (const std::string& env : report.envs) {
+      double best = -INFINITY;
+      for (const std::string& method : report.methods) {
+        auto it = cells.find({env, method, set});
+        if (it != cells.end()) best = std::max(best, it->second->mean);
+      }
+      std::vector<std::string> row = {env};
+      for (const std::string& method : report.methods) {
+        auto it = cells.find({env, method, set});
+        if (it == cells.end()) {
+          row.push_back("–");
+          continue;
+        }
+        std::string cell = absl::StrFormat("%.1f ± %.1f", it->second->mean, it->second->std);
+        if (it->second->mean >= 0.99 * best) cell = absl::StrCat("**", cell, "**");
+        row.push_back(cell);
+        normalised[method].push_back(Normalize(it->second->mean, *BoundsForEnv(env)));
+      }
+      md += MarkdownRow(row);
+    }
+    std::vector<std::string> row = {"*Norm. Mean*"};
+    double best = -INFINITY;
+    for (const std::string& method : report.methods) {
+      if (!normalised[method].empty()) best = std::max(best, MeanStd(normalised[method]).first);
+    }
+    for (const std::string& method : report.methods) {
+      if (normalised[method].empty()) {
+        row.push_back("–");
+        continue;
+      }
+      const double mean = MeanStd(normalised[method]).first;
+      std::string cell = absl::StrFormat("%.2f", mean);
+      if (mean >= 0.99 * best) cell = absl::StrCat("**", cell, "**");
+      row.push_back(cell);
+    }
+    md += MarkdownRow(row);
+  }
+  return md;
+}
+
+}  // namespace
+
+std::string ContextSetName(ContextSet set) {
+  switch (set) {
+    case CONTEXT_SET_TRAIN:
+      return "train";
+    case CONTEXT_SET_EVAL_IN:
+      return "eval_in";
+    case CONTEXT_SET_EVAL_OUT:
+      return "eval_out";
+    default:
+      return "unspecified";
+  }
+}
+
+std::vector<ContextSet> PaperContextSets() {
+  return {CONTEXT_SET_TRAIN, CONTEXT_SET_EVAL_IN, CONTEXT_SET_EVAL_OUT};
+}
+
+std::vector<std::string> OrderMethods(std::vector<std::string> methods) {
+  std::set<std::string> unique(methods.begin(), methods.end());
+  std::vector<std::string> ordered;
+  for (const char* known : kPaperMethods) {
+    if (unique.erase(known) > 0) ordered.emplace_back(known);
+  }
+  ordered.insert(ordered.end(), unique.begin(), unique.end());
+  return ordered;
+}
+
+absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const ReportOptions& options) {
+  if (runs.empty()) return absl::InvalidArgumentError("no complete runs to report on");
+  Report report;
+
+  // env -> method -> scored runs (by seed)
+  std::map<std::string, std::map<std::string, std::vector<ScoredRun>>> grid;
+  std::vector<std::string> methods;
+  std::set<std::string> envs;
+  for (const RunResult& run : runs) {
+    CTXRL_RETURN_IF_ERROR(BoundsForEnv(run.env()).status());
+    CTXRL_ASSIGN_OR_RETURN(ScoredRun scored, ScoreRun(run));
+    grid[run.env()][run.method()].push_back(std::move(scored));
+    methods.push_back(run.method());
+    envs.insert(run.env());
+  }
+  report.methods = OrderMethods(methods);
+  for (const std::string& env : KnownEnvs()) {
+    if (envs.count(env) > 0) report.envs.push_back(env);
+  }
+  for (auto& [env, by_method] : grid) {
+    for (auto& [method, scored] : by_method) {
+      std::sort(scored.begin(), scored.end(),
+                [](const ScoredRun& a, const ScoredRun& b) { return a.seed < b.seed; });
+    }
+  }
+
+  // Table 2 and learning curves
+  for (const std::string& env : report.envs) {
+    for (const std::string& method : report.methods) {
+      auto it = grid[env].find(method);
+      if (it == grid[env].end()) continue;
+      const std::vector<ScoredRun>& scored = it->second;
+      double mean_of_means = 0.0;
+      double mean_of_stds = 0.0;
+      for (ContextSet set : PaperContextSets()) {
+        std::vector<double> scores;
+        std::map<int64_t, std::vector<double>> by_step;
+        for (const ScoredRun& run : scored) {
+          scores.push_back(run.score.at(set));
+          for (const auto& [step, aer] : run.aer_by_step.at(set)) by_step[step].push_back(aer);
+        }
+        const auto [mean, std] = MeanStd(scores);
+        report.aer.push_back({env, method, ContextSetName(set), mean, std,
+                              static_cast<int>(scores.size())});
+        mean_of_means += mean / 3.0;
+        mean_of_stds += std / 3.0;
+        for (const auto& [step, aers] : by_step) {
+          const auto [curve_mean, curve_std] = MeanStd(aers);
+          report.curves.push_back({env, method, ContextSetName(set), step, curve_mean, curve_std,
+                                   static_cast<int>(aers.size())});
+        }
+      }
+      // the reference's "all": mean over sets of the per-set mean and std
+      report.aer.push_back(
+          {env, method, "all", mean_of_means, mean_of_stds, static_cast<int>(scored.size())});
+    }
+  }
+
+  // tasks for IQM / POI: envs on which every method has runs
+  std::vector<std::string> tasks;
+  for (const std::string& env : report.envs) {
+    std::vector<std::string> missing;
+    for (const std::string& method : report.methods) {
+      if (grid[env].count(method) == 0) missing.push_back(method);
+    }
+    if (missing.empty()) {
+      tasks.push_back(env);
+    } else {
+      report.warnings.push_back(absl::StrCat("env ", env, " left out of IQM and POI: no runs of ",
+                                             absl::StrJoin(missing, ", ")));
+    }
+  }
+  if (!tasks.empty()) {
+    // normalised score matrices [seeds, tasks] per method and set
+    std::map<std::pair<std::string, ContextSet>, ScoreMatrix> matrices;
+    for (const std::string& method : report.methods) {
+      size_t rows = SIZE_MAX;
+      for (const std::string& env : tasks) rows = std::min(rows, grid[env][method].size());
+      for (const std::string& env : tasks) {
+        if (grid[env][method].size() > rows) {
+          report.warnings.push_back(absl::StrCat(
+              "method ", method, " on ", env, ": ", grid[env][method].size(),
+              " seeds, only the lowest ", rows, " used so every env has the same number of runs"));
+        }
+      }
+      for (ContextSet set : PaperContextSets()) {
+        ScoreMatrix m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(tasks.size()));
+        for (size_t t = 0; t < tasks.size(); ++t) {
+          const NormalizationBounds bounds = *BoundsForEnv(tasks[t]);
+          for (size_t r = 0; r < rows; ++r) {
+            m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(t)) =
+                Normalize(grid[tasks[t]][method][r].score.at(set), bounds);
+          }
+        }
+        matrices[{method, set}] = std::move(m);
+      }
+    }
+    int set_index = 0;
+    for (ContextSet set : PaperContextSets()) {
+      for (size_t mi = 0; mi < report.methods.size(); ++mi) {
+        const std::string& method = report.methods[mi];
+        const ScoreMatrix& m = matrices[{method, set}];
+        BootstrapOptions bootstrap = options.bootstrap;
+        bootstrap.seed = options.bootstrap.seed + static_cast<uint64_t>(set_index * 1000 + mi);
+        IqmRow row;
+        row.set = ContextSetName(set);
+        row.method = method;
+        row.iqm = StratifiedBootstrapCi(m, Iqm, bootstrap);
+        row.median = Median(m);
+        row.mean = Mean(m);
+        row.optimality_gap = OptimalityGap(m);
+        row.num_runs = static_cast<int>(m.rows());
+        row.num_envs = static_cast<int>(m.cols());
+        report.iqm.push_back(row);
+      }
+      for (size_t xi = 0; xi < report.methods.size(); ++xi) {
+        for (size_t yi = 0; yi < report.methods.size(); ++yi) {
+          if (xi == yi) continue;
+          BootstrapOptions bootstrap = options.bootstrap;
+          bootstrap.seed = options.bootstrap.seed +
+                           static_cast<uint64_t>(100000 + set_index * 10000 + xi * 100 + yi);
+          PoiRow row;
+          row.set = ContextSetName(set);
+          row.method_x = report.methods[xi];
+          row.method_y = report.methods[yi];
+          row.poi = ProbabilityOfImprovementCi(matrices[{report.methods[xi], set}],
+                                               matrices[{report.methods[yi], set}], bootstrap);
+          report.poi.push_back(row);
+        }
+      }
+      ++set_index;
+    }
+  }
+
+  // representation analysis
+  for (const std::string& env : report.envs) {
+    for (const std::string& method : report.methods) {
+      auto it = grid[env].find(method);
+      if (it == grid[env].end()) continue;
+      std::vector<double> r2;
+      bool tsne_done = false;
+      for (const ScoredRun& scored : it->second) {
+        if (!scored.run->has_representation()) continue;
+        CTXRL_RETURN_IF_ERROR(
+            AddRepresentation(*scored.run, options, !tsne_done, r2, report.tsne));
+        tsne_done = true;
+      }
+      if (!r2.empty()) {
+        const auto [mean, std] = MeanStd(r2);
+        report.probes.push_back({env, method, mean, std, static_cast<int>(r2.size())});
+      }
+    }
+  }
+  return report;
+}
+
+absl::Status WriteReport(const Report& report, const std::string& out_dir) {
+  auto path = [&](absl::string_view name) { return absl::StrCat(out_dir, "/", name); };
+
+  std::string aer_csv = "env,method,set,mean,std,num_seeds\n";
+  for (const AerRow& r : report.aer) {
+    absl::StrAppend(&aer_csv, CsvField(r.env), ",", CsvField(r.method), ",", r.set, ",",
+                    Num(r.mean), ",", Num(r.std), ",", r.num_seeds, "\n");
+  }
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("aer.csv"), aer_csv));
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("aer.md"), AerMarkdown(report)));
+
+  std::string iqm_csv =
+      "set,method,iqm,iqm_lower,iqm_upper,median,mean,optimality_gap,num_runs,num_envs\n";
+  std::string iqm_md =
+      "# IQM of normalised scores (paper Fig. 2)\n\n95% stratified-bootstrap percentile CIs.\n\n" +
+      MarkdownHeader({"Set", "Method", "IQM", "95% CI", "Median", "Mean", "Optimality gap",
+                      "Runs × envs"});
+  for (const IqmRow& r : report.iqm) {
+    absl::StrAppend(&iqm_csv, r.set, ",", CsvField(r.method), ",", Num(r.iqm.point), ",",
+                    Num(r.iqm.lower), ",", Num(r.iqm.upper), ",", Num(r.median), ",",
+                    Num(r.mean), ",", Num(r.optimality_gap), ",", r.num_runs, ",", r.num_envs,
+                    "\n");
+    iqm_md += MarkdownRow({r.set, r.method, absl::StrFormat("%.3f", r.iqm.point),
+                           absl::StrFormat("[%.3f, %.3f]", r.iqm.lower, r.iqm.upper),
+                           absl::StrFormat("%.3f", r.median), absl::StrFormat("%.3f", r.mean),
+                           absl::StrFormat("%.3f", r.optimality_gap),
+                           absl::StrCat(r.num_runs, " × ", r.num_envs)});
+  }
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("iqm.csv"), iqm_csv));
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("iqm.md"), iqm_md));
+
+  std::string poi_csv = "set,method_x,method_y,poi,poi_lower,poi_upper\n";
+  std::map<std::tuple<std::string, std::string, std::string>, const PoiRow*> poi_cells;
+  for (const PoiRow& r : report.poi) {
+    absl::StrAppend(&poi_csv, r.set, ",", CsvField(r.method_x), ",", CsvField(r.method_y), ",",
+                    Num(r.poi.point), ",", Num(r.poi.lower), ",", Num(r.poi.upper), "\n");
+    poi_cells[{r.set, r.method_x, r.method_y}] = &r;
+  }
+  std::string poi_md =
+      "# Probability of improvement P(row > column)\n\nMann-Whitney U / (n m) per env, averaged "
+      "over envs; 95% stratified independent bootstrap CIs.\n";
+  for (ContextSet set : PaperContextSets()) {
+    const std::string name = ContextSetName(set);
+    absl::StrAppend(&poi_md, "\n## ", name, "\n\n");
+    std::vector<std::string> header = {"X \\ Y"};
+    header.insert(header.end(), report.methods.begin(), report.methods.end());
+    poi_md += MarkdownHeader(header);
+    for (const std::string& x : report.methods) {
+      std::vector<std::string> row = {x};
+      for (const std::string& y : report.methods) {
+        auto it = poi_cells.find({name, x, y});
+        row.push_back(it == poi_cells.end()
+                          ? "–"
+                          : absl::StrFormat("%.2f [%.2f, %.2f]", it->second->poi.point,
+                                            it->second->poi.lower, it->second->poi.upper));
+      }
+      poi_md += MarkdownRow(row);
+    }
+  }
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("poi.csv"), poi_csv));
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("poi.md"), poi_md));
+
+  std::string curves_csv = "env,method,set,step,mean,std,num_seeds\n";
+  for (const CurveRow& r : report.curves) {
+    absl::StrAppend(&curves_csv, CsvField(r.env), ",", CsvField(r.method), ",", r.set, ",",
+                    r.step, ",", Num(r.mean), ",", Num(r.std), ",", r.num_seeds, "\n");
+  }
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("learning_curves.csv"), curves_csv));
+
+  std::string probe_csv = "env,method,r2_mean,r2_std,num_runs\n";
+  std::string probe_md =
+      "# Linear-probe R² from z to the true context (paper §5.5)\n\n" +
+      MarkdownHeader({"Env", "Method", "R² (mean ± std)", "Runs"});
+  for (const ProbeRow& r : report.probes) {
+    absl::StrAppend(&probe_csv, CsvField(r.env), ",", CsvField(r.method), ",", Num(r.r2_mean),
+                    ",", Num(r.r2_std), ",", r.num_runs, "\n");
+    probe_md += MarkdownRow({r.env, r.method, absl::StrFormat("%.3f ± %.3f", r.r2_mean, r.r2_std),
+                             absl::StrCat(r.num_runs)});
+  }
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("representation.csv"), probe_csv));
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("representation.md"), probe_md));
+
+  std::string tsne_csv = "env,method,seed,x,y,context_index\n";
+  for (const TsnePoint& p : report.tsne) {
+    absl::StrAppend(&tsne_csv, CsvField(p.env), ",", CsvField(p.method), ",", p.seed, ",",
+                    Num(p.x), ",", Num(p.y), ",", p.context_index, "\n");
+  }
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("tsne.csv"), tsne_csv));
+
+  std::string warnings;
+  for (const std::string& w : report.warnings) absl::StrAppend(&warnings, w, "\n");
+  return WriteFileAtomically(path("warnings.txt"), warnings);
+}
+
+}  // namespace ctxrl::eval

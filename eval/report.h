@@ -1,0 +1,134 @@
+// File: eval/report.h
+//
+// The paper's tables from a set of complete runs (eval/results.proto), and their
+// CSV / Markdown files. //eval:aggregate reads a results directory, calls BuildReport
+// and WriteReport, then draws the figures from the CSV files (eval/plot_results.py).
+//
+//   * AER (Table 2): per env x method x context set, mean and standard deviation
+//     (numpy's, ddof = 0, as the reference) over seeds of the raw run scores (max of
+//     the last two evaluations), plus "all" = the mean over the three sets;
+//   * IQM with 95% stratified-bootstrap CIs per set and method (Fig. 2), with median,
+//     mean and optimality gap, over the [seeds, envs] matrix of normalised run scores;
+//   * probability of improvement of every method over every other, per set, with CIs;
+//   * learning curves: AER mean / std over seeds at every evaluation step;
+//   * representation: linear-probe R^2 of z per run (mean / std per env x method) and
+//     a t-SNE embedding of one run's z per env x method (Fig. 3).
+//
+//   CTXRL_ASSIGN_OR_RETURN(Report report, BuildReport(dir.runs(), ReportOptions{}));
+//   CTXRL_RETURN_IF_ERROR(WriteReport(report, "/tmp/out"));
+#ifndef CTXRL_EVAL_REPORT_H_
+#define CTXRL_EVAL_REPORT_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/types/span.h"
+#include "eval/results.pb.h"
+#include "eval/statistics.h"
+
+namespace ctxrl::eval {
+
+// "train", "eval_in", "eval_out" (and "unspecified").
+std::string ContextSetName(ContextSet set);
+
+// The three sets in the paper's order.
+std::vector<ContextSet> PaperContextSets();
+
+// Methods in the paper's Table 2 order first (DR, Amago, Concat, DA, DMA, DMA-Pearl,
+// DMA*, DMA*-SH), any others after them in name order. Duplicates are removed.
+std::vector<std::string> OrderMethods(std::vector<std::string> methods);
+
+struct ReportOptions {
+  // Bootstrap settings for the IQM and POI intervals.
+  BootstrapOptions bootstrap;
+  // t-SNE is run on at most this many z samples per run (evenly strided); 0 skips it.
+  int tsne_max_points = 3000;
+  // t-SNE seed and threads (other t-SNE options are the defaults of TsneOptions).
+  uint64_t tsne_seed = 0;
+  int tsne_threads = 2;
+};
+
+// One cell of Table 2.
+struct AerRow {
+  std::string env, method, set;  // set: ContextSetName or "all"
+  double mean = 0.0;
+  double std = 0.0;  // population standard deviation over seeds (ddof = 0)
+  int num_seeds = 0;
+};
+
+struct IqmRow {
+  std::string set, method;
+  IntervalEstimate iqm;
+  double median = 0.0;
+  double mean = 0.0;
+  double optimality_gap = 0.0;
+  int num_runs = 0;  // rows of the score matrix (seeds)
+  int num_envs = 0;  // columns (tasks)
+};
+
+// P(method_x > method_y) on one set.
+struct PoiRow {
+  std::string set, method_x, method_y;
+  IntervalEstimate poi;
+};
+
+// AER of one (env, method, set) at one evaluation step, over seeds.
+struct CurveRow {
+  std::string env, method, set;
+  int64_t step = 0;
+  double mean = 0.0;
+  double std = 0.0;
+  int num_seeds = 0;
+};
+
+// Linear-probe R^2 from z to the true context, over the runs that carry z samples.
+struct ProbeRow {
+  std::string env, method;
+  double r2_mean = 0.0;
+  double r2_std = 0.0;
+  int num_runs = 0;
+};
+
+// One t-SNE point of one run's z.
+struct TsnePoint {
+  std::string env, method;
+  int64_t seed = 0;
+  double x = 0.0;
+  double y = 0.0;
+  int context_index = 0;
+};
+
+struct Report {
+  std::vector<std::string> envs;     // in KnownEnvs() order
+  std::vector<std::string> methods;  // in OrderMethods order
+  std::vector<AerRow> aer;
+  std::vector<IqmRow> iqm;
+  std::vector<PoiRow> poi;
+  std::vector<CurveRow> curves;
+  std::vector<ProbeRow> probes;
+  std::vector<TsnePoint> tsne;
+  // Things the reader should know (an env left out of the IQM because a method has no
+  // run on it, seeds truncated to make the score matrix rectangular, ...).
+  std::vector<std::string> warnings;
+};
+
+// Computes every table from `runs` (complete runs, e.g. ResultsDir::runs()).
+// NotFound if an env has no normalisation bounds (the message names the known envs);
+// InvalidArgument if `runs` is empty, a run has no evaluation of some set, a context
+// has no episode returns, or representation samples are malformed — messages name the
+// run (env, method, seed) and what is wrong.
+absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const ReportOptions& options);
+
+// Writes, into the existing directory `out_dir`, atomically each:
+//   aer.csv, aer.md, iqm.csv, iqm.md, poi.csv, poi.md, learning_curves.csv,
+//   representation.csv, representation.md, tsne.csv, warnings.txt.
+// Errors as WriteFileAtomically.
+absl::Status WriteReport(const Report& report, const std::string& out_dir);
+
+}  // namespace ctxrl::eval
+
+#endif  // CTXRL_EVAL_REPORT_H_
