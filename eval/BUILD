@@ -181,3 +181,54 @@ cc_library(
         "@com_google_absl//absl/strings",
     ],
 )
+
+cc_binary(
+    name = "make_synthetic_results",
+    testonly = True,
+    srcs = ["make_synthetic_results.cc"],
+    deps = [
+        ":results_cc_proto",
+        ":results_io",
+        ":synthetic_results",
+        "//base:status_macros",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/flags:parse",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+# Figures are drawn by plot_results.py run with /usr/bin/python3 from the aggregate binary,
+# not a py_binary: Bazel 4.2's autodetected Python toolchain runs the first python3 on PATH
+# (here a pyenv interpreter without matplotlib); see aggregate.cc.
+exports_files(["plot_results.py"])
+
+cc_binary(
+    name = "aggregate",
+    srcs = ["aggregate.cc"],
+    data = ["plot_results.py"],
+    deps = [
+        ":report",
+        ":results_io",
+        "//base:status_macros",
+        "@bazel_tools//tools/cpp/runfiles",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/flags:parse",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+sh_test(
+    name = "aggregate_test",
+    size = "medium",
+    srcs = ["aggregate_test.sh"],
+    args = [
+        "$(location :make_synthetic_results)",
+        "$(location :aggregate)",
+    ],
+    data = [
+        ":aggregate",
+        ":make_synthetic_results",
+    ],
+)

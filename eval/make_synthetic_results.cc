@@ -1,0 +1,73 @@
+// make_synthetic_results: writes a synthetic results directory (eval/synthetic_results.h)
+// for tests and demos of //eval:aggregate.
+//
+//   bazel run //eval:make_synthetic_results -- --out=/tmp/results --seeds=10 --with_bad_files
+//
+// --with_bad_files adds one file of garbage, one truncated run and one run not marked
+// complete, which aggregate must report and skip.
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "base/status_macros.h"
+#include "eval/results.pb.h"
+#include "eval/results_io.h"
+#include "eval/synthetic_results.h"
+
+ABSL_FLAG(std::string, out, "", "Existing directory to write into (required).");
+ABSL_FLAG(std::string, envs, "di,di_friction,ode,cartpole,ball_in_cup,walker",
+          "Comma-separated environments.");
+ABSL_FLAG(std::string, methods, "DR,Concat,DMA,DMA*,DMA*-SH",
+          "Comma-separated methods, worst first.");
+ABSL_FLAG(int, seeds, 5, "Seeds per (env, method).");
+ABSL_FLAG(int, z_samples, 100, "z samples per context (0: no representation).");
+ABSL_FLAG(bool, with_bad_files, false, "Also write a corrupt, a truncated and a partial file.");
+
+namespace ctxrl::eval {
+namespace {
+
+absl::Status Main() {
+  std::string out = absl::GetFlag(FLAGS_out);
+  if (out.empty()) return absl::InvalidArgumentError("--out is required");
+  if (const char* cwd = std::getenv("BUILD_WORKING_DIRECTORY"); cwd != nullptr && out[0] != '/') {
+    out = absl::StrCat(cwd, "/", out);
+  }
+  SyntheticOptions options;
+  options.envs = absl::StrSplit(absl::GetFlag(FLAGS_envs), ',', absl::SkipEmpty());
+  options.methods = absl::StrSplit(absl::GetFlag(FLAGS_methods), ',', absl::SkipEmpty());
+  options.seeds = absl::GetFlag(FLAGS_seeds);
+  options.z_samples = absl::GetFlag(FLAGS_z_samples);
+  options.representation = options.z_samples > 0;
+  CTXRL_RETURN_IF_ERROR(WriteSyntheticResults(out, options));
+  if (absl::GetFlag(FLAGS_with_bad_files)) {
+    CTXRL_RETURN_IF_ERROR(
+        WriteFileAtomically(absl::StrCat(out, "/corrupt.runresult.pb"), "\x0a\xff\xff\xff garbage"));
+    const std::string bytes = MakeSyntheticRun(options.envs[0], 0, 99, options).SerializeAsString();
+    CTXRL_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(out, "/truncated.runresult.pb"),
+                                              bytes.substr(0, bytes.size() / 3)));
+    RunResult running = MakeSyntheticRun(options.envs[0], 0, 98, options);
+    running.set_complete(false);
+    CTXRL_RETURN_IF_ERROR(WriteRunResultToDir(running, out).status());
+  }
+  std::cerr << "wrote synthetic results to " << out << "\n";
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace ctxrl::eval
+
+int main(int argc, char** argv) {
+  absl::ParseCommandLine(argc, argv);
+  const absl::Status status = ctxrl::eval::Main();
+  if (!status.ok()) {
+    std::cerr << "make_synthetic_results: " << status << "\n";
+    return 1;
+  }
+  return 0;
+}
