@@ -23,8 +23,7 @@ struct EnvRanges {
 const std::vector<EnvRanges>& AllRanges() {
   static const auto* all = new std::vector<EnvRanges>{
       {"ball_in_cup",
-       {{"gravity", 9.81, 8.0, 12.0, 1.0, 20.0, {}},
-        {"distance", 0.3, 0.24, 0.36, 0.1, 0.5, {}}}},
+       {{"gravity", 9.81, 8.0, 12.0, 1.0, 20.0, {}}, {"distance", 0.3, 0.24, 0.36, 0.1, 0.5, {}}}},
       {"cartpole",
        {{"length", 0.5, 0.3, 0.85, 0.1, 2.0, {}},
         {"action_factor", 1.0, 0.0, 0.0, 0.0, 0.0, {-1.0, 1.0}}}},
@@ -114,8 +113,8 @@ absl::StatusOr<std::vector<ContextRange>> ContextRanges(absl::string_view env) {
   for (const EnvRanges& entry : AllRanges()) {
     if (env == entry.env) return entry.ranges;
   }
-  return absl::NotFoundError(absl::StrCat("no context sets for environment '", env, "'; known: ",
-                                          absl::StrJoin(ContextSetEnvNames(), ", ")));
+  return absl::NotFoundError(absl::StrCat("no context sets for environment '", env,
+                                          "'; known: ", absl::StrJoin(ContextSetEnvNames(), ", ")));
 }
 
 std::vector<double> ContextSetValues(const ContextRange& range, ContextSetKind kind) {

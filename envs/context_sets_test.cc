@@ -48,10 +48,10 @@ void ExpectPairsEq(const Pairs& actual, const Pairs& expected) {
 // The instances listed in notes/mission-anchors.md §1.4.
 TEST(ContextSetsTest, DiTrainMatchesTheListedInstances) {
   ExpectPairsEq(SetOf("di", ContextSetKind::kTrain),
-                {{0.5, -1},    {0.5408, 1},  {0.602, -1},  {0.6429, 1},  {0.7041, -1},
-                 {0.7653, -1}, {0.8061, 1},  {0.8673, -1}, {0.9082, 1},  {0.9694, -1},
-                 {1.0306, -1}, {1.0714, 1},  {1.1327, -1}, {1.1735, 1},  {1.2347, -1},
-                 {1.2959, -1}, {1.3367, 1},  {1.398, -1},  {1.4388, 1},  {1.5, 1}});
+                {{0.5, -1},    {0.5408, 1}, {0.602, -1},  {0.6429, 1}, {0.7041, -1},
+                 {0.7653, -1}, {0.8061, 1}, {0.8673, -1}, {0.9082, 1}, {0.9694, -1},
+                 {1.0306, -1}, {1.0714, 1}, {1.1327, -1}, {1.1735, 1}, {1.2347, -1},
+                 {1.2959, -1}, {1.3367, 1}, {1.398, -1},  {1.4388, 1}, {1.5, 1}});
 }
 
 TEST(ContextSetsTest, DiEvalOutMassesMatchTheListedOnesUpToNumpyRounding) {
@@ -95,47 +95,47 @@ TEST(ContextSetsTest, DiEvalInMassesStartAsListed) {
 }
 
 TEST(ContextSetsTest, DiFrictionTrainMatchesTheListedInstances) {
-  ExpectPairsEq(SetOf("di_friction", ContextSetKind::kTrain),
-                {{0.5, 0.5},       {0.5408, 1.1327}, {0.602, 0.7653},  {0.6429, 1.398},
-                 {0.7041, 1.0306}, {0.7653, 0.6429}, {0.8061, 1.2959}, {0.8673, 0.9082},
-                 {0.9286, 0.5408}, {0.9694, 1.1735}, {1.0306, 0.8061}, {1.0714, 1.4388},
-                 {1.1327, 1.0714}, {1.1939, 0.6837}, {1.2347, 1.3367}, {1.2959, 0.949},
-                 {1.3571, 0.5816}, {1.398, 1.2143},  {1.4592, 0.8469}, {1.5, 1.5}});
+  ExpectPairsEq(
+      SetOf("di_friction", ContextSetKind::kTrain),
+      {{0.5, 0.5},       {0.5408, 1.1327}, {0.602, 0.7653},  {0.6429, 1.398},  {0.7041, 1.0306},
+       {0.7653, 0.6429}, {0.8061, 1.2959}, {0.8673, 0.9082}, {0.9286, 0.5408}, {0.9694, 1.1735},
+       {1.0306, 0.8061}, {1.0714, 1.4388}, {1.1327, 1.0714}, {1.1939, 0.6837}, {1.2347, 1.3367},
+       {1.2959, 0.949},  {1.3571, 0.5816}, {1.398, 1.2143},  {1.4592, 0.8469}, {1.5, 1.5}});
 }
 
 TEST(ContextSetsTest, OdeTrainMatchesTheListedInstances) {
   ExpectPairsEq(SetOf("ode", ContextSetKind::kTrain),
-                {{-5, -5},           {-4.5918, 1.3265}, {-3.9796, -2.3469}, {-3.5714, 3.9796},
-                 {-2.9592, 0.3061},  {-2.3469, -3.5714}, {-1.9388, 2.9592}, {-1.3265, -0.9184},
-                 {-0.7143, -4.5918}, {-0.3061, 1.7347}, {0.3061, -1.9388},  {0.7143, 4.3878},
-                 {1.3265, 0.7143},   {1.9388, -3.1633}, {2.3469, 3.3673},   {2.9592, -0.5102},
-                 {3.5714, -4.1837},  {3.9796, 2.1429},  {4.5918, -1.5306},  {5, 5}});
+                {{-5, -5},           {-4.5918, 1.3265},  {-3.9796, -2.3469}, {-3.5714, 3.9796},
+                 {-2.9592, 0.3061},  {-2.3469, -3.5714}, {-1.9388, 2.9592},  {-1.3265, -0.9184},
+                 {-0.7143, -4.5918}, {-0.3061, 1.7347},  {0.3061, -1.9388},  {0.7143, 4.3878},
+                 {1.3265, 0.7143},   {1.9388, -3.1633},  {2.3469, 3.3673},   {2.9592, -0.5102},
+                 {3.5714, -4.1837},  {3.9796, 2.1429},   {4.5918, -1.5306},  {5, 5}});
 }
 
 TEST(ContextSetsTest, CartpoleTrainMatchesTheListedInstances) {
   ExpectPairsEq(SetOf("cartpole", ContextSetKind::kTrain),
-                {{0.3, -1},    {0.3224, 1},  {0.3561, -1}, {0.3786, 1},  {0.4122, -1},
-                 {0.4459, -1}, {0.4684, 1},  {0.502, -1},  {0.5245, 1},  {0.5582, -1},
-                 {0.5918, -1}, {0.6143, 1},  {0.648, -1},  {0.6704, 1},  {0.7041, -1},
-                 {0.7378, -1}, {0.7602, 1},  {0.7939, -1}, {0.8163, 1},  {0.85, 1}});
+                {{0.3, -1},    {0.3224, 1}, {0.3561, -1}, {0.3786, 1}, {0.4122, -1},
+                 {0.4459, -1}, {0.4684, 1}, {0.502, -1},  {0.5245, 1}, {0.5582, -1},
+                 {0.5918, -1}, {0.6143, 1}, {0.648, -1},  {0.6704, 1}, {0.7041, -1},
+                 {0.7378, -1}, {0.7602, 1}, {0.7939, -1}, {0.8163, 1}, {0.85, 1}});
 }
 
 TEST(ContextSetsTest, BallInCupTrainMatchesTheListedInstances) {
   ExpectPairsEq(SetOf("ball_in_cup", ContextSetKind::kTrain),
-                {{8, 0.24},          {8.1633, 0.3159},  {8.4082, 0.2718},  {8.5714, 0.3478},
-                 {8.8163, 0.3037},   {9.0612, 0.2571},  {9.2245, 0.3355},  {9.4694, 0.289},
-                 {9.7143, 0.2449},   {9.8776, 0.3208},  {10.1224, 0.2767}, {10.2857, 0.3527},
-                 {10.5306, 0.3086},  {10.7755, 0.262},  {10.9388, 0.3404}, {11.1837, 0.2939},
-                 {11.4286, 0.2498},  {11.5918, 0.3257}, {11.8367, 0.2816}, {12, 0.36}});
+                {{8, 0.24},         {8.1633, 0.3159},  {8.4082, 0.2718},  {8.5714, 0.3478},
+                 {8.8163, 0.3037},  {9.0612, 0.2571},  {9.2245, 0.3355},  {9.4694, 0.289},
+                 {9.7143, 0.2449},  {9.8776, 0.3208},  {10.1224, 0.2767}, {10.2857, 0.3527},
+                 {10.5306, 0.3086}, {10.7755, 0.262},  {10.9388, 0.3404}, {11.1837, 0.2939},
+                 {11.4286, 0.2498}, {11.5918, 0.3257}, {11.8367, 0.2816}, {12, 0.36}});
 }
 
 TEST(ContextSetsTest, WalkerTrainMatchesTheListedInstances) {
-  ExpectPairsEq(SetOf("walker", ContextSetKind::kTrain),
-                {{4.91, 0.5},    {5.31, 1.1327},  {5.91, 0.7653},  {6.31, 1.398},
-                 {6.91, 1.0306}, {7.51, 0.6429},  {7.91, 1.2959},  {8.51, 0.9082},
-                 {9.11, 0.5408}, {9.51, 1.1735},  {10.11, 0.8061}, {10.51, 1.4388},
-                 {11.11, 1.0714}, {11.71, 0.6837}, {12.11, 1.3367}, {12.71, 0.949},
-                 {13.31, 0.5816}, {13.71, 1.2143}, {14.31, 0.8469}, {14.71, 1.5}});
+  ExpectPairsEq(
+      SetOf("walker", ContextSetKind::kTrain),
+      {{4.91, 0.5},     {5.31, 1.1327},  {5.91, 0.7653},  {6.31, 1.398},   {6.91, 1.0306},
+       {7.51, 0.6429},  {7.91, 1.2959},  {8.51, 0.9082},  {9.11, 0.5408},  {9.51, 1.1735},
+       {10.11, 0.8061}, {10.51, 1.4388}, {11.11, 1.0714}, {11.71, 0.6837}, {12.11, 1.3367},
+       {12.71, 0.949},  {13.31, 0.5816}, {13.71, 1.2143}, {14.31, 0.8469}, {14.71, 1.5}});
 }
 
 TEST(ContextSetsTest, OdeEvalOutCoversBothTails) {
@@ -209,9 +209,10 @@ INSTANTIATE_TEST_SUITE_P(
         TableRow{"ode", {-5, -5}, {5, 5}, {-10, -10}, {10, 10}, {false, false}},
         TableRow{"cartpole", {0.3, 0}, {0.85, 0}, {0.1, 0}, {2.0, 0}, {false, true}},
         TableRow{"ball_in_cup", {8, 0.24}, {12, 0.36}, {1, 0.1}, {20, 0.5}, {false, false}},
-        TableRow{"walker", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0},
-                 {false, false}}),
-    [](const ::testing::TestParamInfo<TableRow>& info) { return std::string(info.param.env); });
+        TableRow{"walker", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0}, {false, false}}),
+    [](const ::testing::TestParamInfo<TableRow>& param_info) {
+      return std::string(param_info.param.env);
+    });
 
 TEST(ContextSetsTest, WalkerGravityUsesTheCodesRangesNotTheRoundedTable) {
   const Pairs out = SetOf("walker", ContextSetKind::kEvalOut);
@@ -251,7 +252,8 @@ TEST(ContextSetsTest, SmallProductsRepeatInOrderAsTheReference) {
   // and then the first 50 again (np.repeat + np.arange(remainder))
   ASSERT_OK_AND_ASSIGN(std::vector<Context> all, MakeContextSet("di", ContextSetKind::kTrain, 100));
   for (size_t i = 1; i < all.size(); ++i) EXPECT_NE(AsPairs({all[i - 1]}), AsPairs({all[i]}));
-  ASSERT_OK_AND_ASSIGN(std::vector<Context> more, MakeContextSet("di", ContextSetKind::kTrain, 250));
+  ASSERT_OK_AND_ASSIGN(std::vector<Context> more,
+                       MakeContextSet("di", ContextSetKind::kTrain, 250));
   ASSERT_EQ(more.size(), 250u);
   EXPECT_EQ(AsPairs({more[0]}), AsPairs({more[1]}));
   EXPECT_EQ(AsPairs({more[2]}), AsPairs({all[1]}));

@@ -35,8 +35,7 @@ EnvSpec MakeSpec(DoubleIntegrator::Variant variant) {
 
 }  // namespace
 
-DoubleIntegrator::DoubleIntegrator(Variant variant)
-    : variant_(variant), spec_(MakeSpec(variant)) {
+DoubleIntegrator::DoubleIntegrator(Variant variant) : variant_(variant), spec_(MakeSpec(variant)) {
   absl::StatusOr<Context> defaults = CompleteContext(spec_, Context{});
   CTXRL_CHECK(defaults.ok()) << defaults.status().ToString();
   context_ = *std::move(defaults);
@@ -67,9 +66,9 @@ absl::StatusOr<TimeStep> DoubleIntegrator::Reset(uint64_t seed) {
 
 absl::StatusOr<TimeStep> DoubleIntegrator::Step(absl::Span<const double> action) {
   if (!running_) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        spec_.name, ": Step called ", steps_ == 0 ? "before Reset" : "after the last step",
-        "; call Reset first"));
+    return absl::FailedPreconditionError(
+        absl::StrCat(spec_.name, ": Step called ",
+                     steps_ == 0 ? "before Reset" : "after the last step", "; call Reset first"));
   }
   CTXRL_RETURN_IF_ERROR(ValidateAction(spec_, action));
   std::array<double, 2> clipped;
@@ -112,9 +111,8 @@ std::unique_ptr<Env> MakeDoubleIntegratorFriction() {
   return std::make_unique<DoubleIntegrator>(DoubleIntegrator::Variant::kFriction);
 }
 
-CTXRL_REGISTER_ENV("di", []() -> absl::StatusOr<std::unique_ptr<Env>> {
-  return MakeDoubleIntegrator();
-});
+CTXRL_REGISTER_ENV("di",
+                   []() -> absl::StatusOr<std::unique_ptr<Env>> { return MakeDoubleIntegrator(); });
 CTXRL_REGISTER_ENV("di_friction", []() -> absl::StatusOr<std::unique_ptr<Env>> {
   return MakeDoubleIntegratorFriction();
 });

@@ -22,9 +22,7 @@ constexpr double kDt = 0.1;
 double Sign(double x) { return x > 0 ? 1.0 : -1.0; }
 
 // A deterministic, sign-varying action sequence in [-1, 1]^2 (no RNG needed).
-std::vector<double> WigglyAction(int t) {
-  return {std::sin(0.7 * t + 0.3), std::cos(1.3 * t)};
-}
+std::vector<double> WigglyAction(int t) { return {std::sin(0.7 * t + 0.3), std::cos(1.3 * t)}; }
 
 TEST(DoubleIntegratorTest, SpecMatchesTheReference) {
   DoubleIntegrator di(DoubleIntegrator::Variant::kFrictionless);
@@ -162,7 +160,9 @@ TEST(DoubleIntegratorTest, StateIsClippedToTheBox) {
     ASSERT_OK_AND_ASSIGN(ts, di.Step(std::vector<double>{s[0], s[1]}));
     for (int i = 0; i < 2; ++i) {
       EXPECT_EQ(ts.observation[2 + i], s[i]) << "velocity saturates at once (F dt / m = 2)";
-      if (n >= 2) EXPECT_EQ(ts.observation[i], s[i]) << "at the wall from the third step on";
+      if (n >= 2) {
+        EXPECT_EQ(ts.observation[i], s[i]) << "at the wall from the third step on";
+      }
     }
   }
 }
@@ -190,8 +190,8 @@ TEST(DoubleIntegratorTest, SparseRewardIsOneExactlyWithinTheGoalRadius) {
   double total = 0.0;
   while (!ts.last()) {
     const std::vector<double>& o = ts.observation;
-    ASSERT_OK_AND_ASSIGN(ts, di.Step(std::vector<double>{-2.0 * o[0] - 1.5 * o[2],
-                                                         -2.0 * o[1] - 1.5 * o[3]}));
+    ASSERT_OK_AND_ASSIGN(
+        ts, di.Step(std::vector<double>{-2.0 * o[0] - 1.5 * o[2], -2.0 * o[1] - 1.5 * o[3]}));
     const double distance = std::hypot(ts.observation[0], ts.observation[1]);
     EXPECT_EQ(ts.reward, distance <= 0.1 ? 1.0 : 0.0) << "distance " << distance;
     total += ts.reward;

@@ -49,8 +49,8 @@ absl::Status ValidateContext(const EnvSpec& spec, const Context& context) {
     for (size_t j = 0; j < i; ++j) {
       if (context.values[j].first == key) {
         return absl::InvalidArgumentError(absl::StrCat("context key '", key, "' for ", spec.name,
-                                                       " is given twice in '",
-                                                       context.ToString(), "'"));
+                                                       " is given twice in '", context.ToString(),
+                                                       "'"));
       }
     }
     const ContextParameter* parameter = nullptr;
@@ -61,8 +61,8 @@ absl::Status ValidateContext(const EnvSpec& spec, const Context& context) {
       std::vector<std::string> known;
       for (const ContextParameter& p : spec.context_parameters) known.push_back(p.name);
       return absl::InvalidArgumentError(absl::StrCat("unknown context key '", key, "' for ",
-                                                     spec.name, "; known: ",
-                                                     absl::StrJoin(known, ", ")));
+                                                     spec.name,
+                                                     "; known: ", absl::StrJoin(known, ", ")));
     }
     if (!parameter->allowed_values.empty()) {
       bool allowed = false;
@@ -74,14 +74,14 @@ absl::Status ValidateContext(const EnvSpec& spec, const Context& context) {
       }
       continue;
     }
-    const bool below = parameter->min_exclusive ? value <= parameter->min_value
-                                                : value < parameter->min_value;
+    const bool below =
+        parameter->min_exclusive ? value <= parameter->min_value : value < parameter->min_value;
     if (!std::isfinite(value) || below || value > parameter->max_value) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "context ", key, "=", value, " for ", spec.name, " is outside its domain ",
-          parameter->min_exclusive || std::isinf(parameter->min_value) ? "(" : "[",
-          parameter->min_value, ", ", parameter->max_value,
-          std::isinf(parameter->max_value) ? ")" : "]"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("context ", key, "=", value, " for ", spec.name, " is outside its domain ",
+                       parameter->min_exclusive || std::isinf(parameter->min_value) ? "(" : "[",
+                       parameter->min_value, ", ", parameter->max_value,
+                       std::isinf(parameter->max_value) ? ")" : "]"));
     }
   }
   return absl::OkStatus();
@@ -98,14 +98,13 @@ absl::StatusOr<Context> CompleteContext(const EnvSpec& spec, const Context& cont
 
 absl::Status ValidateAction(const EnvSpec& spec, absl::Span<const double> action) {
   if (action.size() != static_cast<size_t>(spec.action.dim)) {
-    return absl::InvalidArgumentError(absl::StrCat("action for ", spec.name, " has ",
-                                                   action.size(), " elements; expected ",
-                                                   spec.action.dim));
+    return absl::InvalidArgumentError(absl::StrCat("action for ", spec.name, " has ", action.size(),
+                                                   " elements; expected ", spec.action.dim));
   }
   for (size_t i = 0; i < action.size(); ++i) {
     if (!std::isfinite(action[i])) {
-      return absl::InvalidArgumentError(absl::StrCat("action[", i, "] = ", action[i], " for ",
-                                                     spec.name, " is not finite"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("action[", i, "] = ", action[i], " for ", spec.name, " is not finite"));
     }
   }
   return absl::OkStatus();

@@ -96,8 +96,8 @@ struct TimeStep {
   double reward = 0.0;
   // 0 at a true terminal state, 1 otherwise (including time-limit truncation).
   double discount = 1.0;
-  bool terminated = false;  // the MDP reached a terminal state
-  bool truncated = false;   // the time limit ended the episode
+  bool terminated = false;          // the MDP reached a terminal state
+  bool truncated = false;           // the time limit ended the episode
   std::vector<double> observation;  // [spec().observation.dim]
 
   bool last() const { return type == StepType::kLast; }

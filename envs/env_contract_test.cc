@@ -77,7 +77,8 @@ std::vector<double> TwoValues(const std::string& env, const ContextParameter& pa
   if (absl::StatusOr<std::vector<ContextRange>> ranges = ContextRanges(env); ranges.ok()) {
     for (const ContextRange& range : *ranges) {
       if (range.name != parameter.name) continue;
-      if (!range.listed_values.empty()) return {range.listed_values.front(), range.listed_values.back()};
+      if (!range.listed_values.empty())
+        return {range.listed_values.front(), range.listed_values.back()};
       return {range.train_min, range.train_max};
     }
   }
@@ -149,7 +150,8 @@ TEST_P(EnvContractTest, SpecIsWellFormed) {
 
 TEST_P(EnvContractTest, ObservationsAndRewardsConformToTheSpec) {
   for (uint64_t seed : {0u, 1u}) {
-    const std::vector<TimeStep> trajectory = Rollout(*env_, seed, 100 + seed, spec().max_episode_steps);
+    const std::vector<TimeStep> trajectory =
+        Rollout(*env_, seed, 100 + seed, spec().max_episode_steps);
     ASSERT_FALSE(trajectory.empty());
     EXPECT_EQ(trajectory.front().type, StepType::kFirst);
     for (size_t t = 0; t < trajectory.size(); ++t) {
@@ -162,7 +164,9 @@ TEST_P(EnvContractTest, ObservationsAndRewardsConformToTheSpec) {
       }
       EXPECT_TRUE(std::isfinite(ts.reward)) << "t=" << t;
       EXPECT_TRUE(ts.discount == 0.0 || ts.discount == 1.0) << "t=" << t;
-      if (t > 0 && t + 1 < trajectory.size()) EXPECT_EQ(ts.type, StepType::kMid) << "t=" << t;
+      if (t > 0 && t + 1 < trajectory.size()) {
+        EXPECT_EQ(ts.type, StepType::kMid) << "t=" << t;
+      }
     }
   }
 }
@@ -303,8 +307,8 @@ TEST_P(EnvContractTest, AcceptsEveryInstanceOfItsContextSets) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllRegistered, EnvContractTest, ::testing::ValuesIn(RegisteredNames()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           return info.param;
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           return param_info.param;
                          });
 
 }  // namespace

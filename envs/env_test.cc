@@ -21,9 +21,8 @@ EnvSpec TwoParameterSpec() {
   EnvSpec spec;
   spec.name = "toy";
   spec.action = {2, {-1.0, -2.0}, {1.0, 2.0}};
-  spec.context_parameters = {
-      {"mass", 1.0, 0.0, std::numeric_limits<double>::infinity(), true, {}},
-      {"action_factor", 1.0, -1.0, 1.0, false, {-1.0, 1.0}}};
+  spec.context_parameters = {{"mass", 1.0, 0.0, std::numeric_limits<double>::infinity(), true, {}},
+                             {"action_factor", 1.0, -1.0, 1.0, false, {-1.0, 1.0}}};
   return spec;
 }
 
@@ -39,7 +38,8 @@ TEST(ParseContextTest, EmptyTextIsTheEmptyContext) {
 }
 
 TEST(ParseContextTest, RejectsMalformedEntries) {
-  EXPECT_THAT(ParseContext("mass"), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("mass")));
+  EXPECT_THAT(ParseContext("mass"),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("mass")));
   EXPECT_THAT(ParseContext("mass=abc"), StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
   EXPECT_THAT(ParseContext("=1"), StatusIs(absl::StatusCode::kInvalidArgument, ::testing::_));
 }

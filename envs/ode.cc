@@ -61,9 +61,9 @@ absl::StatusOr<TimeStep> Ode::Reset(uint64_t seed) {
 
 absl::StatusOr<TimeStep> Ode::Step(absl::Span<const double> action) {
   if (!running_) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        spec_.name, ": Step called ", steps_ == 0 ? "before Reset" : "after the last step",
-        "; call Reset first"));
+    return absl::FailedPreconditionError(
+        absl::StrCat(spec_.name, ": Step called ",
+                     steps_ == 0 ? "before Reset" : "after the last step", "; call Reset first"));
   }
   CTXRL_RETURN_IF_ERROR(ValidateAction(spec_, action));
   double a[2];

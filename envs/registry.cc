@@ -46,8 +46,8 @@ absl::StatusOr<std::unique_ptr<Env>> MakeEnv(absl::string_view name) {
     if (it != registry.factories.end()) factory = it->second;
   }
   if (factory == nullptr) {
-    return absl::NotFoundError(absl::StrCat("unknown environment '", name, "'; known: ",
-                                            absl::StrJoin(RegisteredNames(), ", ")));
+    return absl::NotFoundError(absl::StrCat("unknown environment '", name,
+                                            "'; known: ", absl::StrJoin(RegisteredNames(), ", ")));
   }
   absl::StatusOr<std::unique_ptr<Env>> env = factory();
   if (env.ok() && *env == nullptr) {

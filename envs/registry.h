@@ -58,8 +58,8 @@ class EnvRegistrar {
 
 // Registers `factory` (callable as EnvFactory) under the string `name` at static init. Use at
 // namespace scope in a .cc file of an `alwayslink = 1` library.
-#define CTXRL_REGISTER_ENV(name, factory)                                             \
-  static const ::ctxrl::envs::EnvRegistrar CTXRL_INTERNAL_ENV_CONCAT(                 \
+#define CTXRL_REGISTER_ENV(name, factory)                             \
+  static const ::ctxrl::envs::EnvRegistrar CTXRL_INTERNAL_ENV_CONCAT( \
       ctxrl_env_registrar_, __COUNTER__)((name), (factory))
 
 #endif  // CTXRL_ENVS_REGISTRY_H_

@@ -49,7 +49,8 @@ TEST(RegistryTest, UnknownNameIsNotFoundAndListsKnownNames) {
 TEST(RegistryTest, RejectsDuplicateAndEmptyNames) {
   EXPECT_THAT(RegisterEnv("registry_test_fake", MakeFake),
               StatusIs(absl::StatusCode::kAlreadyExists, HasSubstr("registry_test_fake")));
-  EXPECT_THAT(RegisterEnv("", MakeFake), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("empty")));
+  EXPECT_THAT(RegisterEnv("", MakeFake),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("empty")));
   EXPECT_THAT(RegisterEnv("null_factory", nullptr),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("null_factory")));
 }
@@ -68,10 +69,10 @@ TEST(RegistryTest, NamesAreSortedAndFactoryErrorsPassThrough) {
 }
 
 TEST(RegistryTest, NullEnvFromFactoryIsInternal) {
-  ASSERT_THAT(RegisterEnv("null_env", []() -> absl::StatusOr<std::unique_ptr<Env>> {
-                return std::unique_ptr<Env>();
-              }),
-              IsOk());
+  ASSERT_THAT(
+      RegisterEnv("null_env",
+                  []() -> absl::StatusOr<std::unique_ptr<Env>> { return std::unique_ptr<Env>(); }),
+      IsOk());
   EXPECT_THAT(MakeEnv("null_env"), StatusIs(absl::StatusCode::kInternal, HasSubstr("null_env")));
 }
 

@@ -27,8 +27,7 @@ uint64_t EpisodeSeed(uint64_t run_seed, uint64_t set_stream, int index, int64_t 
 
 absl::StatusOr<std::unique_ptr<VectorEnv>> VectorEnv::Create(absl::string_view env_name,
                                                              std::vector<Context> contexts,
-                                                             uint64_t run_seed,
-                                                             uint64_t set_stream,
+                                                             uint64_t run_seed, uint64_t set_stream,
                                                              VectorEnvOptions options) {
   if (contexts.empty()) {
     return absl::InvalidArgumentError(
@@ -44,8 +43,8 @@ absl::StatusOr<std::unique_ptr<VectorEnv>> VectorEnv::Create(absl::string_view e
     absl::StatusOr<std::unique_ptr<Env>> env = MakeEnv(env_name);
     if (!env.ok()) return env.status();
     if (absl::Status status = (*env)->SetContext(contexts[i]); !status.ok()) {
-      return absl::Status(status.code(), absl::StrCat("VectorEnv instance ", i, " of '",
-                                                      env_name, "': ", status.message()));
+      return absl::Status(status.code(), absl::StrCat("VectorEnv instance ", i, " of '", env_name,
+                                                      "': ", status.message()));
     }
     completed.push_back((*env)->context());
     envs.push_back(*std::move(env));
@@ -98,8 +97,8 @@ absl::Status VectorEnv::RunAll(const std::function<absl::StatusOr<TimeStep>(int)
       return;
     }
     if (ts->observation.size() != dim) {
-      statuses_[k] = absl::InternalError(absl::StrCat("observation has ", ts->observation.size(),
-                                                      " elements; spec says ", dim));
+      statuses_[k] = absl::InternalError(
+          absl::StrCat("observation has ", ts->observation.size(), " elements; spec says ", dim));
       return;
     }
     statuses_[k] = absl::OkStatus();
@@ -145,22 +144,21 @@ absl::Status VectorEnv::ResetWithSeeds(absl::Span<const uint64_t> seeds) {
     return absl::InvalidArgumentError(absl::StrCat("ResetWithSeeds got ", seeds.size(),
                                                    " seeds for ", envs_.size(), " instances"));
   }
-  return RunAll([&](int i) {
-    return envs_[static_cast<size_t>(i)]->Reset(seeds[static_cast<size_t>(i)]);
-  });
+  return RunAll(
+      [&](int i) { return envs_[static_cast<size_t>(i)]->Reset(seeds[static_cast<size_t>(i)]); });
 }
 
 absl::Status VectorEnv::Step(absl::Span<const double> actions) {
   const size_t dim = static_cast<size_t>(spec().action.dim);
   if (actions.size() != envs_.size() * dim) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "VectorEnv actions for ", spec().name, " have ", actions.size(), " elements; expected ",
-        envs_.size(), " x ", dim, " = ", envs_.size() * dim));
+    return absl::InvalidArgumentError(
+        absl::StrCat("VectorEnv actions for ", spec().name, " have ", actions.size(),
+                     " elements; expected ", envs_.size(), " x ", dim, " = ", envs_.size() * dim));
   }
   if (!running_) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "VectorEnv Step for ", spec().name,
-        " before Reset, after the last step or after an error; call Reset first"));
+    return absl::FailedPreconditionError(
+        absl::StrCat("VectorEnv Step for ", spec().name,
+                     " before Reset, after the last step or after an error; call Reset first"));
   }
   return RunAll([&](int i) {
     return envs_[static_cast<size_t>(i)]->Step(actions.subspan(static_cast<size_t>(i) * dim, dim));

@@ -50,7 +50,8 @@ TEST(VectorEnvTest, HoldsOneInstancePerContextOfTheSet) {
   ASSERT_OK_AND_ASSIGN(std::vector<Context> set, MakeContextSet("di", ContextSetKind::kEvalOut));
   ASSERT_EQ(envs->num_envs(), 20);
   for (int i = 0; i < 20; ++i) {
-    EXPECT_EQ(envs->contexts()[static_cast<size_t>(i)].ToString(), set[static_cast<size_t>(i)].ToString());
+    EXPECT_EQ(envs->contexts()[static_cast<size_t>(i)].ToString(),
+              set[static_cast<size_t>(i)].ToString());
     EXPECT_EQ(envs->env(i).context().ToString(), set[static_cast<size_t>(i)].ToString());
   }
 }
@@ -71,9 +72,10 @@ TEST(VectorEnvTest, EachRowIsASingleEnvUnderItsContextAndDerivedSeed) {
     ASSERT_OK(envs->Reset());
     std::vector<TimeStep> expected(20);
     for (int i = 0; i < 20; ++i) {
-      ASSERT_OK_AND_ASSIGN(expected[static_cast<size_t>(i)],
-                           singles[static_cast<size_t>(i)]->Reset(EpisodeSeed(
-                               run_seed, static_cast<uint64_t>(ContextSetKind::kTrain), i, episode)));
+      ASSERT_OK_AND_ASSIGN(
+          expected[static_cast<size_t>(i)],
+          singles[static_cast<size_t>(i)]->Reset(
+              EpisodeSeed(run_seed, static_cast<uint64_t>(ContextSetKind::kTrain), i, episode)));
     }
     while (true) {
       const VectorTimeStep& ts = envs->timestep();
@@ -89,9 +91,10 @@ TEST(VectorEnvTest, EachRowIsASingleEnvUnderItsContextAndDerivedSeed) {
       const std::vector<double> actions = RandomActions(*envs, rng);
       ASSERT_OK(envs->Step(actions));
       for (int i = 0; i < 20; ++i) {
-        ASSERT_OK_AND_ASSIGN(expected[static_cast<size_t>(i)],
-                             singles[static_cast<size_t>(i)]->Step(
-                                 absl::MakeConstSpan(actions).subspan(static_cast<size_t>(2 * i), 2)));
+        ASSERT_OK_AND_ASSIGN(
+            expected[static_cast<size_t>(i)],
+            singles[static_cast<size_t>(i)]->Step(
+                absl::MakeConstSpan(actions).subspan(static_cast<size_t>(2 * i), 2)));
       }
     }
   }
@@ -148,7 +151,8 @@ TEST(VectorEnvTest, EpisodesEndTogetherTruncatedThenNeedAReset) {
   ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> envs,
                        VectorEnv::CreateForContextSet("di", ContextSetKind::kTrain, 0));
   const std::vector<double> zeros(40, 0.0);
-  EXPECT_THAT(envs->Step(zeros), StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("Reset")));
+  EXPECT_THAT(envs->Step(zeros),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("Reset")));
   ASSERT_OK(envs->Reset());
   EXPECT_EQ(envs->timestep().type, StepType::kFirst);
   for (int t = 1; t <= 100; ++t) {
@@ -179,9 +183,9 @@ TEST(VectorEnvTest, WrongActionSizeStepsNothing) {
 }
 
 TEST(VectorEnvTest, AnInstanceErrorNamesTheInstanceAndStopsTheEpisode) {
-  ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> envs,
-                       VectorEnv::CreateForContextSet("di", ContextSetKind::kTrain, 0,
-                                                      VectorEnvOptions{2}));
+  ASSERT_OK_AND_ASSIGN(
+      std::unique_ptr<VectorEnv> envs,
+      VectorEnv::CreateForContextSet("di", ContextSetKind::kTrain, 0, VectorEnvOptions{2}));
   ASSERT_OK(envs->Reset());
   std::vector<double> actions(40, 0.0);
   actions[2 * 13 + 1] = std::nan("");
