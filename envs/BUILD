@@ -255,6 +255,7 @@ cc_binary(
         ":context_sets",
         ":vector_env",
         "//base:rng",
+        "//envs/mujoco:all_envs",
         "@com_github_google_benchmark//:benchmark_main",
     ],
 )

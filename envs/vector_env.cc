@@ -81,6 +81,16 @@ VectorEnv::VectorEnv(std::vector<std::unique_ptr<Env>> envs, std::vector<Context
   timestep_.truncated.assign(n, 0);
 }
 
+std::vector<double> VectorEnv::ContextMatrix() const {
+  std::vector<double> matrix;
+  matrix.reserve(contexts_.size() * spec().context_parameters.size());
+  for (const Context& context : contexts_) {
+    // contexts_ are completed: every parameter, in spec order
+    for (const auto& entry : context.values) matrix.push_back(entry.second);
+  }
+  return matrix;
+}
+
 const Env& VectorEnv::env(int i) const {
   CTXRL_CHECK(i >= 0 && i < num_envs()) << "VectorEnv instance " << i << " of " << num_envs();
   return *envs_[static_cast<size_t>(i)];

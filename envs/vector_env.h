@@ -52,8 +52,10 @@ struct VectorTimeStep {
   std::vector<double> observations;  // [num_envs, observation_dim], row-major
   std::vector<double> rewards;       // [num_envs]; 0 after Reset
   std::vector<double> discounts;     // [num_envs]; 0 at a terminal state, else 1
-  std::vector<uint8_t> terminated;   // [num_envs]; 0 or 1
-  std::vector<uint8_t> truncated;    // [num_envs]; 0 or 1
+  // [num_envs]; 0 or 1 (bytes, not vector<bool>, so that instances on different threads
+  // write disjoint memory)
+  std::vector<uint8_t> terminated;
+  std::vector<uint8_t> truncated;  // [num_envs]; 0 or 1
 
   bool last() const { return type == StepType::kLast; }
   // Row i of observations: [observation_dim]. REQUIRES: 0 <= i < num_envs.
@@ -66,7 +68,8 @@ uint64_t EpisodeSeed(uint64_t run_seed, uint64_t set_stream, int index, int64_t 
 
 class VectorEnv {
  public:
-  // One `env_name` instance per context (MakeEnv, then SetContext(contexts[i])). Errors:
+  // One `env_name` instance per context (MakeEnv, then SetContext(contexts[i])); the env's
+  // library must be linked into the binary (registry.h). Errors:
   // MakeEnv's (NotFound for an unknown name), SetContext's prefixed with the instance index,
   // InvalidArgument for an empty `contexts` or num_threads < 1.
   static absl::StatusOr<std::unique_ptr<VectorEnv>> Create(absl::string_view env_name,
@@ -84,6 +87,10 @@ class VectorEnv {
   const EnvSpec& spec() const { return envs_.front()->spec(); }
   // The completed context of each instance, [num_envs].
   const std::vector<Context>& contexts() const { return contexts_; }
+  // The explicit context of every instance for context-aware methods: the raw values of all
+  // context parameters in spec (Table 1) order, [num_envs, spec().context_parameters.size()],
+  // row-major.
+  std::vector<double> ContextMatrix() const;
   // Episodes started so far (the number of Resets).
   int64_t episodes_started() const { return episode_; }
   // The latest Reset or Step result. Before the first Reset: empty rows.

@@ -1,5 +1,6 @@
 // VectorEnv throughput over a 20-instance training set, 1 vs 2 threads. Items are env steps
-// (20 per vector step); resets at episode ends are included.
+// (20 per vector step); resets at episode ends are included. Links the MuJoCo envs for the
+// walker comparison.
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,11 @@ BENCHMARK(BM_VectorEnvStep_Di)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime(
 
 void BM_VectorEnvStep_Ode(benchmark::State& state) { RunVectorSteps(state, "ode"); }
 BENCHMARK(BM_VectorEnvStep_Ode)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
+
+// a MuJoCo env (10 substeps of mj_step per env step), where a step is costly enough for the
+// second thread to pay for its hand-off
+void BM_VectorEnvStep_Walker(benchmark::State& state) { RunVectorSteps(state, "walker"); }
+BENCHMARK(BM_VectorEnvStep_Walker)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime();
 
 }  // namespace
 }  // namespace ctxrl::envs

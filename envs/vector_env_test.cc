@@ -56,6 +56,14 @@ TEST(VectorEnvTest, HoldsOneInstancePerContextOfTheSet) {
   }
 }
 
+TEST(VectorEnvTest, ContextMatrixHoldsTheRawCompletedContexts) {
+  std::vector<Context> contexts = {Context{{{"action_factor", -1.0}}},
+                                   Context{{{"action_factor", 1.0}, {"mass", 0.25}}}};
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> envs, VectorEnv::Create("di", contexts, 0, 0));
+  // [2 envs, (mass, action_factor)], defaults filled in
+  EXPECT_THAT(envs->ContextMatrix(), ::testing::ElementsAre(1.0, -1.0, 0.25, 1.0));
+}
+
 TEST(VectorEnvTest, EachRowIsASingleEnvUnderItsContextAndDerivedSeed) {
   const uint64_t run_seed = 42;
   ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> envs,
