@@ -82,7 +82,8 @@ absl::Status RunPlotScript(const char* argv0, const std::string& out) {
   for (std::string& arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);
   pid_t pid;
-  const int spawn_error = ::posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
+  const int spawn_error =
+      ::posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
   if (spawn_error != 0) {
     return absl::ErrnoToStatus(spawn_error, absl::StrCat("cannot run '", python, "'"));
   }
@@ -104,8 +105,8 @@ absl::Status Aggregate(const char* argv0) {
     return absl::InvalidArgumentError("--results and --out are required");
   }
   if (absl::GetFlag(FLAGS_bootstrap_reps) <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--bootstrap_reps must be > 0, got ", absl::GetFlag(FLAGS_bootstrap_reps)));
+    return absl::InvalidArgumentError(
+        absl::StrCat("--bootstrap_reps must be > 0, got ", absl::GetFlag(FLAGS_bootstrap_reps)));
   }
   CTXRL_ASSIGN_OR_RETURN(ResultsDir dir, ResultsDir::Open(results_dir));
   std::cerr << "read " << dir.runs().size() << " complete runs from " << results_dir << "; "
@@ -122,7 +123,8 @@ absl::Status Aggregate(const char* argv0) {
 
   CTXRL_RETURN_IF_ERROR(MakeDirs(out));
   CTXRL_RETURN_IF_ERROR(WriteReport(report, out));
-  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(out, "/skipped.txt"), dir.SkippedReport()));
+  CTXRL_RETURN_IF_ERROR(
+      WriteFileAtomically(absl::StrCat(out, "/skipped.txt"), dir.SkippedReport()));
   std::cerr << "wrote tables to " << out << "\n";
   if (absl::GetFlag(FLAGS_plots)) CTXRL_RETURN_IF_ERROR(RunPlotScript(argv0, out));
   return absl::OkStatus();

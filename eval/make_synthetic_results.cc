@@ -46,8 +46,8 @@ absl::Status Main() {
   options.representation = options.z_samples > 0;
   CTXRL_RETURN_IF_ERROR(WriteSyntheticResults(out, options));
   if (absl::GetFlag(FLAGS_with_bad_files)) {
-    CTXRL_RETURN_IF_ERROR(
-        WriteFileAtomically(absl::StrCat(out, "/corrupt.runresult.pb"), "\x0a\xff\xff\xff garbage"));
+    CTXRL_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(out, "/corrupt.runresult.pb"),
+                                              "\x0a\xff\xff\xff garbage"));
     const std::string bytes = MakeSyntheticRun(options.envs[0], 0, 99, options).SerializeAsString();
     CTXRL_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(out, "/truncated.runresult.pb"),
                                               bytes.substr(0, bytes.size() / 3)));

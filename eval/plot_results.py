@@ -68,6 +68,7 @@ def plot_iqm(rows, out_dir):
         ax.set_yticklabels(methods)
         ax.invert_yaxis()
         ax.set_title(SET_TITLES[set_name])
+        ax.margins(x=0.15)
         ax.set_xlabel("IQM normalised score")
         ax.grid(axis="x", alpha=0.3)
     save(fig, out_dir, "iqm")
@@ -105,7 +106,7 @@ def plot_curves(rows, out_dir):
 def plot_poi(rows, out_dir):
     methods = ordered([r["method_x"] for r in rows] + [r["method_y"] for r in rows])
     n = len(methods)
-    fig, axes = plt.subplots(1, len(SETS), figsize=(1.1 * n * len(SETS) + 2, 1.0 * n + 1.5),
+    fig, axes = plt.subplots(1, len(SETS), figsize=(1.4 * n * len(SETS) + 2, 1.3 * n + 1.5),
                              squeeze=False)
     for ax, set_name in zip(axes[0], SETS):
         grid = np.full((n, n), np.nan)
@@ -121,7 +122,10 @@ def plot_poi(rows, out_dir):
         for i in range(n):
             for j in range(n):
                 if labels[i][j]:
-                    ax.text(j, i, labels[i][j], ha="center", va="center", fontsize=6)
+                    # white on the saturated ends of the colour map, black in the middle
+                    color = "white" if abs(grid[i, j] - 0.5) > 0.3 else "black"
+                    ax.text(j, i, labels[i][j], ha="center", va="center", fontsize=7,
+                            color=color)
         ax.set_xticks(range(n))
         ax.set_xticklabels(methods, rotation=45, ha="right")
         ax.set_yticks(range(n))

@@ -27,8 +27,8 @@
 namespace ctxrl::eval {
 namespace {
 
-constexpr const char* kPaperMethods[] = {"DR",        "Amago", "Concat", "DA",
-                                         "DMA",       "DMA-Pearl", "DMA*", "DMA*-SH"};
+constexpr const char* kPaperMethods[] = {"DR",  "Amago",     "Concat", "DA",
+                                         "DMA", "DMA-Pearl", "DMA*",   "DMA*-SH"};
 
 std::string RunName(const RunResult& run) {
   return absl::StrCat("(", run.env(), ", ", run.method(), ", seed ", run.seed(), ")");
@@ -49,9 +49,9 @@ absl::StatusOr<ScoredRun> ScoreRun(const RunResult& run) {
   for (const Evaluation& evaluation : run.evaluations()) {
     for (const SetEvaluation& set : evaluation.sets()) {
       if (set.contexts().empty()) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("run ", RunName(run), ": set ", ContextSetName(set.set()),
-                         " at step ", evaluation.step(), " has no contexts"));
+        return absl::InvalidArgumentError(absl::StrCat("run ", RunName(run), ": set ",
+                                                       ContextSetName(set.set()), " at step ",
+                                                       evaluation.step(), " has no contexts"));
       }
       std::vector<double> context_means;
       for (const ContextReturns& context : set.contexts()) {
@@ -93,9 +93,8 @@ std::pair<double, double> MeanStd(const std::vector<double>& values) {
   return {mean, std::sqrt(var / static_cast<double>(values.size()))};
 }
 
-absl::Status AddRepresentation(const RunResult& run, const ReportOptions& options,
-                               bool want_tsne, std::vector<double>& r2_out,
-                               std::vector<TsnePoint>& tsne_out) {
+absl::Status AddRepresentation(const RunResult& run, const ReportOptions& options, bool want_tsne,
+                               std::vector<double>& r2_out, std::vector<TsnePoint>& tsne_out) {
   const RepresentationSamples& samples = run.representation();
   const int z_dim = samples.z_dim();
   const int n = samples.context_index_size();
@@ -117,7 +116,8 @@ absl::Status AddRepresentation(const RunResult& run, const ReportOptions& option
   if (context_dim > 0) {
     Eigen::MatrixXd context(n, context_dim);
     for (int i = 0; i < n; ++i) {
-      for (int d = 0; d < context_dim; ++d) context(i, d) = samples.context_values(i * context_dim + d);
+      for (int d = 0; d < context_dim; ++d)
+        context(i, d) = samples.context_values(i * context_dim + d);
     }
     absl::StatusOr<LinearProbe> probe = LinearProbeR2(z, context);
     if (!probe.ok()) {
@@ -131,13 +131,14 @@ absl::Status AddRepresentation(const RunResult& run, const ReportOptions& option
     std::vector<int> rows;
     for (int i = 0; i < n; i += stride) rows.push_back(i);
     Eigen::MatrixXd subset(static_cast<Eigen::Index>(rows.size()), z_dim);
-    for (size_t k = 0; k < rows.size(); ++k) subset.row(static_cast<Eigen::Index>(k)) = z.row(rows[k]);
+    for (size_t k = 0; k < rows.size(); ++k)
+      subset.row(static_cast<Eigen::Index>(k)) = z.row(rows[k]);
     TsneOptions tsne_options;
     tsne_options.seed = options.tsne_seed;
     tsne_options.num_threads = options.tsne_threads;
     // small runs: keep the perplexity valid
-    tsne_options.perplexity =
-        std::min(tsne_options.perplexity, std::max(1.0, (static_cast<double>(rows.size()) - 1) / 3.0));
+    tsne_options.perplexity = std::min(tsne_options.perplexity,
+                                       std::max(1.0, (static_cast<double>(rows.size()) - 1) / 3.0));
     absl::StatusOr<Eigen::MatrixXd> embedding = Tsne(subset, tsne_options);
     if (!embedding.ok()) {
       return absl::InvalidArgumentError(
@@ -307,8 +308,8 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
           for (const auto& [step, aer] : run.aer_by_step.at(set)) by_step[step].push_back(aer);
         }
         const auto [mean, std] = MeanStd(scores);
-        report.aer.push_back({env, method, ContextSetName(set), mean, std,
-                              static_cast<int>(scores.size())});
+        report.aer.push_back(
+            {env, method, ContextSetName(set), mean, std, static_cast<int>(scores.size())});
         mean_of_means += mean / 3.0;
         mean_of_stds += std / 3.0;
         for (const auto& [step, aers] : by_step) {
@@ -408,8 +409,7 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
       bool tsne_done = false;
       for (const ScoredRun& scored : it->second) {
         if (!scored.run->has_representation()) continue;
-        CTXRL_RETURN_IF_ERROR(
-            AddRepresentation(*scored.run, options, !tsne_done, r2, report.tsne));
+        CTXRL_RETURN_IF_ERROR(AddRepresentation(*scored.run, options, !tsne_done, r2, report.tsne));
         tsne_done = true;
       }
       if (!r2.empty()) {
@@ -436,13 +436,12 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
       "set,method,iqm,iqm_lower,iqm_upper,median,mean,optimality_gap,num_runs,num_envs\n";
   std::string iqm_md =
       "# IQM of normalised scores (paper Fig. 2)\n\n95% stratified-bootstrap percentile CIs.\n\n" +
-      MarkdownHeader({"Set", "Method", "IQM", "95% CI", "Median", "Mean", "Optimality gap",
-                      "Runs × envs"});
+      MarkdownHeader(
+          {"Set", "Method", "IQM", "95% CI", "Median", "Mean", "Optimality gap", "Runs × envs"});
   for (const IqmRow& r : report.iqm) {
     absl::StrAppend(&iqm_csv, r.set, ",", CsvField(r.method), ",", Num(r.iqm.point), ",",
-                    Num(r.iqm.lower), ",", Num(r.iqm.upper), ",", Num(r.median), ",",
-                    Num(r.mean), ",", Num(r.optimality_gap), ",", r.num_runs, ",", r.num_envs,
-                    "\n");
+                    Num(r.iqm.lower), ",", Num(r.iqm.upper), ",", Num(r.median), ",", Num(r.mean),
+                    ",", Num(r.optimality_gap), ",", r.num_runs, ",", r.num_envs, "\n");
     iqm_md += MarkdownRow({r.set, r.method, absl::StrFormat("%.3f", r.iqm.point),
                            absl::StrFormat("[%.3f, %.3f]", r.iqm.lower, r.iqm.upper),
                            absl::StrFormat("%.3f", r.median), absl::StrFormat("%.3f", r.mean),
@@ -485,18 +484,17 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
 
   std::string curves_csv = "env,method,set,step,mean,std,num_seeds\n";
   for (const CurveRow& r : report.curves) {
-    absl::StrAppend(&curves_csv, CsvField(r.env), ",", CsvField(r.method), ",", r.set, ",",
-                    r.step, ",", Num(r.mean), ",", Num(r.std), ",", r.num_seeds, "\n");
+    absl::StrAppend(&curves_csv, CsvField(r.env), ",", CsvField(r.method), ",", r.set, ",", r.step,
+                    ",", Num(r.mean), ",", Num(r.std), ",", r.num_seeds, "\n");
   }
   CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("learning_curves.csv"), curves_csv));
 
   std::string probe_csv = "env,method,r2_mean,r2_std,num_runs\n";
-  std::string probe_md =
-      "# Linear-probe R² from z to the true context (paper §5.5)\n\n" +
-      MarkdownHeader({"Env", "Method", "R² (mean ± std)", "Runs"});
+  std::string probe_md = "# Linear-probe R² from z to the true context (paper §5.5)\n\n" +
+                         MarkdownHeader({"Env", "Method", "R² (mean ± std)", "Runs"});
   for (const ProbeRow& r : report.probes) {
-    absl::StrAppend(&probe_csv, CsvField(r.env), ",", CsvField(r.method), ",", Num(r.r2_mean),
-                    ",", Num(r.r2_std), ",", r.num_runs, "\n");
+    absl::StrAppend(&probe_csv, CsvField(r.env), ",", CsvField(r.method), ",", Num(r.r2_mean), ",",
+                    Num(r.r2_std), ",", r.num_runs, "\n");
     probe_md += MarkdownRow({r.env, r.method, absl::StrFormat("%.3f ± %.3f", r.r2_mean, r.r2_std),
                              absl::StrCat(r.num_runs)});
   }
@@ -505,8 +503,8 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
 
   std::string tsne_csv = "env,method,seed,x,y,context_index\n";
   for (const TsnePoint& p : report.tsne) {
-    absl::StrAppend(&tsne_csv, CsvField(p.env), ",", CsvField(p.method), ",", p.seed, ",",
-                    Num(p.x), ",", Num(p.y), ",", p.context_index, "\n");
+    absl::StrAppend(&tsne_csv, CsvField(p.env), ",", CsvField(p.method), ",", p.seed, ",", Num(p.x),
+                    ",", Num(p.y), ",", p.context_index, "\n");
   }
   CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("tsne.csv"), tsne_csv));
 

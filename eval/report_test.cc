@@ -25,7 +25,7 @@ using ::testing::StartsWith;
 // A run whose set s has, at evaluation e, one context with episode returns
 // {aer[s][e] - 1, aer[s][e] + 1}: the set's AER at e is exactly aer[s][e].
 RunResult MakeRun(const std::string& env, const std::string& method, int seed,
-              const std::vector<std::vector<double>>& aer) {
+                  const std::vector<std::vector<double>>& aer) {
   RunResult run;
   run.set_env(env);
   run.set_method(method);
@@ -171,7 +171,8 @@ TEST(ReportTest, RepresentationProbeRanksSyntheticMethods) {
   synthetic.seeds = 2;
   std::vector<RunResult> runs;
   for (int m = 0; m < 3; ++m) {
-    for (int seed = 0; seed < 2; ++seed) runs.push_back(MakeSyntheticRun("cartpole", m, seed, synthetic));
+    for (int seed = 0; seed < 2; ++seed)
+      runs.push_back(MakeSyntheticRun("cartpole", m, seed, synthetic));
   }
   ReportOptions options;
   options.bootstrap.reps = 200;
@@ -191,7 +192,8 @@ TEST(ReportTest, WritesEveryTable) {
   std::vector<RunResult> runs;
   for (const std::string& env : synthetic.envs) {
     for (int m = 0; m < 3; ++m) {
-      for (int seed = 0; seed < 3; ++seed) runs.push_back(MakeSyntheticRun(env, m, seed, synthetic));
+      for (int seed = 0; seed < 3; ++seed)
+        runs.push_back(MakeSyntheticRun(env, m, seed, synthetic));
     }
   }
   ReportOptions options;
@@ -200,8 +202,8 @@ TEST(ReportTest, WritesEveryTable) {
   ASSERT_OK_AND_ASSIGN(Report report, BuildReport(runs, options));
   const std::string dir = std::getenv("TEST_TMPDIR");
   ASSERT_OK(WriteReport(report, dir));
-  for (const char* name : {"aer.csv", "iqm.csv", "poi.csv", "learning_curves.csv",
-                           "representation.csv", "tsne.csv"}) {
+  for (const char* name :
+       {"aer.csv", "iqm.csv", "poi.csv", "learning_curves.csv", "representation.csv", "tsne.csv"}) {
     ASSERT_OK_AND_ASSIGN(std::string csv, ReadFile(absl::StrCat(dir, "/", name)));
     EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 1) << name;
   }

@@ -146,8 +146,8 @@ void Attraction(const float* y_x, const float* y_y, const SparseAffinities& p, i
 // the rows of one worker. Every pair i < j is visited once and its force added to both
 // ends (Newton's third law), so the O(N^2) part costs one division per pair. `r_x`,
 // `r_y` are this worker's own accumulators; returns its share of Z.
-double Repulsion(const float* y_x, const float* y_y, int64_t n, int worker, int workers,
-                 float* r_x, float* r_y) {
+double Repulsion(const float* y_x, const float* y_y, int64_t n, int worker, int workers, float* r_x,
+                 float* r_y) {
   double z = 0.0;
   for (int64_t i = worker; i < n - 1; i += workers) {
     const float xi = y_x[i];
@@ -176,8 +176,8 @@ double Repulsion(const float* y_x, const float* y_y, int64_t n, int worker, int 
 
 absl::Status ValidateTsneOptions(const TsneOptions& o, Eigen::Index n) {
   if (!(o.perplexity > 0.0 && o.perplexity < static_cast<double>(n))) {
-    return absl::InvalidArgumentError(absl::StrCat("t-SNE perplexity ", o.perplexity,
-                                                   " must be in (0, num_points = ", n, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("t-SNE perplexity ", o.perplexity, " must be in (0, num_points = ", n, ")"));
   }
   if (o.iterations < 0 || o.exaggeration_iterations < 0 ||
       o.exaggeration_iterations > o.iterations) {
@@ -186,24 +186,25 @@ absl::Status ValidateTsneOptions(const TsneOptions& o, Eigen::Index n) {
         o.exaggeration_iterations, " must satisfy 0 <= exaggeration_iterations <= iterations"));
   }
   if (!(o.early_exaggeration > 0.0) || !(o.min_gain > 0.0) || o.num_threads < 1) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "t-SNE early_exaggeration ", o.early_exaggeration, ", min_gain ", o.min_gain,
-        " must be > 0 and num_threads ", o.num_threads, " >= 1"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("t-SNE early_exaggeration ", o.early_exaggeration, ", min_gain ", o.min_gain,
+                     " must be > 0 and num_threads ", o.num_threads, " >= 1"));
   }
   return absl::OkStatus();
 }
 
 }  // namespace
 
-absl::StatusOr<LinearProbe> LinearProbeR2(const Eigen::MatrixXd& z, const Eigen::MatrixXd& context) {
+absl::StatusOr<LinearProbe> LinearProbeR2(const Eigen::MatrixXd& z,
+                                          const Eigen::MatrixXd& context) {
   if (z.rows() != context.rows()) {
     return absl::InvalidArgumentError(absl::StrCat("linear probe: z has ", z.rows(),
                                                    " samples but context has ", context.rows()));
   }
   if (z.rows() < 2 || z.cols() == 0 || context.cols() == 0) {
     return absl::InvalidArgumentError(
-        absl::StrCat("linear probe needs >= 2 samples and non-empty z and context; got ",
-                     z.rows(), " x ", z.cols(), " and ", context.rows(), " x ", context.cols()));
+        absl::StrCat("linear probe needs >= 2 samples and non-empty z and context; got ", z.rows(),
+                     " x ", z.cols(), " and ", context.rows(), " x ", context.cols()));
   }
   if (!AllFinite(z) || !AllFinite(context)) {
     return absl::InvalidArgumentError("linear probe: z or context has a non-finite value");
@@ -234,8 +235,8 @@ absl::StatusOr<LinearProbe> LinearProbeR2(const Eigen::MatrixXd& z, const Eigen:
 absl::StatusOr<Eigen::MatrixXd> Tsne(const Eigen::MatrixXd& points, const TsneOptions& options) {
   const Eigen::Index n = points.rows();
   if (n < 2 || points.cols() == 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "t-SNE needs >= 2 points with >= 1 dimension; got ", n, " x ", points.cols()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("t-SNE needs >= 2 points with >= 1 dimension; got ", n, " x ", points.cols()));
   }
   if (!AllFinite(points)) return absl::InvalidArgumentError("t-SNE: a point is not finite");
   if (absl::Status status = ValidateTsneOptions(options, n); !status.ok()) return status;
@@ -273,8 +274,8 @@ absl::StatusOr<Eigen::MatrixXd> Tsne(const Eigen::MatrixXd& points, const TsneOp
       r_x[w].setZero();
       r_y[w].setZero();
       Attraction(y_x.data(), y_y.data(), joint, n, worker, workers, a_x.data(), a_y.data());
-      z_share[w] = Repulsion(y_x.data(), y_y.data(), n, worker, workers, r_x[w].data(),
-                             r_y[w].data());
+      z_share[w] =
+          Repulsion(y_x.data(), y_y.data(), n, worker, workers, r_x[w].data(), r_y[w].data());
     });
     double z = 0.0;
     for (double share : z_share) z += share;
@@ -307,7 +308,8 @@ double KnnAccuracy(const Eigen::MatrixXd& points, absl::Span<const int> labels, 
   int correct = 0;
   std::vector<std::pair<double, Eigen::Index>> order(static_cast<size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::VectorXd d = norms.array() + norms(i) - 2.0 * (points * points.row(i).transpose()).array();
+    const Eigen::VectorXd d =
+        norms.array() + norms(i) - 2.0 * (points * points.row(i).transpose()).array();
     for (Eigen::Index j = 0; j < n; ++j) order[static_cast<size_t>(j)] = {d(j), j};
     order[static_cast<size_t>(i)].first = std::numeric_limits<double>::infinity();
     std::partial_sort(order.begin(), order.begin() + k, order.end());

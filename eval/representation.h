@@ -73,9 +73,8 @@ struct TsneOptions {
 // momentum and gains as scikit-learn's _gradient_descent. Time O(N^2) per iteration
 // (every pair's repulsion is computed exactly); P is kept sparse, leaving out entries
 // below 1e-12 (scikit-learn floors them at 2.2e-16 instead; the dropped mass is < N^2 *
-// 1e-12). Memory: 4 N^2 bytes while P is built (100 MB for N = 5000), then O(nnz(P)). Deterministic for a given seed
-// and num_threads (float sums are grouped per thread).
-// Returns [num_points, 2].
+// 1e-12). Memory: 4 N^2 bytes while P is built (100 MB for N = 5000), then O(nnz(P)). Deterministic
+// for a given seed and num_threads (float sums are grouped per thread). Returns [num_points, 2].
 // InvalidArgument if num_points < 2, perplexity is not in (0, num_points), a value is
 // not finite, or an option is out of range.
 absl::StatusOr<Eigen::MatrixXd> Tsne(const Eigen::MatrixXd& points, const TsneOptions& options);

@@ -98,7 +98,8 @@ TEST(KnnAccuracyTest, HandCheckedLine) {
 }
 
 // Well-separated Gaussian clusters in 10-D and their labels.
-void MakeClusters(int clusters, int per_cluster, Eigen::MatrixXd& points, std::vector<int>& labels) {
+void MakeClusters(int clusters, int per_cluster, Eigen::MatrixXd& points,
+                  std::vector<int>& labels) {
   Rng rng(9);
   const Eigen::MatrixXd centres = 10.0 * RandomNormal(clusters, 10, rng);
   points.resize(clusters * per_cluster, 10);

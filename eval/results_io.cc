@@ -199,17 +199,16 @@ absl::StatusOr<ResultsDir> ResultsDir::Open(const std::string& dir) {
     auto key = std::make_tuple(run->env(), run->method(), run->seed());
     auto [it, inserted] = taken.emplace(key, path);
     if (!inserted) {
-      results.skipped_.push_back({path, absl::StrCat("duplicate: same env, method and seed as '",
-                                                     it->second, "'")});
+      results.skipped_.push_back(
+          {path, absl::StrCat("duplicate: same env, method and seed as '", it->second, "'")});
       continue;
     }
     results.runs_.push_back(*std::move(run));
   }
-  std::sort(results.runs_.begin(), results.runs_.end(),
-            [](const RunResult& a, const RunResult& b) {
-              return std::make_tuple(a.env(), a.method(), a.seed()) <
-                     std::make_tuple(b.env(), b.method(), b.seed());
-            });
+  std::sort(results.runs_.begin(), results.runs_.end(), [](const RunResult& a, const RunResult& b) {
+    return std::make_tuple(a.env(), a.method(), a.seed()) <
+           std::make_tuple(b.env(), b.method(), b.seed());
+  });
   return results;
 }
 

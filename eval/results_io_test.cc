@@ -169,7 +169,8 @@ TEST(ResultsDirTest, ListsCompleteRunsAndReportsEverythingElse) {
   ASSERT_OK(WriteRunResultToDir(running, dir).status());
   // a truncated file: the first half of a complete run
   const std::string bytes = SmallRun("ode", "DR", 1).SerializeAsString();
-  ASSERT_OK(WriteFileAtomically(dir + "/truncated.runresult.pb", bytes.substr(0, bytes.size() / 2)));
+  ASSERT_OK(
+      WriteFileAtomically(dir + "/truncated.runresult.pb", bytes.substr(0, bytes.size() / 2)));
   // garbage
   ASSERT_OK(WriteFileAtomically(dir + "/garbage.runresult.pb", "\x08\xff\xff"));
   // a leftover temporary file, a second copy of a run, an unrelated file
@@ -199,7 +200,8 @@ TEST(ResultsDirTest, ListsCompleteRunsAndReportsEverythingElse) {
   // depending on where the cut falls the bytes fail to parse or parse without `complete`
   EXPECT_THAT(reasons[5], AnyOf(StartsWith("truncated.runresult.pb corrupt: "),
                                 StartsWith("truncated.runresult.pb partial: ")));
-  EXPECT_THAT(results.SkippedReport(), HasSubstr("skipped " + dir + "/garbage.runresult.pb: corrupt"));
+  EXPECT_THAT(results.SkippedReport(),
+              HasSubstr("skipped " + dir + "/garbage.runresult.pb: corrupt"));
 }
 
 TEST(ResultsDirTest, EmptyDirectoryHasNoRunsAndNothingSkipped) {

@@ -26,8 +26,8 @@ struct EnvBounds {
 
 // paper §5.3; the reference divides by the upper bound (the lower bound is 0 for all)
 constexpr EnvBounds kEnvBounds[] = {
-    {"di", {0.0, 100.0}},          {"di_friction", {0.0, 100.0}}, {"ode", {0.0, 200.0}},
-    {"cartpole", {0.0, 1000.0}},   {"ball_in_cup", {0.0, 1000.0}}, {"walker", {0.0, 1000.0}},
+    {"di", {0.0, 100.0}},        {"di_friction", {0.0, 100.0}},  {"ode", {0.0, 200.0}},
+    {"cartpole", {0.0, 1000.0}}, {"ball_in_cup", {0.0, 1000.0}}, {"walker", {0.0, 1000.0}},
 };
 
 double MeanOf(absl::Span<const double> values) {
@@ -140,8 +140,8 @@ double Percentile(std::vector<double> values, double p) {
                    values.end());
   const double low = values[below];
   if (above == below) return low;
-  const double high = *std::min_element(values.begin() + static_cast<std::ptrdiff_t>(above),
-                                        values.end());
+  const double high =
+      *std::min_element(values.begin() + static_cast<std::ptrdiff_t>(above), values.end());
   return low + (position - static_cast<double>(below)) * (high - low);
 }
 

@@ -80,9 +80,7 @@ TEST(TrimMeanTest, FloorsCutWhenCountIsNotDivisibleByFour) {
   EXPECT_DOUBLE_EQ(TrimMean({100, 0, 3, 2, 10, 1}, 0.25), 4.0);
 }
 
-TEST(TrimMeanTest, ZeroProportionIsMean) {
-  EXPECT_DOUBLE_EQ(TrimMean({1, 2, 3, 10}, 0.0), 4.0);
-}
+TEST(TrimMeanTest, ZeroProportionIsMean) { EXPECT_DOUBLE_EQ(TrimMean({1, 2, 3, 10}, 0.0), 4.0); }
 
 TEST(IqmTest, PoolsAllRunsAndTasks) {
   // 3 runs x 2 tasks = 6 values: 0 1 2 3 10 100 -> cut 1 each side -> (1+2+3+10)/4

@@ -36,15 +36,16 @@ RunResult MakeSyntheticRun(const std::string& env, int method_index, int64_t see
   const double skill =
       0.3 + (num_methods > 1 ? 0.5 * method_index / static_cast<double>(num_methods - 1) : 0.0);
   // one stream per run, whatever else is generated
-  Rng rng = Rng(options.seed).Fork(StableHash(env)).Fork(
-      static_cast<uint64_t>(method_index * 1000 + seed));
+  Rng rng = Rng(options.seed)
+                .Fork(StableHash(env))
+                .Fork(static_cast<uint64_t>(method_index * 1000 + seed));
 
   RunResult run;
   run.set_env(env);
   run.set_method(options.methods[static_cast<size_t>(method_index)]);
   run.set_seed(seed);
-  run.set_config_text(absl::StrCat("env: \"", env, "\" method: \"", run.method(), "\" seed: ",
-                                   seed));
+  run.set_config_text(
+      absl::StrCat("env: \"", env, "\" method: \"", run.method(), "\" seed: ", seed));
   const ContextSet sets[] = {CONTEXT_SET_TRAIN, CONTEXT_SET_EVAL_IN, CONTEXT_SET_EVAL_OUT};
   const double set_penalty[] = {0.0, 0.1, 0.2};
   for (int e = 0; e < options.evaluations; ++e) {
@@ -61,9 +62,9 @@ RunResult MakeSyntheticRun(const std::string& env, int method_index, int64_t see
         mass->set_name("mass");
         mass->set_value(0.5 + 0.25 * c);
         for (int k = 0; k < options.episodes; ++k) {
-          const double fraction = progress * (skill - set_penalty[s]) + options.noise * rng.Normal();
-          context->add_episode_returns(bounds->lower +
-                                       fraction * (bounds->upper - bounds->lower));
+          const double fraction =
+              progress * (skill - set_penalty[s]) + options.noise * rng.Normal();
+          context->add_episode_returns(bounds->lower + fraction * (bounds->upper - bounds->lower));
         }
       }
     }
