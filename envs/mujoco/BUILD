@@ -193,3 +193,22 @@ cc_library(
         ":walker",
     ],
 )
+
+cc_binary(
+    name = "mujoco_env_benchmark",
+    testonly = True,
+    srcs = ["mujoco_env_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":ball_in_cup",
+        ":cartpole",
+        ":model",
+        ":mujoco_env",
+        ":walker",
+        "//base:rng",
+        "//envs:env",
+        "@com_github_google_benchmark//:benchmark_main",
+        "@com_google_absl//absl/status:statusor",
+        "@mujoco",
+    ],
+)

@@ -1,5 +1,6 @@
 #include "envs/mujoco/cartpole.h"
 
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
@@ -48,8 +49,8 @@ CartpoleEnv::CartpoleEnv(std::string xml)
 absl::StatusOr<std::unique_ptr<CartpoleEnv>> CartpoleEnv::Create(std::string xml) {
   std::unique_ptr<CartpoleEnv> env(new CartpoleEnv(std::move(xml)));
   CTXRL_RETURN_IF_ERROR(env->Initialize());
-  env->pole_body_ = mj_name2id(&env->context_model(), mjOBJ_BODY, "pole_1");
-  if (env->pole_body_ < 0 || env->context_model().nq != 2 || env->context_model().nu != 1) {
+  const int pole_body = mj_name2id(&env->context_model(), mjOBJ_BODY, "pole_1");
+  if (pole_body < 0 || env->context_model().nq != 2 || env->context_model().nu != 1) {
     return absl::InvalidArgumentError(
         "cartpole MJCF must have a body 'pole_1', 2 joints (slider, hinge) and 1 actuator");
   }
@@ -82,19 +83,19 @@ void CartpoleEnv::BeforeStep(absl::Span<const double> action, mjData& data) cons
   data.ctrl[0] = action_factor_ * action[0];
 }
 
+// The cart only translates, so the pole's world rotation is the hinge angle alone: its xmat zz
+// and xz are cos and sin of qpos[1] (RK4 leaves xmat at the last stage, see mujoco_env.h).
 void CartpoleEnv::Observe(const mjModel& model, const mjData& data,
                           absl::Span<double> out) const {
-  const mjtNum* xmat = data.xmat + 9 * pole_body_;
   out[0] = data.qpos[0];
-  out[1] = xmat[8];  // zz: cosine of the pole angle
-  out[2] = xmat[2];  // xz: sine of the pole angle
+  out[1] = std::cos(data.qpos[1]);
+  out[2] = std::sin(data.qpos[1]);
   out[3] = data.qvel[0];
   out[4] = data.qvel[1];
 }
 
 double CartpoleEnv::Reward(const mjModel& model, const mjData& data) const {
-  const double cosine = data.xmat[9 * pole_body_ + 8];
-  const double upright = (cosine + 1.0) / 2.0;
+  const double upright = (std::cos(data.qpos[1]) + 1.0) / 2.0;
   const double centered = (1.0 + Tolerance(data.qpos[0], {0.0, 0.0}, /*margin=*/2.0)) / 2.0;
   const double small_control =
       (4.0 + Tolerance(data.ctrl[0], {0.0, 0.0}, /*margin=*/1.0, Sigmoid::kQuadratic,

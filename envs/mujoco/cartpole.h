@@ -14,7 +14,8 @@
 //
 // Observation [5] (dm_control's keys in sorted order, "position" then "velocity"):
 //   [cart_x (m), cos(pole angle), sin(pole angle), cart_xdot (m/s), pole angular velocity
-//   (rad/s)], with cos = pole xmat zz and sin = pole xmat xz (0 rad = upright).
+//   (rad/s)]; cos and sin of the hinge angle (0 rad = upright) equal dm_control's pole xmat zz
+//   and xz, since the cart does not rotate.
 // Action [1]: motor control in [-1, 1] (finite values outside are clipped).
 // Reward, in [0, 1]: upright * small_control * small_velocity * centered with
 //   upright = (cos + 1) / 2,  centered = (1 + tol(cart_x, margin 2)) / 2,
@@ -67,7 +68,6 @@ class CartpoleEnv : public MujocoEnv {
   explicit CartpoleEnv(std::string xml);
 
   std::string xml_;
-  int pole_body_ = -1;
   double action_factor_ = 1.0;  // of the running episode
 };
 

@@ -102,6 +102,12 @@ TEST(CartpoleTest, ObservationIsCartPositionPoleCosSinAndVelocities) {
   EXPECT_NEAR(t.observation[2], std::sin(d.qpos[1]), 1e-12);
   EXPECT_EQ(t.observation[3], d.qvel[0]);
   EXPECT_EQ(t.observation[4], d.qvel[1]);
+  // dm_control reads cos and sin off the pole's rotation matrix: the same numbers
+  mj_kinematics(&env->model(), &env->mutable_data());
+  const int pole = mj_name2id(&env->model(), mjOBJ_BODY, "pole_1");
+  EXPECT_NEAR(t.observation[1], d.xmat[9 * pole + 8], 1e-12);  // zz
+  EXPECT_NEAR(t.observation[2], d.xmat[9 * pole + 2], 1e-12);  // xz
+  EXPECT_GT(std::abs(t.observation[2]), 1e-4);  // a tilt, so the sign is checked
 }
 
 TEST(CartpoleTest, InitialStateFollowsTheBalanceDistribution) {

@@ -179,4 +179,23 @@ absl::Status CheckSimulatorHealth(const mjData& data, WarningCounts& seen) {
       data.time, " s, MuJoCo has reset the state); the episode is over, call Reset"));
 }
 
+absl::Status CheckStateIsFinite(const mjModel& model, const mjData& data) {
+  // same test as MuJoCo's mj_checkPos / mj_checkVel
+  for (int i = 0; i < model.nq; ++i) {
+    if (mju_isBad(data.qpos[i])) {
+      return absl::InternalError(absl::StrCat("MuJoCo simulation failed: qpos[", i, "] = ",
+                                              data.qpos[i], " is not finite or above ",
+                                              mjMAXVAL, " at time ", data.time, " s"));
+    }
+  }
+  for (int i = 0; i < model.nv; ++i) {
+    if (mju_isBad(data.qvel[i])) {
+      return absl::InternalError(absl::StrCat("MuJoCo simulation failed: qvel[", i, "] = ",
+                                              data.qvel[i], " is not finite or above ",
+                                              mjMAXVAL, " at time ", data.time, " s"));
+    }
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace ctxrl::envs::mujoco

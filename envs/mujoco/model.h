@@ -91,6 +91,11 @@ bool IsSimulationFailure(int warning);
 // substeps) and end the episode on an error.
 absl::Status CheckSimulatorHealth(const mjData& data, WarningCounts& seen);
 
+// Internal naming the first element if data.qpos or data.qvel holds a NaN, an infinity or a
+// magnitude above mjMAXVAL (MuJoCo's own bad-state test), else OK. For states MuJoCo has not
+// checked yet: after the last RK4 step, MuJoCo checks the state only when the next step starts.
+absl::Status CheckStateIsFinite(const mjModel& model, const mjData& data);
+
 }  // namespace ctxrl::envs::mujoco
 
 #endif  // CTXRL_ENVS_MUJOCO_MODEL_H_

@@ -15,6 +15,7 @@ namespace {
 
 using ::ctxrl::testing::IsOk;
 using ::ctxrl::testing::StatusIs;
+using ::testing::_;
 using ::testing::HasSubstr;
 
 // A 1 kg block on a slide joint along x, pushed by a motor of the given gear.
@@ -106,6 +107,23 @@ TEST(CheckSimulatorHealthTest, HugeAccelerationBecomesInternalError) {
     status = CheckSimulatorHealth(*data, seen);
   }
   EXPECT_THAT(status, StatusIs(absl::StatusCode::kInternal, HasSubstr("MuJoCo simulation")));
+}
+
+TEST(CheckStateIsFiniteTest, FlagsNanInfAndHugeValues) {
+  ASSERT_OK_AND_ASSIGN(MjModelPtr model, LoadModelFromString(SliderXml("1")));
+  MjDataPtr data = MakeData(*model);
+  data->qpos[0] = 3.0;
+  data->qvel[0] = -2.0;
+  EXPECT_THAT(CheckStateIsFinite(*model, *data), IsOk());
+  data->qvel[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(CheckStateIsFinite(*model, *data),
+              StatusIs(absl::StatusCode::kInternal, HasSubstr("qvel[0]")));
+  data->qvel[0] = 0.0;
+  data->qpos[0] = 2e10;  // above mjMAXVAL = 1e10
+  EXPECT_THAT(CheckStateIsFinite(*model, *data),
+              StatusIs(absl::StatusCode::kInternal, HasSubstr("qpos[0]")));
+  data->qpos[0] = -std::numeric_limits<double>::infinity();
+  EXPECT_THAT(CheckStateIsFinite(*model, *data), StatusIs(absl::StatusCode::kInternal, _));
 }
 
 TEST(CheckSimulatorHealthTest, OnlyFailureWarningsAreErrors) {

@@ -87,21 +87,25 @@ absl::StatusOr<TimeStep> MujocoEnv::Step(absl::Span<const double> action) {
 
   const mjModel* m = model_.get();
   mjData* d = data_.get();
+  absl::Status health;
   if (m->opt.integrator == mjINT_RK4) {
-    // RK4 cannot be split into step1/step2
+    // RK4 cannot be split into step1/step2; check the final state ourselves (mj_step checks
+    // it only at the start of the next step)
     for (int i = 0; i < substeps_; ++i) mj_step(m, d);
+    health = CheckSimulatorHealth(*d, warnings_);
+    if (health.ok()) health = CheckStateIsFinite(*m, *d);
   } else {
     // the previous mj_step1 (or Reset's mj_forward) already did this state's position stage
     mj_step2(m, d);
     for (int i = 1; i < substeps_; ++i) mj_step(m, d);
+    mj_step1(m, d);  // positions/velocities-dependent quantities for the task
+    health = CheckSimulatorHealth(*d, warnings_);
   }
-  mj_step1(m, d);  // positions/velocities-dependent quantities for the observation
-
-  if (absl::Status health = CheckSimulatorHealth(*d, warnings_); !health.ok()) {
+  if (!health.ok()) {
     running_ = false;
     failed_ = true;
-    return absl::Status(health.code(), absl::StrCat(spec_.name, " at step ", steps_ + 1,
-                                                    ": ", health.message()));
+    return absl::Status(health.code(),
+                        absl::StrCat(spec_.name, " at step ", steps_ + 1, ": ", health.message()));
   }
 
   const double reward = Reward(*m, *d);

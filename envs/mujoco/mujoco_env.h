@@ -5,12 +5,16 @@
 // model, how an episode starts, how an action becomes controls, and what it observes and
 // rewards; MujocoEnv does the rest of the Env contract.
 //
-// One control step (dm_control's "legacy step", so positions, velocities and everything
-// derived from them, such as body frames and velocity sensors, are current when the task
-// observes):
+// One control step (dm_control's "legacy step": what the task observes is computed from the
+// state after the step, not the one before it):
 //   ctrl <- task.BeforeStep(clip(action, -1, 1))
-//   Euler:  mj_step2, (substeps - 1) x mj_step, mj_step1      (= substeps x mj_step of work)
-//   RK4:    substeps x mj_step, mj_step1
+//   Euler:  mj_step2, (substeps - 1) x mj_step, mj_step1      (= substeps x mj_step of work;
+//           everything of the position and velocity stages is current: body frames, tendon
+//           lengths, velocity sensors, subtree velocities)
+//   RK4:    substeps x mj_step, CheckStateIsFinite   (only qpos, qvel, act, ctrl and time are
+//           current; derived quantities such as xmat are those of the last RK4 stage, so a task
+//           on an RK4 model, i.e. cartpole, observes and rewards from the state itself. A
+//           trailing mj_step1 would add ~25% to a cartpole step, mj_kinematics ~4%)
 //   CheckSimulatorHealth   (a new bad-state warning ends the episode with Internal)
 //   reward <- task.Reward, observation <- task.Observe
 // `substeps` = round(control_timestep / model timestep). Episodes never terminate: after
@@ -63,7 +67,8 @@ class MujocoEnv : public Env {
   const mjModel& model() const;
   const mjData& data() const;
   // The state, writable: a test can perturb it (inject a NaN, place a body) between steps.
-  // REQUIRES: Reset has been called.
+  // Call mj_forward(&model(), &mutable_data()) after changing qpos / qvel, since the next Step
+  // starts from the derived quantities of the last one. REQUIRES: Reset has been called.
   mjData& mutable_data();
 
   // The model the next Reset will use (the current context's). Never null after Create.
