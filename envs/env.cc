@@ -1,6 +1,7 @@
 #include "envs/env.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 
@@ -22,7 +23,12 @@ double Context::Get(const std::string& name, double fallback) const {
 
 std::string Context::ToString() const {
   std::vector<std::string> parts;
-  for (const auto& [key, value] : values) parts.push_back(absl::StrCat(key, "=", value));
+  for (const auto& [key, value] : values) {
+    // shortest text that parses back to the same double (StrCat keeps only 6 digits)
+    char buffer[32];
+    const std::to_chars_result end = std::to_chars(buffer, buffer + sizeof buffer, value);
+    parts.push_back(absl::StrCat(key, "=", absl::string_view(buffer, end.ptr - buffer)));
+  }
   return absl::StrJoin(parts, ",");
 }
 

@@ -41,7 +41,8 @@ struct Context {
 
   // The value of `name`, or `fallback` if the context does not set it.
   double Get(const std::string& name, double fallback) const;
-  // "mass=0.5,action_factor=-1"
+  // "mass=0.5,action_factor=-1", each value in the shortest form that ParseContext reads back
+  // exactly.
   std::string ToString() const;
 };
 

@@ -32,6 +32,13 @@ TEST(ParseContextTest, ParsesPairsInOrder) {
   EXPECT_EQ(context.ToString(), "mass=0.5,action_factor=-1");
 }
 
+TEST(ParseContextTest, ToStringRoundTripsEveryDouble) {
+  const Context context{{{"a", 0.1 + 0.2}, {"b", 1.0 / 3.0}, {"c", -1e-300}, {"d", 12.0}}};
+  EXPECT_EQ(context.ToString(), "a=0.30000000000000004,b=0.3333333333333333,c=-1e-300,d=12");
+  ASSERT_OK_AND_ASSIGN(Context parsed, ParseContext(context.ToString()));
+  EXPECT_EQ(parsed.values, context.values);
+}
+
 TEST(ParseContextTest, EmptyTextIsTheEmptyContext) {
   ASSERT_OK_AND_ASSIGN(Context context, ParseContext("  "));
   EXPECT_TRUE(context.values.empty());
