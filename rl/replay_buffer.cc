@@ -1,0 +1,173 @@
+#include "rl/replay_buffer.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "base/check.h"
+
+namespace ctxrl::rl {
+namespace {
+
+void CopyToFloat(absl::Span<const double> from, float* to, int expected, const char* what) {
+  CTXRL_CHECK_EQ(static_cast<int>(from.size()), expected) << what;
+  for (int i = 0; i < expected; ++i) to[i] = static_cast<float>(from[i]);
+}
+
+}  // namespace
+
+MultiContextReplayBuffer::MultiContextReplayBuffer(const ReplayBufferOptions& options)
+    : options_(options) {
+  CTXRL_CHECK_GE(options.num_contexts, 1);
+  CTXRL_CHECK_GE(options.observation_dim, 1);
+  CTXRL_CHECK_GE(options.action_dim, 1);
+  CTXRL_CHECK_GE(options.window, 0);
+  CTXRL_CHECK_GT(options.capacity_per_context, options.window);
+  rings_.resize(options.num_contexts);
+  const int64_t n = options.capacity_per_context;
+  for (Ring& ring : rings_) {
+    ring.observations.resize(n * options.observation_dim);
+    ring.actions.resize(n * options.action_dim);
+    ring.rewards.resize(n);
+    ring.next_observations.resize(n * options.observation_dim);
+    ring.discounts.resize(n);
+  }
+}
+
+int64_t MultiContextReplayBuffer::Oldest(const Ring& ring) const {
+  return std::max<int64_t>(0, ring.written - options_.capacity_per_context);
+}
+
+void MultiContextReplayBuffer::Write(Ring& ring, const TransitionView& slot, bool is_transition) {
+  const int64_t position = ring.written % options_.capacity_per_context;
+  const int o = options_.observation_dim, a = options_.action_dim;
+  CopyToFloat(slot.observation, &ring.observations[position * o], o, "observation size");
+  CopyToFloat(slot.action, &ring.actions[position * a], a, "action size");
+  CopyToFloat(slot.next_observation, &ring.next_observations[position * o], o,
+              "next_observation size");
+  ring.rewards[position] = static_cast<float>(slot.reward);
+  ring.discounts[position] = static_cast<float>(slot.discount);
+  if (is_transition) ring.transitions.push_back(ring.written);
+  ++ring.written;
+  // forget transitions whose own slot was just overwritten
+  const int64_t oldest = Oldest(ring);
+  while (!ring.transitions.empty() && ring.transitions.front() < oldest) {
+    ring.transitions.pop_front();
+  }
+}
+
+void MultiContextReplayBuffer::StartEpisode(int context,
+                                            absl::Span<const double> first_observation) {
+  CTXRL_CHECK(context >= 0 && context < options_.num_contexts) << "context " << context;
+  CTXRL_CHECK_EQ(static_cast<int>(first_observation.size()), options_.observation_dim);
+  Ring& ring = rings_[context];
+  ring.started = true;
+  // padding tokens: s = s' = first observation, a = 0, r = 0 (DMASH's deque initialisation)
+  const std::vector<double> zeros(options_.action_dim, 0.0);
+  for (int k = 0; k < options_.window; ++k) {
+    Write(ring, {first_observation, zeros, 0.0, first_observation, 1.0}, false);
+  }
+}
+
+void MultiContextReplayBuffer::StartEpisode(int context,
+                                            const std::vector<TransitionView>& warm_up) {
+  CTXRL_CHECK(context >= 0 && context < options_.num_contexts) << "context " << context;
+  CTXRL_CHECK_EQ(static_cast<int>(warm_up.size()), options_.window) << "warm-up length";
+  Ring& ring = rings_[context];
+  ring.started = true;
+  for (const TransitionView& slot : warm_up) Write(ring, slot, false);
+}
+
+void MultiContextReplayBuffer::Add(int context, const TransitionView& transition) {
+  CTXRL_CHECK(context >= 0 && context < options_.num_contexts) << "context " << context;
+  Ring& ring = rings_[context];
+  CTXRL_CHECK(ring.started) << "Add before StartEpisode in context " << context;
+  Write(ring, transition, true);
+}
+
+int64_t MultiContextReplayBuffer::NumSampleable(int context) const {
+  CTXRL_CHECK(context >= 0 && context < options_.num_contexts) << "context " << context;
+  const Ring& ring = rings_[context];
+  // a transition is sampleable while the first slot of its window is still stored
+  const int64_t first_valid = Oldest(ring) + options_.window;
+  auto it = std::lower_bound(ring.transitions.begin(), ring.transitions.end(), first_valid);
+  return ring.transitions.end() - it;
+}
+
+bool MultiContextReplayBuffer::CanSample() const {
+  for (int c = 0; c < options_.num_contexts; ++c) {
+    if (NumSampleable(c) == 0) return false;
+  }
+  return true;
+}
+
+void MultiContextReplayBuffer::CopySlot(const Ring& ring, int64_t absolute, float* obs,
+                                        float* act, float* rew, float* next_obs,
+                                        float* disc) const {
+  const int64_t position = absolute % options_.capacity_per_context;
+  const int o = options_.observation_dim, a = options_.action_dim;
+  std::memcpy(obs, &ring.observations[position * o], sizeof(float) * o);
+  std::memcpy(act, &ring.actions[position * a], sizeof(float) * a);
+  std::memcpy(next_obs, &ring.next_observations[position * o], sizeof(float) * o);
+  *rew = ring.rewards[position];
+  if (disc != nullptr) *disc = ring.discounts[position];
+}
+
+TransitionBatch MultiContextReplayBuffer::Sample(int batch_per_context, Rng& rng) const {
+  CTXRL_CHECK_GE(batch_per_context, 1);
+  CTXRL_CHECK(CanSample()) << "Sample before every context holds a sampleable transition";
+  const int o = options_.observation_dim, a = options_.action_dim, k = options_.window;
+  const int64_t b = static_cast<int64_t>(options_.num_contexts) * batch_per_context;
+  TransitionBatch batch;
+  batch.observations = tensor::Tensor::Empty({b, o});
+  batch.actions = tensor::Tensor::Empty({b, a});
+  batch.rewards = tensor::Tensor::Empty({b, 1});
+  batch.next_observations = tensor::Tensor::Empty({b, o});
+  batch.discounts = tensor::Tensor::Empty({b, 1});
+  batch.context_indices.resize(b);
+  if (k > 0) {
+    batch.window_observations = tensor::Tensor::Empty({b, k, o});
+    batch.window_actions = tensor::Tensor::Empty({b, k, a});
+    batch.window_rewards = tensor::Tensor::Empty({b, k, 1});
+    batch.window_next_observations = tensor::Tensor::Empty({b, k, o});
+  }
+  int64_t row = 0;
+  for (int c = 0; c < options_.num_contexts; ++c) {
+    const Ring& ring = rings_[c];
+    const int64_t available = NumSampleable(c);
+    const int64_t first = static_cast<int64_t>(ring.transitions.size()) - available;
+    for (int j = 0; j < batch_per_context; ++j, ++row) {
+      const int64_t t = ring.transitions[first + rng.UniformInt(available)];
+      batch.context_indices[row] = c;
+      CopySlot(ring, t, batch.observations.data() + row * o, batch.actions.data() + row * a,
+               batch.rewards.data() + row, batch.next_observations.data() + row * o,
+               batch.discounts.data() + row);
+      // the window: slots t-K .. t-1, all inside t's episode record by construction
+      for (int i = 0; i < k; ++i) {
+        const int64_t w = row * k + i;
+        CopySlot(ring, t - k + i, batch.window_observations.data() + w * o,
+                 batch.window_actions.data() + w * a, batch.window_rewards.data() + w,
+                 batch.window_next_observations.data() + w * o, nullptr);
+      }
+    }
+  }
+  return batch;
+}
+
+void MultiContextReplayBuffer::LatestWindow(int context, TransitionBatch& out) const {
+  CTXRL_CHECK(context >= 0 && context < options_.num_contexts) << "context " << context;
+  const int o = options_.observation_dim, a = options_.action_dim, k = options_.window;
+  CTXRL_CHECK_GT(k, 0) << "LatestWindow needs window > 0";
+  const Ring& ring = rings_[context];
+  CTXRL_CHECK(ring.started) << "LatestWindow before StartEpisode in context " << context;
+  out.window_observations = tensor::Tensor::Empty({1, k, o});
+  out.window_actions = tensor::Tensor::Empty({1, k, a});
+  out.window_rewards = tensor::Tensor::Empty({1, k, 1});
+  out.window_next_observations = tensor::Tensor::Empty({1, k, o});
+  for (int i = 0; i < k; ++i) {
+    CopySlot(ring, ring.written - k + i, out.window_observations.data() + i * o,
+             out.window_actions.data() + i * a, out.window_rewards.data() + i,
+             out.window_next_observations.data() + i * o, nullptr);
+  }
+}
+
+}  // namespace ctxrl::rl
