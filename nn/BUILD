@@ -64,3 +64,126 @@ cc_binary(
         "@com_google_absl//absl/flags:parse",
     ],
 )
+
+cc_library(
+    name = "linear",
+    srcs = ["linear.cc"],
+    hdrs = ["linear.h"],
+    deps = [
+        ":init",
+        ":parameter_set",
+        "//autodiff:var",
+        "//autodiff/ops:arithmetic",
+        "//autodiff/ops:matmul",
+        "//autodiff/ops:shape",
+        "//base:check",
+        "//base:rng",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "linear_test",
+    size = "small",
+    srcs = ["linear_test.cc"],
+    deps = [
+        ":linear",
+        "//autodiff:gradient_check",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "mlp",
+    srcs = ["mlp.cc"],
+    hdrs = ["mlp.h"],
+    deps = [
+        ":linear",
+        ":parameter_set",
+        "//autodiff:var",
+        "//autodiff/ops:activation",
+        "//base:check",
+        "//base:rng",
+    ],
+)
+
+cc_test(
+    name = "mlp_test",
+    size = "small",
+    srcs = ["mlp_test.cc"],
+    deps = [
+        ":mlp",
+        "//autodiff:gradient_check",
+        "//autodiff:var",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "polyak",
+    srcs = ["polyak.cc"],
+    hdrs = ["polyak.h"],
+    deps = [
+        ":parameter_set",
+        "//base:check",
+    ],
+)
+
+cc_test(
+    name = "polyak_test",
+    size = "small",
+    srcs = ["polyak_test.cc"],
+    deps = [
+        ":polyak",
+        "//tensor",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "grad_clip",
+    srcs = ["grad_clip.cc"],
+    hdrs = ["grad_clip.h"],
+    deps = [
+        ":parameter_set",
+        "//autodiff:var",
+        "//base:check",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "grad_clip_test",
+    size = "small",
+    srcs = ["grad_clip_test.cc"],
+    deps = [
+        ":grad_clip",
+        "//autodiff/ops",
+        "//tensor",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_binary(
+    name = "mlp_step_benchmark",
+    testonly = True,
+    srcs = ["mlp_step_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":adam",
+        ":init",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor:allocator",
+        "//tensor:random",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
