@@ -23,3 +23,38 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+proto_library(
+    name = "sac_config_proto",
+    srcs = ["sac_config.proto"],
+)
+
+cc_proto_library(
+    name = "sac_config_cc_proto",
+    deps = [":sac_config_proto"],
+)
+
+cc_library(
+    name = "sac_config",
+    srcs = ["sac_config.cc"],
+    hdrs = ["sac_config.h"],
+    deps = [
+        ":sac_config_cc_proto",
+        "//base:status_macros",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_protobuf//:protobuf",
+    ],
+)
+
+cc_test(
+    name = "sac_config_test",
+    size = "small",
+    srcs = ["sac_config_test.cc"],
+    deps = [
+        ":sac_config",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
