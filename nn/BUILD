@@ -187,3 +187,93 @@ cc_binary(
         "@com_github_google_benchmark//:benchmark_main",
     ],
 )
+
+cc_library(
+    name = "normalization",
+    srcs = ["normalization.cc"],
+    hdrs = ["normalization.h"],
+    deps = [
+        ":parameter_set",
+        "//autodiff:var",
+        "//autodiff/ops:arithmetic",
+        "//autodiff/ops:math",
+        "//autodiff/ops:reduce",
+        "//autodiff/ops:shape",
+        "//autodiff/ops:softmax",
+        "//base:check",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "normalization_test",
+    size = "small",
+    srcs = ["normalization_test.cc"],
+    deps = [
+        ":normalization",
+        "//autodiff:gradient_check",
+        "//autodiff:var",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "dropout",
+    srcs = ["dropout.cc"],
+    hdrs = ["dropout.h"],
+    deps = [
+        "//autodiff:var",
+        "//autodiff/ops:arithmetic",
+        "//base:check",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+    ],
+)
+
+cc_test(
+    name = "dropout_test",
+    size = "small",
+    srcs = ["dropout_test.cc"],
+    deps = [
+        ":dropout",
+        "//autodiff:gradient_check",
+        "//autodiff:var",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "window",
+    srcs = ["window.cc"],
+    hdrs = ["window.h"],
+    deps = [
+        "//autodiff:var",
+        "//autodiff/ops:arithmetic",
+        "//autodiff/ops:shape",
+        "//base:check",
+        "//base:rng",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "window_test",
+    size = "small",
+    srcs = ["window_test.cc"],
+    deps = [
+        ":window",
+        "//autodiff:gradient_check",
+        "//autodiff:var",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
