@@ -1,13 +1,13 @@
 #include "envs/mujoco/ball_in_cup.h"
 
+#include <mujoco/mujoco.h>
+
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -100,8 +100,8 @@ absl::StatusOr<MjModelPtr> BallInCupEnv::BuildModel(const Context& context) cons
   return model;
 }
 
-absl::Status BallInCupEnv::InitializeEpisode(const mjModel& model, const Context& context,
-                                             Rng& rng, mjData& data) const {
+absl::Status BallInCupEnv::InitializeEpisode(const mjModel& model, const Context& context, Rng& rng,
+                                             mjData& data) const {
   // a collision-free random ball position (qpos 2, 3: ball_x, ball_z)
   for (int draw = 0; draw < kMaxInitialDraws; ++draw) {
     data.qpos[2] = rng.Uniform(-0.2, 0.2);
@@ -109,9 +109,9 @@ absl::Status BallInCupEnv::InitializeEpisode(const mjModel& model, const Context
     mj_forward(&model, &data);
     if (data.ncon == 0) return absl::OkStatus();
   }
-  return absl::FailedPreconditionError(absl::StrCat(
-      "ball_in_cup: no collision-free initial ball position in ", kMaxInitialDraws,
-      " draws under context ", context.ToString()));
+  return absl::FailedPreconditionError(
+      absl::StrCat("ball_in_cup: no collision-free initial ball position in ", kMaxInitialDraws,
+                   " draws under context ", context.ToString()));
 }
 
 void BallInCupEnv::BeforeStep(absl::Span<const double> action, mjData& data) const {
@@ -119,8 +119,7 @@ void BallInCupEnv::BeforeStep(absl::Span<const double> action, mjData& data) con
   data.ctrl[1] = action[1];
 }
 
-void BallInCupEnv::Observe(const mjModel& model, const mjData& data,
-                           absl::Span<double> out) const {
+void BallInCupEnv::Observe(const mjModel& model, const mjData& data, absl::Span<double> out) const {
   for (int i = 0; i < 4; ++i) out[i] = data.qpos[i];
   for (int i = 0; i < 4; ++i) out[4 + i] = data.qvel[i];
 }
@@ -128,7 +127,8 @@ void BallInCupEnv::Observe(const mjModel& model, const mjData& data,
 double BallInCupEnv::Reward(const mjModel& model, const mjData& data) const {
   const double ball_radius = model.geom_size[3 * ball_geom_];
   for (int axis : {0, 2}) {  // x and z
-    const double offset = data.site_xpos[3 * target_site_ + axis] - data.xpos[3 * ball_body_ + axis];
+    const double offset =
+        data.site_xpos[3 * target_site_ + axis] - data.xpos[3 * ball_body_ + axis];
     if (!(std::abs(offset) < model.site_size[3 * target_site_ + axis] - ball_radius)) return 0.0;
   }
   return 1.0;

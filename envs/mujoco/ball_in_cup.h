@@ -29,10 +29,10 @@
 #ifndef CTXRL_ENVS_MUJOCO_BALL_IN_CUP_H_
 #define CTXRL_ENVS_MUJOCO_BALL_IN_CUP_H_
 
+#include <mujoco/mujoco.h>
+
 #include <memory>
 #include <string>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"

@@ -1,11 +1,11 @@
 #include "envs/mujoco/ball_in_cup.h"
 
+#include <mujoco/mujoco.h>
+
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "base/check.h"
 #include "base/rng.h"
@@ -52,7 +52,8 @@ int Id(const mjModel& m, mjtObj type, const char* name) {
 double StringSpan(const mjModel& m, const mjData& d) {
   const mjtNum* ball = d.site_xpos + 3 * Id(m, mjOBJ_SITE, "ball");
   const mjtNum* cup = d.site_xpos + 3 * Id(m, mjOBJ_SITE, "cup");
-  return std::sqrt((ball[0] - cup[0]) * (ball[0] - cup[0]) + (ball[1] - cup[1]) * (ball[1] - cup[1]) +
+  return std::sqrt((ball[0] - cup[0]) * (ball[0] - cup[0]) +
+                   (ball[1] - cup[1]) * (ball[1] - cup[1]) +
                    (ball[2] - cup[2]) * (ball[2] - cup[2]));
 }
 

@@ -1,12 +1,12 @@
 #include "envs/mujoco/cartpole.h"
 
+#include <mujoco/mujoco.h>
+
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
 #include <utility>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -61,9 +61,9 @@ absl::StatusOr<MjModelPtr> CartpoleEnv::BuildModel(const Context& context) const
   const double length = context.values[kLength].second;
   // geometry change: recompile so the inertia follows the new pole at the same mass
   CTXRL_ASSIGN_OR_RETURN(
-      std::string xml, internal::SetMjcfAttribute(xml_, "geom", "pole_1", "fromto",
-                                                  internal::MjcfNumbers(
-                                                      {0, 0, 0, 0, 0, 2.0 * length})));
+      std::string xml,
+      internal::SetMjcfAttribute(xml_, "geom", "pole_1", "fromto",
+                                 internal::MjcfNumbers({0, 0, 0, 0, 0, 2.0 * length})));
   return LoadModelFromString(xml);
 }
 
@@ -71,8 +71,8 @@ void CartpoleEnv::SetEpisodeContext(const Context& context) {
   action_factor_ = context.values[kActionFactor].second;
 }
 
-absl::Status CartpoleEnv::InitializeEpisode(const mjModel& model, const Context& context,
-                                            Rng& rng, mjData& data) const {
+absl::Status CartpoleEnv::InitializeEpisode(const mjModel& model, const Context& context, Rng& rng,
+                                            mjData& data) const {
   data.qpos[0] = rng.Uniform(-0.1, 0.1);      // slider
   data.qpos[1] = rng.Uniform(-0.034, 0.034);  // hinge
   for (int i = 0; i < model.nv; ++i) data.qvel[i] = 0.01 * rng.Normal();
@@ -85,8 +85,7 @@ void CartpoleEnv::BeforeStep(absl::Span<const double> action, mjData& data) cons
 
 // The cart only translates, so the pole's world rotation is the hinge angle alone: its xmat zz
 // and xz are cos and sin of qpos[1] (RK4 leaves xmat at the last stage, see mujoco_env.h).
-void CartpoleEnv::Observe(const mjModel& model, const mjData& data,
-                          absl::Span<double> out) const {
+void CartpoleEnv::Observe(const mjModel& model, const mjData& data, absl::Span<double> out) const {
   out[0] = data.qpos[0];
   out[1] = std::cos(data.qpos[1]);
   out[2] = std::sin(data.qpos[1]);
@@ -101,8 +100,7 @@ double CartpoleEnv::Reward(const mjModel& model, const mjData& data) const {
       (4.0 + Tolerance(data.ctrl[0], {0.0, 0.0}, /*margin=*/1.0, Sigmoid::kQuadratic,
                        /*value_at_margin=*/0.0)) /
       5.0;
-  const double small_velocity =
-      (1.0 + Tolerance(data.qvel[1], {0.0, 0.0}, /*margin=*/5.0)) / 2.0;
+  const double small_velocity = (1.0 + Tolerance(data.qvel[1], {0.0, 0.0}, /*margin=*/5.0)) / 2.0;
   return upright * small_control * small_velocity * centered;
 }
 

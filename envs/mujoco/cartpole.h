@@ -27,10 +27,10 @@
 #ifndef CTXRL_ENVS_MUJOCO_CARTPOLE_H_
 #define CTXRL_ENVS_MUJOCO_CARTPOLE_H_
 
+#include <mujoco/mujoco.h>
+
 #include <memory>
 #include <string>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"

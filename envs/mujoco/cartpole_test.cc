@@ -1,12 +1,12 @@
 #include "envs/mujoco/cartpole.h"
 
+#include <mujoco/mujoco.h>
+
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "base/check.h"
 #include "base/status_matchers.h"
@@ -107,7 +107,7 @@ TEST(CartpoleTest, ObservationIsCartPositionPoleCosSinAndVelocities) {
   const int pole = mj_name2id(&env->model(), mjOBJ_BODY, "pole_1");
   EXPECT_NEAR(t.observation[1], d.xmat[9 * pole + 8], 1e-12);  // zz
   EXPECT_NEAR(t.observation[2], d.xmat[9 * pole + 2], 1e-12);  // xz
-  EXPECT_GT(std::abs(t.observation[2]), 1e-4);  // a tilt, so the sign is checked
+  EXPECT_GT(std::abs(t.observation[2]), 1e-4);                 // a tilt, so the sign is checked
 }
 
 TEST(CartpoleTest, InitialStateFollowsTheBalanceDistribution) {
@@ -162,8 +162,8 @@ TEST(CartpoleTest, EpisodeIsTruncatedAfter1000StepsNeverTerminated) {
   }
   EXPECT_EQ(t.type, StepType::kLast);
   EXPECT_TRUE(t.truncated);
-  EXPECT_THAT(env->Step({0.0}), StatusIs(absl::StatusCode::kFailedPrecondition,
-                                         HasSubstr("after the last step")));
+  EXPECT_THAT(env->Step({0.0}),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("after the last step")));
   EXPECT_THAT(env->Reset(2), IsOk());
   EXPECT_THAT(env->Step({0.0}), IsOk());
 }
@@ -198,7 +198,8 @@ TEST(CartpoleTest, InvalidContextsAreRejectedAndThePreviousKept) {
   EXPECT_THAT(env->SetContext(Ctx(-0.5, 1)), StatusIs(absl::StatusCode::kInvalidArgument, _));
   EXPECT_THAT(env->SetContext(Ctx(0.5, 0.5)),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("action_factor")));
-  EXPECT_THAT(env->SetContext(Ctx(std::nan(""), 1)), StatusIs(absl::StatusCode::kInvalidArgument, _));
+  EXPECT_THAT(env->SetContext(Ctx(std::nan(""), 1)),
+              StatusIs(absl::StatusCode::kInvalidArgument, _));
   EXPECT_EQ(env->context().Get("length", 0), 0.7);
   EXPECT_EQ(env->context().Get("action_factor", 0), -1.0);
 }
@@ -290,10 +291,9 @@ TEST(CartpolePhysicsTest, SmallAnglePeriodGrowsAsTheSquareRootOfLength) {
   for (double length : {0.3, 0.85}) {
     ASSERT_OK_AND_ASSIGN(MjModelPtr m, env->BuildModel(Ctx(length, 1)));
     const double period = MeasuredPeriod(*m, 0.05);
-    const double inertia =
-        CapsuleTransverseInertia(kPole, 0.045, length) + kPole * length * length;
-    const double omega2 = kPole * kGravity * length /
-                          (inertia - kPole * kPole * length * length / (kCart + kPole));
+    const double inertia = CapsuleTransverseInertia(kPole, 0.045, length) + kPole * length * length;
+    const double omega2 =
+        kPole * kGravity * length / (inertia - kPole * kPole * length * length / (kCart + kPole));
     EXPECT_NEAR(period, 2 * kPi / std::sqrt(omega2), 0.005) << "length " << length;
     periods.push_back(period);
   }
@@ -327,8 +327,8 @@ TEST(CartpoleFailureTest, DivergingSimulationIsAnInternalErrorThatEndsTheEpisode
   ASSERT_THAT(env->Reset(0), IsOk());
   absl::StatusOr<TimeStep> t = env->Step({1.0});
   EXPECT_THAT(t, StatusIs(absl::StatusCode::kInternal, HasSubstr("cartpole at step 1")));
-  EXPECT_THAT(env->Step({0.0}), StatusIs(absl::StatusCode::kFailedPrecondition,
-                                         HasSubstr("simulation failed")));
+  EXPECT_THAT(env->Step({0.0}),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("simulation failed")));
   EXPECT_THAT(env->Reset(0), IsOk());  // a new episode starts cleanly
   EXPECT_THAT(env->Step({0.0}), IsOk());
 }

@@ -1,5 +1,6 @@
 #include "envs/mujoco/model.h"
 
+#include <mujoco/mujoco.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,8 +12,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -118,8 +117,8 @@ absl::StatusOr<std::string> ReadRunfile(const std::string& runfile_path) {
   const std::string path = runfiles->Rlocation(runfile_path);
   std::ifstream file(path, std::ios::binary);
   if (path.empty() || !file) {
-    return absl::NotFoundError(absl::StrCat("cannot read runfile '", runfile_path, "' at '",
-                                            path, "'; is it in the target's data?"));
+    return absl::NotFoundError(absl::StrCat("cannot read runfile '", runfile_path, "' at '", path,
+                                            "'; is it in the target's data?"));
   }
   std::ostringstream contents;
   contents << file.rdbuf();
@@ -183,15 +182,15 @@ absl::Status CheckStateIsFinite(const mjModel& model, const mjData& data) {
   // same test as MuJoCo's mj_checkPos / mj_checkVel
   for (int i = 0; i < model.nq; ++i) {
     if (mju_isBad(data.qpos[i])) {
-      return absl::InternalError(absl::StrCat("MuJoCo simulation failed: qpos[", i, "] = ",
-                                              data.qpos[i], " is not finite or above ",
+      return absl::InternalError(absl::StrCat("MuJoCo simulation failed: qpos[", i,
+                                              "] = ", data.qpos[i], " is not finite or above ",
                                               mjMAXVAL, " at time ", data.time, " s"));
     }
   }
   for (int i = 0; i < model.nv; ++i) {
     if (mju_isBad(data.qvel[i])) {
-      return absl::InternalError(absl::StrCat("MuJoCo simulation failed: qvel[", i, "] = ",
-                                              data.qvel[i], " is not finite or above ",
+      return absl::InternalError(absl::StrCat("MuJoCo simulation failed: qvel[", i,
+                                              "] = ", data.qvel[i], " is not finite or above ",
                                               mjMAXVAL, " at time ", data.time, " s"));
     }
   }

@@ -1,10 +1,10 @@
 #include "envs/mujoco/model.h"
 
+#include <mujoco/mujoco.h>
+
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <mujoco/mujoco.h>
 
 #include "base/status_matchers.h"
 #include "gmock/gmock.h"

@@ -1,10 +1,10 @@
 #include "envs/mujoco/mujoco_env.h"
 
+#include <mujoco/mujoco.h>
+
 #include <cmath>
 #include <memory>
 #include <utility>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"

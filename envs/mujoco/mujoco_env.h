@@ -27,11 +27,11 @@
 #ifndef CTXRL_ENVS_MUJOCO_MUJOCO_ENV_H_
 #define CTXRL_ENVS_MUJOCO_MUJOCO_ENV_H_
 
+#include <mujoco/mujoco.h>
+
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -112,7 +112,7 @@ class MujocoEnv : public Env {
 
   EnvSpec spec_;
   double control_timestep_;
-  Context context_;                              // complete; used from the next Reset on
+  Context context_;                               // complete; used from the next Reset on
   std::shared_ptr<const mjModel> context_model_;  // compiled for context_
   int context_substeps_ = 0;
 
@@ -123,8 +123,8 @@ class MujocoEnv : public Env {
   WarningCounts warnings_;
   std::vector<double> action_;  // [action.dim], clipped
   int steps_ = 0;
-  bool running_ = false;        // between Reset and the kLast step or an error
-  bool failed_ = false;         // the episode ended with an Internal error
+  bool running_ = false;  // between Reset and the kLast step or an error
+  bool failed_ = false;   // the episode ended with an Internal error
 };
 
 }  // namespace ctxrl::envs::mujoco

@@ -5,11 +5,11 @@
 // Items are control steps; overhead = RawMjStep items/s / Step items/s - 1.
 //
 //   bazel run -c opt //envs/mujoco:mujoco_env_benchmark
+#include <mujoco/mujoco.h>
+
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/statusor.h"
 #include "base/rng.h"
@@ -167,14 +167,14 @@ void BM_SetContext(benchmark::State& state, const std::string& name, const std::
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_CAPTURE(BM_SetContext, CartpoleLength, std::string("cartpole"),
-                  std::string("length"), 0.3, 0.85)
+BENCHMARK_CAPTURE(BM_SetContext, CartpoleLength, std::string("cartpole"), std::string("length"),
+                  0.3, 0.85)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SetContext, BallInCupDistance, std::string("ball_in_cup"),
                   std::string("distance"), 0.24, 0.36)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_SetContext, WalkerGravity, std::string("walker"), std::string("gravity"),
-                  4.91, 14.71)
+BENCHMARK_CAPTURE(BM_SetContext, WalkerGravity, std::string("walker"), std::string("gravity"), 4.91,
+                  14.71)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

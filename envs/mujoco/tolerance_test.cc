@@ -24,9 +24,9 @@ TEST(ToleranceTest, ZeroMarginIsAnIndicator) {
 
 TEST(ToleranceTest, GaussianIsValueAtMarginToTheSquaredDistance) {
   // exp(-0.5 (d sqrt(-2 ln v))^2) = v^(d^2)
-  EXPECT_NEAR(Tolerance(2.0, {0.0, 0.0}, 2.0), 0.1, 1e-15);            // d = 1
+  EXPECT_NEAR(Tolerance(2.0, {0.0, 0.0}, 2.0), 0.1, 1e-15);                   // d = 1
   EXPECT_NEAR(Tolerance(-1.0, {0.0, 0.0}, 2.0), std::pow(0.1, 0.25), 1e-15);  // d = 1/2
-  EXPECT_NEAR(Tolerance(-4.0, {0.0, 0.0}, 2.0), 1e-4, 1e-15);          // d = 2
+  EXPECT_NEAR(Tolerance(-4.0, {0.0, 0.0}, 2.0), 1e-4, 1e-15);                 // d = 2
   // walker standing: torso at 0.9 m, bounds [1.2, inf), margin 0.6 -> d = 1/2
   EXPECT_NEAR(Tolerance(0.9, {1.2, kInf}, 0.6), std::pow(0.1, 0.25), 1e-12);
   // another value at the margin: v = 0.5, d = 3 -> 0.5^9
@@ -46,9 +46,7 @@ TEST(ToleranceTest, LinearFallsStraightToZero) {
 
 TEST(ToleranceTest, QuadraticIsAParabolaCutAtItsRoot) {
   // cartpole small_control: margin 1, value 0 at the margin -> 1 - u^2 on [-1, 1]
-  auto control = [](double u) {
-    return Tolerance(u, {0.0, 0.0}, 1.0, Sigmoid::kQuadratic, 0.0);
-  };
+  auto control = [](double u) { return Tolerance(u, {0.0, 0.0}, 1.0, Sigmoid::kQuadratic, 0.0); };
   EXPECT_DOUBLE_EQ(control(0.5), 0.75);
   EXPECT_DOUBLE_EQ(control(-0.3), 1.0 - 0.09);
   EXPECT_EQ(control(1.0), 0.0);

@@ -1,13 +1,13 @@
 #include "envs/mujoco/walker.h"
 
+#include <mujoco/mujoco.h>
+
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -29,8 +29,8 @@ constexpr int kActuatorStrength = 1;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-constexpr const char* kBodies[7] = {"torso",     "right_thigh", "right_leg", "right_foot",
-                                    "left_thigh", "left_leg",   "left_foot"};
+constexpr const char* kBodies[7] = {"torso",      "right_thigh", "right_leg", "right_foot",
+                                    "left_thigh", "left_leg",    "left_foot"};
 
 EnvSpec MakeSpec() {
   EnvSpec spec;
@@ -87,8 +87,8 @@ absl::StatusOr<MjModelPtr> WalkerEnv::BuildModel(const Context& context) const {
   return model;
 }
 
-absl::Status WalkerEnv::InitializeEpisode(const mjModel& model, const Context& context,
-                                          Rng& rng, mjData& data) const {
+absl::Status WalkerEnv::InitializeEpisode(const mjModel& model, const Context& context, Rng& rng,
+                                          mjData& data) const {
   // dm_control's randomize_limited_and_rotational_joints, in joint order
   for (int j = 0; j < model.njnt; ++j) {
     const int type = model.jnt_type[j];
@@ -107,8 +107,7 @@ void WalkerEnv::BeforeStep(absl::Span<const double> action, mjData& data) const 
   for (size_t i = 0; i < action.size(); ++i) data.ctrl[i] = action[i];
 }
 
-void WalkerEnv::Observe(const mjModel& model, const mjData& data,
-                        absl::Span<double> out) const {
+void WalkerEnv::Observe(const mjModel& model, const mjData& data, absl::Span<double> out) const {
   out[0] = data.xpos[3 * bodies_[0] + 2];
   for (int i = 0; i < 7; ++i) {
     out[1 + 2 * i] = data.xmat[9 * bodies_[i] + 0];  // xx

@@ -28,11 +28,11 @@
 #ifndef CTXRL_ENVS_MUJOCO_WALKER_H_
 #define CTXRL_ENVS_MUJOCO_WALKER_H_
 
+#include <mujoco/mujoco.h>
+
 #include <array>
 #include <memory>
 #include <string>
-
-#include <mujoco/mujoco.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"

@@ -1,11 +1,11 @@
 #include "envs/mujoco/walker.h"
 
+#include <mujoco/mujoco.h>
+
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <mujoco/mujoco.h>
 
 #include "base/check.h"
 #include "base/rng.h"
@@ -87,8 +87,8 @@ TEST(WalkerTest, ObservationIsHeightOrientationsVelocity) {
   ASSERT_EQ(t.observation.size(), 24u);
   const int torso = mj_name2id(&m, mjOBJ_BODY, "torso");
   EXPECT_EQ(t.observation[0], d.xpos[3 * torso + 2]);
-  const char* bodies[7] = {"torso",     "right_thigh", "right_leg", "right_foot",
-                           "left_thigh", "left_leg",   "left_foot"};
+  const char* bodies[7] = {"torso",      "right_thigh", "right_leg", "right_foot",
+                           "left_thigh", "left_leg",    "left_foot"};
   for (int i = 0; i < 7; ++i) {
     const int b = mj_name2id(&m, mjOBJ_BODY, bodies[i]);
     EXPECT_EQ(t.observation[1 + 2 * i], d.xmat[9 * b]) << bodies[i];

@@ -94,12 +94,11 @@ absl::StatusOr<Element> FindElement(absl::string_view xml, absl::string_view tag
     i = element->end;
   }
   if (matches.empty()) {
-    return absl::NotFoundError(
-        absl::StrCat("MJCF has no <", tag, "> element named '", name, "'"));
+    return absl::NotFoundError(absl::StrCat("MJCF has no <", tag, "> element named '", name, "'"));
   }
   if (matches.size() > 1) {
-    return absl::InvalidArgumentError(absl::StrCat("MJCF has ", matches.size(), " <", tag,
-                                                   "> elements named '", name, "'"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("MJCF has ", matches.size(), " <", tag, "> elements named '", name, "'"));
   }
   return matches.front();
 }
@@ -107,8 +106,7 @@ absl::StatusOr<Element> FindElement(absl::string_view xml, absl::string_view tag
 }  // namespace
 
 absl::StatusOr<std::string> GetMjcfAttribute(absl::string_view xml, absl::string_view tag,
-                                             absl::string_view name,
-                                             absl::string_view attribute) {
+                                             absl::string_view name, absl::string_view attribute) {
   absl::StatusOr<Element> element = FindElement(xml, tag, name);
   if (!element.ok()) return element.status();
   for (const Attribute& a : element->attributes) {
@@ -116,13 +114,12 @@ absl::StatusOr<std::string> GetMjcfAttribute(absl::string_view xml, absl::string
       return std::string(xml.substr(a.value_begin, a.value_end - a.value_begin));
     }
   }
-  return absl::NotFoundError(absl::StrCat("MJCF <", tag, " name=\"", name, "\"> has no '",
-                                          attribute, "' attribute"));
+  return absl::NotFoundError(
+      absl::StrCat("MJCF <", tag, " name=\"", name, "\"> has no '", attribute, "' attribute"));
 }
 
 absl::StatusOr<std::string> SetMjcfAttribute(absl::string_view xml, absl::string_view tag,
-                                             absl::string_view name,
-                                             absl::string_view attribute,
+                                             absl::string_view name, absl::string_view attribute,
                                              absl::string_view value) {
   CTXRL_CHECK(value.find('"') == absl::string_view::npos &&
               value.find('\'') == absl::string_view::npos)

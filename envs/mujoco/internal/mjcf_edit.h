@@ -19,15 +19,13 @@ namespace ctxrl::envs::mujoco::internal {
 // element or it lacks the attribute; InvalidArgument if several elements match or the element's
 // text is malformed.
 absl::StatusOr<std::string> GetMjcfAttribute(absl::string_view xml, absl::string_view tag,
-                                             absl::string_view name,
-                                             absl::string_view attribute);
+                                             absl::string_view name, absl::string_view attribute);
 
 // `xml` with `attribute` of the element <tag name="name" ...> set to `value` (replaced if
 // present, appended to the element's attributes otherwise). NotFound / InvalidArgument as
 // GetMjcfAttribute for the element. REQUIRES: `value` contains no quote character.
 absl::StatusOr<std::string> SetMjcfAttribute(absl::string_view xml, absl::string_view tag,
-                                             absl::string_view name,
-                                             absl::string_view attribute,
+                                             absl::string_view name, absl::string_view attribute,
                                              absl::string_view value);
 
 // Formats `values` as an MJCF number list ("0 0 1.25"), each with 17 significant digits so
