@@ -277,3 +277,73 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "lstm",
+    srcs = ["lstm.cc"],
+    hdrs = ["lstm.h"],
+    deps = [
+        ":init",
+        ":linear",
+        ":parameter_set",
+        "//autodiff:var",
+        "//autodiff/ops:activation",
+        "//autodiff/ops:arithmetic",
+        "//autodiff/ops:matmul",
+        "//autodiff/ops:shape",
+        "//base:check",
+        "//base:rng",
+    ],
+)
+
+cc_test(
+    name = "lstm_test",
+    size = "small",
+    srcs = ["lstm_test.cc"],
+    deps = [
+        ":lstm",
+        "//autodiff:gradient_check",
+        "//autodiff:var",
+        "//autodiff/ops:shape",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "gru",
+    srcs = ["gru.cc"],
+    hdrs = ["gru.h"],
+    deps = [
+        ":init",
+        ":linear",
+        ":lstm",
+        ":parameter_set",
+        "//autodiff:var",
+        "//autodiff/ops:activation",
+        "//autodiff/ops:arithmetic",
+        "//autodiff/ops:matmul",
+        "//autodiff/ops:shape",
+        "//base:check",
+        "//base:rng",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "gru_test",
+    size = "small",
+    srcs = ["gru_test.cc"],
+    deps = [
+        ":gru",
+        "//autodiff:gradient_check",
+        "//autodiff:var",
+        "//autodiff/ops:shape",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

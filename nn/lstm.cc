@@ -1,0 +1,120 @@
+#include "nn/lstm.h"
+
+#include <string>
+
+#include "autodiff/ops/activation.h"
+#include "autodiff/ops/arithmetic.h"
+#include "autodiff/ops/matmul.h"
+#include "autodiff/ops/shape.h"
+#include "base/check.h"
+#include "nn/init.h"
+#include "nn/linear.h"
+
+namespace ctxrl::nn {
+namespace {
+
+template <typename T>
+autodiff::BasicVar<T> Step(const autodiff::BasicVar<T>& sequence, int64_t t) {
+  return autodiff::Reshape(autodiff::Slice(sequence, 1, t, 1),
+                           {sequence.dim(0), sequence.dim(2)});
+}
+
+}  // namespace
+
+template <typename T>
+autodiff::BasicVar<T> StackSteps(const std::vector<autodiff::BasicVar<T>>& steps) {
+  CTXRL_CHECK(!steps.empty()) << "StackSteps of no steps";
+  std::vector<autodiff::BasicVar<T>> parts;
+  parts.reserve(steps.size());
+  for (const autodiff::BasicVar<T>& s : steps) {
+    CTXRL_CHECK_EQ(s.rank(), 2) << "a step must be [batch, features], got " << s.ShapeString();
+    parts.push_back(autodiff::Reshape(s, {s.dim(0), 1, s.dim(1)}));
+  }
+  return parts.size() == 1 ? parts[0] : autodiff::Concat(parts, 1);
+}
+
+template <typename T>
+LstmOutput<T> LstmForward(const std::vector<LstmLayerWeights<T>>& layers,
+                          const autodiff::BasicVar<T>& x, const LstmState<T>& initial) {
+  using V = autodiff::BasicVar<T>;
+  CTXRL_CHECK(!layers.empty()) << "LstmForward with no layers";
+  CTXRL_CHECK(x.rank() == 3 && x.dim(1) >= 1)
+      << "LSTM input must be [batch, time, features], got " << x.ShapeString();
+  CTXRL_CHECK(initial.h.empty() || initial.h.size() == layers.size())
+      << "LSTM initial h has " << initial.h.size() << " layers, the stack " << layers.size();
+  CTXRL_CHECK(initial.c.empty() || initial.c.size() == layers.size())
+      << "LSTM initial c has " << initial.c.size() << " layers, the stack " << layers.size();
+  const int64_t batch = x.dim(0), time = x.dim(1);
+  LstmOutput<T> out;
+  V input = x;
+  for (size_t l = 0; l < layers.size(); ++l) {
+    const LstmLayerWeights<T>& w = layers[l];
+    const int64_t hidden = w.w_hh.dim(1);
+    CTXRL_CHECK(w.w_hh.rank() == 2 && w.w_hh.dim(0) == 4 * hidden && w.w_ih.rank() == 2 &&
+                w.w_ih.dim(0) == 4 * hidden && w.w_ih.dim(1) == input.dim(2))
+        << "LSTM layer " << l << ": input " << input.ShapeString() << ", w_ih "
+        << w.w_ih.ShapeString() << ", w_hh " << w.w_hh.ShapeString();
+    V bias = w.b_ih;
+    if (w.b_hh.defined()) bias = bias.defined() ? bias + w.b_hh : w.b_hh;
+    // every step's input projection in one GEMM: [batch, time, 4·hidden]
+    const V projected = LinearForward(input, w.w_ih, bias);
+    V h = initial.h.empty() ? V() : initial.h[l];
+    V c = initial.c.empty() ? V() : initial.c[l];
+    for (const V* s : {&h, &c}) {
+      CTXRL_CHECK(!s->defined() || (s->rank() == 2 && s->dim(0) == batch && s->dim(1) == hidden))
+          << "LSTM layer " << l << " initial state " << s->ShapeString() << ", want [" << batch
+          << ", " << hidden << "]";
+    }
+    std::vector<V> hs;
+    hs.reserve(static_cast<size_t>(time));
+    for (int64_t t = 0; t < time; ++t) {
+      V gates = Step(projected, t);
+      if (h.defined()) gates = gates + autodiff::MatMul(h, w.w_hh, false, /*transpose_b=*/true);
+      const std::vector<V> g = autodiff::Split(gates, 1, {hidden, hidden, hidden, hidden});
+      const V i = autodiff::Sigmoid(g[0]), f = autodiff::Sigmoid(g[1]);
+      const V cand = autodiff::Tanh(g[2]), o = autodiff::Sigmoid(g[3]);
+      c = c.defined() ? f * c + i * cand : i * cand;
+      h = o * autodiff::Tanh(c);
+      hs.push_back(h);
+    }
+    out.h.push_back(h);
+    out.c.push_back(c);
+    input = StackSteps(hs);
+  }
+  out.sequence = input;
+  return out;
+}
+
+#define CTXRL_NN_INSTANTIATE_LSTM(T)                                                      \
+  template autodiff::BasicVar<T> StackSteps(const std::vector<autodiff::BasicVar<T>>&);  \
+  template LstmOutput<T> LstmForward(const std::vector<LstmLayerWeights<T>>&,            \
+                                     const autodiff::BasicVar<T>&, const LstmState<T>&);
+CTXRL_NN_INSTANTIATE_LSTM(float)
+CTXRL_NN_INSTANTIATE_LSTM(double)
+#undef CTXRL_NN_INSTANTIATE_LSTM
+
+Lstm::Lstm(int64_t input, int64_t hidden, int layers, Rng& rng) : input_(input), hidden_(hidden) {
+  CTXRL_CHECK(input > 0 && hidden > 0 && layers > 0)
+      << "Lstm(" << input << ", " << hidden << ", " << layers << ")";
+  for (int l = 0; l < layers; ++l) {
+    const std::string s = std::to_string(l);
+    const int64_t in = l == 0 ? input : hidden;
+    LstmLayerWeights<float> w;
+    w.w_ih = parameters_.Add("weight_ih_l" + s, UniformFanIn({4 * hidden, in}, hidden, rng));
+    w.w_hh = parameters_.Add("weight_hh_l" + s, UniformFanIn({4 * hidden, hidden}, hidden, rng));
+    w.b_ih = parameters_.Add("bias_ih_l" + s, UniformFanIn({4 * hidden}, hidden, rng));
+    w.b_hh = parameters_.Add("bias_hh_l" + s, UniformFanIn({4 * hidden}, hidden, rng));
+    weights_.push_back(w);
+  }
+}
+
+LstmOutput<float> Lstm::Forward(const autodiff::Var& x, const LstmState<float>& initial) const {
+  return LstmForward(weights_, x, initial);
+}
+
+LstmOutput<float> Lstm::Forward(const std::vector<autodiff::Var>& steps,
+                                const LstmState<float>& initial) const {
+  return LstmForward(weights_, StackSteps(steps), initial);
+}
+
+}  // namespace ctxrl::nn
