@@ -58,3 +58,56 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "context_module",
+    hdrs = ["context_module.h"],
+    deps = [
+        ":replay_buffer",
+        "//autodiff:var",
+        "@com_google_absl//absl/status:statusor",
+    ],
+)
+
+cc_library(
+    name = "sac",
+    srcs = ["sac.cc"],
+    hdrs = ["sac.h"],
+    deps = [
+        ":context_module",
+        ":replay_buffer",
+        ":sac_config",
+        ":sac_config_cc_proto",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//nn:adam",
+        "//nn:linear",
+        "//nn:mlp",
+        "//nn:parameter_set",
+        "//nn:polyak",
+        "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "sac_test",
+    size = "small",
+    srcs = ["sac_test.cc"],
+    deps = [
+        ":replay_buffer",
+        ":sac",
+        ":sac_config",
+        "//autodiff/ops",
+        "//base:rng",
+        "//base:status_matchers",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

@@ -1,0 +1,159 @@
+// File: rl/sac.h
+//
+// Soft Actor-Critic (Haarnoja et al. 2018) as CleanRL's sac_continuous_action.py
+// (notes/mission-anchors.md §2.1, §3, §6), for the contextual setting: inputs are extended by
+// a ContextModule's features (DR: none).
+//
+// Networks (hidden sizes from the config, 2 x 256 by default, ReLU, PyTorch default init):
+//   actor     trunk(s, f) -> mean head, log_std head;
+//             log_std = min + (max - min) (tanh(raw) + 1) / 2   (in [-5, 2])
+//             u = mean + exp(log_std) * eps, eps ~ N(0, I);  a = tanh(u) * scale + bias
+//             log pi(a|s) = sum_j [log N(u_j; mean_j, std_j) - log(scale_j (1 - tanh(u_j)^2) + 1e-6)]
+//   critics   Q1, Q2 (s, a, f) -> 1, with Polyak-averaged targets Q1', Q2'.
+//   alpha     exp(log alpha), learned towards the target entropy -|A| (or fixed).
+// Update(batch), CleanRL's loop body:
+//   (1) y = r + gamma * discount * (min_j Q'_j(s', a') - alpha log pi(a'|s')),  a' ~ pi(s')
+//   (2) critic step on MSE(Q1, y) + MSE(Q2, y)
+//   (3) every policy_frequency-th update, policy_frequency times: actor step on
+//       mean(alpha log pi(a|s) - min_j Q_j(s, a)), then temperature step on
+//       -mean(alpha (log pi(a|s) + target_entropy))
+//   (4) every target_network_frequency-th update: Q'_j <- tau Q_j + (1 - tau) Q'_j
+// `discount` is the stored one: 0 at a terminal state, 1 otherwise (truncation bootstraps).
+//
+// Reproducible: the same config, dimensions, seed and batches give bit-identical updates.
+#ifndef CTXRL_RL_SAC_H_
+#define CTXRL_RL_SAC_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "autodiff/var.h"
+#include "base/rng.h"
+#include "nn/adam.h"
+#include "nn/linear.h"
+#include "nn/mlp.h"
+#include "nn/parameter_set.h"
+#include "rl/context_module.h"
+#include "rl/replay_buffer.h"
+#include "rl/sac_config.pb.h"
+#include "tensor/tensor.h"
+
+namespace ctxrl::rl {
+
+// log_std = min + (max - min) * (tanh(raw) + 1) / 2, elementwise; any shape.
+autodiff::Var SquashLogStd(const autodiff::Var& raw, double log_std_min, double log_std_max);
+
+// A reparameterised tanh-Gaussian sample and its log-density.
+struct SquashedGaussianSample {
+  autodiff::Var action;    // [B, A], tanh(u) * scale + bias
+  autodiff::Var log_prob;  // [B, 1], log pi(action) (density w.r.t. the action, summed over A)
+};
+
+// u = mean + exp(log_std) * noise, action = tanh(u) * scale + bias, with the log-density
+// CleanRL computes (the 1e-6 keeps the log finite at |tanh(u)| = 1). mean, log_std: [B, A];
+// noise: [B, A] standard-normal draws (a constant); scale, bias: [A] (action bounds
+// (max - min) / 2 and (max + min) / 2). Gradients flow to mean and log_std.
+SquashedGaussianSample SampleSquashedGaussian(const autodiff::Var& mean,
+                                              const autodiff::Var& log_std,
+                                              const tensor::Tensor& noise,
+                                              const std::vector<float>& scale,
+                                              const std::vector<float>& bias);
+
+// What one update measured (means over the batch).
+struct SacMetrics {
+  int64_t update = 0;        // index of this update, from 0
+  double critic_loss = 0.0;  // MSE(Q1, y) + MSE(Q2, y)
+  double q1 = 0.0;           // mean Q1(s, a)
+  double target = 0.0;       // mean y
+  bool actor_updated = false;
+  double actor_loss = 0.0;  // last actor step's loss (when actor_updated)
+  double alpha_loss = 0.0;
+  double alpha = 0.0;    // after the update
+  double entropy = 0.0;  // -mean log pi(a|s) at the last actor step
+  double context_loss = 0.0;  // the ContextModule's auxiliary loss
+};
+
+struct SacDimensions {
+  int observation_dim = 0;
+  int action_dim = 0;
+  std::vector<double> action_minimum;  // [action_dim], finite
+  std::vector<double> action_maximum;  // [action_dim], finite, > minimum
+};
+
+class SacLearner {
+ public:
+  // Networks initialised from Rng(seed) (actor, Q1, Q2 in this order, targets copied from
+  // Q1, Q2); action noise from an independent stream of the same seed. `context` (not owned,
+  // must outlive the learner) supplies extra inputs; null means none (DR).
+  // REQUIRES: a config that passed ValidateSacConfig; dimensions >= 1 and bounds as stated.
+  SacLearner(const SacConfig& config, const SacDimensions& dims, ContextModule* context,
+             uint64_t seed);
+  SacLearner(const SacLearner&) = delete;
+  SacLearner& operator=(const SacLearner&) = delete;
+
+  // One update on `batch` (rows as MultiContextReplayBuffer::Sample returns them). Errors:
+  // InternalError "<loss> loss is <value> at update <n>" for a NaN or infinite critic, actor,
+  // temperature or context loss; the offending step is not applied. REQUIRES: batch shapes
+  // [B, observation_dim], [B, action_dim], [B, 1].
+  absl::StatusOr<SacMetrics> Update(const TransitionBatch& batch);
+
+  // Actions for the rows of `inputs` (observations [N, observation_dim], plus what the context
+  // module reads): [N, action_dim] within the action bounds. Stochastic draws come from the
+  // learner's acting stream; `deterministic` returns tanh(mean) * scale + bias.
+  tensor::Tensor Act(const TransitionBatch& inputs, bool deterministic);
+
+  // The TD target y of (1) for `batch`, [B, 1], drawing a' from the learner's noise stream.
+  tensor::Tensor TdTarget(const TransitionBatch& batch);
+
+  double alpha() const;
+  double target_entropy() const { return target_entropy_; }
+  int64_t updates() const { return updates_; }
+  const nn::ParameterSet& actor_parameters() const { return actor_parameters_; }
+  const nn::ParameterSet& critic_parameters() const { return critic_parameters_; }
+  const nn::ParameterSet& target_critic_parameters() const { return target_parameters_; }
+  const autodiff::Var& log_alpha() const { return log_alpha_; }
+
+ private:
+  struct ActorOutput {
+    autodiff::Var mean;     // [B, A]
+    autodiff::Var log_std;  // [B, A]
+  };
+  ActorOutput ActorForward(const autodiff::Var& observations, const autodiff::Var& features) const;
+  // Q(s, a, f) of one critic, [B, 1]. `frozen` uses the weights as constants (no gradient to
+  // the critic, for the actor loss).
+  static autodiff::Var CriticForward(const nn::Mlp& critic, const autodiff::Var& observations,
+                                     const autodiff::Var& actions, const autodiff::Var& features,
+                                     bool frozen);
+  SquashedGaussianSample SamplePolicy(const autodiff::Var& observations,
+                                      const autodiff::Var& features, Rng& rng) const;
+  tensor::Tensor TdTargetWithFeatures(const TransitionBatch& batch, const autodiff::Var& features);
+
+  SacConfig config_;
+  SacDimensions dims_;
+  ContextModule* context_;
+  NoContextModule no_context_;
+  std::vector<float> action_scale_;  // [A]
+  std::vector<float> action_bias_;   // [A]
+  double target_entropy_;
+
+  std::unique_ptr<nn::Mlp> actor_trunk_;
+  std::unique_ptr<nn::Linear> mean_head_;
+  std::unique_ptr<nn::Linear> log_std_head_;
+  std::unique_ptr<nn::Mlp> q1_, q2_, q1_target_, q2_target_;
+  autodiff::Var log_alpha_;  // [1]
+  nn::ParameterSet actor_parameters_;
+  nn::ParameterSet critic_parameters_;  // Q1 then Q2
+  nn::ParameterSet target_parameters_;  // Q1' then Q2'
+  std::unique_ptr<nn::Adam> actor_optimizer_;
+  std::unique_ptr<nn::Adam> critic_optimizer_;
+  std::unique_ptr<nn::Adam> alpha_optimizer_;
+  Rng update_rng_;  // noise for the updates
+  Rng act_rng_;     // noise for acting
+  int64_t updates_ = 0;
+};
+
+}  // namespace ctxrl::rl
+
+#endif  // CTXRL_RL_SAC_H_

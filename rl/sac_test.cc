@@ -1,0 +1,294 @@
+#include "rl/sac.h"
+
+#include <cmath>
+#include <vector>
+
+#include "autodiff/ops/ops.h"
+#include "base/rng.h"
+#include "base/status_matchers.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "rl/replay_buffer.h"
+#include "rl/sac_config.h"
+#include "tensor/random.h"
+
+namespace ctxrl::rl {
+namespace {
+
+using autodiff::Var;
+using ::ctxrl::testing::StatusIs;
+using tensor::Tensor;
+using ::testing::HasSubstr;
+
+SacConfig SmallConfig() {
+  SacConfig config;
+  config.add_hidden_sizes(32);
+  config.add_hidden_sizes(32);
+  return config;
+}
+
+SacDimensions Dims(int obs, int act, double lo = -1, double hi = 1) {
+  SacDimensions dims;
+  dims.observation_dim = obs;
+  dims.action_dim = act;
+  dims.action_minimum.assign(act, lo);
+  dims.action_maximum.assign(act, hi);
+  return dims;
+}
+
+TransitionBatch RandomBatch(int64_t b, int obs, int act, Rng& rng) {
+  TransitionBatch batch;
+  batch.observations = tensor::RandomNormal<float>({b, obs}, rng);
+  batch.actions = tensor::RandomUniform<float>({b, act}, rng, -1, 1);
+  batch.rewards = tensor::RandomUniform<float>({b, 1}, rng, 0, 1);
+  batch.next_observations = tensor::RandomNormal<float>({b, obs}, rng);
+  batch.discounts = Tensor::Full({b, 1}, 1.0f);
+  batch.context_indices.assign(b, 0);
+  return batch;
+}
+
+// Sets the output layer of both target critics to the constant functions `c1` and `c2`.
+void SetTargetCriticsConstant(const SacLearner& learner, float c1, float c2) {
+  for (const auto& entry : learner.target_critic_parameters().entries()) {
+    const bool output_layer = entry.name.find(".2.") != std::string::npos;  // layers 0, 1, 2
+    if (!output_layer) continue;
+    const bool is_bias = entry.name.find("bias") != std::string::npos;
+    const float c = entry.name.rfind("q1", 0) == 0 ? c1 : c2;
+    entry.var.value().Fill(is_bias ? c : 0.0f);
+  }
+}
+
+TEST(SacTest, TdTargetStopsAtTerminalStatesAndBootstrapsThroughTruncation) {
+  SacConfig config = SmallConfig();
+  config.set_autotune_alpha(false);
+  config.set_fixed_alpha(1e-12);  // makes the entropy term vanish
+  SacLearner learner(config, Dims(3, 2), nullptr, /*seed=*/1);
+  SetTargetCriticsConstant(learner, 5.0f, 7.0f);  // min_j Q'_j = 5 everywhere
+  Rng rng(2);
+  TransitionBatch batch = RandomBatch(4, 3, 2, rng);
+  // rows 0, 2: terminated (discount 0); rows 1, 3: mid-episode or truncated (discount 1)
+  const float rewards[] = {1, 2, 3, 4}, discounts[] = {0, 1, 0, 1};
+  for (int i = 0; i < 4; ++i) {
+    batch.rewards[i] = rewards[i];
+    batch.discounts[i] = discounts[i];
+  }
+  const Tensor y = learner.TdTarget(batch);
+  EXPECT_NEAR(y[0], 1.0, 1e-5);
+  EXPECT_NEAR(y[1], 2.0 + 0.99 * 5.0, 1e-4);
+  EXPECT_NEAR(y[2], 3.0, 1e-5);
+  EXPECT_NEAR(y[3], 4.0 + 0.99 * 5.0, 1e-4);
+}
+
+TEST(SacTest, TdTargetEntropyTermScalesWithAlphaAndVanishesAtTerminalStates) {
+  // Two learners with the same seed draw the same a' and log pi(a'|s'); with Q' = 0 and r = 0,
+  // y = -gamma * discount * alpha * log pi, so doubling alpha doubles y where discount = 1.
+  TransitionBatch batch;
+  {
+    Rng rng(3);
+    batch = RandomBatch(64, 3, 1, rng);
+  }
+  for (int i = 0; i < 64; ++i) {
+    batch.rewards[i] = 0.0f;
+    batch.discounts[i] = float(i % 2);
+  }
+  std::vector<Tensor> targets;
+  for (double alpha : {0.5, 1.0}) {
+    SacConfig config = SmallConfig();
+    config.set_autotune_alpha(false);
+    config.set_fixed_alpha(alpha);
+    SacLearner learner(config, Dims(3, 1), nullptr, 1);
+    SetTargetCriticsConstant(learner, 0.0f, 0.0f);
+    targets.push_back(learner.TdTarget(batch));
+  }
+  int nonzero = 0;
+  for (int i = 0; i < 64; ++i) {
+    if (i % 2 == 0) {
+      EXPECT_EQ(targets[0][i], 0.0f);
+      EXPECT_EQ(targets[1][i], 0.0f);
+    } else {
+      EXPECT_NEAR(targets[1][i], 2.0f * targets[0][i], 1e-5);
+      nonzero += targets[0][i] != 0.0f;
+    }
+  }
+  EXPECT_EQ(nonzero, 32);
+}
+
+TEST(SacTest, TemperatureGrowsWhenEntropyIsBelowTargetAndShrinksAbove) {
+  Rng rng(4);
+  const TransitionBatch batch = RandomBatch(64, 3, 2, rng);
+  // the entropy of a tanh-squashed density on (-1, 1)^2 is at most 2 log 2 < 5
+  SacConfig high = SmallConfig();
+  high.set_target_entropy(5.0);
+  SacLearner grows(high, Dims(3, 2), nullptr, 5);
+  SacConfig low = SmallConfig();
+  low.set_target_entropy(-50.0);
+  SacLearner shrinks(low, Dims(3, 2), nullptr, 5);
+  ASSERT_EQ(grows.alpha(), 1.0);
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_OK(grows.Update(batch).status());
+    ASSERT_OK(shrinks.Update(batch).status());
+  }
+  EXPECT_GT(grows.alpha(), 1.0);
+  EXPECT_LT(shrinks.alpha(), 1.0);
+  // Adam's first steps move log alpha by ~lr each: 4 updates with 2 steps on even updates
+  EXPECT_NEAR(std::log(grows.alpha()), 4 * 3e-4, 1e-4);
+}
+
+TEST(SacTest, PolyakMovesTargetsTauOfTheWayToTheOnlineCritics) {
+  SacConfig config = SmallConfig();
+  config.set_tau(0.1);
+  SacLearner learner(config, Dims(3, 2), nullptr, 6);
+  const auto& online = learner.critic_parameters().entries();
+  const auto& target = learner.target_critic_parameters().entries();
+  ASSERT_EQ(online.size(), target.size());
+  std::vector<std::vector<float>> before;
+  for (size_t i = 0; i < target.size(); ++i) {
+    EXPECT_EQ(target[i].var.value().ToVector(), online[i].var.value().ToVector());  // copies
+    before.push_back(target[i].var.value().ToVector());
+  }
+  Rng rng(7);
+  ASSERT_OK(learner.Update(RandomBatch(32, 3, 2, rng)).status());
+  for (size_t i = 0; i < target.size(); ++i) {
+    const std::vector<float> now = target[i].var.value().ToVector();
+    const std::vector<float> q = online[i].var.value().ToVector();
+    bool moved = false;
+    for (size_t j = 0; j < now.size(); ++j) {
+      EXPECT_NEAR(now[j], 0.1 * q[j] + 0.9 * before[i][j], 1e-6) << target[i].name;
+      moved = moved || now[j] != before[i][j];
+    }
+    EXPECT_TRUE(moved) << target[i].name;
+  }
+}
+
+TEST(SacTest, SquashLogStdMapsOntoTheConfiguredRange) {
+  const Var raw = Var::Constant(Tensor::FromVector({3}, std::vector<float>{-100, 0, 100}));
+  EXPECT_EQ(SquashLogStd(raw, -5, 2).value().ToVector(), (std::vector<float>{-5, -1.5, 2}));
+}
+
+// Evaluates log pi(a) of a 1-D squashed Gaussian on a grid of actions by inverting the squash.
+std::vector<double> LogDensityOnGrid(double mean, double log_std, float scale, float bias,
+                                     const std::vector<double>& actions) {
+  const int64_t n = static_cast<int64_t>(actions.size());
+  Tensor noise = Tensor::Empty({n, 1});
+  for (int64_t i = 0; i < n; ++i) {
+    const double u = std::atanh((actions[i] - bias) / scale);
+    noise[i] = static_cast<float>((u - mean) / std::exp(log_std));
+  }
+  const SquashedGaussianSample s = SampleSquashedGaussian(
+      Var::Constant(Tensor::Full({n, 1}, float(mean))),
+      Var::Constant(Tensor::Full({n, 1}, float(log_std))), noise, {scale}, {bias});
+  std::vector<double> out(n);
+  for (int64_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(s.action.value()[i], actions[i], 1e-4 * scale);
+    out[i] = s.log_prob.value()[i];
+  }
+  return out;
+}
+
+TEST(SacTest, SquashedGaussianDensityIntegratesToOneAndMatchesChangeOfVariables) {
+  struct Case {
+    double mean, log_std;
+    float scale, bias;
+  };
+  for (const Case& c : {Case{0.3, -0.5, 1, 0}, Case{-1.0, -1.5, 1, 0}, Case{0.5, 0.0, 2, 0.5}}) {
+    const int n = 40001;
+    std::vector<double> actions(n);
+    const double lo = c.bias - c.scale, width = 2.0 * c.scale;
+    for (int i = 0; i < n; ++i) actions[i] = lo + width * (i + 0.5) / n;  // midpoints
+    const std::vector<double> log_pi = LogDensityOnGrid(c.mean, c.log_std, c.scale, c.bias, actions);
+    double integral = 0;
+    for (int i = 0; i < n; ++i) integral += std::exp(log_pi[i]) * width / n;
+    EXPECT_NEAR(integral, 1.0, 2e-3) << "mean " << c.mean << " log_std " << c.log_std;
+    // p(a) = N(u; mean, std) / (scale (1 - tanh(u)^2)), u = atanh((a - bias) / scale)
+    const double std = std::exp(c.log_std);
+    for (int i = 0; i < n; i += 97) {
+      const double y = (actions[i] - c.bias) / c.scale;
+      if (std::abs(y) > 0.995) continue;  // the 1e-6 guard dominates at the edges
+      const double u = std::atanh(y);
+      const double expected = -0.5 * std::pow((u - c.mean) / std, 2) - std::log(std) -
+                              0.5 * std::log(2 * M_PI) - std::log(c.scale * (1 - y * y));
+      EXPECT_NEAR(log_pi[i], expected, 2e-3 + 1e-3 * std::abs(expected)) << "a = " << actions[i];
+    }
+  }
+}
+
+TEST(SacTest, SameSeedGivesIdenticalUpdates) {
+  SacLearner a(SmallConfig(), Dims(4, 2), nullptr, 11), b(SmallConfig(), Dims(4, 2), nullptr, 11);
+  SacLearner other(SmallConfig(), Dims(4, 2), nullptr, 12);
+  Rng rng(8);
+  std::vector<TransitionBatch> batches;
+  for (int i = 0; i < 4; ++i) batches.push_back(RandomBatch(48, 4, 2, rng));
+  double other_loss = 0, a_loss = 0;
+  for (const TransitionBatch& batch : batches) {
+    ASSERT_OK_AND_ASSIGN(SacMetrics ma, a.Update(batch));
+    ASSERT_OK_AND_ASSIGN(SacMetrics mb, b.Update(batch));
+    ASSERT_OK_AND_ASSIGN(SacMetrics mo, other.Update(batch));
+    EXPECT_EQ(ma.critic_loss, mb.critic_loss);
+    EXPECT_EQ(ma.actor_loss, mb.actor_loss);
+    EXPECT_EQ(ma.alpha, mb.alpha);
+    a_loss += ma.critic_loss;
+    other_loss += mo.critic_loss;
+  }
+  EXPECT_NE(a_loss, other_loss);
+  for (int i = 0; i < a.actor_parameters().size(); ++i) {
+    EXPECT_EQ(a.actor_parameters().entries()[i].var.value().ToVector(),
+              b.actor_parameters().entries()[i].var.value().ToVector());
+  }
+  TransitionBatch obs = RandomBatch(5, 4, 2, rng);
+  EXPECT_EQ(a.Act(obs, false).ToVector(), b.Act(obs, false).ToVector());
+}
+
+TEST(SacTest, NonFiniteLossIsAnInternalErrorNamingLossAndUpdate) {
+  SacLearner learner(SmallConfig(), Dims(3, 2), nullptr, 1);
+  Rng rng(9);
+  ASSERT_OK(learner.Update(RandomBatch(16, 3, 2, rng)).status());
+  TransitionBatch bad = RandomBatch(16, 3, 2, rng);
+  bad.rewards[3] = std::nanf("");
+  EXPECT_THAT(learner.Update(bad).status(),
+              StatusIs(absl::StatusCode::kInternal, HasSubstr("critic loss is nan at update 1")));
+}
+
+TEST(SacTest, ActionsStayInsideTheBounds) {
+  SacLearner learner(SmallConfig(), Dims(3, 2, -2.0, 3.0), nullptr, 1);
+  Rng rng(10);
+  TransitionBatch inputs = RandomBatch(200, 3, 2, rng);
+  inputs.observations.array() *= 50.0f;  // saturate the squash
+  for (bool deterministic : {false, true}) {
+    const Tensor a = learner.Act(inputs, deterministic);
+    ASSERT_EQ(a.dim(0), 200);
+    ASSERT_EQ(a.dim(1), 2);
+    for (int64_t i = 0; i < a.size(); ++i) {
+      EXPECT_GE(a[i], -2.0f);
+      EXPECT_LE(a[i], 3.0f);
+    }
+  }
+  EXPECT_EQ(learner.Act(inputs, true).ToVector(), learner.Act(inputs, true).ToVector());
+}
+
+TEST(SacTest, LearnsTheBestActionOfAContinuousBandit) {
+  // one-step episodes (discount 0), reward -(a - 0.5)^2: the greedy action must approach 0.5
+  SacConfig config = SmallConfig();
+  config.set_critic_learning_rate(1e-3);
+  // a small fixed temperature: the entropy bonus of a tanh-squashed policy pulls towards 0
+  config.set_autotune_alpha(false);
+  config.set_fixed_alpha(0.01);
+  SacLearner learner(config, Dims(1, 1), nullptr, 3);
+  Rng rng(11);
+  const int64_t b = 64;
+  TransitionBatch batch;
+  batch.observations = Tensor::Zeros({b, 1});
+  batch.next_observations = Tensor::Zeros({b, 1});
+  batch.discounts = Tensor::Zeros({b, 1});
+  batch.rewards = Tensor::Empty({b, 1});
+  for (int step = 0; step < 1500; ++step) {
+    batch.actions = tensor::RandomUniform<float>({b, 1}, rng, -1, 1);
+    for (int64_t i = 0; i < b; ++i) batch.rewards[i] = -std::pow(batch.actions[i] - 0.5f, 2.0f);
+    ASSERT_OK(learner.Update(batch).status());
+  }
+  TransitionBatch query;
+  query.observations = Tensor::Zeros({1, 1});
+  EXPECT_NEAR(learner.Act(query, true)[0], 0.5, 0.1);
+}
+
+}  // namespace
+}  // namespace ctxrl::rl
