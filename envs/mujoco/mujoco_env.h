@@ -13,8 +13,8 @@
 //           lengths, velocity sensors, subtree velocities)
 //   RK4:    substeps x mj_step, CheckStateIsFinite   (only qpos, qvel, act, ctrl and time are
 //           current; derived quantities such as xmat are those of the last RK4 stage, so a task
-//           on an RK4 model, i.e. cartpole, observes and rewards from the state itself. A
-//           trailing mj_step1 would add ~25% to a cartpole step, mj_kinematics ~4%)
+//           on an RK4 model, i.e. cartpole, observes and rewards from the state itself; a
+//           trailing mj_kinematics alone measured ~4% of a cartpole step)
 //   CheckSimulatorHealth   (a new bad-state warning ends the episode with Internal)
 //   reward <- task.Reward, observation <- task.Observe
 // `substeps` = round(control_timestep / model timestep). Episodes never terminate: after

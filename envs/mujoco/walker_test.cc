@@ -277,5 +277,28 @@ TEST(WalkerPhysicsTest, ActuatorStrengthScalesTheJointTorques) {
   }
 }
 
+// The Euler path (mj_step2 ... mj_step1): a diverging step is an error, not a silent reset.
+TEST(WalkerFailureTest, DivergingSimulationIsAnInternalErrorThatEndsTheEpisode) {
+  ASSERT_OK_AND_ASSIGN(std::string xml, ReadRunfile(WalkerEnv::kRunfile));
+  const std::string gear = "gear=\"100\"";
+  ASSERT_NE(xml.find(gear), std::string::npos);
+  xml.replace(xml.find(gear), gear.size(), "gear=\"1e30\"");
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<WalkerEnv> env, WalkerEnv::Create(xml));
+  ASSERT_THAT(env->Reset(0), IsOk());
+  EXPECT_THAT(env->Step(std::vector<double>(6, 1.0)),
+              StatusIs(absl::StatusCode::kInternal, HasSubstr("walker at step 1")));
+  EXPECT_THAT(env->Step(std::vector<double>(6, 0.0)),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("simulation failed")));
+}
+
+TEST(WalkerFailureTest, NanStateIsAnInternalError) {
+  auto env = MakeEnv();
+  ASSERT_THAT(env->Reset(0), IsOk());
+  ASSERT_THAT(env->Step(std::vector<double>(6, 0.1)), IsOk());
+  env->mutable_data().qpos[4] = std::nan("");
+  EXPECT_THAT(env->Step(std::vector<double>(6, 0.1)),
+              StatusIs(absl::StatusCode::kInternal, HasSubstr("QPOS")));
+}
+
 }  // namespace
 }  // namespace ctxrl::envs::mujoco
