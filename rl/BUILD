@@ -111,3 +111,64 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "trainer",
+    srcs = ["trainer.cc"],
+    hdrs = ["trainer.h"],
+    deps = [
+        ":context_module",
+        ":replay_buffer",
+        ":sac",
+        ":sac_config",
+        ":sac_config_cc_proto",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:context_sets",
+        "//envs:env",
+        "//envs:registry",
+        "//envs:vector_env",
+        "//eval:results_cc_proto",
+        "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+cc_test(
+    name = "trainer_test",
+    size = "small",
+    srcs = ["trainer_test.cc"],
+    deps = [
+        ":context_module",
+        ":trainer",
+        ":sac_config",
+        "//autodiff:var",
+        "//envs:env",
+        "//base:status_matchers",
+        "//envs:builtin_envs",
+        "//eval:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_binary(
+    name = "train",
+    srcs = ["train_main.cc"],
+    deps = [
+        ":context_module",
+        ":sac_config",
+        ":trainer",
+        "//base:status_macros",
+        "//envs:builtin_envs",
+        "//envs/mujoco:all_envs",
+        "//eval:results_io",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/flags:parse",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)

@@ -1,0 +1,109 @@
+// Trains SAC with a context method on the training contexts of an env, evaluates it zero-shot
+// on the three context sets, prints a result table and writes the RunResult atomically.
+//
+//   bazel run //rl:train -- --env=di --method=dr --steps=20000 --seed=0 --out=/tmp/runs
+//   bazel run //rl:train -- --env=cartpole --method=dr --config='critic_learning_rate: 1e-3'
+//
+// --config takes SacConfig text (rl/sac_config.proto); the flags below override it when set.
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/status/status.h"
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "base/status_macros.h"
+#include "eval/results_io.h"
+#include "rl/context_module.h"
+#include "rl/sac_config.h"
+#include "rl/trainer.h"
+
+ABSL_FLAG(std::string, env, "di", "environment: di, di_friction, ode, cartpole, ball_in_cup, walker");
+ABSL_FLAG(std::string, method, "dr", "context method: dr (domain randomisation)");
+ABSL_FLAG(int64_t, steps, -1, "training vector steps after learning_starts (config total_steps)");
+ABSL_FLAG(int64_t, seed, 0, "run seed, >= 0");
+ABSL_FLAG(std::string, out, "", "results directory for the RunResult (none if empty)");
+ABSL_FLAG(int64_t, eval_every, -1, "evaluate every N training steps (config eval_every)");
+ABSL_FLAG(int, eval_episodes, -1, "evaluation episodes per context (config eval_episodes)");
+ABSL_FLAG(int64_t, learning_starts, -1, "random-action vector steps (config learning_starts)");
+ABSL_FLAG(int, num_train_envs, -1, "training contexts, 1..20 (config num_train_envs)");
+ABSL_FLAG(std::string, config, "", "SacConfig in protobuf text format");
+ABSL_FLAG(bool, progress, true, "print a progress line on stderr");
+
+namespace ctxrl::rl {
+namespace {
+
+const std::vector<std::string>& KnownMethods() {
+  static const std::vector<std::string> methods = {"dr"};
+  return methods;
+}
+
+absl::Status Run() {
+  const std::string method = absl::AsciiStrToLower(absl::GetFlag(FLAGS_method));
+  if (method != "dr") {
+    return absl::NotFoundError(absl::StrCat("unknown method '", absl::GetFlag(FLAGS_method),
+                                            "'; known: ", absl::StrJoin(KnownMethods(), ", ")));
+  }
+  if (absl::GetFlag(FLAGS_seed) < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--seed=", absl::GetFlag(FLAGS_seed), "; expected >= 0"));
+  }
+  CTXRL_ASSIGN_OR_RETURN(SacConfig config, ParseSacConfig(absl::GetFlag(FLAGS_config)));
+  if (absl::GetFlag(FLAGS_steps) >= 0) config.set_total_steps(absl::GetFlag(FLAGS_steps));
+  if (absl::GetFlag(FLAGS_eval_every) >= 0) config.set_eval_every(absl::GetFlag(FLAGS_eval_every));
+  if (absl::GetFlag(FLAGS_eval_episodes) >= 0) {
+    config.set_eval_episodes(absl::GetFlag(FLAGS_eval_episodes));
+  }
+  if (absl::GetFlag(FLAGS_learning_starts) >= 0) {
+    config.set_learning_starts(absl::GetFlag(FLAGS_learning_starts));
+  }
+  if (absl::GetFlag(FLAGS_num_train_envs) >= 0) {
+    config.set_num_train_envs(absl::GetFlag(FLAGS_num_train_envs));
+  }
+  CTXRL_RETURN_IF_ERROR(ValidateSacConfig(config));
+
+  NoContextModule dr;
+  TrainerOptions options;
+  options.env = absl::GetFlag(FLAGS_env);
+  options.config = config;
+  options.seed = static_cast<uint64_t>(absl::GetFlag(FLAGS_seed));
+  options.method = &dr;
+  options.method_name = dr.name();
+  options.show_progress = absl::GetFlag(FLAGS_progress);
+  const std::string out = absl::GetFlag(FLAGS_out);
+
+  eval::RunResult partial;
+  absl::StatusOr<eval::RunResult> result = Train(options, &partial);
+  if (!result.ok()) {
+    // keep what the run produced (complete = false: aggregation reports it as partial)
+    if (!out.empty() && partial.evaluations_size() > 0) {
+      absl::StatusOr<std::string> path = eval::WriteRunResultToDir(partial, out);
+      if (path.ok()) std::fprintf(stderr, "partial results written to %s\n", path->c_str());
+    }
+    return result.status();
+  }
+  std::printf("%s", ResultTable(*result).c_str());
+  std::printf("wall time %.1f s\n", result->wall_time_seconds());
+  if (!out.empty()) {
+    CTXRL_ASSIGN_OR_RETURN(std::string path, eval::WriteRunResultToDir(*result, out));
+    std::printf("wrote %s\n", path.c_str());
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace ctxrl::rl
+
+int main(int argc, char** argv) {
+  absl::ParseCommandLine(argc, argv);
+  const absl::Status status = ctxrl::rl::Run();
+  if (!status.ok()) {
+    std::fprintf(stderr, "error: %s\n", status.ToString().c_str());
+    return 1;
+  }
+  return 0;
+}

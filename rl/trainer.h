@@ -1,0 +1,80 @@
+// File: rl/trainer.h
+//
+// The training loop of the paper's zero-shot protocol (notes/mission-anchors.md §3, DESIGN.md
+// §5): SAC on a vector env with one instance per training context, then deterministic
+// evaluation on the three context sets.
+//
+//   learning_starts vector steps of uniformly random actions (all instances step together);
+//   then for step = 0 .. total_steps:
+//     every eval_every steps (and at step 0 and total_steps): evaluate
+//     act (stochastic policy) in every instance, store the transitions, one SAC update on a
+//     batch of batch_per_context transitions from each context.
+// An evaluation runs eval_episodes episodes per context of each set (train, eval_in,
+// eval_out) with the deterministic policy and records every episode's return.
+//
+// Transitions are stored with the env's discount (0 terminal, 1 truncated or mid-episode),
+// or 0 on truncation too when config.terminal_on_truncation is set (the reference's choice).
+//
+// Seeding: the training VectorEnv uses the run seed (its instance seeds are EpisodeSeed's);
+// the evaluation envs use a seed derived from it, so evaluation episodes never replay training
+// episodes; the learner, the random-action stream and the replay sampler get their own
+// streams. The same options give the same RunResult (except wall_time_seconds).
+#ifndef CTXRL_RL_TRAINER_H_
+#define CTXRL_RL_TRAINER_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "envs/env.h"
+#include "eval/results.pb.h"
+#include "rl/context_module.h"
+#include "rl/sac_config.pb.h"
+
+namespace ctxrl::rl {
+
+struct TrainerOptions {
+  // A registered environment name ("di", "di_friction", "ode", "cartpole", ...); its library
+  // must be linked.
+  std::string env;
+  // Learner and schedule; must pass ValidateSacConfig.
+  SacConfig config;
+  uint64_t seed = 0;
+  // The method (not owned; null = DR) and its name in the paper's spelling.
+  ContextModule* method = nullptr;
+  std::string method_name = "DR";
+  // Training contexts. Empty: num_train_envs instances of the env's training set, evenly
+  // spaced over its 20 (all 20 by default). Non-empty (e.g. one fixed context): exactly these,
+  // num_train_envs is then ignored, and the "train" evaluation uses these contexts.
+  std::vector<envs::Context> train_contexts;
+  // Evaluate eval_in and eval_out as well as the training contexts.
+  bool evaluate_eval_sets = true;
+  // A progress line on stderr (steps/s, ETA, last evaluation) and log lines per evaluation.
+  bool show_progress = true;
+};
+
+// Runs the whole schedule and returns the RunResult (complete = true). Errors:
+// InvalidArgument for a config that fails validation, a replay ring that cannot hold two
+// episodes, or a method with a context window (not supported by this loop yet); NotFound for
+// an unknown env (listing the known ones); env errors; InternalError naming the loss and the
+// step when a loss becomes NaN or infinite. On error, `*partial` (if non-null) receives what
+// the run produced so far (complete = false).
+absl::StatusOr<eval::RunResult> Train(const TrainerOptions& options,
+                                      eval::RunResult* partial = nullptr);
+
+// The discount stored for a transition: the env's, or 0 on truncation when
+// terminal_on_truncation.
+double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation);
+
+// The mean over contexts of the per-context mean episode return (the set's AER) of `set`.
+double SetAverageReturn(const eval::SetEvaluation& set);
+
+// A table, one row per evaluation: step, then the AER of each evaluated set; the last line
+// gives the run score (max of the last two evaluations, notes §4).
+std::string ResultTable(const eval::RunResult& result);
+
+}  // namespace ctxrl::rl
+
+#endif  // CTXRL_RL_TRAINER_H_

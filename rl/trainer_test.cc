@@ -1,0 +1,144 @@
+#include "rl/trainer.h"
+
+#include <cmath>
+#include <string>
+
+#include "base/status_matchers.h"
+#include "eval/results.pb.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "rl/sac_config.h"
+
+namespace ctxrl::rl {
+namespace {
+
+using ::ctxrl::testing::StatusIs;
+using ::testing::HasSubstr;
+
+// A tiny schedule: 2 training contexts of DI, 10 random steps, 20 training steps.
+TrainerOptions TinyOptions() {
+  TrainerOptions options;
+  options.env = "di";
+  options.config.add_hidden_sizes(16);
+  options.config.set_num_train_envs(2);
+  options.config.set_learning_starts(10);
+  options.config.set_total_steps(20);
+  options.config.set_eval_every(10);
+  options.config.set_eval_episodes(1);
+  options.config.set_batch_per_context(4);
+  options.seed = 3;
+  options.show_progress = false;
+  return options;
+}
+
+TEST(TrainerTest, RunsTheScheduleAndEvaluatesAllThreeSets) {
+  ASSERT_OK_AND_ASSIGN(eval::RunResult result, Train(TinyOptions()));
+  EXPECT_TRUE(result.complete());
+  EXPECT_EQ(result.env(), "di");
+  EXPECT_EQ(result.method(), "DR");
+  EXPECT_EQ(result.seed(), 3);
+  ASSERT_EQ(result.evaluations_size(), 3);
+  const int64_t steps[] = {0, 10, 20};
+  for (int e = 0; e < 3; ++e) {
+    const eval::Evaluation& evaluation = result.evaluations(e);
+    EXPECT_EQ(evaluation.step(), steps[e]);
+    ASSERT_EQ(evaluation.sets_size(), 3);
+    EXPECT_EQ(evaluation.sets(0).set(), eval::CONTEXT_SET_TRAIN);
+    EXPECT_EQ(evaluation.sets(1).set(), eval::CONTEXT_SET_EVAL_IN);
+    EXPECT_EQ(evaluation.sets(2).set(), eval::CONTEXT_SET_EVAL_OUT);
+    for (const eval::SetEvaluation& set : evaluation.sets()) {
+      ASSERT_EQ(set.contexts_size(), 20);  // every set is evaluated on all its 20 contexts
+      for (const eval::ContextReturns& context : set.contexts()) {
+        ASSERT_EQ(context.episode_returns_size(), 1);
+        EXPECT_GE(context.episode_returns(0), 0.0);
+        EXPECT_LE(context.episode_returns(0), 100.0);  // DI: at most 1 per step, 100 steps
+        EXPECT_EQ(context.values_size(), 2);           // mass, action_factor
+      }
+    }
+  }
+  EXPECT_THAT(result.config_text(), HasSubstr("total_steps: 20"));
+  EXPECT_THAT(ResultTable(result), HasSubstr("score"));
+}
+
+TEST(TrainerTest, SameSeedGivesTheSameRun) {
+  ASSERT_OK_AND_ASSIGN(eval::RunResult a, Train(TinyOptions()));
+  ASSERT_OK_AND_ASSIGN(eval::RunResult b, Train(TinyOptions()));
+  a.clear_wall_time_seconds();
+  b.clear_wall_time_seconds();
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+}
+
+TEST(TrainerTest, UnknownEnvironmentIsNotFoundListingKnownNames) {
+  TrainerOptions options = TinyOptions();
+  options.env = "cartpol";
+  EXPECT_THAT(Train(options).status(),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("cartpol")));
+}
+
+TEST(TrainerTest, InvalidConfigNamesTheField) {
+  TrainerOptions options = TinyOptions();
+  options.config.set_tau(2.0);
+  EXPECT_THAT(Train(options).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("SacConfig.tau = 2")));
+  options = TinyOptions();
+  options.config.set_buffer_capacity(100);  // 50 slots per context < two 100-step episodes
+  EXPECT_THAT(Train(options).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("buffer_capacity")));
+}
+
+// A method whose auxiliary loss diverges at once.
+class DivergingModule : public ContextModule {
+ public:
+  std::string name() const override { return "diverging"; }
+  int window() const override { return 0; }
+  int feature_dim() const override { return 0; }
+  autodiff::Var Features(const TransitionBatch&, bool) override { return autodiff::Var(); }
+  absl::StatusOr<double> Update(const TransitionBatch&) override { return std::nan(""); }
+};
+
+TEST(TrainerTest, NanLossStopsTheRunNamingLossAndStepAndKeepsPartialResults) {
+  TrainerOptions options = TinyOptions();
+  DivergingModule module;
+  options.method = &module;
+  eval::RunResult partial;
+  EXPECT_THAT(Train(options, &partial).status(),
+              StatusIs(absl::StatusCode::kInternal,
+                       HasSubstr("training step 0: context loss is nan at update 0")));
+  EXPECT_FALSE(partial.complete());
+  EXPECT_EQ(partial.evaluations_size(), 1);  // the step-0 evaluation
+}
+
+class WindowedModule : public DivergingModule {
+ public:
+  int window() const override { return 24; }
+};
+
+TEST(TrainerTest, MethodsWithWindowsAreRejectedClearly) {
+  TrainerOptions options = TinyOptions();
+  WindowedModule module;
+  options.method = &module;
+  EXPECT_THAT(Train(options).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("window of 24")));
+}
+
+TEST(TrainerTest, StoredDiscountBootstrapsTruncationUnlessThePresetSaysTerminal) {
+  EXPECT_EQ(StoredDiscount(1.0, /*truncated=*/true, /*terminal_on_truncation=*/false), 1.0);
+  EXPECT_EQ(StoredDiscount(1.0, true, true), 0.0);
+  EXPECT_EQ(StoredDiscount(0.0, false, false), 0.0);  // a true terminal state
+  EXPECT_EQ(StoredDiscount(1.0, false, true), 1.0);   // mid-episode
+}
+
+TEST(TrainerTest, FixedTrainingContextsAreUsedForTrainingAndTheTrainEvaluation) {
+  TrainerOptions options = TinyOptions();
+  envs::Context context;
+  context.values = {{"mass", 1.0}, {"action_factor", 1.0}};
+  options.train_contexts = {context};
+  options.evaluate_eval_sets = false;
+  ASSERT_OK_AND_ASSIGN(eval::RunResult result, Train(options));
+  ASSERT_EQ(result.evaluations(0).sets_size(), 1);
+  ASSERT_EQ(result.evaluations(0).sets(0).contexts_size(), 1);
+  EXPECT_EQ(result.evaluations(0).sets(0).contexts(0).values(0).value(), 1.0);
+}
+
+}  // namespace
+}  // namespace ctxrl::rl
