@@ -347,3 +347,68 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "hypernetwork",
+    srcs = ["hypernetwork.cc"],
+    hdrs = ["hypernetwork.h"],
+    deps = [
+        ":linear",
+        ":mlp",
+        ":parameter_set",
+        "//autodiff:var",
+        "//autodiff/ops:shape",
+        "//base:check",
+        "//base:rng",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "hypernetwork_test",
+    size = "small",
+    srcs = ["hypernetwork_test.cc"],
+    deps = [
+        ":adapter",
+        ":hypernetwork",
+        "//autodiff:gradient_check",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "adapter",
+    srcs = ["adapter.cc"],
+    hdrs = ["adapter.h"],
+    deps = [
+        ":hypernetwork",
+        "//autodiff:var",
+        "//autodiff/ops:activation",
+        "//autodiff/ops:arithmetic",
+        "//autodiff/ops:matmul",
+        "//autodiff/ops:shape",
+        "//base:check",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "adapter_test",
+    size = "small",
+    srcs = ["adapter_test.cc"],
+    deps = [
+        ":adapter",
+        ":hypernetwork",
+        "//autodiff:gradient_check",
+        "//autodiff:var",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

@@ -1,0 +1,64 @@
+#include "nn/adapter.h"
+
+#include "autodiff/ops/activation.h"
+#include "autodiff/ops/arithmetic.h"
+#include "autodiff/ops/matmul.h"
+#include "autodiff/ops/shape.h"
+#include "base/check.h"
+
+namespace ctxrl::nn {
+
+std::vector<GeneratedShape> AdapterParameterShapes(int64_t features, int64_t bottleneck) {
+  CTXRL_CHECK(features > 0 && bottleneck > 0)
+      << "adapter " << features << " -> " << bottleneck;
+  return {{"W1", tensor::Shape({bottleneck, features})},
+          {"b1", tensor::Shape({bottleneck})},
+          {"W2", tensor::Shape({features, bottleneck})},
+          {"b2", tensor::Shape({features})}};
+}
+
+template <typename T>
+autodiff::BasicVar<T> AdapterForward(const autodiff::BasicVar<T>& h,
+                                     const autodiff::BasicVar<T>& w1,
+                                     const autodiff::BasicVar<T>& b1,
+                                     const autodiff::BasicVar<T>& w2,
+                                     const autodiff::BasicVar<T>& b2) {
+  CTXRL_CHECK_EQ(h.rank(), 2) << "adapter input " << h.ShapeString();
+  const int64_t batch = h.dim(0), f = h.dim(1);
+  CTXRL_CHECK(w1.rank() == 3 && w1.dim(0) == batch && w1.dim(2) == f)
+      << "adapter W1 " << w1.ShapeString() << " for input " << h.ShapeString();
+  const int64_t k = w1.dim(1);
+  CTXRL_CHECK(b1.rank() == 2 && b1.dim(0) == batch && b1.dim(1) == k && w2.rank() == 3 &&
+              w2.dim(0) == batch && w2.dim(1) == f && w2.dim(2) == k && b2.rank() == 2 &&
+              b2.dim(0) == batch && b2.dim(1) == f)
+      << "adapter tensors for input " << h.ShapeString() << ": W1 " << w1.ShapeString()
+      << " b1 " << b1.ShapeString() << " W2 " << w2.ShapeString() << " b2 "
+      << b2.ShapeString();
+  // per-sample matrix-vector products as batched GEMMs with n = 1
+  const autodiff::BasicVar<T> u = autodiff::Relu(
+      autodiff::Reshape(autodiff::BatchedMatMul(w1, autodiff::Reshape(h, {batch, f, 1})),
+                        {batch, k}) +
+      b1);
+  return autodiff::Reshape(autodiff::BatchedMatMul(w2, autodiff::Reshape(u, {batch, k, 1})),
+                           {batch, f}) +
+         b2;
+}
+
+template <typename T>
+autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
+                                   const GeneratedWeights<T>& weights) {
+  return autodiff::Relu(h + AdapterForward(h, weights.Get("W1"), weights.Get("b1"),
+                                           weights.Get("W2"), weights.Get("b2")));
+}
+
+#define CTXRL_NN_INSTANTIATE_ADAPTER(T)                                                      \
+  template autodiff::BasicVar<T> AdapterForward(                                            \
+      const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&, \
+      const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&);                          \
+  template autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>&,                 \
+                                              const GeneratedWeights<T>&);
+CTXRL_NN_INSTANTIATE_ADAPTER(float)
+CTXRL_NN_INSTANTIATE_ADAPTER(double)
+#undef CTXRL_NN_INSTANTIATE_ADAPTER
+
+}  // namespace ctxrl::nn

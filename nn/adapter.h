@@ -1,0 +1,41 @@
+// File: nn/adapter.h
+//
+// The Decision-Adapter block that DA and DMA*-SH insert into a 256-wide trunk (notes §2.2;
+// hypnettorch's mnets.MLP(256 → 32 → 256), no weights of its own):
+//   A(h) = W2·ReLU(W1·h + b1) + b2,     h ← ReLU(h + A(h))
+// with W1 [32, 256], b1 [32], W2 [256, 32], b2 [256] generated per sample by a hypernetwork
+// (nn/hypernetwork.h). Per-sample weights are applied with one batched GEMM per matrix
+// (autodiff::BatchedMatMul), never with a loop of matrix-vector products.
+#ifndef CTXRL_NN_ADAPTER_H_
+#define CTXRL_NN_ADAPTER_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "autodiff/var.h"
+#include "nn/hypernetwork.h"
+
+namespace ctxrl::nn {
+
+// The generated tensors an adapter needs, in hypnettorch's order: "W1" [bottleneck, features],
+// "b1" [bottleneck], "W2" [features, bottleneck], "b2" [features]. For (256, 32): 16 672.
+std::vector<GeneratedShape> AdapterParameterShapes(int64_t features, int64_t bottleneck);
+
+// A(h) = W2·ReLU(W1·h + b1) + b2 per sample. h [batch, f]; w1 [batch, k, f]; b1 [batch, k];
+// w2 [batch, f, k]; b2 [batch, f]. Returns [batch, f]. CHECK-fails naming the shapes.
+template <typename T>
+autodiff::BasicVar<T> AdapterForward(const autodiff::BasicVar<T>& h,
+                                     const autodiff::BasicVar<T>& w1,
+                                     const autodiff::BasicVar<T>& b1,
+                                     const autodiff::BasicVar<T>& w2,
+                                     const autodiff::BasicVar<T>& b2);
+
+// ReLU(h + A(h)) with A's tensors taken from `weights` ("W1", "b1", "W2", "b2").
+// h: [batch, f] -> [batch, f].
+template <typename T>
+autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
+                                   const GeneratedWeights<T>& weights);
+
+}  // namespace ctxrl::nn
+
+#endif  // CTXRL_NN_ADAPTER_H_
