@@ -2,10 +2,19 @@
 # the results format and the `aggregate` report tool.
 package(default_visibility = ["//:__subpackages__"])
 
+# gcc 12 reports false -W(maybe-)uninitialized inside its own AVX-512 intrinsics when they
+# are inlined from Eigen (GCC bug 105593, fixed in gcc 13); silence only those two for
+# targets that compile Eigen code.
+EIGEN_COPTS = [
+    "-Wno-uninitialized",
+    "-Wno-maybe-uninitialized",
+]
+
 cc_library(
     name = "statistics",
     srcs = ["statistics.cc"],
     hdrs = ["statistics.h"],
+    copts = EIGEN_COPTS,
     deps = [
         "//base:check",
         "//base:rng",
@@ -21,6 +30,7 @@ cc_test(
     name = "statistics_test",
     size = "small",
     srcs = ["statistics_test.cc"],
+    copts = EIGEN_COPTS,
     deps = [
         ":statistics",
         "//base:rng",
@@ -34,6 +44,7 @@ cc_binary(
     name = "statistics_benchmark",
     testonly = True,
     srcs = ["statistics_benchmark.cc"],
+    copts = EIGEN_COPTS,
     tags = ["benchmark"],
     deps = [
         ":statistics",
@@ -84,12 +95,8 @@ cc_library(
     srcs = ["representation.cc"],
     hdrs = ["representation.h"],
     # -fopenmp-simd: honour `#pragma omp simd` (vectorised float reductions in the t-SNE
-    # loops) without the OpenMP runtime. -Wno-maybe-uninitialized: gcc 12 false positive
-    # inside Eigen's AVX-512 reductions (avx512fintrin.h '__Y').
-    copts = [
-        "-fopenmp-simd",
-        "-Wno-maybe-uninitialized",
-    ],
+    # loops) without the OpenMP runtime.
+    copts = ["-fopenmp-simd"] + EIGEN_COPTS,
     linkopts = ["-pthread"],
     deps = [
         "//base:check",
@@ -106,6 +113,7 @@ cc_test(
     name = "representation_test",
     size = "small",
     srcs = ["representation_test.cc"],
+    copts = EIGEN_COPTS,
     deps = [
         ":representation",
         "//base:rng",
@@ -120,6 +128,7 @@ cc_binary(
     name = "representation_benchmark",
     testonly = True,
     srcs = ["representation_benchmark.cc"],
+    copts = EIGEN_COPTS,
     tags = ["benchmark"],
     deps = [
         ":representation",
@@ -133,7 +142,7 @@ cc_library(
     name = "report",
     srcs = ["report.cc"],
     hdrs = ["report.h"],
-    copts = ["-Wno-maybe-uninitialized"],  # gcc 12 false positive in Eigen's AVX-512 code
+    copts = EIGEN_COPTS,
     deps = [
         ":representation",
         ":results_cc_proto",
@@ -153,6 +162,7 @@ cc_test(
     name = "report_test",
     size = "small",
     srcs = ["report_test.cc"],
+    copts = EIGEN_COPTS,
     deps = [
         ":report",
         ":results_cc_proto",
