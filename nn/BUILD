@@ -412,3 +412,48 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+proto_library(
+    name = "checkpoint_proto",
+    srcs = ["checkpoint.proto"],
+)
+
+cc_proto_library(
+    name = "checkpoint_cc_proto",
+    deps = [":checkpoint_proto"],
+)
+
+cc_library(
+    name = "checkpoint",
+    srcs = ["checkpoint.cc"],
+    hdrs = ["checkpoint.h"],
+    deps = [
+        ":adam",
+        ":checkpoint_cc_proto",
+        ":parameter_set",
+        "//base:status_macros",
+        "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "checkpoint_test",
+    size = "small",
+    srcs = ["checkpoint_test.cc"],
+    deps = [
+        ":adam",
+        ":checkpoint",
+        ":mlp",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:rng",
+        "//base:status_matchers",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_absl//absl/status",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
