@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   bazel-bootstrap bazel-rules-java bazel-rules-proto  # Bazel 4.2, offline rule sets
   g++ python3                                         # toolchain; Bazel's py rules
-  libeigen3-dev libopenblas-dev                       # tensor core; BLAS for the GEMM comparison
+  libeigen3-dev libopenblas-dev libopenblas-pthread-dev  # tensor core: Eigen + OpenBLAS GEMM
   libabsl-dev libprotobuf-dev protobuf-compiler       # status, flags, strings; configs, results
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libmujoco-dev                                       # MuJoCo 2.2 physics

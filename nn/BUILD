@@ -457,3 +457,22 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+# Learning test: the LSTM infers a hidden slope from a shuffled set of (x, y) tokens.
+cc_test(
+    name = "lstm_learning_test",
+    size = "medium",
+    srcs = ["lstm_learning_test.cc"],
+    deps = [
+        ":adam",
+        ":linear",
+        ":lstm",
+        ":parameter_set",
+        ":window",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

@@ -53,6 +53,7 @@ cc_library(
         ":tensor",
         "//base:check",
         "@eigen",
+        "@openblas",
     ],
 )
 

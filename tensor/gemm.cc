@@ -1,36 +1,47 @@
 #include "tensor/gemm.h"
 
+#include <openblas-pthread/cblas.h>
+
+#include <type_traits>
+
 #include "base/check.h"
 
 namespace ctxrl::tensor {
 namespace {
 
 template <typename T>
-using ConstMatrixMap =
-    Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
-template <typename T>
 using MatrixMap = Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
-// one product on raw row-major pointers; the four transpose cases are four Eigen expressions
+// OpenBLAS runs on the calling thread only: ctxrl parallelises coarsely itself (DESIGN.md §2)
+void UseOneBlasThread() {
+  static const bool once = [] {
+    openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)once;
+}
+
+// one product on raw row-major pointers: C = alpha·op(A)·op(B) + beta·C
 template <typename T>
 void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows,
              int64_t b_cols, bool tb, T alpha, T beta, T* out, int64_t m, int64_t n) {
-  ConstMatrixMap<T> A(a, a_rows, a_cols), B(b, b_rows, b_cols);
-  MatrixMap<T> C(out, m, n);
-  if (beta == T(0)) {
-    C.setZero();
-  } else if (beta != T(1)) {
-    C *= beta;
+  const int64_t k = ta ? a_rows : a_cols;
+  if (m == 0 || n == 0) return;
+  if (k == 0) {  // an empty sum: C = beta·C
+    MatrixMap<T> C(out, m, n);
+    if (beta == T(0)) C.setZero(); else C *= beta;
+    return;
   }
-  if (!ta && !tb) {
-    C.noalias() += alpha * A * B;
-  } else if (!ta && tb) {
-    C.noalias() += alpha * A * B.transpose();
-  } else if (ta && !tb) {
-    C.noalias() += alpha * A.transpose() * B;
+  UseOneBlasThread();
+  const auto op_a = ta ? CblasTrans : CblasNoTrans, op_b = tb ? CblasTrans : CblasNoTrans;
+  const int im = static_cast<int>(m), in = static_cast<int>(n), ik = static_cast<int>(k);
+  const int lda = static_cast<int>(a_cols), ldb = static_cast<int>(b_cols), ldc = in;
+  if constexpr (std::is_same_v<T, float>) {
+    cblas_sgemm(CblasRowMajor, op_a, op_b, im, in, ik, alpha, a, lda, b, ldb, beta, out, ldc);
   } else {
-    C.noalias() += alpha * A.transpose() * B.transpose();
+    cblas_dgemm(CblasRowMajor, op_a, op_b, im, in, ik, alpha, a, lda, b, ldb, beta, out, ldc);
   }
+  (void)b_rows;
 }
 
 }  // namespace

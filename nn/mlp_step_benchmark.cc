@@ -1,0 +1,47 @@
+// One eager training step of a critic-sized MLP (30 → 256 → 256 → 1, batch 240): forward,
+// MSE, backward, Adam. Compare with nn/mlp_step_peer.sh (PyTorch, same shapes) in the same
+// run: see BENCHMARKS.md.
+#include "autodiff/ops/ops.h"
+#include "base/rng.h"
+#include "benchmark/benchmark.h"
+#include "nn/adam.h"
+#include "nn/init.h"
+#include "tensor/allocator.h"
+#include "tensor/random.h"
+
+namespace ctxrl::nn {
+namespace {
+
+using autodiff::Var;
+using tensor::Tensor;
+
+void BM_MlpTrainStep(benchmark::State& state) {
+  const int64_t batch = state.range(0), in = state.range(1), hidden = state.range(2);
+  Rng rng(0);
+  Var w1 = Var::Parameter(UniformFanIn({in, hidden}, in, rng));
+  Var b1 = Var::Parameter(UniformFanIn({hidden}, in, rng));
+  Var w2 = Var::Parameter(UniformFanIn({hidden, hidden}, hidden, rng));
+  Var b2 = Var::Parameter(UniformFanIn({hidden}, hidden, rng));
+  Var w3 = Var::Parameter(UniformFanIn({hidden, 1}, hidden, rng));
+  Var b3 = Var::Parameter(UniformFanIn({1}, hidden, rng));
+  Adam adam({w1, b1, w2, b2, w3, b3}, AdamOptions());
+  const Var x = Var::Constant(tensor::RandomNormal<float>({batch, in}, rng));
+  const Var y = Var::Constant(tensor::RandomNormal<float>({batch, 1}, rng));
+  for (auto _ : state) {
+    adam.ZeroGrad();
+    Var h = autodiff::Relu(autodiff::MatMul(x, w1) + b1);
+    h = autodiff::Relu(autodiff::MatMul(h, w2) + b2);
+    Var loss = autodiff::Mse(autodiff::MatMul(h, w3) + b3, y);
+    loss.Backward();
+    adam.Step();
+    benchmark::DoNotOptimize(w1.value().data());
+  }
+  const double flops = 2.0 * 3 * batch * (in * hidden + hidden * hidden + hidden);
+  state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["sys_allocs"] = static_cast<double>(tensor::GetAllocatorStats().system_allocations);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_MlpTrainStep)->Args({240, 30, 256})->Args({240, 6, 256});
+
+}  // namespace
+}  // namespace ctxrl::nn

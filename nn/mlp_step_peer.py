@@ -1,0 +1,36 @@
+#!/usr/bin/env python3
+"""PyTorch peer of nn/mlp_step_benchmark.cc: one MLP (in -> 256 -> 256 -> 1, batch 240)
+forward + MSE + backward + Adam step. Prints steps/s (wall and process CPU time: on a shared machine compare CPU-time rates) as JSON. Run through mlp_step_peer.sh."""
+import argparse, json, time
+import torch
+import torch.nn as nn
+import torch.nn.functional as F
+
+p = argparse.ArgumentParser()
+p.add_argument("--batch", type=int, default=240)
+p.add_argument("--inp", type=int, default=30)
+p.add_argument("--hidden", type=int, default=256)
+p.add_argument("--threads", type=int, default=1)
+p.add_argument("--seconds", type=float, default=5.0)
+a = p.parse_args()
+torch.set_num_threads(a.threads)
+torch.manual_seed(0)
+net = nn.Sequential(nn.Linear(a.inp, a.hidden), nn.ReLU(), nn.Linear(a.hidden, a.hidden), nn.ReLU(),
+                    nn.Linear(a.hidden, 1))
+opt = torch.optim.Adam(net.parameters(), lr=3e-4)
+x, y = torch.randn(a.batch, a.inp), torch.randn(a.batch, 1)
+
+def step():
+    opt.zero_grad()
+    F.mse_loss(net(x), y).backward()
+    opt.step()
+
+for _ in range(50):
+    step()
+n, t0, c0 = 0, time.perf_counter(), time.process_time()
+while time.perf_counter() - t0 < a.seconds:
+    step()
+    n += 1
+dt, dc = time.perf_counter() - t0, time.process_time() - c0
+print(json.dumps({"mode": "mlp_step", "batch": a.batch, "inp": a.inp, "threads": a.threads,
+                  "steps_per_s": n / dt, "cpu_steps_per_s": n / dc, "torch": torch.__version__}))
