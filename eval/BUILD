@@ -148,6 +148,7 @@ cc_library(
         ":results_cc_proto",
         ":results_io",
         ":statistics",
+        "//base:rng",
         "//base:status_macros",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <string>
@@ -18,6 +19,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/string_view.h"
 #include "absl/types/span.h"
+#include "base/rng.h"
 #include "base/status_macros.h"
 #include "eval/representation.h"
 #include "eval/results.pb.h"
@@ -29,6 +31,21 @@ namespace {
 
 constexpr const char* kPaperMethods[] = {"DR",  "Amago",     "Concat", "DA",
                                          "DMA", "DMA-Pearl", "DMA*",   "DMA*-SH"};
+
+// The seed of one interval: a stable hash (FNV-1a) of what it is for, so an interval
+// does not change when other methods are added to the results.
+uint64_t IntervalSeed(uint64_t seed, std::initializer_list<absl::string_view> parts) {
+  uint64_t h = 1469598103934665603ull ^ MixBits(seed);
+  for (absl::string_view part : parts) {
+    for (char c : part) {
+      h ^= static_cast<unsigned char>(c);
+      h *= 1099511628211ull;
+    }
+    h ^= 0xff;  // separator
+    h *= 1099511628211ull;
+  }
+  return h;
+}
 
 std::string RunName(const RunResult& run) {
   return absl::StrCat("(", run.env(), ", ", run.method(), ", seed ", run.seed(), ")");
@@ -363,13 +380,12 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
         matrices[{method, set}] = std::move(m);
       }
     }
-    int set_index = 0;
     for (ContextSet set : PaperContextSets()) {
       for (size_t mi = 0; mi < report.methods.size(); ++mi) {
         const std::string& method = report.methods[mi];
         const ScoreMatrix& m = matrices[{method, set}];
         BootstrapOptions bootstrap = options.bootstrap;
-        bootstrap.seed = options.bootstrap.seed + static_cast<uint64_t>(set_index * 1000 + mi);
+        bootstrap.seed = IntervalSeed(options.bootstrap.seed, {"iqm", ContextSetName(set), method});
         IqmRow row;
         row.set = ContextSetName(set);
         row.method = method;
@@ -385,8 +401,9 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
         for (size_t yi = 0; yi < report.methods.size(); ++yi) {
           if (xi == yi) continue;
           BootstrapOptions bootstrap = options.bootstrap;
-          bootstrap.seed = options.bootstrap.seed +
-                           static_cast<uint64_t>(100000 + set_index * 10000 + xi * 100 + yi);
+          bootstrap.seed =
+              IntervalSeed(options.bootstrap.seed,
+                           {"poi", ContextSetName(set), report.methods[xi], report.methods[yi]});
           PoiRow row;
           row.set = ContextSetName(set);
           row.method_x = report.methods[xi];
@@ -396,7 +413,6 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
           report.poi.push_back(row);
         }
       }
-      ++set_index;
     }
   }
 

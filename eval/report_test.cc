@@ -131,6 +131,32 @@ TEST(ReportTest, IqmAndPoiOverNormalisedScoreMatrix) {
   }
 }
 
+TEST(ReportTest, IntervalOfAMethodDoesNotDependOnOtherMethods) {
+  SyntheticOptions synthetic;
+  synthetic.methods = {"DR", "Concat", "DMA"};
+  synthetic.representation = false;
+  std::vector<RunResult> two;
+  std::vector<RunResult> three;
+  for (const std::string& env : synthetic.envs) {
+    for (int m = 0; m < 3; ++m) {
+      for (int seed = 0; seed < 3; ++seed) {
+        RunResult run = MakeSyntheticRun(env, m, seed, synthetic);
+        if (m != 1) two.push_back(run);  // DR and DMA only
+        three.push_back(run);
+      }
+    }
+  }
+  ReportOptions options;
+  options.bootstrap.reps = 300;
+  ASSERT_OK_AND_ASSIGN(Report a, BuildReport(two, options));
+  ASSERT_OK_AND_ASSIGN(Report b, BuildReport(three, options));
+  // DMA is second in `a` and third in `b`
+  ASSERT_EQ(a.iqm[1].method, "DMA");
+  ASSERT_EQ(b.iqm[2].method, "DMA");
+  EXPECT_EQ(a.iqm[1].iqm.lower, b.iqm[2].iqm.lower);
+  EXPECT_EQ(a.iqm[1].iqm.upper, b.iqm[2].iqm.upper);
+}
+
 TEST(ReportTest, EnvMissingForAMethodIsLeftOutOfIqmWithWarning) {
   std::vector<RunResult> runs = {
       FlatRun("di", "DR", 0, {10}), FlatRun("di", "DMA", 0, {20}),
