@@ -164,11 +164,31 @@ cc_binary(
         ":trainer",
         "//base:status_macros",
         "//envs:builtin_envs",
+        "//envs:env",
         "//envs/mujoco:all_envs",
         "//eval:results_io",
         "@com_google_absl//absl/flags:flag",
         "@com_google_absl//absl/flags:parse",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_binary(
+    name = "sac_benchmark",
+    testonly = True,
+    srcs = ["sac_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":replay_buffer",
+        ":sac",
+        ":sac_config_cc_proto",
+        ":trainer",
+        "//base:rng",
+        "//envs:builtin_envs",
+        "//envs/mujoco:all_envs",
+        "//tensor",
+        "//tensor:random",
+        "@com_github_google_benchmark//:benchmark_main",
     ],
 )

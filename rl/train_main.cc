@@ -17,6 +17,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "base/status_macros.h"
+#include "envs/env.h"
 #include "eval/results_io.h"
 #include "rl/context_module.h"
 #include "rl/sac_config.h"
@@ -31,6 +32,9 @@ ABSL_FLAG(int64_t, eval_every, -1, "evaluate every N training steps (config eval
 ABSL_FLAG(int, eval_episodes, -1, "evaluation episodes per context (config eval_episodes)");
 ABSL_FLAG(int64_t, learning_starts, -1, "random-action vector steps (config learning_starts)");
 ABSL_FLAG(int, num_train_envs, -1, "training contexts, 1..20 (config num_train_envs)");
+ABSL_FLAG(std::string, train_context, "",
+          "train on this one fixed context instead of the training set, e.g. "
+          "length=0.5,action_factor=1 (evaluation then uses it alone)");
 ABSL_FLAG(std::string, config, "", "SacConfig in protobuf text format");
 ABSL_FLAG(bool, progress, true, "print a progress line on stderr");
 
@@ -74,6 +78,12 @@ absl::Status Run() {
   options.method = &dr;
   options.method_name = dr.name();
   options.show_progress = absl::GetFlag(FLAGS_progress);
+  if (!absl::GetFlag(FLAGS_train_context).empty()) {
+    CTXRL_ASSIGN_OR_RETURN(envs::Context context,
+                           envs::ParseContext(absl::GetFlag(FLAGS_train_context)));
+    options.train_contexts = {context};
+    options.evaluate_eval_sets = false;
+  }
   const std::string out = absl::GetFlag(FLAGS_out);
 
   eval::RunResult partial;

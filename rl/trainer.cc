@@ -74,8 +74,11 @@ class Progress {
     const double since = std::chrono::duration<double>(now - last_print_).count();
     if (done < total_ && since < (tty_ ? 1.0 : 10.0)) return;
     last_print_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = elapsed > 0 ? done / elapsed : 0.0;
+    // the rate since the previous line (random steps are much faster than training steps)
+    const double window = std::chrono::duration<double>(now - window_start_).count();
+    const double rate = window > 0 ? (done - window_done_) / window : 0.0;
+    window_start_ = now;
+    window_done_ = done;
     const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
     std::fprintf(stderr, "%s[%s] step %lld/%lld  %.0f steps/s  ETA %s  last eval: %s%s",
                  tty_ ? "\r\033[K" : "", phase, static_cast<long long>(done),
@@ -95,7 +98,8 @@ class Progress {
   bool enabled_;
   int64_t total_;
   bool tty_;
-  Clock::time_point start_ = Clock::now();
+  Clock::time_point window_start_ = Clock::now();
+  int64_t window_done_ = 0;
   Clock::time_point last_print_ = Clock::time_point();
 };
 

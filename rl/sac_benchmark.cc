@@ -1,0 +1,116 @@
+// SAC update throughput at the paper's batch (240 = 12 per context x 20) and end-to-end
+// training throughput. Compare with the PyTorch peer in the same run (rl/BUILD comment):
+//   taskset -c 1 bazel-bin/rl/sac_benchmark
+//   taskset -c 1 /work/shared/bench/peer.sh sac --obs 4 --act 2 --batch 240 --threads 1
+#include <cstdint>
+
+#include "benchmark/benchmark.h"
+#include "base/rng.h"
+#include "rl/replay_buffer.h"
+#include "rl/sac.h"
+#include "rl/sac_config.pb.h"
+#include "rl/trainer.h"
+#include "tensor/random.h"
+#include "tensor/tensor.h"
+
+namespace ctxrl::rl {
+namespace {
+
+TransitionBatch RandomBatch(int64_t b, int obs, int act, Rng& rng) {
+  TransitionBatch batch;
+  batch.observations = tensor::RandomNormal<float>({b, obs}, rng);
+  batch.actions = tensor::RandomUniform<float>({b, act}, rng, -1, 1);
+  batch.rewards = tensor::RandomUniform<float>({b, 1}, rng, 0, 1);
+  batch.next_observations = tensor::RandomNormal<float>({b, obs}, rng);
+  batch.discounts = tensor::Tensor::Full({b, 1}, 1.0f);
+  batch.context_indices.assign(b, 0);
+  return batch;
+}
+
+// One SacLearner::Update with the paper's schedule (critic step every update; two actor and
+// two temperature steps every second update; Polyak) on a fixed batch: items/s = updates/s,
+// averaged over both kinds of update as the training loop alternates them. On average one
+// actor step per update, as in the peer's update.
+void BM_SacUpdate(benchmark::State& state) {
+  const int obs = static_cast<int>(state.range(0)), act = static_cast<int>(state.range(1));
+  const int64_t batch_size = state.range(2);
+  SacConfig config;
+  SacDimensions dims;
+  dims.observation_dim = obs;
+  dims.action_dim = act;
+  dims.action_minimum.assign(act, -1.0);
+  dims.action_maximum.assign(act, 1.0);
+  SacLearner learner(config, dims, nullptr, 0);
+  Rng rng(1);
+  const TransitionBatch batch = RandomBatch(batch_size, obs, act, rng);
+  for (auto _ : state) {
+    auto metrics = learner.Update(batch);
+    if (!metrics.ok()) {
+      state.SkipWithError(std::string(metrics.status().message()).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(metrics->critic_loss);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SacUpdate)->Args({4, 2, 240})->Args({24, 6, 240})->Unit(benchmark::kMillisecond);
+
+// policy_frequency 1: every update is critic + 1 actor + 1 temperature step + Polyak, exactly
+// the peer's "update".
+void BM_SacUpdate_PeerShape(benchmark::State& state) {
+  const int obs = static_cast<int>(state.range(0)), act = static_cast<int>(state.range(1));
+  const int64_t batch_size = state.range(2);
+  SacConfig config;
+  config.set_policy_frequency(1);
+  SacDimensions dims;
+  dims.observation_dim = obs;
+  dims.action_dim = act;
+  dims.action_minimum.assign(act, -1.0);
+  dims.action_maximum.assign(act, 1.0);
+  SacLearner learner(config, dims, nullptr, 0);
+  Rng rng(1);
+  const TransitionBatch batch = RandomBatch(batch_size, obs, act, rng);
+  for (auto _ : state) {
+    auto metrics = learner.Update(batch);
+    if (!metrics.ok()) {
+      state.SkipWithError(std::string(metrics.status().message()).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(metrics->critic_loss);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SacUpdate_PeerShape)
+    ->Args({4, 2, 240})
+    ->Args({24, 6, 240})
+    ->Unit(benchmark::kMillisecond);
+
+// End-to-end: the whole training loop on 20 training contexts (random steps, acting, storing,
+// sampling, updating; evaluation only at the start and end, one episode of the 20 training
+// contexts). items/s = vector steps per second.
+void BM_TrainEndToEnd(benchmark::State& state, const char* env, int64_t steps) {
+  TrainerOptions options;
+  options.env = env;
+  options.config.set_learning_starts(steps / 4);
+  options.config.set_total_steps(steps);
+  options.config.set_eval_every(steps);
+  options.config.set_eval_episodes(1);
+  options.evaluate_eval_sets = false;
+  options.show_progress = false;
+  for (auto _ : state) {
+    auto result = Train(options);
+    if (!result.ok()) {
+      state.SkipWithError(std::string(result.status().message()).c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(result->evaluations_size());
+  }
+  state.SetItemsProcessed(state.iterations() * (steps + steps / 4));
+}
+BENCHMARK_CAPTURE(BM_TrainEndToEnd, di, "di", 2000)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_TrainEndToEnd, cartpole, "cartpole", 2000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
+}  // namespace
+}  // namespace ctxrl::rl

@@ -1,0 +1,48 @@
+// Learning test: SAC (DR, i.e. no context input) learns cartpole balance under one fixed
+// context (the default pole, length 0.5, actuator factor +1) within a bounded budget.
+//
+// Schedule, reduced from the paper's (20 contexts, 5000 random vector steps, 100 000 steps)
+// to fit CI on a loaded 2-core machine: one env, 1000 random steps, then STEPS training steps
+// with one update each at batch 256 (batch_per_context 256 for the single context), one
+// deterministic evaluation episode at the end. Everything else is the paper's default
+// (Table 3 learning rates 3e-4, 2 x 256 networks, autotuned alpha, tau 0.005).
+#include <string>
+
+#include "base/status_matchers.h"
+#include "envs/env.h"
+#include "eval/results.pb.h"
+#include "gtest/gtest.h"
+#include "rl/trainer.h"
+
+namespace ctxrl {
+namespace {
+
+constexpr int64_t kSteps = 10000;
+// A random policy scores ~200 here; balancing for most of the 1000 steps scores > 700.
+constexpr double kRequiredReturn = 700.0;
+
+TEST(SacLearnsCartpoleTest, BalancesTheDefaultPoleWithinTheBudget) {
+  rl::TrainerOptions options;
+  options.env = "cartpole";
+  envs::Context context;
+  context.values = {{"length", 0.5}, {"action_factor", 1.0}};
+  options.train_contexts = {context};
+  options.evaluate_eval_sets = false;
+  options.config.set_batch_per_context(256);
+  options.config.set_learning_starts(1000);
+  options.config.set_total_steps(kSteps);
+  options.config.set_eval_every(kSteps);
+  options.config.set_eval_episodes(2);
+  options.seed = 0;
+  options.show_progress = false;
+  ASSERT_OK_AND_ASSIGN(eval::RunResult result, rl::Train(options));
+  ASSERT_GE(result.evaluations_size(), 2);
+  const double initial = rl::SetAverageReturn(result.evaluations(0).sets(0));
+  const double final_return =
+      rl::SetAverageReturn(result.evaluations(result.evaluations_size() - 1).sets(0));
+  std::printf("%s", rl::ResultTable(result).c_str());
+  EXPECT_GT(final_return, kRequiredReturn) << "initial " << initial;
+}
+
+}  // namespace
+}  // namespace ctxrl
