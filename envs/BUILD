@@ -157,12 +157,21 @@ cc_binary(
     ],
 )
 
-# The envs of this package, for binaries that want all of them.
+# The envs of this package (di, di_friction, ode), without MuJoCo.
 cc_library(
     name = "builtin_envs",
     deps = [
         ":double_integrator",
         ":ode",
+    ],
+)
+
+# All six envs of the paper: link this into a binary and MakeEnv knows them all.
+cc_library(
+    name = "all_envs",
+    deps = [
+        ":builtin_envs",
+        "//envs/mujoco:all_envs",
     ],
 )
 
@@ -199,13 +208,12 @@ cc_test(
     size = "medium",
     srcs = ["env_contract_test.cc"],
     deps = [
-        ":builtin_envs",
+        ":all_envs",  # di, di_friction, ode, and envs/mujoco's cartpole, ball_in_cup, walker
         ":context_sets",
         ":env",
         ":registry",
         "//base:rng",
         "//base:status_matchers",
-        "//envs/mujoco:all_envs",  # cartpole, ball_in_cup, walker as envs/mujoco adds them
         "@com_google_googletest//:gtest_main",
     ],
 )
@@ -251,11 +259,10 @@ cc_binary(
     srcs = ["vector_env_benchmark.cc"],
     tags = ["benchmark"],
     deps = [
-        ":builtin_envs",
+        ":all_envs",
         ":context_sets",
         ":vector_env",
         "//base:rng",
-        "//envs/mujoco:all_envs",
         "@com_github_google_benchmark//:benchmark_main",
     ],
 )
@@ -265,12 +272,11 @@ cc_binary(
     name = "rollout",
     srcs = ["rollout_main.cc"],
     deps = [
-        ":builtin_envs",
+        ":all_envs",
         ":env",
         ":registry",
         "//base:rng",
         "//base:status_macros",
-        "//envs/mujoco:all_envs",
         "@com_google_absl//absl/flags:flag",
         "@com_google_absl//absl/flags:parse",
         "@com_google_absl//absl/status",
