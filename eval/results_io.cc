@@ -96,7 +96,10 @@ absl::Status WriteFileAtomically(const std::string& path, absl::string_view cont
   const int sync_result = ::fsync(dir_fd);
   const int sync_errno = errno;
   ::close(dir_fd);
-  if (sync_result != 0) return ErrnoError(sync_errno, "cannot fsync directory", dir);
+  if (sync_result != 0) {
+    return ErrnoError(sync_errno, absl::StrCat("wrote '", path, "' but cannot fsync directory"),
+                      dir);
+  }
   return absl::OkStatus();
 }
 
@@ -168,7 +171,8 @@ absl::StatusOr<ResultsDir> ResultsDir::Open(const std::string& dir) {
     const std::string path = JoinPath(dir, name);
     struct stat info;
     if (::stat(path.c_str(), &info) != 0) {
-      results.skipped_.push_back({path, absl::StrCat("corrupt: cannot stat (errno ", errno, ")")});
+      results.skipped_.push_back(
+          {path, absl::StrCat("corrupt: ", ErrnoError(errno, "cannot stat", path).message())});
       continue;
     }
     if (S_ISDIR(info.st_mode)) continue;

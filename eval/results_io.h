@@ -30,7 +30,8 @@ inline constexpr absl::string_view kRunResultSuffix = ".runresult.pb";
 // write, fsync, rename, fsync of the directory). Errors come from absl::ErrnoToStatus
 // with a message naming the path: NotFound for a missing directory, PermissionDenied
 // for an unwritable one, ResourceExhausted for a full disk, and so on. On error the
-// temporary file is removed and `path` is unchanged.
+// temporary file is removed and `path` is unchanged — except when only the final fsync
+// of the directory fails: then the new file is in place and the error says so.
 absl::Status WriteFileAtomically(const std::string& path, absl::string_view contents);
 
 // Reads a whole file. Errors as absl::ErrnoToStatus, naming the path.
