@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -215,7 +216,7 @@ std::string AerMarkdown(const Report& report) {
     md += MarkdownHeader(header);
     std::map<std::string, std::vector<double>> normalised;
     for (const std::string& env : report.envs) {
-      double best = -INFINITY;
+      double best = -std::numeric_limits<double>::infinity();
       for (const std::string& method : report.methods) {
         auto it = cells.find({env, method, set});
         if (it != cells.end()) best = std::max(best, it->second->mean);
@@ -235,7 +236,7 @@ std::string AerMarkdown(const Report& report) {
       md += MarkdownRow(row);
     }
     std::vector<std::string> row = {"*Norm. Mean*"};
-    double best = -INFINITY;
+    double best = -std::numeric_limits<double>::infinity();
     for (const std::string& method : report.methods) {
       if (!normalised[method].empty()) best = std::max(best, MeanStd(normalised[method]).first);
     }
