@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <cstdio>
 #include <memory>
 #include <utility>
@@ -103,6 +104,73 @@ class Progress {
   Clock::time_point last_print_ = Clock::time_point();
 };
 
+// The last K transitions of every instance of a VectorEnv, oldest first: what the policy's
+// context module sees when acting (the window *before* the transition about to be taken).
+class ActingWindows {
+ public:
+  ActingWindows(int num_envs, int window, int obs_dim, int act_dim)
+      : k_(window), o_(obs_dim), a_(act_dim), tokens_(num_envs) {}
+
+  struct Token {
+    std::vector<double> observation, action, next_observation;
+    double reward = 0.0;
+  };
+
+  int window() const { return k_; }
+  // K padding tokens from the first observation (as the replay buffer's padding).
+  void Pad(int i, absl::Span<const double> first) {
+    tokens_[i].clear();
+    for (int k = 0; k < k_; ++k) {
+      tokens_[i].push_back({{first.begin(), first.end()}, std::vector<double>(a_, 0.0),
+                            {first.begin(), first.end()}, 0.0});
+    }
+  }
+  void Push(int i, absl::Span<const double> obs, absl::Span<const double> act, double reward,
+            absl::Span<const double> next) {
+    if (k_ == 0) return;
+    tokens_[i].push_back({{obs.begin(), obs.end()}, {act.begin(), act.end()},
+                          {next.begin(), next.end()}, reward});
+    while (static_cast<int>(tokens_[i].size()) > k_) tokens_[i].pop_front();
+  }
+  // The tokens of instance i as replay prefix views (valid while this object is unchanged).
+  std::vector<TransitionView> Views(int i) const {
+    std::vector<TransitionView> views;
+    for (const Token& t : tokens_[i]) {
+      views.push_back({t.observation, t.action, t.reward, t.next_observation, 1.0});
+    }
+    return views;
+  }
+  // Writes the window tensors [num_envs, K, ...] of `batch`.
+  void Fill(TransitionBatch& batch) const {
+    if (k_ == 0) return;
+    const int64_t n = static_cast<int64_t>(tokens_.size());
+    batch.window_observations = tensor::Tensor::Empty({n, k_, o_});
+    batch.window_actions = tensor::Tensor::Empty({n, k_, a_});
+    batch.window_rewards = tensor::Tensor::Empty({n, k_, 1});
+    batch.window_next_observations = tensor::Tensor::Empty({n, k_, o_});
+    for (int64_t i = 0; i < n; ++i) {
+      CTXRL_CHECK_EQ(static_cast<int>(tokens_[i].size()), k_) << "window of instance " << i;
+      for (int k = 0; k < k_; ++k) {
+        const Token& t = tokens_[i][k];
+        const int64_t w = i * k_ + k;
+        for (int j = 0; j < o_; ++j) {
+          batch.window_observations[w * o_ + j] = static_cast<float>(t.observation[j]);
+          batch.window_next_observations[w * o_ + j] = static_cast<float>(t.next_observation[j]);
+        }
+        for (int j = 0; j < a_; ++j) batch.window_actions[w * a_ + j] = static_cast<float>(t.action[j]);
+        batch.window_rewards[w] = static_cast<float>(t.reward);
+      }
+    }
+  }
+
+ private:
+  int k_, o_, a_;
+  std::vector<std::deque<Token>> tokens_;
+};
+
+// How actions are chosen.
+enum class ActMode { kRandom, kStochastic, kDeterministic };
+
 class Trainer {
  public:
   explicit Trainer(const TrainerOptions& options)
@@ -112,9 +180,17 @@ class Trainer {
 
  private:
   absl::Status Setup();
-  // One vector step with `actions` [num_envs, action_dim]; stores the transitions and
-  // restarts the episodes when they end.
-  absl::Status StepAndStore(const std::vector<double>& actions);
+  // Actions [num_envs * action_dim] for the current observations of `env`.
+  std::vector<double> Actions(const envs::VectorEnv& env, const ActingWindows& windows,
+                              ActMode mode);
+  // Resets `env` and, with a window, pads it or fills it by a K-step warm-up rollout followed
+  // by another reset (DESIGN.md §5).
+  absl::Status BeginEpisodes(envs::VectorEnv& env, ActingWindows& windows, ActMode mode);
+  // BeginEpisodes for the training env, and the replay buffer's episode starts.
+  absl::Status BeginTrainingEpisodes(ActMode mode);
+  // One vector step of the training env; stores the transitions and restarts the episodes
+  // when they end.
+  absl::Status TrainingStep(ActMode mode);
   absl::Status Evaluate(int64_t step, eval::RunResult& result);
   void RecordCurve(int64_t step, eval::RunResult& result);
 
@@ -124,6 +200,8 @@ class Trainer {
   NoContextModule no_context_;
   ContextModule* method_ = nullptr;
   std::unique_ptr<envs::VectorEnv> train_env_;
+  std::unique_ptr<ActingWindows> train_windows_;
+  Rng random_actions_{0};
   std::vector<std::pair<eval::ContextSet, std::unique_ptr<envs::VectorEnv>>> eval_envs_;
   std::unique_ptr<MultiContextReplayBuffer> buffer_;
   std::unique_ptr<SacLearner> learner_;
@@ -137,11 +215,6 @@ class Trainer {
 absl::Status Trainer::Setup() {
   CTXRL_RETURN_IF_ERROR(ValidateSacConfig(config_));
   method_ = options_.method != nullptr ? options_.method : &no_context_;
-  if (method_->window() > 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("method '", method_->name(), "' needs a context window of ",
-                     method_->window(), " transitions; the training loop supports window 0 only"));
-  }
   envs::VectorEnvOptions env_options;
   env_options.num_threads = config_.env_threads();
   // training contexts: given, or num_train_envs evenly spaced instances of the training set
@@ -202,12 +275,70 @@ absl::Status Trainer::Setup() {
   dims.action_minimum = spec.action.minimum;
   dims.action_maximum = spec.action.maximum;
   learner_ = std::make_unique<SacLearner>(config_, dims, method_, options_.seed);
+  train_windows_ = std::make_unique<ActingWindows>(n, method_->window(), obs_dim_, act_dim_);
+  random_actions_ = Rng(options_.seed, 3);
   episode_returns_.assign(n, 0.0);
   return absl::OkStatus();
 }
 
-absl::Status Trainer::StepAndStore(const std::vector<double>& actions) {
+std::vector<double> Trainer::Actions(const envs::VectorEnv& env, const ActingWindows& windows,
+                                     ActMode mode) {
+  const int n = env.num_envs();
+  std::vector<double> actions(static_cast<size_t>(n) * act_dim_);
+  if (mode == ActMode::kRandom) {
+    // (notes §3) uniformly random actions before learning starts
+    const envs::BoundedSpec& bounds = env.spec().action;
+    for (size_t k = 0; k < actions.size(); ++k) {
+      const int j = static_cast<int>(k % act_dim_);
+      actions[k] = random_actions_.Uniform(bounds.minimum[j], bounds.maximum[j]);
+    }
+    return actions;
+  }
+  TransitionBatch inputs;
+  inputs.observations = ObservationTensor(env.timestep());
+  inputs.context_indices.resize(n);
+  for (int i = 0; i < n; ++i) inputs.context_indices[i] = i;
+  windows.Fill(inputs);
+  const tensor::Tensor a = learner_->Act(inputs, mode == ActMode::kDeterministic);
+  for (int64_t k = 0; k < a.size(); ++k) actions[k] = a[k];
+  return actions;
+}
+
+absl::Status Trainer::BeginEpisodes(envs::VectorEnv& env, ActingWindows& windows, ActMode mode) {
+  CTXRL_RETURN_IF_ERROR(env.Reset());
+  const int n = env.num_envs();
+  if (windows.window() == 0) return absl::OkStatus();
+  for (int i = 0; i < n; ++i) windows.Pad(i, env.timestep().observation(i));
+  if (!config_.context_warm_up()) return absl::OkStatus();
+  // warm-up: K steps in the same contexts fill the window, then the real episode starts
+  for (int k = 0; k < windows.window() && !env.timestep().last(); ++k) {
+    const std::vector<double> observations = env.timestep().observations;
+    const std::vector<double> actions = Actions(env, windows, mode);
+    CTXRL_RETURN_IF_ERROR(env.Step(actions));
+    for (int i = 0; i < n; ++i) {
+      windows.Push(i, absl::MakeConstSpan(&observations[i * obs_dim_], obs_dim_),
+                   absl::MakeConstSpan(&actions[i * act_dim_], act_dim_),
+                   env.timestep().rewards[i], env.timestep().observation(i));
+    }
+  }
+  return env.Reset();
+}
+
+absl::Status Trainer::BeginTrainingEpisodes(ActMode mode) {
+  CTXRL_RETURN_IF_ERROR(BeginEpisodes(*train_env_, *train_windows_, mode));
+  for (int i = 0; i < train_env_->num_envs(); ++i) {
+    if (train_windows_->window() > 0 && config_.context_warm_up()) {
+      buffer_->StartEpisode(i, train_windows_->Views(i));
+    } else {
+      buffer_->StartEpisode(i, train_env_->timestep().observation(i));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Trainer::TrainingStep(ActMode mode) {
   const int n = train_env_->num_envs();
+  const std::vector<double> actions = Actions(*train_env_, *train_windows_, mode);
   // the observations before the step: copy, the env overwrites its timestep
   const std::vector<double> observations = train_env_->timestep().observations;
   CTXRL_RETURN_IF_ERROR(train_env_->Step(actions));
@@ -221,6 +352,8 @@ absl::Status Trainer::StepAndStore(const std::vector<double>& actions) {
     transition.discount =
         StoredDiscount(ts.discounts[i], ts.truncated[i] != 0, config_.terminal_on_truncation());
     buffer_->Add(i, transition);
+    train_windows_->Push(i, transition.observation, transition.action, transition.reward,
+                         transition.next_observation);
     episode_returns_[i] += ts.rewards[i];
   }
   if (ts.last()) {
@@ -229,8 +362,7 @@ absl::Status Trainer::StepAndStore(const std::vector<double>& actions) {
       ++curve_count_;
       episode_returns_[i] = 0.0;
     }
-    CTXRL_RETURN_IF_ERROR(train_env_->Reset());
-    for (int i = 0; i < n; ++i) buffer_->StartEpisode(i, train_env_->timestep().observation(i));
+    CTXRL_RETURN_IF_ERROR(BeginTrainingEpisodes(mode));
   }
   return absl::OkStatus();
 }
@@ -261,17 +393,20 @@ absl::Status Trainer::Evaluate(int64_t step, eval::RunResult& result) {
         v->set_value(value);
       }
     }
-    TransitionBatch inputs;
+    ActingWindows windows(n, method_->window(), obs_dim_, act_dim_);
     for (int e = 0; e < config_.eval_episodes(); ++e) {
-      CTXRL_RETURN_IF_ERROR(env->Reset());
+      CTXRL_RETURN_IF_ERROR(BeginEpisodes(*env, windows, ActMode::kDeterministic));
       std::vector<double> returns(n, 0.0);
-      std::vector<double> actions(static_cast<size_t>(n) * act_dim_);
       while (!env->timestep().last()) {
-        inputs.observations = ObservationTensor(env->timestep());
-        const tensor::Tensor a = learner_->Act(inputs, /*deterministic=*/true);
-        for (int64_t k = 0; k < a.size(); ++k) actions[k] = a[k];
+        const std::vector<double> observations = env->timestep().observations;
+        const std::vector<double> actions = Actions(*env, windows, ActMode::kDeterministic);
         CTXRL_RETURN_IF_ERROR(env->Step(actions));
-        for (int i = 0; i < n; ++i) returns[i] += env->timestep().rewards[i];
+        for (int i = 0; i < n; ++i) {
+          returns[i] += env->timestep().rewards[i];
+          windows.Push(i, absl::MakeConstSpan(&observations[i * obs_dim_], obs_dim_),
+                       absl::MakeConstSpan(&actions[i * act_dim_], act_dim_),
+                       env->timestep().rewards[i], env->timestep().observation(i));
+        }
       }
       for (int i = 0; i < n; ++i) set_result->mutable_contexts(i)->add_episode_returns(returns[i]);
     }
@@ -289,30 +424,20 @@ absl::Status Trainer::Run(eval::RunResult& result) {
   result.set_seed(static_cast<int64_t>(options_.seed));
   result.set_config_text(SacConfigToText(config_));
   CTXRL_RETURN_IF_ERROR(Setup());
-  const int n = train_env_->num_envs();
   const int64_t total = config_.learning_starts() + config_.total_steps();
   progress_ = Progress(options_.show_progress, total);
   auto wall = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
 
-  CTXRL_RETURN_IF_ERROR(train_env_->Reset());
-  for (int i = 0; i < n; ++i) buffer_->StartEpisode(i, train_env_->timestep().observation(i));
   // (notes §3) learning_starts vector steps of uniformly random actions
-  Rng random_actions(options_.seed, 3);
-  const envs::BoundedSpec& bounds = train_env_->spec().action;
-  std::vector<double> actions(static_cast<size_t>(n) * act_dim_);
+  CTXRL_RETURN_IF_ERROR(BeginTrainingEpisodes(ActMode::kRandom));
   for (int64_t step = 0; step < config_.learning_starts(); ++step) {
-    for (size_t k = 0; k < actions.size(); ++k) {
-      const int j = static_cast<int>(k % act_dim_);
-      actions[k] = random_actions.Uniform(bounds.minimum[j], bounds.maximum[j]);
-    }
-    CTXRL_RETURN_IF_ERROR(StepAndStore(actions));
+    CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kRandom));
     progress_.Update(step + 1, "random", last_eval_);
   }
   RecordCurve(0, result);
 
   // then one update per vector step, evaluating every eval_every steps and at the end
   Rng sampler(options_.seed, 4);
-  TransitionBatch inputs;
   for (int64_t step = 0;; ++step) {
     if (step % config_.eval_every() == 0 || step == config_.total_steps()) {
       RecordCurve(step, result);
@@ -320,10 +445,7 @@ absl::Status Trainer::Run(eval::RunResult& result) {
       result.set_wall_time_seconds(wall());
     }
     if (step == config_.total_steps()) break;
-    inputs.observations = ObservationTensor(train_env_->timestep());
-    const tensor::Tensor a = learner_->Act(inputs, /*deterministic=*/false);
-    for (int64_t k = 0; k < a.size(); ++k) actions[k] = a[k];
-    CTXRL_RETURN_IF_ERROR(StepAndStore(actions));
+    CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kStochastic));
     const absl::StatusOr<SacMetrics> metrics =
         learner_->Update(buffer_->Sample(config_.batch_per_context(), sampler));
     if (!metrics.ok()) {

@@ -12,6 +12,11 @@
 // An evaluation runs eval_episodes episodes per context of each set (train, eval_in,
 // eval_out) with the deterministic policy and records every episode's return.
 //
+// Methods with a context window K > 0 act on the K transitions before the current step of
+// each instance; at every episode start that window is padding, or, with context_warm_up, a
+// K-step rollout in the same context followed by a reset (DESIGN.md §5). The warm-up is the
+// stored prefix of the episode's first transition in the replay buffer.
+//
 // Transitions are stored with the env's discount (0 terminal, 1 truncated or mid-episode),
 // or 0 on truncation too when config.terminal_on_truncation is set (the reference's choice).
 //
@@ -56,8 +61,8 @@ struct TrainerOptions {
 };
 
 // Runs the whole schedule and returns the RunResult (complete = true). Errors:
-// InvalidArgument for a config that fails validation, a replay ring that cannot hold two
-// episodes, or a method with a context window (not supported by this loop yet); NotFound for
+// InvalidArgument for a config that fails validation or a replay ring that cannot hold two
+// episodes; NotFound for
 // an unknown env (listing the known ones); env errors; InternalError naming the loss and the
 // step when a loss becomes NaN or infinite. On error, `*partial` (if non-null) receives what
 // the run produced so far (complete = false).

@@ -108,17 +108,55 @@ TEST(TrainerTest, NanLossStopsTheRunNamingLossAndStepAndKeepsPartialResults) {
   EXPECT_EQ(partial.evaluations_size(), 1);  // the step-0 evaluation
 }
 
-class WindowedModule : public DivergingModule {
+// Window 3, no features: checks what the policy would see when acting. Mid-episode, the last
+// window token must be the transition that led to the current observation; the only other
+// case is an episode's first step, whose window is the warm-up rollout (or padding).
+class WindowCheckingModule : public ContextModule {
  public:
-  int window() const override { return 24; }
+  explicit WindowCheckingModule(int64_t update_batch) : update_batch_(update_batch) {}
+  std::string name() const override { return "window_check"; }
+  int window() const override { return 3; }
+  int feature_dim() const override { return 0; }
+  autodiff::Var Features(const TransitionBatch& batch, bool) override {
+    if (batch.size() == update_batch_) return autodiff::Var();  // replay batches: buffer tests
+    const int64_t k = 3, o = batch.observations.dim(1), a = batch.window_actions.dim(2);
+    EXPECT_EQ(batch.window_observations.dim(1), k);
+    for (int64_t i = 0; i < batch.size(); ++i) {
+      bool chained = true, padding = true;
+      for (int64_t j = 0; j < o; ++j) {
+        const float next = batch.window_next_observations[(i * k + k - 1) * o + j];
+        chained = chained && next == batch.observations.at(i, j);
+      }
+      for (int64_t t = 0; t < k * a; ++t) padding = padding && batch.window_actions[i * k * a + t] == 0;
+      if (!chained) {
+        ++first_steps_;
+        warm_up_windows_ += !padding;
+      }
+    }
+    return autodiff::Var();
+  }
+  absl::StatusOr<double> Update(const TransitionBatch&) override { return 0.0; }
+  int first_steps_ = 0, warm_up_windows_ = 0;
+
+ private:
+  int64_t update_batch_;
 };
 
-TEST(TrainerTest, MethodsWithWindowsAreRejectedClearly) {
-  TrainerOptions options = TinyOptions();
-  WindowedModule module;
+TEST(TrainerTest, ActingWindowsAreThePreviousTransitionsOrTheWarmUp) {
+  TrainerOptions options = TinyOptions();  // batch 2 x 4 = 8 rows
+  WindowCheckingModule module(8);
   options.method = &module;
-  EXPECT_THAT(Train(options).status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("window of 24")));
+  ASSERT_OK_AND_ASSIGN(eval::RunResult result, Train(options));
+  // no training episode starts after the random phase (30 steps < 100); 3 evaluations x
+  // 3 sets x 1 episode of 20 contexts start with a warm-up window
+  EXPECT_EQ(module.first_steps_, 3 * 3 * 20);
+  EXPECT_EQ(module.warm_up_windows_, 3 * 3 * 20);
+
+  options.config.set_context_warm_up(false);
+  WindowCheckingModule padded(8);
+  options.method = &padded;
+  ASSERT_OK(Train(options).status());
+  EXPECT_EQ(padded.first_steps_, 0);  // padding ends with the first observation itself
 }
 
 TEST(TrainerTest, StoredDiscountBootstrapsTruncationUnlessThePresetSaysTerminal) {

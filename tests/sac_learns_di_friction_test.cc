@@ -1,9 +1,16 @@
 // Learning test: SAC (DR) on DI-friction, training on contexts of the paper's training set.
 //
-// Schedule, reduced from the paper's to fit CI on a loaded 2-core machine: NUM_ENVS training
-// contexts evenly spaced over the 20 of the training set, RANDOM random vector steps, STEPS
-// training steps (one update each, 12 transitions per context per batch), deterministic
-// evaluation of the training contexts at the end (2 episodes each).
+// Schedule: the paper's 20 training contexts and batch (12 per context = 240), reduced to fit CI
+// on a loaded 2-core machine: 2000 random vector steps (paper 5000) and 25 000 training steps
+// (paper 100 000), one update each; deterministic evaluation of the 20 training contexts at
+// step 0 and at the end, 2 episodes each (paper 10).
+//
+// Learning rates: the reference code's (critic and temperature 1e-3, actor 3e-4), not Table 3's
+// 3e-4 default: with 3e-4 SAC had not yet found the goal after 30 000 steps (AER 0.65 at seed
+// 0), with 1e-3 it reached 80 by 25 000 (paper's DR row at 100 000 steps: 61).
+//
+// Measured (seed 0): AER 80.1 on the training contexts at step 25 000; ~4-7 minutes here.
+#include <cstdio>
 #include <string>
 
 #include "base/status_matchers.h"
@@ -19,8 +26,10 @@ TEST(SacLearnsDiFrictionTest, ReachesTheGoalOnTrainingContextsWithinTheBudget) {
   options.env = "di_friction";
   options.config.set_num_train_envs(20);
   options.config.set_learning_starts(2000);
-  options.config.set_total_steps(30000);
-  options.config.set_eval_every(10000);
+  options.config.set_total_steps(25000);
+  options.config.set_eval_every(25000);
+  options.config.set_critic_learning_rate(1e-3);
+  options.config.set_alpha_learning_rate(1e-3);
   options.config.set_eval_episodes(2);
   options.evaluate_eval_sets = false;
   options.seed = 0;
@@ -29,7 +38,8 @@ TEST(SacLearnsDiFrictionTest, ReachesTheGoalOnTrainingContextsWithinTheBudget) {
   std::printf("%s", rl::ResultTable(result).c_str());
   const double final_return =
       rl::SetAverageReturn(result.evaluations(result.evaluations_size() - 1).sets(0));
-  EXPECT_GT(final_return, 20.0);
+  // DI-friction returns are in [0, 100]: steps spent within 0.1 of the goal; random: ~0.1
+  EXPECT_GT(final_return, 40.0);
 }
 
 }  // namespace
