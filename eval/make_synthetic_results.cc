@@ -5,6 +5,9 @@
 //
 // --with_bad_files adds one file of garbage, one truncated run and one run not marked
 // complete, which aggregate must report and skip.
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -20,7 +23,7 @@
 #include "eval/results_io.h"
 #include "eval/synthetic_results.h"
 
-ABSL_FLAG(std::string, out, "", "Existing directory to write into (required).");
+ABSL_FLAG(std::string, out, "", "Directory to write into; created if missing (required).");
 ABSL_FLAG(std::string, envs, "di,di_friction,ode,cartpole,ball_in_cup,walker",
           "Comma-separated environments.");
 ABSL_FLAG(std::string, methods, "DR,Concat,DMA,DMA*,DMA*-SH",
@@ -37,6 +40,9 @@ absl::Status Main() {
   if (out.empty()) return absl::InvalidArgumentError("--out is required");
   if (const char* cwd = std::getenv("BUILD_WORKING_DIRECTORY"); cwd != nullptr && out[0] != '/') {
     out = absl::StrCat(cwd, "/", out);
+  }
+  if (::mkdir(out.c_str(), 0755) != 0 && errno != EEXIST) {
+    return absl::ErrnoToStatus(errno, absl::StrCat("cannot create directory '", out, "'"));
   }
   SyntheticOptions options;
   options.envs = absl::StrSplit(absl::GetFlag(FLAGS_envs), ',', absl::SkipEmpty());
