@@ -108,7 +108,8 @@ def plot_poi(rows, out_dir):
     n = len(methods)
     fig, axes = plt.subplots(1, len(SETS), figsize=(1.4 * n * len(SETS) + 2, 1.3 * n + 1.5),
                              squeeze=False)
-    for ax, set_name in zip(axes[0], SETS):
+    fig.subplots_adjust(wspace=0.35)
+    for k, (ax, set_name) in enumerate(zip(axes[0], SETS)):
         grid = np.full((n, n), np.nan)
         labels = [["" for _ in range(n)] for _ in range(n)]
         for r in rows:
@@ -131,7 +132,8 @@ def plot_poi(rows, out_dir):
         ax.set_yticks(range(n))
         ax.set_yticklabels(methods)
         ax.set_xlabel("Y")
-        ax.set_ylabel("X")
+        if k == 0:
+            ax.set_ylabel("X")
         ax.set_title(f"P(X > Y), {SET_TITLES[set_name]}")
     fig.colorbar(image, ax=axes[0].tolist(), shrink=0.8)
     save(fig, out_dir, "poi")
