@@ -15,7 +15,7 @@
 
 #define CTXRL_RETURN_IF_ERROR(expr)                       \
   do {                                                    \
-    const ::absl::Status ctxrl_status_ = (expr);          \
+    ::absl::Status ctxrl_status_ = (expr);                \
     if (!ctxrl_status_.ok()) return ctxrl_status_;        \
   } while (false)
 
