@@ -279,11 +279,25 @@ cc_test(
 )
 
 cc_library(
+    name = "lstm_cell",
+    srcs = ["internal/lstm_cell.cc"],
+    hdrs = ["internal/lstm_cell.h"],
+    visibility = ["//nn:__subpackages__"],
+    deps = [
+        "//autodiff:var",
+        "//base:check",
+        "//tensor",
+        "@eigen",
+    ],
+)
+
+cc_library(
     name = "lstm",
     srcs = ["lstm.cc"],
     hdrs = ["lstm.h"],
     deps = [
         ":init",
+        ":lstm_cell",
         ":linear",
         ":parameter_set",
         "//autodiff:var",
@@ -474,5 +488,42 @@ cc_test(
         "//base:rng",
         "//tensor",
         "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_binary(
+    name = "lstm_benchmark",
+    testonly = True,
+    srcs = ["lstm_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":adam",
+        ":linear",
+        ":lstm",
+        ":mlp",
+        ":parameter_set",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
+
+cc_binary(
+    name = "hypernetwork_benchmark",
+    testonly = True,
+    srcs = ["hypernetwork_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":adapter",
+        ":hypernetwork",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_github_google_benchmark//:benchmark_main",
     ],
 )

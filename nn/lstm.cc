@@ -8,18 +8,10 @@
 #include "autodiff/ops/shape.h"
 #include "base/check.h"
 #include "nn/init.h"
+#include "nn/internal/lstm_cell.h"
 #include "nn/linear.h"
 
 namespace ctxrl::nn {
-namespace {
-
-template <typename T>
-autodiff::BasicVar<T> Step(const autodiff::BasicVar<T>& sequence, int64_t t) {
-  return autodiff::Reshape(autodiff::Slice(sequence, 1, t, 1),
-                           {sequence.dim(0), sequence.dim(2)});
-}
-
-}  // namespace
 
 template <typename T>
 autodiff::BasicVar<T> StackSteps(const std::vector<autodiff::BasicVar<T>>& steps) {
@@ -68,13 +60,12 @@ LstmOutput<T> LstmForward(const std::vector<LstmLayerWeights<T>>& layers,
     std::vector<V> hs;
     hs.reserve(static_cast<size_t>(time));
     for (int64_t t = 0; t < time; ++t) {
-      V gates = Step(projected, t);
-      if (h.defined()) gates = gates + autodiff::MatMul(h, w.w_hh, false, /*transpose_b=*/true);
-      const std::vector<V> g = autodiff::Split(gates, 1, {hidden, hidden, hidden, hidden});
-      const V i = autodiff::Sigmoid(g[0]), f = autodiff::Sigmoid(g[1]);
-      const V cand = autodiff::Tanh(g[2]), o = autodiff::Sigmoid(g[3]);
-      c = c.defined() ? f * c + i * cand : i * cand;
-      h = o * autodiff::Tanh(c);
+      const V recurrent =
+          h.defined() ? autodiff::MatMul(h, w.w_hh, false, /*transpose_b=*/true) : V();
+      // the gates' nonlinear part in one fused op (nn/internal/lstm_cell.h)
+      const V state = internal::LstmCell(projected, t, recurrent, c);
+      h = internal::StatePart(state, 0);
+      c = internal::StatePart(state, 1);
       hs.push_back(h);
     }
     out.h.push_back(h);

@@ -9,9 +9,10 @@
 // given. Initialisation is PyTorch's: every weight and bias U(±1/sqrt(hidden)).
 //
 // The input projection x·W_ihᵀ + (b_ih + b_hh) of a layer is one GEMM over all steps; only
-// the recurrent product h·W_hhᵀ runs per step. The cell is a composition of autodiff
-// primitives (no fused op; see nn/lstm_benchmark.cc for what that costs). Like every layer in
-// nn/ the arithmetic is a function template over the scalar (nn/linear.h explains why).
+// the recurrent product h·W_hhᵀ runs per step. The gates' nonlinear part is one fused op per
+// step (nn/internal/lstm_cell.h): composed from primitives it was ~14 ops per step and the
+// encoder benchmark was overhead-bound. Like every layer in nn/ the arithmetic is a function
+// template over the scalar (nn/linear.h explains why), gradient-checked in double.
 //
 //   Lstm lstm(/*input=*/32, /*hidden=*/32, /*layers=*/1, rng);
 //   LstmOutput<float> out = lstm.Forward(tokens);   // tokens [batch, time, 32]

@@ -3,7 +3,8 @@
 // a ~ U(−2, 2) and 16 tokens (x, a·x + ε), x ~ U(−1, 1), ε ~ N(0, 0.05²), presented in a
 // shuffled order; Linear(2 → 16) → LSTM(16, 32) → Linear(32 → 1) regresses a from the final
 // h. With seed 1 and 600 Adam steps (batch 64, lr 3e-3) it must reach R² ≥ 0.99 on 1 000
-// held-out samples (a constant predictor has R² 0; the noise caps it near 0.9995; seen: 0.9986 at step 600, 0.989 at step 400).
+// held-out samples (a constant predictor has R² 0; the noise caps it near 0.9995; seen:
+// 0.9986 at step 600, 0.989 at step 400).
 #include <cmath>
 #include <cstdio>
 #include <vector>

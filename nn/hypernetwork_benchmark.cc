@@ -1,0 +1,61 @@
+// Hypernetwork + per-sample adapter throughput at the DMA*-SH shapes: batch 240, z ∈ R⁸ →
+// 64 → 64 → 16 672 generated numbers, applied to a 256-wide trunk activation h as
+// h ← ReLU(h + A(h)), forward and backward into the hypernetwork and h.
+//   BM_HyperAdapterForwardBackward: one consumer (the dynamics model's trunk).
+//   BM_HyperAdapterShared: the DMA*-SH pattern — the forward model back-propagates into the
+//     hypernetwork; three more consumers (actor, Q1, Q2) use the detached weights.
+#include <vector>
+
+#include "autodiff/ops/ops.h"
+#include "base/rng.h"
+#include "benchmark/benchmark.h"
+#include "nn/adapter.h"
+#include "nn/hypernetwork.h"
+#include "tensor/random.h"
+
+namespace ctxrl::nn {
+namespace {
+
+using autodiff::Var;
+
+void BM_HyperAdapterForwardBackward(benchmark::State& state) {
+  const int64_t batch = state.range(0), features = 256, bottleneck = 32;
+  Rng rng(0);
+  const HyperNetwork hnet(8, AdapterParameterShapes(features, bottleneck), rng);
+  const Var z = Var::Parameter(tensor::RandomNormal<float>({batch, 8}, rng));
+  const Var h = Var::Parameter(tensor::RandomNormal<float>({batch, features}, rng));
+  for (auto _ : state) {
+    hnet.parameters().ZeroGrad();
+    z.ZeroGrad();
+    h.ZeroGrad();
+    autodiff::Sum(ApplyAdapter(h, hnet.Forward(z))).Backward();
+    benchmark::DoNotOptimize(z.grad().data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_HyperAdapterForwardBackward)->Arg(240)->Unit(benchmark::kMillisecond);
+
+void BM_HyperAdapterShared(benchmark::State& state) {
+  const int64_t batch = state.range(0), features = 256, bottleneck = 32;
+  Rng rng(0);
+  const HyperNetwork hnet(8, AdapterParameterShapes(features, bottleneck), rng);
+  const Var z = Var::Parameter(tensor::RandomNormal<float>({batch, 8}, rng));
+  std::vector<Var> hs;
+  for (int i = 0; i < 4; ++i) hs.push_back(Var::Parameter(tensor::RandomNormal<float>({batch, features}, rng)));
+  for (auto _ : state) {
+    hnet.parameters().ZeroGrad();
+    const GeneratedWeights<float> w = hnet.Forward(z);
+    autodiff::Sum(ApplyAdapter(hs[0], w)).Backward();
+    const GeneratedWeights<float> shared = w.Detached();
+    for (int i = 1; i < 4; ++i) {
+      hs[static_cast<size_t>(i)].ZeroGrad();
+      autodiff::Sum(ApplyAdapter(hs[static_cast<size_t>(i)], shared)).Backward();
+    }
+    benchmark::DoNotOptimize(hs[3].grad().data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_HyperAdapterShared)->Arg(240)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace ctxrl::nn
