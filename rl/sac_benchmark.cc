@@ -1,5 +1,7 @@
 // SAC update throughput at the paper's batch (240 = 12 per context x 20) and end-to-end
-// training throughput. Compare with the PyTorch peer in the same run (rl/BUILD comment):
+// training throughput, in wall-clock time (UseRealTime, as the peer's "ups"; on a shared
+// machine compare CPU time too: the peer prints cpu_s). Compare with the PyTorch peer in the
+// same run:
 //   taskset -c 1 bazel-bin/rl/sac_benchmark
 //   taskset -c 1 /work/shared/bench/peer.sh sac --obs 4 --act 2 --batch 240 --threads 1
 #include <cstdint>
@@ -53,7 +55,7 @@ void BM_SacUpdate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_SacUpdate)->Args({4, 2, 240})->Args({24, 6, 240})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SacUpdate)->Args({4, 2, 240})->Args({24, 6, 240})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // policy_frequency 1: every update is critic + 1 actor + 1 temperature step + Polyak, exactly
 // the peer's "update".
@@ -83,7 +85,8 @@ void BM_SacUpdate_PeerShape(benchmark::State& state) {
 BENCHMARK(BM_SacUpdate_PeerShape)
     ->Args({4, 2, 240})
     ->Args({24, 6, 240})
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // End-to-end: the whole training loop on 20 training contexts (random steps, acting, storing,
 // sampling, updating; evaluation only at the start and end, one episode of the 20 training
@@ -107,10 +110,14 @@ void BM_TrainEndToEnd(benchmark::State& state, const char* env, int64_t steps) {
   }
   state.SetItemsProcessed(state.iterations() * (steps + steps / 4));
 }
-BENCHMARK_CAPTURE(BM_TrainEndToEnd, di, "di", 2000)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_TrainEndToEnd, di, "di", 2000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_TrainEndToEnd, cartpole, "cartpole", 2000)
     ->Iterations(1)
-    ->Unit(benchmark::kSecond);
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace ctxrl::rl
