@@ -51,3 +51,31 @@ cc_library(
         "@com_google_googletest//:gtest",
     ],
 )
+
+cc_library(
+    name = "compiled_graph",
+    srcs = ["compiled_graph.cc"],
+    hdrs = ["compiled_graph.h"],
+    deps = [
+        ":var",
+        "//base:check",
+        "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "compiled_graph_test",
+    size = "small",
+    srcs = ["compiled_graph_test.cc"],
+    deps = [
+        ":compiled_graph",
+        "//autodiff/ops",
+        "//base:rng",
+        "//base:status_matchers",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

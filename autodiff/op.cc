@@ -21,7 +21,7 @@ OpRegistry& GetOpRegistry() {
 
 template <typename T>
 BasicVar<T> Record(const OpDef& op, tensor::BasicTensor<T> value, std::vector<BasicVar<T>> inputs,
-                   BackwardFn<T> backward) {
+                   const ForwardFn<T>* forward, BackwardFn<T> backward) {
   auto node = std::make_shared<Node<T>>();
   node->op = &op;
   node->value = std::move(value);
@@ -30,11 +30,19 @@ BasicVar<T> Record(const OpDef& op, tensor::BasicTensor<T> value, std::vector<Ba
     CTXRL_CHECK(input.defined()) << "op " << op.name << " got an undefined input";
     any |= input.requires_grad();
   }
-  if (any && GradEnabled()) {
-    node->requires_grad = true;
+  node->requires_grad = any && GradEnabled();
+  // a traced graph keeps every link, gradient or not, to replay the forward pass
+  if (node->requires_grad || Tracing()) {
     node->inputs.reserve(inputs.size());
     for (BasicVar<T>& input : inputs) node->inputs.push_back(input.shared_node());
-    node->backward = std::move(backward);
+  }
+  if (node->requires_grad) node->backward = std::move(backward);
+  if (Tracing()) {
+    if (forward != nullptr) {
+      node->forward = *forward;
+    } else {
+      node->is_view = true;
+    }
   }
   return BasicVar<T>(std::move(node));
 }
@@ -75,7 +83,7 @@ BasicVar<T> MakeOp(const OpDef& op, const tensor::Shape& shape, std::vector<Basi
     }
     forward(OpInputs<T>(absl::MakeConstSpan(nodes)), value);
   }
-  return Record(op, std::move(value), std::move(inputs), std::move(backward));
+  return Record(op, std::move(value), std::move(inputs), &forward, std::move(backward));
 }
 
 template <typename T>
@@ -88,7 +96,7 @@ BasicVar<T> MakeOp(const OpDef& op, const tensor::Shape& shape,
 template <typename T>
 BasicVar<T> MakeViewOp(const OpDef& op, tensor::BasicTensor<T> value, const BasicVar<T>& input,
                        BackwardFn<T> backward) {
-  return Record(op, std::move(value), {input}, std::move(backward));
+  return Record<T>(op, std::move(value), {input}, nullptr, std::move(backward));
 }
 
 #define CTXRL_INSTANTIATE(T)                                                                 \

@@ -70,10 +70,6 @@ class GradSink {
   absl::Span<const std::shared_ptr<Node<T>>> nodes_;
 };
 
-template <typename T>
-using ForwardFn =
-    std::function<void(const OpInputs<T>& inputs, const tensor::BasicTensor<T>& output)>;
-
 // Allocates the output (`shape`), runs `forward` into it, and records `backward` when some
 // input requires a gradient and gradients are enabled.
 template <typename T>
@@ -89,7 +85,8 @@ BasicVar<T> MakeViewOp(const OpDef& op, tensor::BasicTensor<T> value, const Basi
                        BackwardFn<T> backward);
 
 // grad (+)= the sum over broadcast dimensions of f(x, y), where f(x, y) broadcasts to
-// `full_shape`: the one place where backward rules un-broadcast.
+// `full_shape`: the one place where backward rules un-broadcast (AccumulateSum below is its
+// allocation-free special case f(x, y) = scale·x).
 template <typename T, typename F>
 void AccumulateUnbroadcast(const tensor::BasicTensor<T>& grad, const tensor::BasicTensor<T>& x,
                            const tensor::BasicTensor<T>& y, const tensor::Shape& full_shape, F f) {
@@ -100,6 +97,16 @@ void AccumulateUnbroadcast(const tensor::BasicTensor<T>& grad, const tensor::Bas
   tensor::BasicTensor<T> full = tensor::BasicTensor<T>::Empty(full_shape);
   tensor::BroadcastBinary(x, y, full, /*accumulate=*/false, f);
   tensor::SumToShape(full, grad, /*accumulate=*/true);
+}
+
+// grad (+)= scale · (g summed over the dimensions in which grad is broadcast).
+template <typename T>
+void AccumulateSum(const tensor::BasicTensor<T>& grad, const tensor::BasicTensor<T>& g, T scale) {
+  if (grad.shape() == g.shape()) {
+    grad.array() += scale * g.array();
+  } else {
+    tensor::SumToShape(g, grad, /*accumulate=*/true, scale);
+  }
 }
 
 }  // namespace ctxrl::autodiff

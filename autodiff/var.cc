@@ -10,6 +10,7 @@ namespace ctxrl::autodiff {
 namespace {
 
 thread_local bool grad_enabled = true;
+thread_local bool tracing = false;
 
 // Nodes that need a backward pass, inputs before users, found with an explicit stack
 // (LSTM unrolls are deeper than the call stack allows for recursion).
@@ -159,6 +160,10 @@ BasicVar<T> Detach(const BasicVar<T>& x) {
 NoGradScope::NoGradScope() : previous_(grad_enabled) { grad_enabled = false; }
 NoGradScope::~NoGradScope() { grad_enabled = previous_; }
 bool GradEnabled() { return grad_enabled; }
+
+TracingScope::TracingScope() : previous_(tracing) { tracing = true; }
+TracingScope::~TracingScope() { tracing = previous_; }
+bool Tracing() { return tracing; }
 
 template struct Node<float>;
 template struct Node<double>;

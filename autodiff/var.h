@@ -30,6 +30,9 @@ template <typename T>
 class GradSink;
 
 template <typename T>
+using ForwardFn =
+    std::function<void(const OpInputs<T>& inputs, const tensor::BasicTensor<T>& output)>;
+template <typename T>
 using BackwardFn =
     std::function<void(const OpInputs<T>& inputs, const tensor::BasicTensor<T>& output,
                        const tensor::BasicTensor<T>& grad_output, GradSink<T>& sink)>;
@@ -49,6 +52,9 @@ struct Node {
   bool requires_grad = false;
   std::vector<std::shared_ptr<Node>> inputs;  // empty for leaves and once the graph is freed
   BackwardFn<T> backward;
+  // Kept only while tracing (TracingScope), so that a compiled graph can replay the op.
+  ForwardFn<T> forward;
+  bool is_view = false;  // the value aliases input 0's buffer (Reshape)
   std::string name;  // parameters' names, for messages
 };
 
@@ -116,6 +122,22 @@ class NoGradScope {
 
 // False inside a NoGradScope.
 bool GradEnabled();
+
+// While alive on this thread, ops keep their forward rule and their inputs even where no
+// gradient is needed (NoGradScope included), so that the whole computation can be replayed by
+// a CompiledGraph (autodiff/compiled_graph.h).
+class TracingScope {
+ public:
+  TracingScope();
+  ~TracingScope();
+  TracingScope(const TracingScope&) = delete;
+  TracingScope& operator=(const TracingScope&) = delete;
+
+ private:
+  bool previous_;
+};
+
+bool Tracing();
 
 extern template class BasicVar<float>;
 extern template class BasicVar<double>;

@@ -1,6 +1,11 @@
 // One eager training step of a critic-sized MLP (30 → 256 → 256 → 1, batch 240): forward,
 // MSE, backward, Adam. Compare with nn/mlp_step_peer.sh (PyTorch, same shapes) in the same
 // run: see BENCHMARKS.md.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "autodiff/compiled_graph.h"
 #include "autodiff/ops/ops.h"
 #include "base/rng.h"
 #include "benchmark/benchmark.h"
@@ -8,6 +13,16 @@
 #include "nn/init.h"
 #include "tensor/allocator.h"
 #include "tensor/random.h"
+
+// counts every heap allocation of this process (the benchmark's zero-allocation check)
+static std::atomic<int64_t> heap_allocations{0};
+void* operator new(size_t size) {
+  heap_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace ctxrl::nn {
 namespace {
@@ -27,21 +42,40 @@ void BM_MlpTrainStep(benchmark::State& state) {
   Adam adam({w1, b1, w2, b2, w3, b3}, AdamOptions());
   const Var x = Var::Constant(tensor::RandomNormal<float>({batch, in}, rng));
   const Var y = Var::Constant(tensor::RandomNormal<float>({batch, 1}, rng));
-  for (auto _ : state) {
-    adam.ZeroGrad();
-    Var h = autodiff::Relu(autodiff::MatMul(x, w1) + b1);
+  auto loss_of = [&](const Var& inputs, const Var& targets) {
+    Var h = autodiff::Relu(autodiff::MatMul(inputs, w1) + b1);
     h = autodiff::Relu(autodiff::MatMul(h, w2) + b2);
-    Var loss = autodiff::Mse(autodiff::MatMul(h, w3) + b3, y);
-    loss.Backward();
+    return autodiff::Mse(autodiff::MatMul(h, w3) + b3, targets);
+  };
+  const bool compiled = state.range(3) != 0;
+  auto graph = autodiff::CompiledGraph::Trace(
+      [&](const std::vector<Var>& in) { return std::vector<Var>{loss_of(in[0], in[1])}; },
+      {x.shape(), y.shape()});
+  graph.input(0).CopyFrom(x.value());
+  graph.input(1).CopyFrom(y.value());
+  int64_t allocations = 0;
+  for (auto _ : state) {
+    const int64_t before = heap_allocations.load();
+    if (compiled) {
+      graph.Forward();
+      graph.Backward();
+    } else {
+      adam.ZeroGrad();
+      loss_of(x, y).Backward();
+    }
     adam.Step();
+    allocations += heap_allocations.load() - before;
     benchmark::DoNotOptimize(w1.value().data());
   }
+  state.counters["heap_allocs_per_step"] =
+      static_cast<double>(allocations) / static_cast<double>(state.iterations());
   const double flops = 2.0 * 3 * batch * (in * hidden + hidden * hidden + hidden);
   state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["sys_allocs"] = static_cast<double>(tensor::GetAllocatorStats().system_allocations);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_MlpTrainStep)->Args({240, 30, 256})->Args({240, 6, 256});
+// args: batch, input width, hidden width, compiled (0 = eager, 1 = traced once and replayed)
+BENCHMARK(BM_MlpTrainStep)->Args({240, 30, 256, 0})->Args({240, 30, 256, 1})->Args({240, 6, 256, 0})->Args({240, 6, 256, 1});
 
 }  // namespace
 }  // namespace ctxrl::nn

@@ -62,7 +62,8 @@ BroadcastPlan MakeBroadcastPlan(const Shape& a, const Shape& b, const Shape& out
 }
 
 template <typename T>
-void SumToShape(const BasicTensor<T>& source, const BasicTensor<T>& target, bool accumulate) {
+void SumToShape(const BasicTensor<T>& source, const BasicTensor<T>& target, bool accumulate,
+                T scale) {
   // the plan walks `source` (a = source, full; b = target, broadcast)
   const BroadcastPlan plan = MakeBroadcastPlan(source.shape(), target.shape(), source.shape());
   if (!accumulate) target.SetZero();
@@ -86,9 +87,11 @@ void SumToShape(const BasicTensor<T>& source, const BasicTensor<T>& target, bool
         T* dst = pt + i0 * ot[0] + i1 * ot[1] + i2 * ot[2];
         Eigen::Map<const Array> s(src, n);
         if (st == 0) {
-          *dst += s.sum();
-        } else {
+          *dst += scale * s.sum();
+        } else if (scale == T(1)) {
           Eigen::Map<Array>(dst, n) += s;
+        } else {
+          Eigen::Map<Array>(dst, n) += scale * s;
         }
       }
     }
@@ -111,7 +114,7 @@ BasicTensor<T> BroadcastTo(const BasicTensor<T>& source, const Shape& shape) {
 }
 
 #define CTXRL_INSTANTIATE(T)                                                            \
-  template void SumToShape<T>(const BasicTensor<T>&, const BasicTensor<T>&, bool);      \
+  template void SumToShape<T>(const BasicTensor<T>&, const BasicTensor<T>&, bool, T);   \
   template BasicTensor<T> SumToShape<T>(const BasicTensor<T>&, const Shape&);           \
   template BasicTensor<T> BroadcastTo<T>(const BasicTensor<T>&, const Shape&);
 CTXRL_INSTANTIATE(float)

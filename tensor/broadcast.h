@@ -88,8 +88,10 @@ void BroadcastBinary(const BasicTensor<T>& a, const BasicTensor<T>& b, const Bas
 // target (+)= the sum of `source` over the dimensions in which target is broadcast: the
 // adjoint of broadcasting target to source's shape, used by every backward that broadcasts.
 // REQUIRES: target's shape broadcasts to source's shape.
+// `scale` multiplies the sums (−1 for the adjoint of a subtraction).
 template <typename T>
-void SumToShape(const BasicTensor<T>& source, const BasicTensor<T>& target, bool accumulate);
+void SumToShape(const BasicTensor<T>& source, const BasicTensor<T>& target, bool accumulate,
+                T scale = T(1));
 
 // A tensor of `shape` holding the sum of `source` over the broadcast dimensions.
 template <typename T>

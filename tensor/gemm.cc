@@ -36,6 +36,37 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
   const auto op_a = ta ? CblasTrans : CblasNoTrans, op_b = tb ? CblasTrans : CblasNoTrans;
   const int im = static_cast<int>(m), in = static_cast<int>(n), ik = static_cast<int>(k);
   const int lda = static_cast<int>(a_cols), ldb = static_cast<int>(b_cols), ldc = in;
+  // vector shapes (per-sample adapter products in a batched GEMM: n = 1 forward, k = 1 for
+  // the weight gradient) go to GEMV / GER: sgemm would pack both operands for every entry.
+  // Every vector operand here is contiguous (stride 1) whatever the transpose flags.
+  if (n == 1 || m == 1 || k == 1) {
+    if (beta == T(0)) {  // beta = 0 ignores out's old values (NaNs included), as for GEMM
+      MatrixMap<T>(out, m, n).setZero();
+    } else if (beta != T(1)) {
+      MatrixMap<T>(out, m, n) *= beta;
+    }
+    const int ia_rows = static_cast<int>(a_rows), ib_rows = static_cast<int>(b_rows);
+    if constexpr (std::is_same_v<T, float>) {
+      if (n == 1) {
+        cblas_sgemv(CblasRowMajor, op_a, ia_rows, lda, alpha, a, lda, b, 1, 1.0f, out, 1);
+      } else if (m == 1) {
+        cblas_sgemv(CblasRowMajor, tb ? CblasNoTrans : CblasTrans, ib_rows, ldb, alpha, b, ldb, a,
+                    1, 1.0f, out, 1);
+      } else {
+        cblas_sger(CblasRowMajor, im, in, alpha, a, 1, b, 1, out, ldc);
+      }
+    } else {
+      if (n == 1) {
+        cblas_dgemv(CblasRowMajor, op_a, ia_rows, lda, alpha, a, lda, b, 1, 1.0, out, 1);
+      } else if (m == 1) {
+        cblas_dgemv(CblasRowMajor, tb ? CblasNoTrans : CblasTrans, ib_rows, ldb, alpha, b, ldb, a,
+                    1, 1.0, out, 1);
+      } else {
+        cblas_dger(CblasRowMajor, im, in, alpha, a, 1, b, 1, out, ldc);
+      }
+    }
+    return;
+  }
   if constexpr (std::is_same_v<T, float>) {
     cblas_sgemm(CblasRowMajor, op_a, op_b, im, in, ik, alpha, a, lda, b, ldb, beta, out, ldc);
   } else {

@@ -1,5 +1,9 @@
 #include "tensor/gemm.h"
 
+#include <array>
+#include <cmath>
+#include <limits>
+
 #include "base/rng.h"
 #include "gtest/gtest.h"
 #include "tensor/random.h"
@@ -31,6 +35,31 @@ TEST(GemmTest, MatchesDefinitionForAllTransposes) {
       Gemm(a, ta, b, tb, 2.0, 0.5, out);
       for (int64_t i = 0; i < out.size(); ++i) {
         EXPECT_NEAR(out[i], 2.0 * expected[i] + 0.5 * c[i], 1e-12) << ta << tb;
+      }
+    }
+  }
+}
+
+TEST(GemmTest, VectorShapesMatchDefinitionForAllTransposes) {
+  // n = 1 and m = 1 (GEMV) and k = 1 (outer product, GER), with beta 0, 1 and 0.5
+  Rng rng(4);
+  for (const auto& [m, k, n] : {std::array<int64_t, 3>{3, 5, 1}, {1, 5, 4}, {3, 1, 4},
+                                 {1, 5, 1}, {1, 1, 4}, {3, 1, 1}}) {
+    for (bool ta : {false, true}) {
+      for (bool tb : {false, true}) {
+        for (double beta : {0.0, 1.0, 0.5}) {
+          DTensor a = RandomNormal<double>(ta ? Shape({k, m}) : Shape({m, k}), rng);
+          DTensor b = RandomNormal<double>(tb ? Shape({n, k}) : Shape({k, n}), rng);
+          DTensor c = RandomNormal<double>({m, n}, rng);
+          DTensor expected = NaiveProduct(a, ta, b, tb);
+          DTensor out = c.Clone();
+          if (beta == 0.0) out.Fill(std::numeric_limits<double>::quiet_NaN());
+          Gemm(a, ta, b, tb, 2.0, beta, out);
+          for (int64_t i = 0; i < out.size(); ++i) {
+            EXPECT_NEAR(out[i], 2.0 * expected[i] + (beta == 0.0 ? 0.0 : beta * c[i]), 1e-12)
+                << m << "x" << k << "x" << n << " ta " << ta << " tb " << tb << " beta " << beta;
+          }
+        }
       }
     }
   }

@@ -98,6 +98,7 @@ void BasicTensor<T>::Fill(T value) const {
 
 template <typename T>
 std::vector<T> BasicTensor<T>::ToVector() const {
+  if (!defined()) return {};
   return std::vector<T>(data(), data() + size());
 }
 

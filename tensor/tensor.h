@@ -73,6 +73,7 @@ class BasicTensor {
   // True when both tensors view the same buffer (not necessarily the same elements).
   bool SharesBufferWith(const BasicTensor& other) const { return buffer_ == other.buffer_; }
 
+  // The values in row-major order; empty for an undefined tensor.
   std::vector<T> ToVector() const;
   template <typename U>
   BasicTensor<U> Cast() const;

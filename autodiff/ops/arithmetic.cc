@@ -28,13 +28,10 @@ BasicVar<T> Add(const BasicVar<T>& a, const BasicVar<T>& b) {
         BroadcastBinary(in.value(0), in.value(1), y, false,
                         [](const auto& u, const auto& v) { return u + v; });
       },
-      [](const OpInputs<T>&, const tensor::BasicTensor<T>& y, const tensor::BasicTensor<T>& gy,
+      [](const OpInputs<T>&, const tensor::BasicTensor<T>&, const tensor::BasicTensor<T>& gy,
          GradSink<T>& sink) {
         for (int i = 0; i < 2; ++i) {
-          if (sink.needs(i)) {
-            AccumulateUnbroadcast(sink.grad(i), gy, gy, y.shape(),
-                                  [](const auto& g, const auto&) { return g; });
-          }
+          if (sink.needs(i)) AccumulateSum(sink.grad(i), gy, T(1));
         }
       });
 }
@@ -48,16 +45,10 @@ BasicVar<T> Sub(const BasicVar<T>& a, const BasicVar<T>& b) {
         BroadcastBinary(in.value(0), in.value(1), y, false,
                         [](const auto& u, const auto& v) { return u - v; });
       },
-      [](const OpInputs<T>&, const tensor::BasicTensor<T>& y, const tensor::BasicTensor<T>& gy,
+      [](const OpInputs<T>&, const tensor::BasicTensor<T>&, const tensor::BasicTensor<T>& gy,
          GradSink<T>& sink) {
-        if (sink.needs(0)) {
-          AccumulateUnbroadcast(sink.grad(0), gy, gy, y.shape(),
-                                [](const auto& g, const auto&) { return g; });
-        }
-        if (sink.needs(1)) {
-          AccumulateUnbroadcast(sink.grad(1), gy, gy, y.shape(),
-                                [](const auto& g, const auto&) { return -g; });
-        }
+        if (sink.needs(0)) AccumulateSum(sink.grad(0), gy, T(1));
+        if (sink.needs(1)) AccumulateSum(sink.grad(1), gy, T(-1));
       });
 }
 

@@ -1,0 +1,84 @@
+// File: autodiff/compiled_graph.h
+//
+// The compiled ("JIT-style") path, first stage: trace once, replay many times. `Trace` runs a
+// function of Vars once, for fixed input shapes, under a TracingScope, and keeps the op graph
+// with every op's own forward and backward rule (no second implementation of any gradient).
+// `Forward()` then replays the ops in topological order into the buffers allocated at trace
+// time, and `Backward()` replays the backward rules into gradient buffers allocated on the
+// first call and zeroed in place afterwards. The results are bit-identical to eager mode for
+// the same inputs, because the same kernels run in the same order.
+//
+//   auto graph = CompiledGraph::Trace(
+//       [&](const std::vector<Var>& in) { return std::vector<Var>{Mse(net.Forward(in[0]), in[1])}; },
+//       {Shape({240, 17}), Shape({240, 1})});
+//   for (...) {
+//     CTXRL_RETURN_IF_ERROR(graph.Forward({x, y}));   // shapes checked
+//     graph.Backward();                               // parameters' grads (overwritten)
+//     adam.Step();
+//   }
+//
+// Everything that varies between replays must be a graph input: random noise, masks and
+// samples are drawn outside and passed in (a constant created inside the traced function is
+// frozen at its traced value). Parameters are read in place, so optimizer updates are seen.
+//
+// Not yet done (issue 7): liveness-based buffer reuse, fusion of elementwise chains, dead-code
+// elimination, and removing the temporaries that some backward rules still allocate.
+#ifndef CTXRL_AUTODIFF_COMPILED_GRAPH_H_
+#define CTXRL_AUTODIFF_COMPILED_GRAPH_H_
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/types/span.h"
+#include "autodiff/var.h"
+#include "tensor/tensor.h"
+
+namespace ctxrl::autodiff {
+
+template <typename T>
+class BasicCompiledGraph {
+ public:
+  using Function = std::function<std::vector<BasicVar<T>>(const std::vector<BasicVar<T>>&)>;
+
+  // Traces `fn` on inputs of `input_shapes` (zeros). REQUIRES: fn returns at least one Var.
+  static BasicCompiledGraph Trace(const Function& fn, const std::vector<tensor::Shape>& input_shapes);
+
+  // Copies `inputs` into the graph's input buffers and replays the forward pass.
+  // InvalidArgument naming the input and both shapes if the count or a shape differs from the
+  // traced ones (the graph is never re-traced silently).
+  absl::Status Forward(absl::Span<const tensor::BasicTensor<T>> inputs);
+  // Replays the forward pass on the current contents of input(i) (filled in place).
+  void Forward();
+
+  // Back-propagates output 0 (REQUIRES: one element) after a Forward(). Parameter gradients
+  // are overwritten (zeroed, then accumulated), so no ZeroGrad() is needed between replays.
+  void Backward();
+
+  const tensor::BasicTensor<T>& input(int i) const;
+  const tensor::BasicTensor<T>& output(int i) const;
+  int num_inputs() const { return static_cast<int>(inputs_.size()); }
+  int num_outputs() const { return static_cast<int>(outputs_.size()); }
+  // The leaves that require a gradient, i.e. the trainable parameters the graph reads.
+  std::vector<BasicVar<T>> parameters() const;
+  // Ops replayed per Forward().
+  int num_ops() const { return static_cast<int>(forward_schedule_.size()); }
+
+ private:
+  std::vector<std::shared_ptr<Node<T>>> inputs_;
+  std::vector<std::shared_ptr<Node<T>>> outputs_;
+  std::vector<std::shared_ptr<Node<T>>> forward_schedule_;   // ops, inputs before users
+  std::vector<std::shared_ptr<Node<T>>> backward_schedule_;  // ops needing gradients, reversed
+  std::vector<std::shared_ptr<Node<T>>> parameters_;
+};
+
+using CompiledGraph = BasicCompiledGraph<float>;
+using DCompiledGraph = BasicCompiledGraph<double>;
+
+extern template class BasicCompiledGraph<float>;
+extern template class BasicCompiledGraph<double>;
+
+}  // namespace ctxrl::autodiff
+
+#endif  // CTXRL_AUTODIFF_COMPILED_GRAPH_H_

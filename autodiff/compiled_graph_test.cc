@@ -1,0 +1,148 @@
+#include "autodiff/compiled_graph.h"
+
+#include <vector>
+
+#include "autodiff/ops/ops.h"
+#include "base/rng.h"
+#include "base/status_matchers.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tensor/random.h"
+
+namespace ctxrl::autodiff {
+namespace {
+
+using tensor::Shape;
+using tensor::Tensor;
+using ::ctxrl::testing::StatusIs;
+using ::testing::HasSubstr;
+
+// a function of (inputs, parameters) exercising broadcasting, a no-grad target path, Detach,
+// a parameter used twice, concat/slice, a mask input and a softmax
+std::vector<Var> Model(const std::vector<Var>& in, const std::vector<Var>& p) {
+  const Var& x = in[0];     // [6, 3]
+  const Var& y = in[1];     // [6, 1]
+  const Var& mask = in[2];  // [6, 4], 0/1
+  Var h = Relu(MatMul(Concat<float>({x, y}, 1), p[0]) + p[1]);  // [6, 4]
+  Var target;
+  {
+    NoGradScope no_grad;  // like a TD target: recomputed every replay, no gradient
+    target = Tanh(MatMul(Concat<float>({x, y}, 1), p[0]));
+  }
+  Var masked = Where(mask.value(), h, Softmax(h * 2.0));
+  Var z = MatMul(masked, p[2]) + Sum(Slice(h, 1, 1, 2), 1, true);  // [6, 1]
+  Var loss = Mse(z, y) + Mean(Square(h - target)) + Mean(Detach(h) * p[1]);
+  return {loss, z};
+}
+
+struct ModelData {
+  std::vector<Var> params;
+  std::vector<Tensor> inputs;
+};
+
+ModelData MakeModelData(uint64_t seed) {
+  Rng rng(seed);
+  ModelData s;
+  s.params = {Var::Parameter(tensor::RandomNormal<float>({4, 4}, rng)),
+              Var::Parameter(tensor::RandomNormal<float>({4}, rng)),
+              Var::Parameter(tensor::RandomNormal<float>({4, 1}, rng))};
+  Tensor mask = Tensor::Empty({6, 4});
+  tensor::FillBernoulli(mask, rng, 0.5);
+  s.inputs = {tensor::RandomNormal<float>({6, 3}, rng), tensor::RandomNormal<float>({6, 1}, rng), mask};
+  return s;
+}
+
+std::vector<Var> Constants(const std::vector<Tensor>& inputs) {
+  std::vector<Var> out;
+  for (const Tensor& t : inputs) out.push_back(Var::Constant(t.Clone()));
+  return out;
+}
+
+TEST(CompiledGraphTest, ReplayIsBitIdenticalToEagerAcrossInputsAndUpdates) {
+  ModelData s = MakeModelData(1);
+  auto graph = CompiledGraph::Trace(
+      [&](const std::vector<Var>& in) { return Model(in, s.params); },
+      {Shape({6, 3}), Shape({6, 1}), Shape({6, 4})});
+  EXPECT_EQ(graph.parameters().size(), 3u);
+  for (uint64_t round = 0; round < 4; ++round) {
+    ModelData fresh = MakeModelData(100 + round);  // new data every replay
+    // eager reference
+    for (const Var& p : s.params) p.ZeroGrad();
+    std::vector<Var> eager = Model(Constants(fresh.inputs), s.params);
+    eager[0].Backward();
+    std::vector<Tensor> eager_grads;
+    for (const Var& p : s.params) eager_grads.push_back(p.grad().Clone());
+    // compiled replay
+    ASSERT_OK(graph.Forward(fresh.inputs));
+    graph.Backward();
+    EXPECT_EQ(graph.output(0).item(), eager[0].value().item()) << round;
+    EXPECT_EQ(graph.output(1).ToVector(), eager[1].value().ToVector()) << round;
+    for (size_t i = 0; i < s.params.size(); ++i) {
+      EXPECT_EQ(s.params[i].grad().ToVector(), eager_grads[i].ToVector()) << round << " " << i;
+    }
+    // an optimizer-like update between replays is seen by the next one
+    s.params[0].value().array() -= 0.01f * s.params[0].grad().array();
+  }
+}
+
+TEST(CompiledGraphTest, RandomlyComposedGraphsMatchEager) {
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    Rng rng(seed);
+    std::vector<Var> params = {Var::Parameter(tensor::RandomNormal<float>({4, 4}, rng)),
+                               Var::Parameter(tensor::RandomNormal<float>({4}, rng))};
+    // a random program: a list of (op, operand a, operand b) over a growing pool
+    struct Step { int op, a, b; };
+    std::vector<Step> program;
+    for (int i = 0; i < 25; ++i) {
+      program.push_back({static_cast<int>(rng.UniformInt(9)), static_cast<int>(rng.UniformInt(100)),
+                         static_cast<int>(rng.UniformInt(100))});
+    }
+    auto run = [&](const std::vector<Var>& in) {
+      std::vector<Var> pool = {in[0], params[0], MatMul(in[0], params[0])};
+      for (const Step& st : program) {
+        const Var& a = pool[static_cast<size_t>(st.a) % pool.size()];
+        const Var& b = pool[static_cast<size_t>(st.b) % pool.size()];
+        switch (st.op) {
+          case 0: pool.push_back(a + b); break;
+          case 1: pool.push_back(a * b); break;
+          case 2: pool.push_back(Tanh(a)); break;
+          case 3: pool.push_back(MatMul(a, b) * 0.1); break;
+          case 4: pool.push_back(a + params[1]); break;  // broadcast, parameter reused
+          case 5: pool.push_back(Softmax(a, 0)); break;
+          case 6: pool.push_back(Sigmoid(a) - Sum(b, 1, true)); break;
+          case 7: pool.push_back(Transpose(a)); break;
+          default: pool.push_back(Exp(Clamp(a, -3, 3))); break;
+        }
+      }
+      Var loss = Mean(pool.back());
+      for (const Var& v : pool) loss = loss + Mean(Square(v)) * 0.01;
+      return std::vector<Var>{loss};
+    };
+    const Tensor x = tensor::RandomNormal<float>({4, 4}, rng);
+    auto graph = CompiledGraph::Trace(run, {Shape({4, 4})});
+    for (const Var& p : params) p.ZeroGrad();
+    Var eager = run({Var::Constant(x)})[0];
+    eager.Backward();
+    const std::vector<float> g0 = params[0].grad().ToVector(), g1 = params[1].grad().ToVector();
+    ASSERT_OK(graph.Forward({x}));
+    graph.Backward();
+    EXPECT_EQ(graph.output(0).item(), eager.value().item()) << seed;
+    EXPECT_EQ(params[0].grad().ToVector(), g0) << seed;
+    EXPECT_EQ(params[1].grad().ToVector(), g1) << seed;
+  }
+}
+
+TEST(CompiledGraphTest, WrongInputShapesAreAClearError) {
+  ModelData s = MakeModelData(2);
+  auto graph = CompiledGraph::Trace(
+      [&](const std::vector<Var>& in) { return Model(in, s.params); },
+      {Shape({6, 3}), Shape({6, 1}), Shape({6, 4})});
+  std::vector<Tensor> wrong = s.inputs;
+  wrong[0] = Tensor::Zeros({7, 3});
+  EXPECT_THAT(graph.Forward(wrong), StatusIs(absl::StatusCode::kInvalidArgument,
+                                             HasSubstr("input 0 was traced with shape [6, 3] but given [7, 3]")));
+  EXPECT_THAT(graph.Forward({s.inputs[0]}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("3 inputs")));
+}
+
+}  // namespace
+}  // namespace ctxrl::autodiff
