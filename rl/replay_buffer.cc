@@ -100,9 +100,8 @@ bool MultiContextReplayBuffer::CanSample() const {
   return true;
 }
 
-void MultiContextReplayBuffer::CopySlot(const Ring& ring, int64_t absolute, float* obs,
-                                        float* act, float* rew, float* next_obs,
-                                        float* disc) const {
+void MultiContextReplayBuffer::CopySlot(const Ring& ring, int64_t absolute, float* obs, float* act,
+                                        float* rew, float* next_obs, float* disc) const {
   const int64_t position = absolute % options_.capacity_per_context;
   const int o = options_.observation_dim, a = options_.action_dim;
   std::memcpy(obs, &ring.observations[position * o], sizeof(float) * o);

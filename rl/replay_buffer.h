@@ -56,8 +56,8 @@ struct ReplayBufferOptions {
 // One transition s --a--> s' with reward r. `discount` is the env's: 0 at a true terminal
 // state, 1 otherwise (time-limit truncation bootstraps, STYLE.md "Envs and RL").
 struct TransitionView {
-  absl::Span<const double> observation;       // [observation_dim]
-  absl::Span<const double> action;            // [action_dim]
+  absl::Span<const double> observation;  // [observation_dim]
+  absl::Span<const double> action;       // [action_dim]
   double reward = 0.0;
   absl::Span<const double> next_observation;  // [observation_dim]
   double discount = 1.0;

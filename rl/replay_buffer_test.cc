@@ -22,7 +22,8 @@ struct Filler {
       const std::vector<double> obs = {double(context), 100.0 * episode + t};
       const std::vector<double> next = {double(context), 100.0 * episode + t + 1};
       const std::vector<double> action = {t + 1.0};
-      buffer.Add(context, {obs, action, double(t), next, t + 1 == length ? terminal_discount : 1.0});
+      buffer.Add(context,
+                 {obs, action, double(t), next, t + 1 == length ? terminal_discount : 1.0});
     }
   }
 };
@@ -86,7 +87,8 @@ TEST(ReplayBufferTest, WarmUpRolloutIsTheFirstTransitionsWindow) {
   // warm-up tokens marked with obs -1, -2 and action 7, 8
   const std::vector<double> w0 = {0, -1}, w0n = {0, -2}, w1 = {0, -2}, w1n = {0, -3};
   const std::vector<double> a0 = {7}, a1 = {8};
-  buffer.StartEpisode(0, std::vector<TransitionView>{{w0, a0, 0.5, w0n, 1.0}, {w1, a1, 0.25, w1n, 1.0}});
+  buffer.StartEpisode(
+      0, std::vector<TransitionView>{{w0, a0, 0.5, w0n, 1.0}, {w1, a1, 0.25, w1n, 1.0}});
   const std::vector<double> s = {0, 0}, s1 = {0, 1}, act = {1};
   buffer.Add(0, {s, act, 1.0, s1, 1.0});
   ASSERT_EQ(buffer.NumSampleable(0), 1);

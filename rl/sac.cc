@@ -22,8 +22,9 @@ constexpr double kHalfLog2Pi = 0.91893853320467274178;  // log(2 pi) / 2
 
 // min(a, b) elementwise for [B, 1] columns, as -max(-a, -b).
 Var MinimumColumns(const Var& a, const Var& b) {
-  return autodiff::Neg(autodiff::Max(autodiff::Concat(std::vector<Var>{autodiff::Neg(a), autodiff::Neg(b)}, 1),
-                                     1, /*keep_dims=*/true));
+  return autodiff::Neg(
+      autodiff::Max(autodiff::Concat(std::vector<Var>{autodiff::Neg(a), autodiff::Neg(b)}, 1), 1,
+                    /*keep_dims=*/true));
 }
 
 absl::Status CheckFinite(const char* loss, double value, int64_t update) {
@@ -48,8 +49,7 @@ Var SquashLogStd(const Var& raw, double log_std_min, double log_std_max) {
 }
 
 SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_std,
-                                              const Tensor& noise,
-                                              const std::vector<float>& scale,
+                                              const Tensor& noise, const std::vector<float>& scale,
                                               const std::vector<float>& bias) {
   CTXRL_CHECK(mean.shape() == log_std.shape() && mean.shape() == noise.shape())
       << "SampleSquashedGaussian: mean " << mean.ShapeString() << " log_std "
@@ -84,8 +84,8 @@ SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_st
   return sample;
 }
 
-SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims,
-                       ContextModule* context, uint64_t seed)
+SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, ContextModule* context,
+                       uint64_t seed)
     : config_(config),
       dims_(dims),
       context_(context != nullptr ? context : &no_context_),
@@ -96,8 +96,8 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims,
   CTXRL_CHECK(o >= 1 && a >= 1) << "SacLearner dims obs " << o << " act " << a;
   CTXRL_CHECK(static_cast<int>(dims.action_minimum.size()) == a &&
               static_cast<int>(dims.action_maximum.size()) == a)
-      << "action bounds sizes " << dims.action_minimum.size() << "/"
-      << dims.action_maximum.size() << " for A = " << a;
+      << "action bounds sizes " << dims.action_minimum.size() << "/" << dims.action_maximum.size()
+      << " for A = " << a;
   for (int j = 0; j < a; ++j) {
     const double lo = dims.action_minimum[j], hi = dims.action_maximum[j];
     CTXRL_CHECK(std::isfinite(lo) && std::isfinite(hi) && lo < hi)
@@ -112,8 +112,8 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims,
   const std::vector<int64_t> hidden = HiddenSizes(config);
   std::vector<int64_t> trunk_sizes = {o + f};
   trunk_sizes.insert(trunk_sizes.end(), hidden.begin(), hidden.end());
-  actor_trunk_ = std::make_unique<nn::Mlp>(trunk_sizes, init, nn::Activation::kRelu,
-                                           nn::Activation::kRelu);
+  actor_trunk_ =
+      std::make_unique<nn::Mlp>(trunk_sizes, init, nn::Activation::kRelu, nn::Activation::kRelu);
   mean_head_ = std::make_unique<nn::Linear>(hidden.back(), a, true, init);
   log_std_head_ = std::make_unique<nn::Linear>(hidden.back(), a, true, init);
   std::vector<int64_t> q_sizes = {o + a + f};
@@ -205,13 +205,14 @@ Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
 
 absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   const int64_t b = batch.size();
-  CTXRL_CHECK(batch.observations.rank() == 2 && batch.observations.dim(1) == dims_.observation_dim &&
-              batch.actions.dim(0) == b && batch.actions.dim(1) == dims_.action_dim &&
-              batch.rewards.size() == b && batch.discounts.size() == b &&
+  CTXRL_CHECK(batch.observations.rank() == 2 &&
+              batch.observations.dim(1) == dims_.observation_dim && batch.actions.dim(0) == b &&
+              batch.actions.dim(1) == dims_.action_dim && batch.rewards.size() == b &&
+              batch.discounts.size() == b &&
               batch.next_observations.shape() == batch.observations.shape())
       << "SacLearner::Update batch: observations " << batch.observations.ShapeString()
-      << " actions " << batch.actions.ShapeString() << " rewards "
-      << batch.rewards.ShapeString() << " discounts " << batch.discounts.ShapeString();
+      << " actions " << batch.actions.ShapeString() << " rewards " << batch.rewards.ShapeString()
+      << " discounts " << batch.discounts.ShapeString();
   SacMetrics metrics;
   metrics.update = updates_;
 
@@ -258,8 +259,8 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
         double mean_log_prob;
         {
           autodiff::NoGradScope no_grad;
-          mean_log_prob = SamplePolicy(observations, features, update_rng_).log_prob.value()
-                              .array().mean();
+          mean_log_prob =
+              SamplePolicy(observations, features, update_rng_).log_prob.value().array().mean();
         }
         alpha_optimizer_->ZeroGrad();
         const Var alpha_loss = autodiff::Sum(

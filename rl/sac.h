@@ -8,7 +8,8 @@
 //   actor     trunk(s, f) -> mean head, log_std head;
 //             log_std = min + (max - min) (tanh(raw) + 1) / 2   (in [-5, 2])
 //             u = mean + exp(log_std) * eps, eps ~ N(0, I);  a = tanh(u) * scale + bias
-//             log pi(a|s) = sum_j [log N(u_j; mean_j, std_j) - log(scale_j (1 - tanh(u_j)^2) + 1e-6)]
+//             log pi(a|s) = sum_j [log N(u_j; mean_j, std_j) - log(scale_j (1 - tanh(u_j)^2) +
+//             1e-6)]
 //   critics   Q1, Q2 (s, a, f) -> 1, with Polyak-averaged targets Q1', Q2'.
 //   alpha     exp(log alpha), learned towards the target entropy -|A| (or fixed).
 // Update(batch), CleanRL's loop body:
@@ -70,8 +71,8 @@ struct SacMetrics {
   bool actor_updated = false;
   double actor_loss = 0.0;  // last actor step's loss (when actor_updated)
   double alpha_loss = 0.0;
-  double alpha = 0.0;    // after the update
-  double entropy = 0.0;  // -mean log pi(a|s) at the last actor step
+  double alpha = 0.0;         // after the update
+  double entropy = 0.0;       // -mean log pi(a|s) at the last actor step
   double context_loss = 0.0;  // the ContextModule's auxiliary loss
 };
 

@@ -6,8 +6,8 @@
 //   taskset -c 1 /work/shared/bench/peer.sh sac --obs 4 --act 2 --batch 240 --threads 1
 #include <cstdint>
 
-#include "benchmark/benchmark.h"
 #include "base/rng.h"
+#include "benchmark/benchmark.h"
 #include "rl/replay_buffer.h"
 #include "rl/sac.h"
 #include "rl/sac_config.pb.h"
@@ -55,7 +55,11 @@ void BM_SacUpdate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_SacUpdate)->Args({4, 2, 240})->Args({24, 6, 240})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SacUpdate)
+    ->Args({4, 2, 240})
+    ->Args({24, 6, 240})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // policy_frequency 1: every update is critic + 1 actor + 1 temperature step + Polyak, exactly
 // the peer's "update".

@@ -39,8 +39,8 @@ absl::Status ValidateSacConfig(const SacConfig& c) {
   }
   if (!std::isfinite(c.log_std_min())) return Bad("log_std_min", c.log_std_min(), "finite");
   if (!(c.log_std_max() > c.log_std_min()) || !std::isfinite(c.log_std_max())) {
-    return Bad("log_std_max", c.log_std_max(), absl::StrCat("finite and > log_std_min = ",
-                                                            c.log_std_min()));
+    return Bad("log_std_max", c.log_std_max(),
+               absl::StrCat("finite and > log_std_min = ", c.log_std_min()));
   }
   if (!(c.discount() >= 0 && c.discount() <= 1)) return Bad("discount", c.discount(), "in [0, 1]");
   if (!(c.tau() > 0 && c.tau() <= 1)) return Bad("tau", c.tau(), "in (0, 1]");
@@ -57,9 +57,10 @@ absl::Status ValidateSacConfig(const SacConfig& c) {
   if (c.has_target_entropy() && !std::isfinite(c.target_entropy())) {
     return Bad("target_entropy", c.target_entropy(), "finite");
   }
-  const std::pair<const char*, double> rates[] = {{"actor_learning_rate", c.actor_learning_rate()},
-                                                  {"critic_learning_rate", c.critic_learning_rate()},
-                                                  {"alpha_learning_rate", c.alpha_learning_rate()}};
+  const std::pair<const char*, double> rates[] = {
+      {"actor_learning_rate", c.actor_learning_rate()},
+      {"critic_learning_rate", c.critic_learning_rate()},
+      {"alpha_learning_rate", c.alpha_learning_rate()}};
   for (const auto& [name, rate] : rates) {
     if (!(rate > 0) || !std::isfinite(rate)) return Bad(name, rate, "finite and > 0");
   }

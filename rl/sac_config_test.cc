@@ -30,10 +30,10 @@ TEST(SacConfigTest, DefaultsFollowThePaperAndTheReferenceSchedule) {
 
 TEST(SacConfigTest, ParsesTextFormat) {
   ASSERT_OK_AND_ASSIGN(SacConfig config, ParseSacConfig(R"pb(
-    hidden_sizes: [64, 32]
-    critic_learning_rate: 1e-3
-    terminal_on_truncation: true
-  )pb"));
+                         hidden_sizes: [ 64, 32 ]
+                         critic_learning_rate: 1e-3
+                         terminal_on_truncation: true
+                       )pb"));
   EXPECT_EQ(HiddenSizes(config), (std::vector<int64_t>{64, 32}));
   EXPECT_EQ(config.critic_learning_rate(), 1e-3);
   EXPECT_TRUE(config.terminal_on_truncation());

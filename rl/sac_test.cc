@@ -195,7 +195,8 @@ TEST(SacTest, SquashedGaussianDensityIntegratesToOneAndMatchesChangeOfVariables)
     std::vector<double> actions(n);
     const double lo = c.bias - c.scale, width = 2.0 * c.scale;
     for (int i = 0; i < n; ++i) actions[i] = lo + width * (i + 0.5) / n;  // midpoints
-    const std::vector<double> log_pi = LogDensityOnGrid(c.mean, c.log_std, c.scale, c.bias, actions);
+    const std::vector<double> log_pi =
+        LogDensityOnGrid(c.mean, c.log_std, c.scale, c.bias, actions);
     double integral = 0;
     for (int i = 0; i < n; ++i) integral += std::exp(log_pi[i]) * width / n;
     EXPECT_NEAR(integral, 1.0, 2e-3) << "mean " << c.mean << " log_std " << c.log_std;

@@ -23,7 +23,8 @@
 #include "rl/sac_config.h"
 #include "rl/trainer.h"
 
-ABSL_FLAG(std::string, env, "di", "environment: di, di_friction, ode, cartpole, ball_in_cup, walker");
+ABSL_FLAG(std::string, env, "di",
+          "environment: di, di_friction, ode, cartpole, ball_in_cup, walker");
 ABSL_FLAG(std::string, method, "dr", "context method: dr (domain randomisation)");
 ABSL_FLAG(int64_t, steps, -1, "training vector steps after learning_starts (config total_steps)");
 ABSL_FLAG(int64_t, seed, 0, "run seed, >= 0");

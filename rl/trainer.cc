@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <deque>
 #include <cstdio>
+#include <deque>
 #include <memory>
 #include <utility>
 
@@ -121,15 +121,17 @@ class ActingWindows {
   void Pad(int i, absl::Span<const double> first) {
     tokens_[i].clear();
     for (int k = 0; k < k_; ++k) {
-      tokens_[i].push_back({{first.begin(), first.end()}, std::vector<double>(a_, 0.0),
-                            {first.begin(), first.end()}, 0.0});
+      tokens_[i].push_back({{first.begin(), first.end()},
+                            std::vector<double>(a_, 0.0),
+                            {first.begin(), first.end()},
+                            0.0});
     }
   }
   void Push(int i, absl::Span<const double> obs, absl::Span<const double> act, double reward,
             absl::Span<const double> next) {
     if (k_ == 0) return;
-    tokens_[i].push_back({{obs.begin(), obs.end()}, {act.begin(), act.end()},
-                          {next.begin(), next.end()}, reward});
+    tokens_[i].push_back(
+        {{obs.begin(), obs.end()}, {act.begin(), act.end()}, {next.begin(), next.end()}, reward});
     while (static_cast<int>(tokens_[i].size()) > k_) tokens_[i].pop_front();
   }
   // The tokens of instance i as replay prefix views (valid while this object is unchanged).
@@ -157,7 +159,8 @@ class ActingWindows {
           batch.window_observations[w * o_ + j] = static_cast<float>(t.observation[j]);
           batch.window_next_observations[w * o_ + j] = static_cast<float>(t.next_observation[j]);
         }
-        for (int j = 0; j < a_; ++j) batch.window_actions[w * a_ + j] = static_cast<float>(t.action[j]);
+        for (int j = 0; j < a_; ++j)
+          batch.window_actions[w * a_ + j] = static_cast<float>(t.action[j]);
         batch.window_rewards[w] = static_cast<float>(t.reward);
       }
     }
@@ -222,8 +225,8 @@ absl::Status Trainer::Setup() {
   if (contexts.empty()) {
     CTXRL_ASSIGN_OR_RETURN(std::vector<envs::Context> all,
                            envs::MakeContextSet(options_.env, envs::ContextSetKind::kTrain));
-    for (int index : envs::numpy::EquidistantIndices(static_cast<int>(all.size()),
-                                                     config_.num_train_envs())) {
+    for (int index :
+         envs::numpy::EquidistantIndices(static_cast<int>(all.size()), config_.num_train_envs())) {
       contexts.push_back(all[index]);
     }
   }
@@ -233,19 +236,20 @@ absl::Status Trainer::Setup() {
   const uint64_t eval_seed = MixBits(options_.seed ^ 0x6576616c5f736565ULL);
   std::unique_ptr<envs::VectorEnv> train_eval;
   if (options_.train_contexts.empty()) {
-    CTXRL_ASSIGN_OR_RETURN(train_eval,
-                           envs::VectorEnv::CreateForContextSet(
-                               options_.env, envs::ContextSetKind::kTrain, eval_seed, env_options));
+    CTXRL_ASSIGN_OR_RETURN(
+        train_eval, envs::VectorEnv::CreateForContextSet(options_.env, envs::ContextSetKind::kTrain,
+                                                         eval_seed, env_options));
   } else {
-    CTXRL_ASSIGN_OR_RETURN(train_eval, envs::VectorEnv::Create(options_.env, contexts, eval_seed,
-                                                               0, env_options));
+    CTXRL_ASSIGN_OR_RETURN(
+        train_eval, envs::VectorEnv::Create(options_.env, contexts, eval_seed, 0, env_options));
   }
   eval_envs_.emplace_back(eval::CONTEXT_SET_TRAIN, std::move(train_eval));
   if (options_.evaluate_eval_sets) {
-    for (envs::ContextSetKind kind : {envs::ContextSetKind::kEvalIn, envs::ContextSetKind::kEvalOut}) {
-      CTXRL_ASSIGN_OR_RETURN(std::unique_ptr<envs::VectorEnv> env,
-                             envs::VectorEnv::CreateForContextSet(options_.env, kind, eval_seed,
-                                                                  env_options));
+    for (envs::ContextSetKind kind :
+         {envs::ContextSetKind::kEvalIn, envs::ContextSetKind::kEvalOut}) {
+      CTXRL_ASSIGN_OR_RETURN(
+          std::unique_ptr<envs::VectorEnv> env,
+          envs::VectorEnv::CreateForContextSet(options_.env, kind, eval_seed, env_options));
       eval_envs_.emplace_back(ToProtoSet(kind), std::move(env));
     }
   }
@@ -317,8 +321,8 @@ absl::Status Trainer::BeginEpisodes(envs::VectorEnv& env, ActingWindows& windows
     CTXRL_RETURN_IF_ERROR(env.Step(actions));
     for (int i = 0; i < n; ++i) {
       windows.Push(i, absl::MakeConstSpan(&observations[i * obs_dim_], obs_dim_),
-                   absl::MakeConstSpan(&actions[i * act_dim_], act_dim_),
-                   env.timestep().rewards[i], env.timestep().observation(i));
+                   absl::MakeConstSpan(&actions[i * act_dim_], act_dim_), env.timestep().rewards[i],
+                   env.timestep().observation(i));
     }
   }
   return env.Reset();

@@ -71,8 +71,7 @@ TEST(TrainerTest, SameSeedGivesTheSameRun) {
 TEST(TrainerTest, UnknownEnvironmentIsNotFoundListingKnownNames) {
   TrainerOptions options = TinyOptions();
   options.env = "cartpol";
-  EXPECT_THAT(Train(options).status(),
-              StatusIs(absl::StatusCode::kNotFound, HasSubstr("cartpol")));
+  EXPECT_THAT(Train(options).status(), StatusIs(absl::StatusCode::kNotFound, HasSubstr("cartpol")));
 }
 
 TEST(TrainerTest, InvalidConfigNamesTheField) {
@@ -127,7 +126,8 @@ class WindowCheckingModule : public ContextModule {
         const float next = batch.window_next_observations[(i * k + k - 1) * o + j];
         chained = chained && next == batch.observations.at(i, j);
       }
-      for (int64_t t = 0; t < k * a; ++t) padding = padding && batch.window_actions[i * k * a + t] == 0;
+      for (int64_t t = 0; t < k * a; ++t)
+        padding = padding && batch.window_actions[i * k * a + t] == 0;
       if (!chained) {
         ++first_steps_;
         warm_up_windows_ += !padding;
