@@ -24,6 +24,18 @@ cc_test(
     ],
 )
 
+cc_binary(
+    name = "replay_buffer_benchmark",
+    testonly = True,
+    srcs = ["replay_buffer_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":replay_buffer",
+        "//base:rng",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
+
 proto_library(
     name = "sac_config_proto",
     srcs = ["sac_config.proto"],
@@ -112,6 +124,25 @@ cc_test(
     ],
 )
 
+cc_binary(
+    name = "sac_benchmark",
+    testonly = True,
+    srcs = ["sac_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":replay_buffer",
+        ":sac",
+        ":sac_config_cc_proto",
+        ":trainer",
+        "//base:rng",
+        "//envs:builtin_envs",
+        "//envs/mujoco:all_envs",
+        "//tensor",
+        "//tensor:random",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
+
 cc_library(
     name = "trainer",
     srcs = ["trainer.cc"],
@@ -171,24 +202,5 @@ cc_binary(
         "@com_google_absl//absl/flags:parse",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/strings",
-    ],
-)
-
-cc_binary(
-    name = "sac_benchmark",
-    testonly = True,
-    srcs = ["sac_benchmark.cc"],
-    tags = ["benchmark"],
-    deps = [
-        ":replay_buffer",
-        ":sac",
-        ":sac_config_cc_proto",
-        ":trainer",
-        "//base:rng",
-        "//envs:builtin_envs",
-        "//envs/mujoco:all_envs",
-        "//tensor",
-        "//tensor:random",
-        "@com_github_google_benchmark//:benchmark_main",
     ],
 )
