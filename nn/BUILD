@@ -179,6 +179,7 @@ cc_binary(
     tags = ["benchmark"],
     deps = [
         ":adam",
+        "//autodiff:compiled_graph",
         ":init",
         "//autodiff/ops",
         "//base:rng",
@@ -363,10 +364,23 @@ cc_test(
 )
 
 cc_library(
+    name = "rows_view",
+    srcs = ["internal/rows_view.cc"],
+    hdrs = ["internal/rows_view.h"],
+    visibility = ["//nn:__subpackages__"],
+    deps = [
+        "//autodiff:var",
+        "//base:check",
+        "//tensor",
+    ],
+)
+
+cc_library(
     name = "hypernetwork",
     srcs = ["hypernetwork.cc"],
     hdrs = ["hypernetwork.h"],
     deps = [
+        ":rows_view",
         ":linear",
         ":mlp",
         ":parameter_set",
@@ -519,6 +533,31 @@ cc_binary(
     deps = [
         ":adapter",
         ":hypernetwork",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
+
+# A full DMA*-SH update from nn/ pieces, mirroring the PyTorch peer (`peer.sh dmash`).
+cc_binary(
+    name = "dmash_update_benchmark",
+    testonly = True,
+    srcs = ["dmash_update_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":adam",
+        ":adapter",
+        ":hypernetwork",
+        ":linear",
+        ":lstm",
+        ":normalization",
+        ":parameter_set",
+        ":polyak",
+        ":window",
         "//autodiff:var",
         "//autodiff/ops",
         "//base:rng",

@@ -4,6 +4,7 @@
 
 #include "autodiff/ops/shape.h"
 #include "base/check.h"
+#include "nn/internal/rows_view.h"
 
 namespace ctxrl::nn {
 namespace {
@@ -68,7 +69,34 @@ template <typename T>
 GeneratedWeights<T> HyperNetworkForward(const autodiff::BasicVar<T>& z,
                                         const std::vector<LinearWeights<T>>& layers,
                                         const std::vector<GeneratedShape>& shapes) {
-  return SplitGenerated(MlpForward(z, layers, Activation::kRelu, Activation::kNone), shapes);
+  CTXRL_CHECK(!layers.empty()) << "HyperNetworkForward with no layers";
+  const LinearWeights<T>& last = layers.back();
+  CTXRL_CHECK(last.weight.rank() == 2 && last.weight.dim(0) == NumGenerated(shapes))
+      << "hypernetwork output layer " << last.weight.ShapeString() << " for "
+      << NumGenerated(shapes) << " generated numbers";
+  autodiff::BasicVar<T> hidden = z;
+  if (layers.size() > 1) {
+    const std::vector<LinearWeights<T>> trunk(layers.begin(), layers.end() - 1);
+    hidden = MlpForward(z, trunk, Activation::kRelu, Activation::kRelu);
+  }
+  // the output layer block by block, on views of its weight rows: each generated tensor is
+  // one GEMM written in place, equal to slicing the flat output but without the copies
+  const int64_t batch = z.dim(0);
+  GeneratedWeights<T> out;
+  int64_t offset = 0;
+  for (const GeneratedShape& s : shapes) {
+    const int64_t n = s.shape.num_elements();
+    const autodiff::BasicVar<T> bias =
+        last.bias.defined() ? internal::RowsView(last.bias, offset, n) : autodiff::BasicVar<T>();
+    const autodiff::BasicVar<T> block =
+        LinearForward(hidden, internal::RowsView(last.weight, offset, n), bias);
+    std::vector<int64_t> dims = {batch};
+    for (int64_t d : s.shape.dims()) dims.push_back(d);
+    out.names.push_back(s.name);
+    out.tensors.push_back(autodiff::Reshape(block, tensor::Shape(dims)));
+    offset += n;
+  }
+  return out;
 }
 
 template struct GeneratedWeights<float>;

@@ -58,7 +58,9 @@ template <typename T>
 GeneratedWeights<T> SplitGenerated(const autodiff::BasicVar<T>& flat,
                                    const std::vector<GeneratedShape>& shapes);
 
-// MlpForward(z, layers, ReLU, no output activation) split by `shapes`. z: [batch, condition].
+// MlpForward(z, layers, ReLU, no output activation) split by `shapes` (equal to
+// SplitGenerated of the flat output, computed block by block without materialising it).
+// z: [batch, condition]. REQUIRES: the last layer has NumGenerated(shapes) outputs.
 template <typename T>
 GeneratedWeights<T> HyperNetworkForward(const autodiff::BasicVar<T>& z,
                                         const std::vector<LinearWeights<T>>& layers,

@@ -50,6 +50,21 @@ TEST(HyperNetworkTest, FlatOutputIsSplitInOrderRowMajor) {
   EXPECT_EQ(w2[2 * 2 + 1], 13.0f);  // W2[2, 1]
 }
 
+TEST(HyperNetworkTest, BlockwiseOutputEqualsSplittingTheFlatOutput) {
+  Rng rng(6);
+  HyperNetwork hnet(8, AdapterParameterShapes(16, 4), rng, {64, 64});
+  const Var z = Var::Constant(tensor::RandomNormal<float>({5, 8}, rng));
+  const GeneratedWeights<float> blockwise = hnet.Forward(z);
+  const GeneratedWeights<float> split = SplitGenerated(hnet.mlp().Forward(z), hnet.targets());
+  ASSERT_EQ(blockwise.names, split.names);
+  for (size_t i = 0; i < split.tensors.size(); ++i) {
+    ASSERT_EQ(blockwise.tensors[i].shape(), split.tensors[i].shape());
+    for (int64_t j = 0; j < split.tensors[i].value().size(); ++j) {
+      EXPECT_NEAR(blockwise.tensors[i].value()[j], split.tensors[i].value()[j], 1e-5);
+    }
+  }
+}
+
 TEST(HyperNetworkTest, DetachedWeightsStopGradientsOnTheConsumerSide) {
   Rng rng(3);
   HyperNetwork hnet(4, AdapterParameterShapes(6, 2), rng, {5, 5});
