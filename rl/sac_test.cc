@@ -266,6 +266,59 @@ TEST(SacTest, ActionsStayInsideTheBounds) {
   EXPECT_EQ(learner.Act(inputs, true).ToVector(), learner.Act(inputs, true).ToVector());
 }
 
+// An explicit-context module (as Concat will be): the one-hot of each row's context index.
+class OneHotContext : public ContextModule {
+ public:
+  std::string name() const override { return "one_hot"; }
+  int window() const override { return 0; }
+  int feature_dim() const override { return 2; }
+  Var Features(const TransitionBatch& batch, bool) override {
+    Tensor f = Tensor::Zeros({batch.observations.dim(0), 2});
+    for (int64_t i = 0; i < f.dim(0); ++i) f.at(i, batch.context_indices[i]) = 1.0f;
+    return Var::Constant(f);
+  }
+  absl::StatusOr<double> Update(const TransitionBatch&) override {
+    ++updates;
+    return 0.0;
+  }
+  int updates = 0;
+};
+
+TEST(SacTest, ContextFeaturesReachActorAndCritics) {
+  // a bandit whose best action is +0.5 in context 0 and -0.5 in context 1: only a policy that
+  // sees the features can get both right
+  OneHotContext context;
+  SacConfig config = SmallConfig();
+  config.set_critic_learning_rate(1e-3);
+  config.set_autotune_alpha(false);
+  config.set_fixed_alpha(0.01);
+  SacLearner learner(config, Dims(1, 1), &context, 3);
+  Rng rng(12);
+  const int64_t b = 64;
+  TransitionBatch batch;
+  batch.observations = Tensor::Zeros({b, 1});
+  batch.next_observations = Tensor::Zeros({b, 1});
+  batch.discounts = Tensor::Zeros({b, 1});
+  batch.rewards = Tensor::Empty({b, 1});
+  batch.context_indices.resize(b);
+  for (int64_t i = 0; i < b; ++i) batch.context_indices[i] = static_cast<int>(i % 2);
+  for (int step = 0; step < 1500; ++step) {
+    batch.actions = tensor::RandomUniform<float>({b, 1}, rng, -1, 1);
+    for (int64_t i = 0; i < b; ++i) {
+      const float best = i % 2 == 0 ? 0.5f : -0.5f;
+      batch.rewards[i] = -std::pow(batch.actions[i] - best, 2.0f);
+    }
+    ASSERT_OK(learner.Update(batch).status());
+  }
+  EXPECT_EQ(context.updates, 1500);  // the module's own step runs once per update
+  TransitionBatch query;
+  query.observations = Tensor::Zeros({2, 1});
+  query.context_indices = {0, 1};
+  const Tensor a = learner.Act(query, true);
+  EXPECT_NEAR(a[0], 0.5, 0.15);
+  EXPECT_NEAR(a[1], -0.5, 0.15);
+}
+
 TEST(SacTest, LearnsTheBestActionOfAContinuousBandit) {
   // one-step episodes (discount 0), reward -(a - 0.5)^2: the greedy action must approach 0.5
   SacConfig config = SmallConfig();
