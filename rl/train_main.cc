@@ -5,8 +5,12 @@
 //   bazel run //rl:train -- --env=cartpole --method=dr --config='critic_learning_rate: 1e-3'
 //
 // --config takes SacConfig text (rl/sac_config.proto); the flags below override it when set.
+// --out is created if missing; on an error (e.g. a NaN loss) the run stops with a message naming
+// the loss and step, and what it evaluated so far is written there marked incomplete.
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <system_error>
 #include <string>
 #include <vector>
 
@@ -86,6 +90,14 @@ absl::Status Run() {
     options.evaluate_eval_sets = false;
   }
   const std::string out = absl::GetFlag(FLAGS_out);
+  if (!out.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(out, error);
+    if (error) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--out=", out, ": cannot create directory: ", error.message()));
+    }
+  }
 
   eval::RunResult partial;
   absl::StatusOr<eval::RunResult> result = Train(options, &partial);
