@@ -9,8 +9,7 @@
 namespace ctxrl::nn {
 
 std::vector<GeneratedShape> AdapterParameterShapes(int64_t features, int64_t bottleneck) {
-  CTXRL_CHECK(features > 0 && bottleneck > 0)
-      << "adapter " << features << " -> " << bottleneck;
+  CTXRL_CHECK(features > 0 && bottleneck > 0) << "adapter " << features << " -> " << bottleneck;
   return {{"W1", tensor::Shape({bottleneck, features})},
           {"b1", tensor::Shape({bottleneck})},
           {"W2", tensor::Shape({features, bottleneck})},
@@ -31,9 +30,8 @@ autodiff::BasicVar<T> AdapterForward(const autodiff::BasicVar<T>& h,
   CTXRL_CHECK(b1.rank() == 2 && b1.dim(0) == batch && b1.dim(1) == k && w2.rank() == 3 &&
               w2.dim(0) == batch && w2.dim(1) == f && w2.dim(2) == k && b2.rank() == 2 &&
               b2.dim(0) == batch && b2.dim(1) == f)
-      << "adapter tensors for input " << h.ShapeString() << ": W1 " << w1.ShapeString()
-      << " b1 " << b1.ShapeString() << " W2 " << w2.ShapeString() << " b2 "
-      << b2.ShapeString();
+      << "adapter tensors for input " << h.ShapeString() << ": W1 " << w1.ShapeString() << " b1 "
+      << b1.ShapeString() << " W2 " << w2.ShapeString() << " b2 " << b2.ShapeString();
   // per-sample matrix-vector products as batched GEMMs with n = 1
   const autodiff::BasicVar<T> u = autodiff::Relu(
       autodiff::Reshape(autodiff::BatchedMatMul(w1, autodiff::Reshape(h, {batch, f, 1})),
@@ -51,11 +49,11 @@ autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
                                            weights.Get("W2"), weights.Get("b2")));
 }
 
-#define CTXRL_NN_INSTANTIATE_ADAPTER(T)                                                      \
-  template autodiff::BasicVar<T> AdapterForward(                                            \
+#define CTXRL_NN_INSTANTIATE_ADAPTER(T)                                                         \
+  template autodiff::BasicVar<T> AdapterForward(                                                \
       const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&, \
-      const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&);                          \
-  template autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>&,                 \
+      const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&);                              \
+  template autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>&,                     \
                                               const GeneratedWeights<T>&);
 CTXRL_NN_INSTANTIATE_ADAPTER(float)
 CTXRL_NN_INSTANTIATE_ADAPTER(double)

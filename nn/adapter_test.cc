@@ -48,7 +48,8 @@ TEST(AdapterTest, BatchedAdapterEqualsAPerSampleLoop) {
     }
     for (int64_t j = 0; j < f; ++j) {
       double a = b2[b * f + j];
-      for (int64_t i = 0; i < k; ++i) a += double{w2[(b * f + j) * k + i]} * u[static_cast<size_t>(i)];
+      for (int64_t i = 0; i < k; ++i)
+        a += double{w2[(b * f + j) * k + i]} * u[static_cast<size_t>(i)];
       EXPECT_NEAR(y[b * f + j], std::max(double{h[b * f + j]} + a, 0.0), 1e-4) << b << ", " << j;
     }
   }
@@ -60,13 +61,13 @@ TEST(AdapterTest, GradientMatchesCentralDifferencesWithPerSampleWeights) {
   const auto fn = [](const std::vector<DVar>& v) {
     return AdapterForward(v[0], v[1], v[2], v[3], v[4]);
   };
-  EXPECT_THAT(autodiff::testing::CheckGradient(
-                  fn, {tensor::RandomNormal<double>({batch, f}, rng),
-                       tensor::RandomNormal<double>({batch, k, f}, rng),
-                       tensor::RandomNormal<double>({batch, k}, rng),
-                       tensor::RandomNormal<double>({batch, f, k}, rng),
-                       tensor::RandomNormal<double>({batch, f}, rng)}),
-              autodiff::testing::GradientWithin(1e-6, 1e-8));
+  EXPECT_THAT(
+      autodiff::testing::CheckGradient(fn, {tensor::RandomNormal<double>({batch, f}, rng),
+                                            tensor::RandomNormal<double>({batch, k, f}, rng),
+                                            tensor::RandomNormal<double>({batch, k}, rng),
+                                            tensor::RandomNormal<double>({batch, f, k}, rng),
+                                            tensor::RandomNormal<double>({batch, f}, rng)}),
+      autodiff::testing::GradientWithin(1e-6, 1e-8));
 }
 
 TEST(AdapterDeathTest, WeightsForAnotherBatchAreNamed) {

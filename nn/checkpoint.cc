@@ -45,7 +45,8 @@ std::string DirName(const std::string& path) {
 void ToProto(const std::string& name, const tensor::Tensor& t, TensorProto* out) {
   out->set_name(name);
   for (int64_t d : t.shape().dims()) out->add_shape(d);
-  out->set_data(reinterpret_cast<const char*>(t.data()), static_cast<size_t>(t.size()) * sizeof(float));
+  out->set_data(reinterpret_cast<const char*>(t.data()),
+                static_cast<size_t>(t.size()) * sizeof(float));
 }
 
 std::string ShapeOf(const TensorProto& t) {
@@ -59,12 +60,12 @@ absl::Status CheckFits(const TensorProto& t, const tensor::Shape& shape, absl::s
   for (int i = 0; same && i < shape.rank(); ++i) same = t.shape(i) == shape.dim(i);
   if (!same) {
     return absl::FailedPreconditionError(absl::StrCat(what, " has shape ", ShapeOf(t),
-                                                      " in the checkpoint but ",
-                                                      shape.ToString(), " here", where));
+                                                      " in the checkpoint but ", shape.ToString(),
+                                                      " here", where));
   }
   if (t.data().size() != static_cast<size_t>(shape.num_elements()) * sizeof(float)) {
-    return absl::DataLossError(absl::StrCat(what, " has ", t.data().size(), " bytes for shape ",
-                                            shape.ToString(), where));
+    return absl::DataLossError(
+        absl::StrCat(what, " has ", t.data().size(), " bytes for shape ", shape.ToString(), where));
   }
   return absl::OkStatus();
 }
@@ -96,8 +97,8 @@ absl::StatusOr<Checkpoint> ReadCheckpoint(const std::string& path) {
                                             " bytes, no '", kFormat, "' header)"));
   }
   if (Fnv1a64(file.contents()) != file.checksum()) {
-    return absl::DataLossError(absl::StrCat("checkpoint '", path,
-                                            "' is corrupted (checksum mismatch)"));
+    return absl::DataLossError(
+        absl::StrCat("checkpoint '", path, "' is corrupted (checksum mismatch)"));
   }
   Checkpoint checkpoint;
   if (!checkpoint.ParseFromString(file.contents())) {
@@ -203,14 +204,14 @@ absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& paramet
                                                         "' in the checkpoint but '",
                                                         entries[i].name, "' here", where));
     }
-    CTXRL_RETURN_IF_ERROR(CheckFits(t, entries[i].var.shape(),
-                                    absl::StrCat("parameter '", t.name(), "'"), where));
+    CTXRL_RETURN_IF_ERROR(
+        CheckFits(t, entries[i].var.shape(), absl::StrCat("parameter '", t.name(), "'"), where));
   }
   if (static_cast<size_t>(checkpoint.parameters_size()) > entries.size()) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "the checkpoint has an extra parameter '",
-        checkpoint.parameters(static_cast<int>(entries.size())).name(), "' (#", entries.size(),
-        ")", where));
+    return absl::FailedPreconditionError(
+        absl::StrCat("the checkpoint has an extra parameter '",
+                     checkpoint.parameters(static_cast<int>(entries.size())).name(), "' (#",
+                     entries.size(), ")", where));
   }
   std::vector<const OptimizerState*> states;
   for (const auto& [name, adam] : optimizers) {
@@ -223,10 +224,9 @@ absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& paramet
           absl::StrCat("optimizer '", name, "' is not in the checkpoint", where));
     }
     if (static_cast<size_t>(found->parameters_size()) != adam->parameters().size()) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("optimizer '", name, "' has state for ", found->parameters_size(),
-                       " parameters in the checkpoint but ", adam->parameters().size(), " here",
-                       where));
+      return absl::FailedPreconditionError(absl::StrCat(
+          "optimizer '", name, "' has state for ", found->parameters_size(),
+          " parameters in the checkpoint but ", adam->parameters().size(), " here", where));
     }
     for (int i = 0; i < found->parameters_size(); ++i) {
       const AdamParameterState& p = found->parameters(i);

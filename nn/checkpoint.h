@@ -28,8 +28,9 @@ namespace ctxrl::nn {
 // Errors (nothing at `path` changes): the errno of the failing call through
 // absl::ErrnoToStatus (e.g. NotFound for a missing directory, ResourceExhausted for a full
 // disk, PermissionDenied), naming the file; InvalidArgument for two optimizers with one name.
-absl::Status SaveCheckpoint(const std::string& path, const ParameterSet& parameters,
-                            const std::vector<std::pair<std::string, const Adam*>>& optimizers = {});
+absl::Status SaveCheckpoint(
+    const std::string& path, const ParameterSet& parameters,
+    const std::vector<std::pair<std::string, const Adam*>>& optimizers = {});
 
 // Restores what SaveCheckpoint wrote into `parameters` and the named optimizers. Errors, with
 // nothing modified:

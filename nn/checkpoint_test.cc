@@ -23,10 +23,10 @@
 namespace ctxrl::nn {
 namespace {
 
-using ::ctxrl::testing::StatusIs;
-using ::testing::HasSubstr;
 using autodiff::Var;
+using ::ctxrl::testing::StatusIs;
 using tensor::Tensor;
+using ::testing::HasSubstr;
 
 std::string TempPath(const std::string& name) {
   const char* dir = std::getenv("TEST_TMPDIR");
@@ -92,14 +92,17 @@ TEST(CheckpointTest, MismatchesNameTheFirstDifferenceAndChangeNothing) {
 
   Model wider(2, {3, 9, 2});
   const auto before = AllBits(wider.mlp.parameters(), wider.adam);
-  EXPECT_THAT(LoadCheckpoint(path, wider.mlp.parameters(), {{"fm", &wider.adam}}),
-              StatusIs(absl::StatusCode::kFailedPrecondition,
-                       HasSubstr("parameter '0.weight' has shape [8, 3] in the checkpoint but [9, 3] here")));
+  EXPECT_THAT(
+      LoadCheckpoint(path, wider.mlp.parameters(), {{"fm", &wider.adam}}),
+      StatusIs(
+          absl::StatusCode::kFailedPrecondition,
+          HasSubstr("parameter '0.weight' has shape [8, 3] in the checkpoint but [9, 3] here")));
   EXPECT_EQ(AllBits(wider.mlp.parameters(), wider.adam), before);
 
   Model deeper(3, {3, 8, 2, 2});
-  EXPECT_THAT(LoadCheckpoint(path, deeper.mlp.parameters()),
-              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("'2.weight' (#4) is missing")));
+  EXPECT_THAT(
+      LoadCheckpoint(path, deeper.mlp.parameters()),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("'2.weight' (#4) is missing")));
   Model shallow(4, {3, 8});
   EXPECT_THAT(LoadCheckpoint(path, shallow.mlp.parameters()),
               StatusIs(absl::StatusCode::kFailedPrecondition,
@@ -114,8 +117,9 @@ TEST(CheckpointTest, MismatchesNameTheFirstDifferenceAndChangeNothing) {
   // the parameters fit but the optimizer does not: still nothing is written
   Model same(5);
   const auto same_before = AllBits(same.mlp.parameters(), same.adam);
-  EXPECT_THAT(LoadCheckpoint(path, same.mlp.parameters(), {{"actor", &same.adam}}),
-              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("optimizer 'actor' is not in")));
+  EXPECT_THAT(
+      LoadCheckpoint(path, same.mlp.parameters(), {{"actor", &same.adam}}),
+      StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("optimizer 'actor' is not in")));
   Adam partial({same.mlp.parameters().vars()[0]}, AdamOptions());
   EXPECT_THAT(LoadCheckpoint(path, same.mlp.parameters(), {{"fm", &partial}}),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("state for 4 parameters")));
@@ -139,9 +143,11 @@ TEST(CheckpointTest, CorruptedOrTruncatedFilesAreDataLoss) {
   EXPECT_THAT(LoadCheckpoint(path, b.mlp.parameters(), {{"fm", &b.adam}}),
               StatusIs(absl::StatusCode::kDataLoss, HasSubstr("checksum")));
   write(bytes.substr(0, bytes.size() - 7));
-  EXPECT_THAT(LoadCheckpoint(path, b.mlp.parameters()), StatusIs(absl::StatusCode::kDataLoss, HasSubstr(path)));
+  EXPECT_THAT(LoadCheckpoint(path, b.mlp.parameters()),
+              StatusIs(absl::StatusCode::kDataLoss, HasSubstr(path)));
   write("not a checkpoint at all");
-  EXPECT_THAT(LoadCheckpoint(path, b.mlp.parameters()), StatusIs(absl::StatusCode::kDataLoss, HasSubstr("not a checkpoint")));
+  EXPECT_THAT(LoadCheckpoint(path, b.mlp.parameters()),
+              StatusIs(absl::StatusCode::kDataLoss, HasSubstr("not a checkpoint")));
   EXPECT_EQ(AllBits(b.mlp.parameters(), b.adam), before);
 }
 
@@ -166,8 +172,9 @@ TEST(CheckpointTest, IoFailuresAreErrnoStatuses) {
 
 TEST(CheckpointTest, DuplicateOptimizerNamesAreRejected) {
   Model a(1);
-  EXPECT_THAT(SaveCheckpoint(TempPath("dup.ckpt"), a.mlp.parameters(), {{"q", &a.adam}, {"q", &a.adam}}),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'q'")));
+  EXPECT_THAT(
+      SaveCheckpoint(TempPath("dup.ckpt"), a.mlp.parameters(), {{"q", &a.adam}, {"q", &a.adam}}),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'q'")));
 }
 
 }  // namespace

@@ -36,7 +36,9 @@ constexpr int64_t kObs = 4, kAct = 2, kWindow = 24, kBatch = 240, kBuffer = 2000
 
 struct Encoder {
   explicit Encoder(Rng& rng)
-      : embed(2 * kObs + kAct, 32, false, rng), lstm(32, 32, 1, rng), out(32, 8, false, rng),
+      : embed(2 * kObs + kAct, 32, false, rng),
+        lstm(32, 32, 1, rng),
+        out(32, 8, false, rng),
         mask({kObs, kAct, kObs}, 0.15) {
     params.Extend("embed", embed.parameters());
     params.Extend("lstm", lstm.parameters());
@@ -56,7 +58,8 @@ struct Encoder {
 
 // Linear → ReLU → Linear → adapter → head, as the peer's Trunk
 struct Trunk {
-  Trunk(int64_t in, int64_t out, Rng& rng) : l1(in, 256, true, rng), l2(256, 256, true, rng), head(256, out, true, rng) {
+  Trunk(int64_t in, int64_t out, Rng& rng)
+      : l1(in, 256, true, rng), l2(256, 256, true, rng), head(256, out, true, rng) {
     params.Extend("l1", l1.parameters());
     params.Extend("l2", l2.parameters());
     params.Extend("head", head.parameters());
@@ -165,8 +168,8 @@ void BM_DmashUpdate(benchmark::State& state) {
       const Var qt = min_q(q1t, q2t, autodiff::Concat<float>({s2, a2}, 1), gen);
       target = r + 0.99 * (1.0 - d) * (qt - autodiff::Exp(log_alpha) * log_prob2);
     }
-    const Var q_loss = autodiff::Mse(q1.Forward(sa, gen), target) +
-                       autodiff::Mse(q2.Forward(sa, gen), target);
+    const Var q_loss =
+        autodiff::Mse(q1.Forward(sa, gen), target) + autodiff::Mse(q2.Forward(sa, gen), target);
     opt_q.ZeroGrad();
     q_loss.Backward();
     opt_q.Step();
@@ -176,8 +179,8 @@ void BM_DmashUpdate(benchmark::State& state) {
         Var log_prob;
         const Var pi = policy(s, gen, &log_prob);
         const Var alpha = Var::Constant(autodiff::Exp(log_alpha).value());
-        const Var pi_loss = autodiff::Mean(
-            alpha * log_prob - min_q(q1, q2, autodiff::Concat<float>({s, pi}, 1), gen));
+        const Var pi_loss = autodiff::Mean(alpha * log_prob -
+                                           min_q(q1, q2, autodiff::Concat<float>({s, pi}, 1), gen));
         opt_pi.ZeroGrad();
         pi_loss.Backward();
         opt_pi.Step();
@@ -186,8 +189,8 @@ void BM_DmashUpdate(benchmark::State& state) {
           autodiff::NoGradScope no_grad;
           policy(s, gen, &log_prob_now);
         }
-        const Var a_loss =
-            autodiff::Mean(-autodiff::Exp(log_alpha) * (Var::Constant(log_prob_now.value()) - kAct));
+        const Var a_loss = autodiff::Mean(-autodiff::Exp(log_alpha) *
+                                          (Var::Constant(log_prob_now.value()) - kAct));
         opt_a.ZeroGrad();
         a_loss.Backward();
         opt_a.Step();

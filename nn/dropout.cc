@@ -18,8 +18,7 @@ autodiff::BasicVar<T> DropoutForward(const autodiff::BasicVar<T>& x, double p, R
 }
 
 template autodiff::BasicVar<float> DropoutForward(const autodiff::BasicVar<float>&, double, Rng&);
-template autodiff::BasicVar<double> DropoutForward(const autodiff::BasicVar<double>&, double,
-                                                   Rng&);
+template autodiff::BasicVar<double> DropoutForward(const autodiff::BasicVar<double>&, double, Rng&);
 
 Dropout::Dropout(double p) : p_(p) {
   CTXRL_CHECK(p >= 0.0 && p <= 1.0) << "dropout probability " << p;

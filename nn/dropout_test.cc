@@ -18,7 +18,8 @@ using tensor::Tensor;
 TEST(DropoutTest, ZeroesAboutPAndScalesTheRest) {
   Dropout dropout(0.25);
   Rng rng(1);
-  const Tensor y = dropout.Forward(Var::Constant(Tensor::Full({200, 100}, 2.0f)), true, rng).value();
+  const Tensor y =
+      dropout.Forward(Var::Constant(Tensor::Full({200, 100}, 2.0f)), true, rng).value();
   int64_t zeros = 0;
   for (int64_t i = 0; i < y.size(); ++i) {
     if (y[i] == 0.0f) {
@@ -44,7 +45,8 @@ TEST(DropoutTest, SameStreamSameMask) {
   Dropout dropout(0.5);
   Rng a(3, 1), b(3, 1);
   const Var x = Var::Constant(Tensor::Full({4, 8}, 1.0f));
-  EXPECT_EQ(dropout.Forward(x, true, a).value().ToVector(), dropout.Forward(x, true, b).value().ToVector());
+  EXPECT_EQ(dropout.Forward(x, true, a).value().ToVector(),
+            dropout.Forward(x, true, b).value().ToVector());
 }
 
 TEST(DropoutTest, GradientMatchesCentralDifferencesForAFixedMask) {

@@ -29,9 +29,11 @@ std::vector<double> ReferenceStep(const std::vector<double>& x, const std::vecto
   auto row = [&](int64_t r, bool input_side) {
     double s = input_side ? w.b_ih.value()[r] : w.b_hh.value()[r];
     if (input_side) {
-      for (int64_t i = 0; i < in; ++i) s += double{w.w_ih.value().at(r, i)} * x[static_cast<size_t>(i)];
+      for (int64_t i = 0; i < in; ++i)
+        s += double{w.w_ih.value().at(r, i)} * x[static_cast<size_t>(i)];
     } else {
-      for (int64_t j = 0; j < hidden; ++j) s += double{w.w_hh.value().at(r, j)} * h[static_cast<size_t>(j)];
+      for (int64_t j = 0; j < hidden; ++j)
+        s += double{w.w_hh.value().at(r, j)} * h[static_cast<size_t>(j)];
     }
     return s;
   };
@@ -53,7 +55,8 @@ TEST(GruTest, TwoLayersWithResetsMatchALoopReference) {
   std::vector<Var> state = {Var::Constant(tensor::RandomNormal<float>({batch, hidden}, rng)),
                             Var::Constant(tensor::RandomNormal<float>({batch, hidden}, rng))};
   // sample 0 never resets, sample 1 starts a new episode at step 2, sample 2 at steps 0 and 3
-  const Tensor reset = Tensor::FromVector({batch, time}, std::vector<float>{0, 0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 1});
+  const Tensor reset =
+      Tensor::FromVector({batch, time}, std::vector<float>{0, 0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 1});
   const GruOutput<float> out = gru.Forward(Var::Constant(x), state, &reset);
   ASSERT_EQ(out.sequence.shape(), tensor::Shape({batch, time, hidden}));
   for (int64_t b = 0; b < batch; ++b) {
@@ -68,17 +71,20 @@ TEST(GruTest, TwoLayersWithResetsMatchALoopReference) {
       }
       std::vector<double> input(x.data() + (b * time + t) * in, x.data() + (b * time + t + 1) * in);
       for (int l = 0; l < 2; ++l) {
-        h[static_cast<size_t>(l)] = ReferenceStep(input, h[static_cast<size_t>(l)], gru.weights()[static_cast<size_t>(l)]);
+        h[static_cast<size_t>(l)] =
+            ReferenceStep(input, h[static_cast<size_t>(l)], gru.weights()[static_cast<size_t>(l)]);
         input = h[static_cast<size_t>(l)];
       }
       for (int64_t j = 0; j < hidden; ++j) {
-        EXPECT_NEAR(out.sequence.value()[(b * time + t) * hidden + j], input[static_cast<size_t>(j)], 1e-5)
+        EXPECT_NEAR(out.sequence.value()[(b * time + t) * hidden + j],
+                    input[static_cast<size_t>(j)], 1e-5)
             << "sample " << b << " step " << t;
       }
     }
     for (int l = 0; l < 2; ++l) {
       for (int64_t j = 0; j < hidden; ++j) {
-        EXPECT_NEAR(out.h[static_cast<size_t>(l)].value()[b * hidden + j], h[static_cast<size_t>(l)][static_cast<size_t>(j)], 1e-5);
+        EXPECT_NEAR(out.h[static_cast<size_t>(l)].value()[b * hidden + j],
+                    h[static_cast<size_t>(l)][static_cast<size_t>(j)], 1e-5);
       }
     }
   }
@@ -101,7 +107,8 @@ TEST(GruTest, StepByStepWithCarriedStateEqualsTheSequence) {
   }
   for (int l = 0; l < 2; ++l) {
     for (int64_t i = 0; i < 6; ++i) {
-      EXPECT_NEAR(state[static_cast<size_t>(l)].value()[i], whole.h[static_cast<size_t>(l)].value()[i], 1e-6);
+      EXPECT_NEAR(state[static_cast<size_t>(l)].value()[i],
+                  whole.h[static_cast<size_t>(l)].value()[i], 1e-6);
     }
   }
 }
@@ -118,26 +125,28 @@ TEST(GruTest, GradientMatchesCentralDifferencesOverSeveralStepsWithResets) {
   }
   inputs.push_back(tensor::RandomNormal<double>({batch, hidden}, rng));
   inputs.push_back(tensor::RandomNormal<double>({batch, hidden}, rng));
-  const DTensor reset = DTensor::FromVector({batch, time}, std::vector<double>{0, 0, 1, 0, 0, 0, 0, 0});
+  const DTensor reset =
+      DTensor::FromVector({batch, time}, std::vector<double>{0, 0, 1, 0, 0, 0, 0, 0});
   const auto fn = [reset](const std::vector<DVar>& v) {
     const std::vector<GruLayerWeights<double>> layers = {{v[1], v[2], v[3], v[4]},
-                                                        {v[5], v[6], v[7], v[8]}};
+                                                         {v[5], v[6], v[7], v[8]}};
     const GruOutput<double> out = GruForward(layers, v[0], {v[9], v[10]}, &reset);
-    return autodiff::Concat<double>({autodiff::Reshape(out.sequence, {batch, time * hidden}), out.h[0]}, 1);
+    return autodiff::Concat<double>(
+        {autodiff::Reshape(out.sequence, {batch, time * hidden}), out.h[0]}, 1);
   };
   EXPECT_THAT(CheckGradient(fn, inputs), GradientWithin(1e-5, 1e-7));
   // sample 0 resets at step 2: its initial state cannot reach the final states
   const auto final_states = [reset](const std::vector<DVar>& v) {
     const std::vector<GruLayerWeights<double>> layers = {{v[1], v[2], v[3], v[4]},
-                                                        {v[5], v[6], v[7], v[8]}};
+                                                         {v[5], v[6], v[7], v[8]}};
     const GruOutput<double> out = GruForward(layers, v[0], {v[9], v[10]}, &reset);
     return autodiff::Concat<double>({out.h[0], out.h[1]}, 1);
   };
   const auto result = CheckGradient(final_states, inputs);
   EXPECT_THAT(result, GradientWithin(1e-5, 1e-7));
   for (int64_t j = 0; j < hidden; ++j) {
-    EXPECT_EQ(result.analytic[9][j], 0.0);       // sample 0, layer 0 initial state
-    EXPECT_EQ(result.analytic[10][j], 0.0);      // sample 0, layer 1
+    EXPECT_EQ(result.analytic[9][j], 0.0);           // sample 0, layer 0 initial state
+    EXPECT_EQ(result.analytic[10][j], 0.0);          // sample 0, layer 1
     EXPECT_NE(result.analytic[9][hidden + j], 0.0);  // sample 1 never resets
   }
 }
@@ -157,7 +166,8 @@ TEST(GruDeathTest, BadResetMaskNamesTheShapes) {
   Rng rng(5);
   Gru gru(2, 3, 1, rng);
   const Tensor reset = Tensor::Zeros({2, 5});
-  EXPECT_DEATH(gru.Forward(Var::Constant(Tensor::Zeros({2, 4, 2})), {}, &reset), "\\[2, 5\\].*\\[2, 4, 2\\]");
+  EXPECT_DEATH(gru.Forward(Var::Constant(Tensor::Zeros({2, 4, 2})), {}, &reset),
+               "\\[2, 5\\].*\\[2, 4, 2\\]");
 }
 
 }  // namespace

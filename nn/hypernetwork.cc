@@ -9,8 +9,7 @@
 namespace ctxrl::nn {
 namespace {
 
-std::vector<int64_t> MlpSizes(int64_t condition, const std::vector<int64_t>& hidden,
-                              int64_t out) {
+std::vector<int64_t> MlpSizes(int64_t condition, const std::vector<int64_t>& hidden, int64_t out) {
   std::vector<int64_t> sizes = {condition};
   sizes.insert(sizes.end(), hidden.begin(), hidden.end());
   sizes.push_back(out);
@@ -49,8 +48,8 @@ GeneratedWeights<T> SplitGenerated(const autodiff::BasicVar<T>& flat,
                                    const std::vector<GeneratedShape>& shapes) {
   const int64_t n = NumGenerated(shapes);
   CTXRL_CHECK(flat.rank() == 2 && flat.dim(1) == n)
-      << "generated output " << flat.ShapeString() << " for " << shapes.size()
-      << " tensors of " << n << " numbers";
+      << "generated output " << flat.ShapeString() << " for " << shapes.size() << " tensors of "
+      << n << " numbers";
   const int64_t batch = flat.dim(0);
   std::vector<int64_t> sizes;
   for (const GeneratedShape& s : shapes) sizes.push_back(s.shape.num_elements());

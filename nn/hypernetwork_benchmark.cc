@@ -41,7 +41,8 @@ void BM_HyperAdapterShared(benchmark::State& state) {
   const HyperNetwork hnet(8, AdapterParameterShapes(features, bottleneck), rng);
   const Var z = Var::Parameter(tensor::RandomNormal<float>({batch, 8}, rng));
   std::vector<Var> hs;
-  for (int i = 0; i < 4; ++i) hs.push_back(Var::Parameter(tensor::RandomNormal<float>({batch, features}, rng)));
+  for (int i = 0; i < 4; ++i)
+    hs.push_back(Var::Parameter(tensor::RandomNormal<float>({batch, features}, rng)));
   for (auto _ : state) {
     hnet.parameters().ZeroGrad();
     const GeneratedWeights<float> w = hnet.Forward(z);

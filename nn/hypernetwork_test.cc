@@ -26,7 +26,8 @@ TEST(HyperNetworkTest, DmaShSizesMatchTheReference) {
   EXPECT_EQ(hnet.mlp().layers()[2].weight().shape(), tensor::Shape({16672, 64}));
   // output layer 64·16 672 + 16 672 ≈ 1.08 M parameters (notes §2.2)
   EXPECT_EQ(hnet.parameters().NumElements(), 8 * 64 + 64 + 64 * 64 + 64 + 64 * 16672 + 16672);
-  const GeneratedWeights<float> w = hnet.Forward(Var::Constant(tensor::RandomNormal<float>({5, 8}, rng)));
+  const GeneratedWeights<float> w =
+      hnet.Forward(Var::Constant(tensor::RandomNormal<float>({5, 8}, rng)));
   EXPECT_EQ(w.Get("W1").shape(), tensor::Shape({5, 32, 256}));
   EXPECT_EQ(w.Get("b1").shape(), tensor::Shape({5, 32}));
   EXPECT_EQ(w.Get("W2").shape(), tensor::Shape({5, 256, 32}));
@@ -36,11 +37,14 @@ TEST(HyperNetworkTest, DmaShSizesMatchTheReference) {
 TEST(HyperNetworkTest, FlatOutputIsSplitInOrderRowMajor) {
   // a hypernetwork whose output is its last bias: flat index i holds the value i
   Rng rng(2);
-  HyperNetwork hnet(2, {{"W1", tensor::Shape({2, 3})}, {"b1", tensor::Shape({2})}, {"W2", tensor::Shape({3, 2})}}, rng, {4});
+  HyperNetwork hnet(
+      2, {{"W1", tensor::Shape({2, 3})}, {"b1", tensor::Shape({2})}, {"W2", tensor::Shape({3, 2})}},
+      rng, {4});
   const Linear& last = hnet.mlp().layers().back();
   last.weight().value().SetZero();
   for (int64_t i = 0; i < 14; ++i) last.bias().value()[i] = static_cast<float>(i);
-  const GeneratedWeights<float> w = hnet.Forward(Var::Constant(tensor::RandomNormal<float>({2, 2}, rng)));
+  const GeneratedWeights<float> w =
+      hnet.Forward(Var::Constant(tensor::RandomNormal<float>({2, 2}, rng)));
   const Tensor w1 = w.Get("W1").value(), b1 = w.Get("b1").value(), w2 = w.Get("W2").value();
   // W1[out=1, in=2] is flat index 1·3 + 2 = 5, in every sample
   EXPECT_EQ(w1[5], 5.0f);
@@ -68,7 +72,8 @@ TEST(HyperNetworkTest, BlockwiseOutputEqualsSplittingTheFlatOutput) {
 TEST(HyperNetworkTest, DetachedWeightsStopGradientsOnTheConsumerSide) {
   Rng rng(3);
   HyperNetwork hnet(4, AdapterParameterShapes(6, 2), rng, {5, 5});
-  const GeneratedWeights<float> w = hnet.Forward(Var::Constant(tensor::RandomNormal<float>({3, 4}, rng)));
+  const GeneratedWeights<float> w =
+      hnet.Forward(Var::Constant(tensor::RandomNormal<float>({3, 4}, rng)));
   const Var h = Var::Parameter(tensor::RandomNormal<float>({3, 6}, rng));
   // a consumer (say a critic) through the detached weights: nothing reaches the hypernetwork
   autodiff::Sum(ApplyAdapter(h, w.Detached())).Backward();
@@ -87,11 +92,12 @@ TEST(HyperNetworkTest, GradientMatchesCentralDifferencesThroughSplitAndAdapter) 
         HyperNetworkForward<double>(v[0], {{v[1], v[2]}, {v[3], v[4]}}, shapes);
     return ApplyAdapter(v[5], w);
   };
-  EXPECT_THAT(autodiff::testing::CheckGradient(
-                  fn, {tensor::RandomNormal<double>({2, 3}, rng), tensor::RandomNormal<double>({4, 3}, rng),
-                       tensor::RandomNormal<double>({4}, rng), tensor::RandomNormal<double>({17, 4}, rng),
-                       tensor::RandomNormal<double>({17}, rng), tensor::RandomNormal<double>({2, 3}, rng)}),
-              autodiff::testing::GradientWithin(1e-5, 1e-7));
+  EXPECT_THAT(
+      autodiff::testing::CheckGradient(
+          fn, {tensor::RandomNormal<double>({2, 3}, rng), tensor::RandomNormal<double>({4, 3}, rng),
+               tensor::RandomNormal<double>({4}, rng), tensor::RandomNormal<double>({17, 4}, rng),
+               tensor::RandomNormal<double>({17}, rng), tensor::RandomNormal<double>({2, 3}, rng)}),
+      autodiff::testing::GradientWithin(1e-5, 1e-7));
 }
 
 TEST(HyperNetworkDeathTest, UnknownNameListsTheKnownOnes) {

@@ -23,7 +23,8 @@ using tensor::Tensor;
 TEST(LinearTest, ComputesXTimesWeightTransposedPlusBias) {
   Rng rng(1);
   Linear layer(3, 2, /*bias=*/true, rng);
-  layer.weight().value().CopyFrom(Tensor::FromVector({2, 3}, std::vector<float>{1, 2, 3, -1, 0, 4}));
+  layer.weight().value().CopyFrom(
+      Tensor::FromVector({2, 3}, std::vector<float>{1, 2, 3, -1, 0, 4}));
   layer.bias().value().CopyFrom(Tensor::FromVector({2}, std::vector<float>{0.5f, -2}));
   const Var x = Var::Constant(Tensor::FromVector({2, 3}, std::vector<float>{1, 1, 1, 2, -1, 0.5f}));
   const Tensor y = layer.Forward(x).value();
@@ -85,19 +86,21 @@ TEST(LinearTest, SameSeedGivesSameInitialisation) {
 
 TEST(LinearTest, GradientMatchesCentralDifferences) {
   Rng rng(5);
-  EXPECT_THAT(CheckGradient([](const std::vector<DVar>& v) { return LinearForward(v[0], v[1], v[2]); },
-                            {tensor::RandomNormal<double>({4, 3}, rng),
-                             tensor::RandomNormal<double>({5, 3}, rng),
-                             tensor::RandomNormal<double>({5}, rng)}),
-              GradientWithin(1e-6, 1e-8));
+  EXPECT_THAT(
+      CheckGradient(
+          [](const std::vector<DVar>& v) { return LinearForward(v[0], v[1], v[2]); },
+          {tensor::RandomNormal<double>({4, 3}, rng), tensor::RandomNormal<double>({5, 3}, rng),
+           tensor::RandomNormal<double>({5}, rng)}),
+      GradientWithin(1e-6, 1e-8));
 }
 
 TEST(LinearTest, GradientMatchesCentralDifferencesForTokensWithoutBias) {
   Rng rng(6);
-  EXPECT_THAT(CheckGradient([](const std::vector<DVar>& v) { return LinearForward(v[0], v[1], DVar()); },
-                            {tensor::RandomNormal<double>({2, 3, 4}, rng),
-                             tensor::RandomNormal<double>({2, 4}, rng)}),
-              GradientWithin(1e-6, 1e-8));
+  EXPECT_THAT(
+      CheckGradient([](const std::vector<DVar>& v) { return LinearForward(v[0], v[1], DVar()); },
+                    {tensor::RandomNormal<double>({2, 3, 4}, rng),
+                     tensor::RandomNormal<double>({2, 4}, rng)}),
+      GradientWithin(1e-6, 1e-8));
 }
 
 TEST(LinearDeathTest, WrongInputWidthNamesTheShapes) {

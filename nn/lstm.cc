@@ -76,9 +76,9 @@ LstmOutput<T> LstmForward(const std::vector<LstmLayerWeights<T>>& layers,
   return out;
 }
 
-#define CTXRL_NN_INSTANTIATE_LSTM(T)                                                      \
-  template autodiff::BasicVar<T> StackSteps(const std::vector<autodiff::BasicVar<T>>&);  \
-  template LstmOutput<T> LstmForward(const std::vector<LstmLayerWeights<T>>&,            \
+#define CTXRL_NN_INSTANTIATE_LSTM(T)                                                    \
+  template autodiff::BasicVar<T> StackSteps(const std::vector<autodiff::BasicVar<T>>&); \
+  template LstmOutput<T> LstmForward(const std::vector<LstmLayerWeights<T>>&,           \
                                      const autodiff::BasicVar<T>&, const LstmState<T>&);
 CTXRL_NN_INSTANTIATE_LSTM(float)
 CTXRL_NN_INSTANTIATE_LSTM(double)

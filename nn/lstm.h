@@ -49,9 +49,9 @@ struct LstmState {
 
 template <typename T>
 struct LstmOutput {
-  autodiff::BasicVar<T> sequence;         // [batch, time, hidden]: the last layer's h_t
-  std::vector<autodiff::BasicVar<T>> h;   // per layer, final h [batch, hidden]
-  std::vector<autodiff::BasicVar<T>> c;   // per layer, final c [batch, hidden]
+  autodiff::BasicVar<T> sequence;        // [batch, time, hidden]: the last layer's h_t
+  std::vector<autodiff::BasicVar<T>> h;  // per layer, final h [batch, hidden]
+  std::vector<autodiff::BasicVar<T>> c;  // per layer, final c [batch, hidden]
 };
 
 // Runs the stack over x [batch, time, in] (time >= 1) from `initial` (zeros if empty).

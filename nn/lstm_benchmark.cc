@@ -53,7 +53,8 @@ void BM_LstmEncoderUpdate(benchmark::State& state) {
   params.Extend("out", out.parameters());
   params.Extend("dynamics", dynamics.parameters());
   Adam adam(params.vars(), AdamOptions());
-  const Var context = Var::Constant(tensor::RandomNormal<float>({batch, tokens, 2 * obs + act}, rng));
+  const Var context =
+      Var::Constant(tensor::RandomNormal<float>({batch, tokens, 2 * obs + act}, rng));
   const Var s = Var::Constant(tensor::RandomNormal<float>({batch, obs}, rng));
   const Var a = Var::Constant(tensor::RandomUniform<float>({batch, act}, rng, -1, 1));
   const Var ds = Var::Constant(tensor::RandomNormal<float>({batch, obs}, rng, 0, 0.1));

@@ -26,8 +26,8 @@ double Sigmoid(double v) { return 1.0 / (1.0 + std::exp(-v)); }
 // x [batch, time, in] flat; returns the h sequence [batch, time, hidden]; h, c in/out.
 std::vector<double> ReferenceLayer(const std::vector<double>& x, int64_t batch, int64_t time,
                                    int64_t in, const Tensor& w_ih, const Tensor& w_hh,
-                                   const Tensor& b_ih, const Tensor& b_hh,
-                                   std::vector<double>& h, std::vector<double>& c) {
+                                   const Tensor& b_ih, const Tensor& b_hh, std::vector<double>& h,
+                                   std::vector<double>& c) {
   const int64_t hidden = w_hh.dim(1);
   std::vector<double> seq(static_cast<size_t>(batch * time * hidden));
   for (int64_t b = 0; b < batch; ++b) {
@@ -35,8 +35,10 @@ std::vector<double> ReferenceLayer(const std::vector<double>& x, int64_t batch, 
       std::vector<double> gate(static_cast<size_t>(4 * hidden));
       for (int64_t r = 0; r < 4 * hidden; ++r) {
         double s = double{b_ih[r]} + b_hh[r];
-        for (int64_t i = 0; i < in; ++i) s += double{w_ih.at(r, i)} * x[static_cast<size_t>((b * time + t) * in + i)];
-        for (int64_t j = 0; j < hidden; ++j) s += double{w_hh.at(r, j)} * h[static_cast<size_t>(b * hidden + j)];
+        for (int64_t i = 0; i < in; ++i)
+          s += double{w_ih.at(r, i)} * x[static_cast<size_t>((b * time + t) * in + i)];
+        for (int64_t j = 0; j < hidden; ++j)
+          s += double{w_hh.at(r, j)} * h[static_cast<size_t>(b * hidden + j)];
         gate[static_cast<size_t>(r)] = s;
       }
       for (int64_t j = 0; j < hidden; ++j) {
@@ -47,7 +49,8 @@ std::vector<double> ReferenceLayer(const std::vector<double>& x, int64_t batch, 
         seq[static_cast<size_t>((b * time + t) * hidden + j)] = og * std::tanh(c[k]);
       }
       for (int64_t j = 0; j < hidden; ++j) {
-        h[static_cast<size_t>(b * hidden + j)] = seq[static_cast<size_t>((b * time + t) * hidden + j)];
+        h[static_cast<size_t>(b * hidden + j)] =
+            seq[static_cast<size_t>((b * time + t) * hidden + j)];
       }
     }
   }
@@ -134,7 +137,7 @@ TEST(LstmTest, GradientMatchesCentralDifferencesOverSeveralSteps) {
   for (int l = 0; l < 4; ++l) inputs.push_back(tensor::RandomNormal<double>({batch, hidden}, rng));
   const auto fn = [](const std::vector<DVar>& v) {
     const std::vector<LstmLayerWeights<double>> layers = {{v[1], v[2], v[3], v[4]},
-                                                         {v[5], v[6], v[7], v[8]}};
+                                                          {v[5], v[6], v[7], v[8]}};
     const LstmOutput<double> out = LstmForward(layers, v[0], {{v[9], v[10]}, {v[11], v[12]}});
     // the sequence and both final states all carry gradient
     return autodiff::Concat<double>(

@@ -25,8 +25,8 @@ autodiff::BasicVar<T> Activate(const autodiff::BasicVar<T>& x, Activation activa
 
 template <typename T>
 autodiff::BasicVar<T> MlpForward(const autodiff::BasicVar<T>& x,
-                                 const std::vector<LinearWeights<T>>& layers,
-                                 Activation activation, Activation output_activation) {
+                                 const std::vector<LinearWeights<T>>& layers, Activation activation,
+                                 Activation output_activation) {
   CTXRL_CHECK(!layers.empty()) << "MlpForward with no layers";
   autodiff::BasicVar<T> h = x;
   for (size_t l = 0; l < layers.size(); ++l) {
@@ -36,11 +36,10 @@ autodiff::BasicVar<T> MlpForward(const autodiff::BasicVar<T>& x,
   return h;
 }
 
-#define CTXRL_NN_INSTANTIATE_MLP(T)                                                          \
-  template autodiff::BasicVar<T> Activate(const autodiff::BasicVar<T>&, Activation);         \
-  template autodiff::BasicVar<T> MlpForward(const autodiff::BasicVar<T>&,                    \
-                                            const std::vector<LinearWeights<T>>&, Activation, \
-                                            Activation);
+#define CTXRL_NN_INSTANTIATE_MLP(T)                                                  \
+  template autodiff::BasicVar<T> Activate(const autodiff::BasicVar<T>&, Activation); \
+  template autodiff::BasicVar<T> MlpForward(                                         \
+      const autodiff::BasicVar<T>&, const std::vector<LinearWeights<T>>&, Activation, Activation);
 CTXRL_NN_INSTANTIATE_MLP(float)
 CTXRL_NN_INSTANTIATE_MLP(double)
 #undef CTXRL_NN_INSTANTIATE_MLP

@@ -44,8 +44,8 @@ struct LinearWeights {
 // REQUIRES: layers non-empty, consecutive shapes chain (CHECK-fails naming them).
 template <typename T>
 autodiff::BasicVar<T> MlpForward(const autodiff::BasicVar<T>& x,
-                                 const std::vector<LinearWeights<T>>& layers,
-                                 Activation activation, Activation output_activation);
+                                 const std::vector<LinearWeights<T>>& layers, Activation activation,
+                                 Activation output_activation);
 
 class Mlp {
  public:

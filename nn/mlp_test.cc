@@ -73,25 +73,26 @@ TEST(MlpTest, ForwardMatchesAnElementwiseReference) {
     const std::vector<double> expected = ReferenceTwoLayer(mlp, x, c.ref, c.out_ref);
     const Tensor y = mlp.Forward(Var::Constant(x)).value();
     ASSERT_EQ(y.shape(), tensor::Shape({5, 2}));
-    for (int64_t i = 0; i < y.size(); ++i) EXPECT_NEAR(y[i], expected[static_cast<size_t>(i)], 1e-5);
+    for (int64_t i = 0; i < y.size(); ++i)
+      EXPECT_NEAR(y[i], expected[static_cast<size_t>(i)], 1e-5);
   }
 }
 
 TEST(MlpTest, GradientMatchesCentralDifferencesForEveryActivation) {
-  for (Activation act : {Activation::kNone, Activation::kRelu, Activation::kTanh,
-                         Activation::kLeakyRelu}) {
+  for (Activation act :
+       {Activation::kNone, Activation::kRelu, Activation::kTanh, Activation::kLeakyRelu}) {
     Rng rng(3);
     const auto fn = [act](const std::vector<DVar>& v) {
       return MlpForward<double>(v[0], {{v[1], v[2]}, {v[3], v[4]}, {v[5], DVar()}}, act,
                                 Activation::kTanh);
     };
-    EXPECT_THAT(CheckGradient(fn, {tensor::RandomNormal<double>({4, 3}, rng),
-                                   tensor::RandomNormal<double>({6, 3}, rng),
-                                   tensor::RandomNormal<double>({6}, rng),
-                                   tensor::RandomNormal<double>({5, 6}, rng),
-                                   tensor::RandomNormal<double>({5}, rng),
-                                   tensor::RandomNormal<double>({2, 5}, rng)}),
-                GradientWithin(1e-5, 1e-7))
+    EXPECT_THAT(
+        CheckGradient(
+            fn,
+            {tensor::RandomNormal<double>({4, 3}, rng), tensor::RandomNormal<double>({6, 3}, rng),
+             tensor::RandomNormal<double>({6}, rng), tensor::RandomNormal<double>({5, 6}, rng),
+             tensor::RandomNormal<double>({5}, rng), tensor::RandomNormal<double>({2, 5}, rng)}),
+        GradientWithin(1e-5, 1e-7))
         << "activation " << static_cast<int>(act);
   }
 }

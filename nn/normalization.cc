@@ -48,9 +48,9 @@ autodiff::BasicVar<T> LayerNormForward(const autodiff::BasicVar<T>& x,
 template <typename T>
 autodiff::BasicVar<T> AvgL1Norm(const autodiff::BasicVar<T>& x, double epsilon) {
   CTXRL_CHECK_GE(x.rank(), 1) << "AvgL1Norm input " << x.ShapeString();
-  const autodiff::BasicVar<T> scale = autodiff::Clamp(
-      autodiff::Mean(autodiff::Abs(x), -1, /*keep_dims=*/true), epsilon,
-      std::numeric_limits<double>::infinity());
+  const autodiff::BasicVar<T> scale =
+      autodiff::Clamp(autodiff::Mean(autodiff::Abs(x), -1, /*keep_dims=*/true), epsilon,
+                      std::numeric_limits<double>::infinity());
   return x / scale;
 }
 
@@ -75,15 +75,15 @@ autodiff::BasicVar<T> WindowNormForward(const autodiff::BasicVar<T>& x,
   return Standardize(x, 1, gain, bias, epsilon);
 }
 
-#define CTXRL_NN_INSTANTIATE_NORMS(T)                                                         \
-  template autodiff::BasicVar<T> LayerNormForward(                                           \
-      const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&,                            \
-      const autodiff::BasicVar<T>&, double);                                                 \
-  template autodiff::BasicVar<T> AvgL1Norm(const autodiff::BasicVar<T>&, double);            \
-  template autodiff::BasicVar<T> SimNorm(const autodiff::BasicVar<T>&, int64_t);             \
-  template autodiff::BasicVar<T> WindowNormForward(                                          \
-      const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&,                            \
-      const autodiff::BasicVar<T>&, double);
+#define CTXRL_NN_INSTANTIATE_NORMS(T)                                                    \
+  template autodiff::BasicVar<T> LayerNormForward(const autodiff::BasicVar<T>&,          \
+                                                  const autodiff::BasicVar<T>&,          \
+                                                  const autodiff::BasicVar<T>&, double); \
+  template autodiff::BasicVar<T> AvgL1Norm(const autodiff::BasicVar<T>&, double);        \
+  template autodiff::BasicVar<T> SimNorm(const autodiff::BasicVar<T>&, int64_t);         \
+  template autodiff::BasicVar<T> WindowNormForward(const autodiff::BasicVar<T>&,         \
+                                                   const autodiff::BasicVar<T>&,         \
+                                                   const autodiff::BasicVar<T>&, double);
 CTXRL_NN_INSTANTIATE_NORMS(float)
 CTXRL_NN_INSTANTIATE_NORMS(double)
 #undef CTXRL_NN_INSTANTIATE_NORMS

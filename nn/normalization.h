@@ -43,8 +43,7 @@ autodiff::BasicVar<T> SimNorm(const autodiff::BasicVar<T>& x, int64_t group);
 template <typename T>
 autodiff::BasicVar<T> WindowNormForward(const autodiff::BasicVar<T>& x,
                                         const autodiff::BasicVar<T>& gain,
-                                        const autodiff::BasicVar<T>& bias,
-                                        double epsilon = 1e-5);
+                                        const autodiff::BasicVar<T>& bias, double epsilon = 1e-5);
 
 // torch.nn.LayerNorm(features) with elementwise affine: "weight" (ones) and "bias" (zeros).
 class LayerNorm {

@@ -36,10 +36,11 @@ TEST(SimNormTest, EveryGroupIsASimplex) {
     }
   }
   // by hand for one group: softmax(0, ln 2, ln 3, ln 4) = (1, 2, 3, 4) / 10
-  const Tensor z = SimNorm(Var::Constant(Tensor::FromVector(
-                               {4}, std::vector<float>{0, std::log(2.f), std::log(3.f), std::log(4.f)})),
-                           4)
-                       .value();
+  const Tensor z =
+      SimNorm(Var::Constant(Tensor::FromVector(
+                  {4}, std::vector<float>{0, std::log(2.f), std::log(3.f), std::log(4.f)})),
+              4)
+          .value();
   EXPECT_NEAR(z[0], 0.1, 1e-6);
   EXPECT_NEAR(z[3], 0.4, 1e-6);
 }
@@ -92,19 +93,20 @@ TEST(WindowNormTest, StatisticsRunOverTheTokensOfEachSample) {
 TEST(NormalizationTest, GradientsMatchCentralDifferences) {
   Rng rng(3);
   const DTensor x = tensor::RandomNormal<double>({3, 8}, rng);
-  const DTensor g = tensor::RandomNormal<double>({8}, rng), b = tensor::RandomNormal<double>({8}, rng);
+  const DTensor g = tensor::RandomNormal<double>({8}, rng),
+                b = tensor::RandomNormal<double>({8}, rng);
   EXPECT_THAT(CheckGradient([](const std::vector<DVar>& v) { return SimNorm(v[0], 4); }, {x}),
               GradientWithin(1e-6, 1e-8));
   EXPECT_THAT(CheckGradient([](const std::vector<DVar>& v) { return AvgL1Norm(v[0]); }, {x}),
               GradientWithin(1e-6, 1e-8));
-  EXPECT_THAT(CheckGradient(
-                  [](const std::vector<DVar>& v) { return LayerNormForward(v[0], v[1], v[2]); },
-                  {x, g, b}),
-              GradientWithin(1e-5, 1e-7));
-  EXPECT_THAT(CheckGradient(
-                  [](const std::vector<DVar>& v) { return WindowNormForward(v[0], v[1], v[2]); },
-                  {tensor::RandomNormal<double>({2, 5, 8}, rng), g, b}),
-              GradientWithin(1e-5, 1e-7));
+  EXPECT_THAT(
+      CheckGradient([](const std::vector<DVar>& v) { return LayerNormForward(v[0], v[1], v[2]); },
+                    {x, g, b}),
+      GradientWithin(1e-5, 1e-7));
+  EXPECT_THAT(
+      CheckGradient([](const std::vector<DVar>& v) { return WindowNormForward(v[0], v[1], v[2]); },
+                    {tensor::RandomNormal<double>({2, 5, 8}, rng), g, b}),
+      GradientWithin(1e-5, 1e-7));
   EXPECT_THAT(CheckGradient([](const std::vector<DVar>& v) { return AvgL1Norm(v[0]); },
                             {tensor::RandomNormal<double>({2, 3, 4}, rng)}),
               GradientWithin(1e-6, 1e-8));

@@ -106,14 +106,13 @@ autodiff::BasicVar<T> EvenlySpacedTokens(const autodiff::BasicVar<T>& x, int64_t
   return autodiff::IndexSelect(x, 1, EvenlySpacedIndices(x.dim(1), k));
 }
 
-#define CTXRL_NN_INSTANTIATE_WINDOW(T)                                                         \
-  template tensor::BasicTensor<T> InputMaskTensor<T>(int64_t, int64_t,                        \
+#define CTXRL_NN_INSTANTIATE_WINDOW(T)                                                           \
+  template tensor::BasicTensor<T> InputMaskTensor<T>(int64_t, int64_t,                           \
                                                      const std::vector<int64_t>&, double, Rng&); \
-  template autodiff::BasicVar<T> RandomInputMask::Forward(const autodiff::BasicVar<T>&, bool,  \
-                                                          Rng&) const;                         \
-  template autodiff::BasicVar<T> ShuffleTokens(const autodiff::BasicVar<T>&, Rng&);            \
-  template autodiff::BasicVar<T> RandomTokenSubset(const autodiff::BasicVar<T>&, int64_t,     \
-                                                   Rng&);                                      \
+  template autodiff::BasicVar<T> RandomInputMask::Forward(const autodiff::BasicVar<T>&, bool,    \
+                                                          Rng&) const;                           \
+  template autodiff::BasicVar<T> ShuffleTokens(const autodiff::BasicVar<T>&, Rng&);              \
+  template autodiff::BasicVar<T> RandomTokenSubset(const autodiff::BasicVar<T>&, int64_t, Rng&); \
   template autodiff::BasicVar<T> EvenlySpacedTokens(const autodiff::BasicVar<T>&, int64_t);
 CTXRL_NN_INSTANTIATE_WINDOW(float)
 CTXRL_NN_INSTANTIATE_WINDOW(double)

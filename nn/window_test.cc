@@ -15,8 +15,8 @@ namespace {
 
 using autodiff::DVar;
 using autodiff::Var;
-using ::testing::ElementsAre;
 using tensor::Tensor;
+using ::testing::ElementsAre;
 
 // token t of sample b holds the value 100·b + t in every feature
 Tensor LabelledTokens(int64_t batch, int64_t tokens, int64_t features) {

@@ -49,8 +49,7 @@ template <typename T>
 autodiff::BasicVar<T> LstmCell(const autodiff::BasicVar<T>& projected, int64_t t,
                                const autodiff::BasicVar<T>& recurrent,
                                const autodiff::BasicVar<T>& c_prev) {
-  CTXRL_CHECK(projected.rank() == 3 && projected.dim(2) % 4 == 0 && t >= 0 &&
-              t < projected.dim(1))
+  CTXRL_CHECK(projected.rank() == 3 && projected.dim(2) % 4 == 0 && t >= 0 && t < projected.dim(1))
       << "LstmCell step " << t << " of projected " << projected.ShapeString();
   const int64_t batch = projected.dim(0), hidden = projected.dim(2) / 4;
   std::vector<autodiff::BasicVar<T>> inputs = {projected};
@@ -85,11 +84,10 @@ autodiff::BasicVar<T> LstmCell(const autodiff::BasicVar<T>& projected, int64_t t
       },
       [t, rec, prev, batch, hidden](const autodiff::OpInputs<T>& in,
                                     const tensor::BasicTensor<T>& out,
-                                    const tensor::BasicTensor<T>& gy,
-                                    autodiff::GradSink<T>& sink) {
-        const tensor::BasicTensor<T>& projected = in.value(0);
+                                    const tensor::BasicTensor<T>& gy, autodiff::GradSink<T>& sink) {
+        const tensor::BasicTensor<T>& proj = in.value(0);
         const tensor::BasicTensor<T> gates =
-            Activate(projected, t, rec >= 0 ? in.value(rec).data() : nullptr);
+            Activate(proj, t, rec >= 0 ? in.value(rec).data() : nullptr);
         const auto a = View<T>(gates.data(), batch, 4 * hidden, 4 * hidden);
         const auto i = a.leftCols(hidden), f = a.middleCols(hidden, hidden);
         const auto g = a.middleCols(2 * hidden, hidden), o = a.rightCols(hidden);
@@ -113,10 +111,11 @@ autodiff::BasicVar<T> LstmCell(const autodiff::BasicVar<T>& projected, int64_t t
         da.middleCols(2 * hidden, hidden) = dc * i * (T(1) - g.square());
         da.rightCols(hidden) = dh * tc * o * (T(1) - o);
         if (sink.needs(0)) {
-          const int64_t time = projected.dim(1), four = 4 * hidden;
+          const int64_t time = proj.dim(1), four = 4 * hidden;
           View<T>(sink.grad(0).data() + t * four, batch, four, time * four) += da;
         }
-        if (rec >= 0 && sink.needs(rec)) View<T>(sink.grad(rec).data(), batch, 4 * hidden, 4 * hidden) += da;
+        if (rec >= 0 && sink.needs(rec))
+          View<T>(sink.grad(rec).data(), batch, 4 * hidden, 4 * hidden) += da;
         if (prev >= 0 && sink.needs(prev)) {
           View<T>(sink.grad(prev).data(), batch, hidden, hidden) += dc * f;
         }
@@ -132,14 +131,15 @@ autodiff::BasicVar<T> StatePart(const autodiff::BasicVar<T>& state, int index) {
       kLstmStatePart, state.value().Rows(index, 1).Reshape({batch, hidden}), state,
       [index, batch, hidden](const autodiff::OpInputs<T>&, const tensor::BasicTensor<T>&,
                              const tensor::BasicTensor<T>& gy, autodiff::GradSink<T>& sink) {
-        if (sink.needs(0)) sink.grad(0).Rows(index, 1).Reshape({batch, hidden}).array() += gy.array();
+        if (sink.needs(0))
+          sink.grad(0).Rows(index, 1).Reshape({batch, hidden}).array() += gy.array();
       });
 }
 
-#define CTXRL_NN_INSTANTIATE_LSTM_CELL(T)                                                      \
-  template autodiff::BasicVar<T> LstmCell(const autodiff::BasicVar<T>&, int64_t,              \
-                                          const autodiff::BasicVar<T>&,                       \
-                                          const autodiff::BasicVar<T>&);                      \
+#define CTXRL_NN_INSTANTIATE_LSTM_CELL(T)                                        \
+  template autodiff::BasicVar<T> LstmCell(const autodiff::BasicVar<T>&, int64_t, \
+                                          const autodiff::BasicVar<T>&,          \
+                                          const autodiff::BasicVar<T>&);         \
   template autodiff::BasicVar<T> StatePart(const autodiff::BasicVar<T>&, int);
 CTXRL_NN_INSTANTIATE_LSTM_CELL(float)
 CTXRL_NN_INSTANTIATE_LSTM_CELL(double)
