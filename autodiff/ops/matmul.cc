@@ -68,8 +68,8 @@ BasicVar<T> BatchedMatMul(const BasicVar<T>& a, const BasicVar<T>& b, bool trans
       },
       [transpose_a, transpose_b](const OpInputs<T>& in, const BasicTensor<T>&,
                                  const BasicTensor<T>& gy, GradSink<T>& sink) {
-        const BasicTensor<T>& a = in.value(0);
-        const BasicTensor<T>& b = in.value(1);
+        const BasicTensor<T>& a_value = in.value(0);
+        const BasicTensor<T>& b_value = in.value(1);
         const int64_t batch = gy.dim(0);
         // batch entry i of a rank-3 tensor, or the shared rank-2 operand itself
         auto entry = [](const BasicTensor<T>& x, int64_t i) {
@@ -80,7 +80,7 @@ BasicVar<T> BatchedMatMul(const BasicVar<T>& a, const BasicVar<T>& b, bool trans
         for (int64_t i = 0; i < batch; ++i) {
           const BasicTensor<T> gai = ga ? entry(*ga, i) : BasicTensor<T>();
           const BasicTensor<T> gbi = gb ? entry(*gb, i) : BasicTensor<T>();
-          ProductGradients<T>(entry(a, i), transpose_a, entry(b, i), transpose_b, entry(gy, i),
+          ProductGradients<T>(entry(a_value, i), transpose_a, entry(b_value, i), transpose_b, entry(gy, i),
                               ga ? &gai : nullptr, gb ? &gbi : nullptr,
                               [](const BasicTensor<T>& x, bool tx, const BasicTensor<T>& z,
                                  bool tz, const BasicTensor<T>& out) {

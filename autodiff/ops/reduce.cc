@@ -60,10 +60,10 @@ BasicVar<T> Max(const BasicVar<T>& x, int axis, bool keep_dims) {
       [kept](const OpInputs<T>& in, const BasicTensor<T>& y, const BasicTensor<T>& gy,
              GradSink<T>& sink) {
         if (!sink.needs(0)) return;
-        const BasicTensor<T>& x = in.value(0);
+        const BasicTensor<T>& x_value = in.value(0);
         // mask of maximal elements times the broadcast dy
-        BasicTensor<T> hit = BasicTensor<T>::Empty(x.shape());
-        tensor::BroadcastBinary(x, y.Reshape(kept), hit, false, [](const auto& u, const auto& m) {
+        BasicTensor<T> hit = BasicTensor<T>::Empty(x_value.shape());
+        tensor::BroadcastBinary(x_value, y.Reshape(kept), hit, false, [](const auto& u, const auto& m) {
           return (u == m).template cast<T>();
         });
         tensor::BroadcastBinary(hit, gy.Reshape(kept), sink.grad(0), true,
