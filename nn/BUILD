@@ -176,6 +176,8 @@ cc_binary(
     name = "mlp_step_benchmark",
     testonly = True,
     srcs = ["mlp_step_benchmark.cc"],
+    # the file replaces operator new/delete to count allocations; gcc flags the pair falsely
+    copts = ["-Wno-mismatched-new-delete"],
     tags = ["benchmark"],
     deps = [
         ":adam",
