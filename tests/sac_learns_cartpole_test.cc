@@ -8,8 +8,9 @@
 // default (Table 3 learning rates 3e-4, 2 x 256 networks, autotuned alpha, tau 0.005); the
 // reference's critic rate 1e-3 did no better here (581 at 10 000 steps vs 686 with 3e-4).
 //
-// Measured (seed 0, one evaluation episode): 686 at 10 000 steps, 614 at 12 500, 718 at 15 000;
-// ~3-5 minutes here.
+// Measured (seed 0): 776 at 15 000 steps (2 episodes; an -O2 build of the same code gave 671,
+// and 686 / 614 / 718 at 10 000 / 12 500 / 15 000 with 1 episode); 121 s under `bazel test`
+// beside the DI-friction test.
 #include <cstdio>
 #include <string>
 

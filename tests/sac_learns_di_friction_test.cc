@@ -9,7 +9,9 @@
 // 3e-4 default: with 3e-4 SAC had not yet found the goal after 30 000 steps (AER 0.65 at seed
 // 0), with 1e-3 it reached 80 by 25 000 (paper's DR row at 100 000 steps: 61).
 //
-// Measured (seed 0): AER 80.1 on the training contexts at step 25 000; ~4-7 minutes here.
+// Measured (seed 0): AER 80.2 on the training contexts at step 25 000 (80.1 with an -O2
+// build); 156 s under `bazel test` beside the cartpole test, ~5 min on a loaded machine. The
+// full 100 000-step budget gives 82.4 (train) / 82.4 (eval_in) / 68.6 (eval_out).
 #include <cstdio>
 #include <string>
 
