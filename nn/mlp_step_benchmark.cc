@@ -49,7 +49,7 @@ void BM_MlpTrainStep(benchmark::State& state) {
   };
   const bool compiled = state.range(3) != 0;
   auto graph = autodiff::CompiledGraph::Trace(
-      [&](const std::vector<Var>& in) { return std::vector<Var>{loss_of(in[0], in[1])}; },
+      [&](const std::vector<Var>& traced) { return std::vector<Var>{loss_of(traced[0], traced[1])}; },
       {x.shape(), y.shape()});
   graph.input(0).CopyFrom(x.value());
   graph.input(1).CopyFrom(y.value());
