@@ -69,6 +69,7 @@ cc_library(
     hdrs = ["results_io.h"],
     deps = [
         ":results_cc_proto",
+        "//base:file_io",
         "//base:status_macros",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",

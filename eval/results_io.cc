@@ -29,29 +29,9 @@ absl::Status ErrnoError(int error, absl::string_view what, absl::string_view pat
   return absl::ErrnoToStatus(error, absl::StrCat(what, " '", path, "'"));
 }
 
-std::string DirName(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  if (slash == std::string::npos) return ".";
-  if (slash == 0) return "/";
-  return path.substr(0, slash);
-}
-
 std::string JoinPath(absl::string_view dir, absl::string_view name) {
   if (dir.empty() || absl::EndsWith(dir, "/")) return absl::StrCat(dir, name);
   return absl::StrCat(dir, "/", name);
-}
-
-// write(2) until done: it may write less than asked, or be interrupted
-absl::Status WriteAll(int fd, absl::string_view contents, const std::string& path) {
-  while (!contents.empty()) {
-    const ssize_t written = ::write(fd, contents.data(), contents.size());
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      return ErrnoError(errno, "cannot write", path);
-    }
-    contents.remove_prefix(static_cast<size_t>(written));
-  }
-  return absl::OkStatus();
 }
 
 std::string EscapeName(absl::string_view name) {
@@ -71,57 +51,6 @@ std::string EscapeName(absl::string_view name) {
 }
 
 }  // namespace
-
-absl::Status WriteFileAtomically(const std::string& path, absl::string_view contents) {
-  static std::atomic<int> counter{0};
-  const std::string temp = absl::StrCat(path, ".tmp.", ::getpid(), ".", counter++);
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return ErrnoError(errno, "cannot create a temporary file for", path);
-
-  absl::Status status = WriteAll(fd, contents, temp);
-  // the data must be on disk before the rename makes it visible
-  if (status.ok() && ::fsync(fd) != 0) status = ErrnoError(errno, "cannot fsync", temp);
-  if (::close(fd) != 0 && status.ok()) status = ErrnoError(errno, "cannot close", temp);
-  if (status.ok() && ::rename(temp.c_str(), path.c_str()) != 0) {
-    status = ErrnoError(errno, "cannot rename temporary file onto", path);
-  }
-  if (!status.ok()) {
-    ::unlink(temp.c_str());
-    return status;
-  }
-  // persist the rename itself
-  const std::string dir = DirName(path);
-  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd < 0) return ErrnoError(errno, "cannot open directory", dir);
-  const int sync_result = ::fsync(dir_fd);
-  const int sync_errno = errno;
-  ::close(dir_fd);
-  if (sync_result != 0) {
-    return ErrnoError(sync_errno, absl::StrCat("wrote '", path, "' but cannot fsync directory"),
-                      dir);
-  }
-  return absl::OkStatus();
-}
-
-absl::StatusOr<std::string> ReadFile(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return ErrnoError(errno, "cannot open", path);
-  std::string contents;
-  char buffer[1 << 16];
-  while (true) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int error = errno;
-      ::close(fd);
-      return ErrnoError(error, "cannot read", path);
-    }
-    if (n == 0) break;
-    contents.append(buffer, static_cast<size_t>(n));
-  }
-  ::close(fd);
-  return contents;
-}
 
 absl::Status WriteRunResult(const RunResult& result, const std::string& path) {
   std::string bytes;

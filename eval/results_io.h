@@ -19,6 +19,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "base/file_io.h"
 #include "eval/results.pb.h"
 
 namespace ctxrl::eval {
@@ -26,16 +27,9 @@ namespace ctxrl::eval {
 // File-name suffix of run results.
 inline constexpr absl::string_view kRunResultSuffix = ".runresult.pb";
 
-// Writes `contents` to `path` atomically (temporary file `<path>.tmp.<pid>.<n>`,
-// write, fsync, rename, fsync of the directory). Errors come from absl::ErrnoToStatus
-// with a message naming the path: NotFound for a missing directory, PermissionDenied
-// for an unwritable one, ResourceExhausted for a full disk, and so on. On error the
-// temporary file is removed and `path` is unchanged — except when only the final fsync
-// of the directory fails: then the new file is in place and the error says so.
-absl::Status WriteFileAtomically(const std::string& path, absl::string_view contents);
-
-// Reads a whole file. Errors as absl::ErrnoToStatus, naming the path.
-absl::StatusOr<std::string> ReadFile(const std::string& path);
+// Whole-file I/O (atomic writes, errno-based Status) lives in base/file_io.h.
+using ::ctxrl::ReadFile;
+using ::ctxrl::WriteFileAtomically;
 
 // Serialises `result` (binary wire format) and writes it with WriteFileAtomically.
 absl::Status WriteRunResult(const RunResult& result, const std::string& path);

@@ -461,6 +461,7 @@ cc_library(
         ":adam",
         ":checkpoint_cc_proto",
         ":parameter_set",
+        "//base:file_io",
         "//base:status_macros",
         "//tensor",
         "@com_google_absl//absl/status",
@@ -474,6 +475,7 @@ cc_test(
     size = "small",
     srcs = ["checkpoint_test.cc"],
     deps = [
+        "//base:file_io",
         ":adam",
         ":checkpoint",
         ":mlp",

@@ -1,11 +1,5 @@
 #include "nn/checkpoint.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <set>
@@ -13,6 +7,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/file_io.h"
 #include "base/status_macros.h"
 #include "nn/checkpoint.pb.h"
 #include "tensor/tensor.h"
@@ -22,10 +17,6 @@ namespace {
 
 constexpr char kFormat[] = "ctxrl.nn.Checkpoint/1";
 
-absl::Status ErrnoError(int error, absl::string_view what, absl::string_view path) {
-  return absl::ErrnoToStatus(error, absl::StrCat(what, " '", path, "'"));
-}
-
 uint64_t Fnv1a64(absl::string_view bytes) {
   uint64_t h = 1469598103934665603ull;
   for (unsigned char c : bytes) {
@@ -33,13 +24,6 @@ uint64_t Fnv1a64(absl::string_view bytes) {
     h *= 1099511628211ull;
   }
   return h;
-}
-
-std::string DirName(const std::string& path) {
-  const size_t slash = path.rfind('/');
-  if (slash == std::string::npos) return ".";
-  if (slash == 0) return "/";
-  return path.substr(0, slash);
 }
 
 void ToProto(const std::string& name, const tensor::Tensor& t, TensorProto* out) {
@@ -75,22 +59,7 @@ void CopyInto(const TensorProto& t, const tensor::Tensor& destination) {
 }
 
 absl::StatusOr<Checkpoint> ReadCheckpoint(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return ErrnoError(errno, "cannot open checkpoint", path);
-  std::string bytes;
-  char buffer[1 << 16];
-  while (true) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int error = errno;
-      ::close(fd);
-      return ErrnoError(error, "cannot read checkpoint", path);
-    }
-    if (n == 0) break;
-    bytes.append(buffer, static_cast<size_t>(n));
-  }
-  ::close(fd);
+  CTXRL_ASSIGN_OR_RETURN(const std::string bytes, ReadFile(path));
   CheckpointFile file;
   if (!file.ParseFromString(bytes) || file.format() != kFormat) {
     return absl::DataLossError(absl::StrCat("'", path, "' is not a checkpoint (", bytes.size(),
@@ -109,48 +78,6 @@ absl::StatusOr<Checkpoint> ReadCheckpoint(const std::string& path) {
 
 }  // namespace
 
-namespace internal {
-
-absl::Status WriteAll(int fd, absl::string_view contents, const std::string& path) {
-  while (!contents.empty()) {
-    const ssize_t written = ::write(fd, contents.data(), contents.size());
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      return ErrnoError(errno, "cannot write", path);
-    }
-    contents.remove_prefix(static_cast<size_t>(written));
-  }
-  return absl::OkStatus();
-}
-
-absl::Status WriteFileAtomically(const std::string& path, absl::string_view contents) {
-  static std::atomic<int> counter{0};
-  const std::string temp = absl::StrCat(path, ".tmp.", ::getpid(), ".", counter++);
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return ErrnoError(errno, "cannot create a temporary file for", path);
-  absl::Status status = WriteAll(fd, contents, temp);
-  // the data must be on disk before the rename makes it visible
-  if (status.ok() && ::fsync(fd) != 0) status = ErrnoError(errno, "cannot fsync", temp);
-  if (::close(fd) != 0 && status.ok()) status = ErrnoError(errno, "cannot close", temp);
-  if (status.ok() && ::rename(temp.c_str(), path.c_str()) != 0) {
-    status = ErrnoError(errno, "cannot rename a temporary file onto", path);
-  }
-  if (!status.ok()) {
-    ::unlink(temp.c_str());
-    return status;
-  }
-  // persist the rename itself
-  const std::string dir = DirName(path);
-  const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir_fd < 0) return ErrnoError(errno, "cannot open directory", dir);
-  const int sync_result = ::fsync(dir_fd);
-  const int sync_errno = errno;
-  ::close(dir_fd);
-  if (sync_result != 0) return ErrnoError(sync_errno, "cannot fsync directory", dir);
-  return absl::OkStatus();
-}
-
-}  // namespace internal
 
 absl::Status SaveCheckpoint(const std::string& path, const ParameterSet& parameters,
                             const std::vector<std::pair<std::string, const Adam*>>& optimizers) {
@@ -184,7 +111,7 @@ absl::Status SaveCheckpoint(const std::string& path, const ParameterSet& paramet
   if (!file.SerializeToString(&bytes)) {
     return absl::InternalError(absl::StrCat("cannot serialise the checkpoint for '", path, "'"));
   }
-  return internal::WriteFileAtomically(path, bytes);
+  return WriteFileAtomically(path, bytes);
 }
 
 absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& parameters,

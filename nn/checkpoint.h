@@ -42,14 +42,6 @@ absl::Status SaveCheckpoint(
 absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& parameters,
                             const std::vector<std::pair<std::string, Adam*>>& optimizers = {});
 
-namespace internal {
-
-// Writes `contents` to `path` atomically (temporary file, fsync, rename, directory fsync).
-absl::Status WriteFileAtomically(const std::string& path, absl::string_view contents);
-// write(2) on `fd` until all of `contents` is written; `path` names the file in errors.
-absl::Status WriteAll(int fd, absl::string_view contents, const std::string& path);
-
-}  // namespace internal
 
 }  // namespace ctxrl::nn
 

@@ -13,6 +13,7 @@
 
 #include "absl/status/status.h"
 #include "autodiff/ops/ops.h"
+#include "base/file_io.h"
 #include "base/rng.h"
 #include "base/status_matchers.h"
 #include "gmock/gmock.h"
@@ -160,7 +161,7 @@ TEST(CheckpointTest, IoFailuresAreErrnoStatuses) {
   // a full disk: /dev/full fails every write with ENOSPC
   const int fd = ::open("/dev/full", O_WRONLY | O_CLOEXEC);
   ASSERT_GE(fd, 0);
-  EXPECT_THAT(internal::WriteAll(fd, std::string(1024, 'x'), "/dev/full"),
+  EXPECT_THAT(::ctxrl::WriteAll(fd, std::string(1024, 'x'), "/dev/full"),
               StatusIs(absl::StatusCode::kResourceExhausted, HasSubstr("/dev/full")));
   ::close(fd);
   // an existing checkpoint survives a failed save over it (the rename never happens)
