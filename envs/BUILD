@@ -74,12 +74,23 @@ cc_library(
 )
 
 cc_library(
+    name = "episode_clock",
+    hdrs = ["episode_clock.h"],
+    deps = [
+        ":env",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_library(
     name = "double_integrator",
     srcs = ["double_integrator.cc"],
     hdrs = ["double_integrator.h"],
     alwayslink = 1,
     deps = [
         ":env",
+        ":episode_clock",
         ":registry",
         "//base:check",
         "//base:rng",
@@ -122,6 +133,7 @@ cc_library(
     alwayslink = 1,
     deps = [
         ":env",
+        ":episode_clock",
         ":registry",
         "//base:check",
         "//base:rng",

@@ -59,17 +59,12 @@ absl::StatusOr<TimeStep> DoubleIntegrator::Reset(uint64_t seed) {
   } while (std::abs(position_[0]) <= kCornerThreshold ||
            std::abs(position_[1]) <= kCornerThreshold);
   velocity_ = {0.0, 0.0};
-  steps_ = 0;
-  running_ = true;
+  clock_.Start();
   return MakeTimeStep(StepType::kFirst, 0.0);
 }
 
 absl::StatusOr<TimeStep> DoubleIntegrator::Step(absl::Span<const double> action) {
-  if (!running_) {
-    return absl::FailedPreconditionError(
-        absl::StrCat(spec_.name, ": Step called ",
-                     steps_ == 0 ? "before Reset" : "after the last step", "; call Reset first"));
-  }
+  CTXRL_RETURN_IF_ERROR(clock_.CheckCanStep(spec_.name));
   CTXRL_RETURN_IF_ERROR(ValidateAction(spec_, action));
   std::array<double, 2> clipped;
   ClipToBounds(spec_.action, action, absl::MakeSpan(clipped));
@@ -84,14 +79,10 @@ absl::StatusOr<TimeStep> DoubleIntegrator::Step(absl::Span<const double> action)
   }
   const double reward = std::hypot(position_[0], position_[1]) <= kGoalThreshold ? 1.0 : 0.0;
 
-  ++steps_;
-  if (steps_ >= kMaxEpisodeSteps) {
-    running_ = false;
-    TimeStep last = MakeTimeStep(StepType::kLast, reward);
-    last.truncated = true;
-    return last;
-  }
-  return MakeTimeStep(StepType::kMid, reward);
+  const StepType type = clock_.Advance();
+  TimeStep timestep = MakeTimeStep(type, reward);
+  timestep.truncated = type == StepType::kLast;  // the time limit, never a terminal state
+  return timestep;
 }
 
 TimeStep DoubleIntegrator::MakeTimeStep(StepType type, double reward) const {

@@ -30,6 +30,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "envs/env.h"
+#include "envs/episode_clock.h"
 
 namespace ctxrl::envs {
 
@@ -67,8 +68,7 @@ class DoubleIntegrator : public Env {
 
   std::array<double, 2> position_ = {0.0, 0.0};
   std::array<double, 2> velocity_ = {0.0, 0.0};
-  int steps_ = 0;
-  bool running_ = false;  // between a Reset and the episode's last step
+  EpisodeClock clock_{kMaxEpisodeSteps};
 };
 
 // The registered instances: "di" and "di_friction" under their default contexts.

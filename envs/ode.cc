@@ -54,17 +54,12 @@ absl::StatusOr<TimeStep> Ode::Reset(uint64_t seed) {
   c1_ = context_.Get("c1", 0.0);
   Rng rng(seed);
   x_ = rng.Uniform(-1.0, 1.0);
-  steps_ = 0;
-  running_ = true;
+  clock_.Start();
   return MakeTimeStep(StepType::kFirst, 0.0);
 }
 
 absl::StatusOr<TimeStep> Ode::Step(absl::Span<const double> action) {
-  if (!running_) {
-    return absl::FailedPreconditionError(
-        absl::StrCat(spec_.name, ": Step called ",
-                     steps_ == 0 ? "before Reset" : "after the last step", "; call Reset first"));
-  }
+  CTXRL_RETURN_IF_ERROR(clock_.CheckCanStep(spec_.name));
   CTXRL_RETURN_IF_ERROR(ValidateAction(spec_, action));
   double a[2];
   ClipToBounds(spec_.action, action, absl::MakeSpan(a));
@@ -74,14 +69,10 @@ absl::StatusOr<TimeStep> Ode::Step(absl::Span<const double> action) {
   x_ = std::clamp(x_ + xdot * kDt, -kMaxAbsX, kMaxAbsX);
   const double reward = Reward(x_);
 
-  ++steps_;
-  if (steps_ >= kMaxEpisodeSteps) {
-    running_ = false;
-    TimeStep last = MakeTimeStep(StepType::kLast, reward);
-    last.truncated = true;
-    return last;
-  }
-  return MakeTimeStep(StepType::kMid, reward);
+  const StepType type = clock_.Advance();
+  TimeStep timestep = MakeTimeStep(type, reward);
+  timestep.truncated = type == StepType::kLast;  // the time limit, never a terminal state
+  return timestep;
 }
 
 TimeStep Ode::MakeTimeStep(StepType type, double reward) const {

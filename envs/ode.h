@@ -25,6 +25,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "envs/env.h"
+#include "envs/episode_clock.h"
 
 namespace ctxrl::envs {
 
@@ -54,8 +55,7 @@ class Ode : public Env {
   double c0_ = 1.0;  // of the running episode
   double c1_ = 0.0;
   double x_ = 0.0;
-  int steps_ = 0;
-  bool running_ = false;
+  EpisodeClock clock_{kMaxEpisodeSteps};
 };
 
 std::unique_ptr<Env> MakeOde();
