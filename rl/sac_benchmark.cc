@@ -29,14 +29,12 @@ TransitionBatch RandomBatch(int64_t b, int obs, int act, Rng& rng) {
   return batch;
 }
 
-// One SacLearner::Update with the paper's schedule (critic step every update; two actor and
-// two temperature steps every second update; Polyak) on a fixed batch: items/s = updates/s,
-// averaged over both kinds of update as the training loop alternates them. On average one
-// actor step per update, as in the peer's update.
-void BM_SacUpdate(benchmark::State& state) {
+// Updates of a SacLearner on a fixed batch, with the given policy_frequency.
+void RunSacUpdates(benchmark::State& state, int policy_frequency) {
   const int obs = static_cast<int>(state.range(0)), act = static_cast<int>(state.range(1));
   const int64_t batch_size = state.range(2);
   SacConfig config;
+  config.set_policy_frequency(policy_frequency);
   SacDimensions dims;
   dims.observation_dim = obs;
   dims.action_dim = act;
@@ -55,6 +53,11 @@ void BM_SacUpdate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+// The paper's schedule (critic step every update; two actor and two temperature steps every
+// second update; Polyak): items/s = updates/s, on average one actor step per update, as in the
+// peer's update.
+void BM_SacUpdate(benchmark::State& state) { RunSacUpdates(state, /*policy_frequency=*/2); }
 BENCHMARK(BM_SacUpdate)
     ->Args({4, 2, 240})
     ->Args({24, 6, 240})
@@ -63,29 +66,7 @@ BENCHMARK(BM_SacUpdate)
 
 // policy_frequency 1: every update is critic + 1 actor + 1 temperature step + Polyak, exactly
 // the peer's "update".
-void BM_SacUpdate_PeerShape(benchmark::State& state) {
-  const int obs = static_cast<int>(state.range(0)), act = static_cast<int>(state.range(1));
-  const int64_t batch_size = state.range(2);
-  SacConfig config;
-  config.set_policy_frequency(1);
-  SacDimensions dims;
-  dims.observation_dim = obs;
-  dims.action_dim = act;
-  dims.action_minimum.assign(act, -1.0);
-  dims.action_maximum.assign(act, 1.0);
-  SacLearner learner(config, dims, nullptr, 0);
-  Rng rng(1);
-  const TransitionBatch batch = RandomBatch(batch_size, obs, act, rng);
-  for (auto _ : state) {
-    auto metrics = learner.Update(batch);
-    if (!metrics.ok()) {
-      state.SkipWithError(std::string(metrics.status().message()).c_str());
-      break;
-    }
-    benchmark::DoNotOptimize(metrics->critic_loss);
-  }
-  state.SetItemsProcessed(state.iterations());
-}
+void BM_SacUpdate_PeerShape(benchmark::State& state) { RunSacUpdates(state, /*policy_frequency=*/1); }
 BENCHMARK(BM_SacUpdate_PeerShape)
     ->Args({4, 2, 240})
     ->Args({24, 6, 240})
