@@ -49,6 +49,9 @@ cc_library(
     name = "gemm",
     srcs = ["gemm.cc"],
     hdrs = ["gemm.h"],
+    # GCC 12 false positive inside its own AVX-512 intrinsics (`__m512 __Y = __Y;`), reached
+    # when Eigen's GEMM kernels are instantiated here
+    copts = ["-Wno-maybe-uninitialized"],
     deps = [
         ":tensor",
         "//base:check",

@@ -2,8 +2,11 @@
 
 #include <openblas-pthread/cblas.h>
 
+#include <cstdlib>
+#include <memory>
 #include <type_traits>
 
+#include "Eigen/Core"
 #include "base/check.h"
 
 namespace ctxrl::tensor {
@@ -19,6 +22,78 @@ void UseOneBlasThread() {
     return true;
   }();
   (void)once;
+}
+
+// Eigen's GEMM packs both operands into scratch blocks that it allocates and frees on every
+// call. At the update's shapes (240×256×256: ~0.5 MB) glibc serves those from fresh pages
+// (mmap, or sbrk after a trim), so the product ran page-fault bound at ~35 GFLOP/s instead of
+// ~150. Handing Eigen a per-thread packing arena that only ever grows removes that: the same
+// kernels then beat this machine's OpenBLAS (AVX2 kernels) by 1.3-1.45× (BENCHMARKS.md).
+template <typename T>
+class PackingBlocking : public Eigen::internal::level3_blocking<T, T> {
+ public:
+  // blocking for a row-major [m, n] result, which Eigen computes as the column-major [n, m]
+  // transposed product: its "rows" are our n and its "cols" our m
+  PackingBlocking(Eigen::Index m, Eigen::Index n, Eigen::Index k) {
+    this->m_mc = n;
+    this->m_nc = m;
+    this->m_kc = k;
+    Eigen::internal::computeProductBlockingSizes<T, T, 1>(this->m_kc, this->m_mc, this->m_nc,
+                                                         Eigen::Index(1));
+    const size_t size_a = RoundUp(static_cast<size_t>(this->m_kc * this->m_mc));
+    const size_t size_b = RoundUp(static_cast<size_t>(this->m_kc * this->m_nc));
+    T* arena = Arena(size_a + size_b);
+    this->m_blockA = arena;
+    this->m_blockB = arena + size_a;
+  }
+
+ private:
+  static constexpr size_t kAlign = 64;  // one cache line, the widest vector load
+  static size_t RoundUp(size_t n) {
+    constexpr size_t per_line = kAlign / sizeof(T);
+    return (n + per_line - 1) / per_line * per_line;
+  }
+  struct FreeDeleter {
+    void operator()(T* p) const { std::free(p); }
+  };
+  // this thread's arena of at least `size` elements (grown, never shrunk)
+  static T* Arena(size_t size) {
+    thread_local std::unique_ptr<T, FreeDeleter> arena;
+    thread_local size_t capacity = 0;
+    if (size > capacity) {
+      arena.reset(static_cast<T*>(std::aligned_alloc(kAlign, RoundUp(size) * sizeof(T))));
+      CTXRL_CHECK(arena != nullptr) << "GEMM packing arena of " << size << " elements";
+      capacity = size;
+    }
+    return arena.get();
+  }
+};
+
+// C += alpha·op(A)·op(B) on row-major pointers with Eigen's blocked kernel
+template <typename T, int kLhsOrder, int kRhsOrder>
+void EigenGemmAccumulate(const T* a, Eigen::Index lda, const T* b, Eigen::Index ldb, T alpha,
+                         T* out, Eigen::Index m, Eigen::Index n, Eigen::Index k) {
+  PackingBlocking<T> blocking(m, n, k);
+  Eigen::internal::general_matrix_matrix_product<Eigen::Index, T, kLhsOrder, false, T, kRhsOrder,
+                                                 false, Eigen::RowMajor, 1>::run(
+      m, n, k, a, lda, b, ldb, out, 1, n, alpha, blocking, nullptr);
+}
+
+template <typename T>
+void EigenGemm(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, bool tb, T alpha, T beta,
+               T* out, int64_t m, int64_t n, int64_t k) {
+  MatrixMap<T> C(out, m, n);
+  if (beta == T(0)) {
+    C.setZero();
+  } else if (beta != T(1)) {
+    C *= beta;
+  }
+  // a row-major matrix read transposed is a column-major one with the same leading dimension
+  constexpr int kRow = Eigen::RowMajor, kCol = Eigen::ColMajor;
+  if (!ta && !tb) EigenGemmAccumulate<T, kRow, kRow>(a, lda, b, ldb, alpha, out, m, n, k);
+  if (!ta && tb) EigenGemmAccumulate<T, kRow, kCol>(a, lda, b, ldb, alpha, out, m, n, k);
+  if (ta && !tb) EigenGemmAccumulate<T, kCol, kRow>(a, lda, b, ldb, alpha, out, m, n, k);
+  if (ta && tb) EigenGemmAccumulate<T, kCol, kCol>(a, lda, b, ldb, alpha, out, m, n, k);
 }
 
 // one product on raw row-major pointers: C = alpha·op(A)·op(B) + beta·C
@@ -65,6 +140,12 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
         cblas_dger(CblasRowMajor, im, in, alpha, a, 1, b, 1, out, ldc);
       }
     }
+    return;
+  }
+  // Eigen's kernel vectorises along n (a row of the result): below one vector register of
+  // columns OpenBLAS's narrow kernels are faster (240×256×12: 66 vs 56 GFLOP/s)
+  if (n * static_cast<int64_t>(sizeof(T)) >= 64) {
+    EigenGemm(a, lda, ta, b, ldb, tb, alpha, beta, out, m, n, k);
     return;
   }
   if constexpr (std::is_same_v<T, float>) {

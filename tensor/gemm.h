@@ -1,6 +1,8 @@
 // File: tensor/gemm.h
 //
-// Matrix products on Eigen's GEMM (see BENCHMARKS.md for why Eigen and not OpenBLAS).
+// Matrix products: Eigen's blocked GEMM kernels fed a per-thread packing arena, and OpenBLAS
+// for vector shapes (GEMV / GER) and results narrower than one vector register, where its
+// kernels are faster (BENCHMARKS.md has the measurements behind each choice).
 //
 //   Gemm(a, /*transpose_a=*/false, b, /*transpose_b=*/true, 1.0f, 0.0f, out);  // out = a·bᵀ
 //   BatchedGemm(w, false, h, false, 1.0f, 0.0f, y);  // y[i] = w[i]·h[i] for every i

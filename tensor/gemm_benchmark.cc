@@ -1,8 +1,10 @@
-// GEMM throughput at the shapes that dominate an update: Eigen (what ctxrl uses) against
-// OpenBLAS's sgemm (what EIGEN_USE_BLAS would call), both on one thread, in the same run.
-// The OpenBLAS side runs with this machine's OPENBLAS_CORETYPE, as tests and CI do.
+// GEMM throughput at the shapes that dominate an update, one thread each, in the same run:
+// ctxrl's Gemm (Eigen kernels with a persistent packing arena), Eigen's own `c = a * b` (which
+// allocates its packing blocks per call), and OpenBLAS's sgemm with this machine's
+// OPENBLAS_CORETYPE, as tests and CI run it.
 #include <openblas-pthread/cblas.h>
 
+#include "Eigen/Core"
 #include "base/rng.h"
 #include "benchmark/benchmark.h"
 #include "tensor/gemm.h"
@@ -17,7 +19,7 @@ void SetFlops(benchmark::State& state, int64_t m, int64_t k, int64_t n) {
 }
 
 // args: m, k, n, transpose_b
-void BM_GemmEigen(benchmark::State& state) {
+void BM_GemmCtxrl(benchmark::State& state) {
   const int64_t m = state.range(0), k = state.range(1), n = state.range(2);
   const bool tb = state.range(3) != 0;
   Rng rng(0);
@@ -26,6 +28,24 @@ void BM_GemmEigen(benchmark::State& state) {
   Tensor c = Tensor::Empty({m, n});
   for (auto _ : state) {
     Gemm(a, false, b, tb, 1.0f, 0.0f, c);
+    benchmark::DoNotOptimize(c.data());
+    benchmark::ClobberMemory();
+  }
+  SetFlops(state, m, k, n);
+}
+
+void BM_GemmEigenPlain(benchmark::State& state) {
+  using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const int64_t m = state.range(0), k = state.range(1), n = state.range(2);
+  const bool tb = state.range(3) != 0;
+  const Matrix a = Matrix::Random(m, k), b = Matrix::Random(tb ? n : k, tb ? k : n);
+  Matrix c(m, n);
+  for (auto _ : state) {
+    if (tb) {
+      c.noalias() = a * b.transpose();
+    } else {
+      c.noalias() = a * b;
+    }
     benchmark::DoNotOptimize(c.data());
     benchmark::ClobberMemory();
   }
@@ -70,9 +90,11 @@ void BM_BatchedGemmAdapter(benchmark::State& state) {
   ->Args({240, 256, 256, 0})   /* hidden layer, forward */            \
       ->Args({240, 256, 256, 1}) /* same, weight transposed */         \
       ->Args({240, 64, 16672, 0}) /* hypernetwork output layer */      \
+      ->Args({240, 256, 12, 0}) /* narrow output layer (OpenBLAS) */   \
       ->Args({1024, 1024, 1024, 0}) /* large square: the machine's peak */
 
-BENCHMARK(BM_GemmEigen) CTXRL_GEMM_SHAPES;
+BENCHMARK(BM_GemmCtxrl) CTXRL_GEMM_SHAPES;
+BENCHMARK(BM_GemmEigenPlain) CTXRL_GEMM_SHAPES;
 BENCHMARK(BM_GemmOpenBlas) CTXRL_GEMM_SHAPES;
 BENCHMARK(BM_BatchedGemmAdapter)->Args({240, 32, 256})->Args({240, 256, 32});
 
