@@ -515,6 +515,7 @@ cc_binary(
     srcs = ["lstm_benchmark.cc"],
     tags = ["benchmark"],
     deps = [
+        "//tensor:gemm_counters",
         ":adam",
         ":linear",
         ":lstm",
@@ -535,6 +536,7 @@ cc_binary(
     srcs = ["hypernetwork_benchmark.cc"],
     tags = ["benchmark"],
     deps = [
+        "//tensor:gemm_counters",
         ":adapter",
         ":hypernetwork",
         "//autodiff:var",
@@ -553,6 +555,7 @@ cc_binary(
     srcs = ["dmash_update_benchmark.cc"],
     tags = ["benchmark"],
     deps = [
+        "//tensor:gemm_counters",
         ":adam",
         ":adapter",
         ":hypernetwork",

@@ -29,6 +29,7 @@
 #include "nn/normalization.h"
 #include "nn/polyak.h"
 #include "nn/window.h"
+#include "tensor/gemm_counters.h"
 #include "tensor/random.h"
 
 namespace ctxrl::nn {
@@ -146,6 +147,7 @@ void BM_DmashUpdate(benchmark::State& state) {
     return autodiff::Where(mask, va, vb);
   };
   int64_t step = 0;
+  const int64_t flops_before = tensor::GemmFlopsOnThisThread();
   for (auto _ : state) {
     std::vector<int64_t> idx(kBatch);
     for (int64_t& i : idx) i = static_cast<int64_t>(rng.UniformInt(kBuffer));
@@ -208,6 +210,7 @@ void BM_DmashUpdate(benchmark::State& state) {
     benchmark::DoNotOptimize(q_loss.value().data());
   }
   state.SetItemsProcessed(state.iterations());
+  tensor::SetGemmCounters(state, flops_before);
 }
 BENCHMARK(BM_DmashUpdate)->Unit(benchmark::kMillisecond);
 

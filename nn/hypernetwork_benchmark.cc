@@ -14,6 +14,7 @@
 #include "benchmark/benchmark.h"
 #include "nn/adapter.h"
 #include "nn/hypernetwork.h"
+#include "tensor/gemm_counters.h"
 #include "tensor/random.h"
 
 namespace ctxrl::nn {
@@ -27,6 +28,7 @@ void BM_HyperAdapterForwardBackward(benchmark::State& state) {
   const HyperNetwork hnet(8, AdapterParameterShapes(features, bottleneck), rng);
   const Var z = Var::Parameter(tensor::RandomNormal<float>({batch, 8}, rng));
   const Var h = Var::Parameter(tensor::RandomNormal<float>({batch, features}, rng));
+  const int64_t flops_before = tensor::GemmFlopsOnThisThread();
   for (auto _ : state) {
     hnet.parameters().ZeroGrad();
     z.ZeroGrad();
@@ -35,6 +37,7 @@ void BM_HyperAdapterForwardBackward(benchmark::State& state) {
     benchmark::DoNotOptimize(z.grad().data());
   }
   state.SetItemsProcessed(state.iterations());
+  tensor::SetGemmCounters(state, flops_before);
 }
 BENCHMARK(BM_HyperAdapterForwardBackward)->Arg(240)->Unit(benchmark::kMillisecond);
 
@@ -46,6 +49,7 @@ void BM_HyperAdapterShared(benchmark::State& state) {
   std::vector<Var> hs;
   for (int i = 0; i < 4; ++i)
     hs.push_back(Var::Parameter(tensor::RandomNormal<float>({batch, features}, rng)));
+  const int64_t flops_before = tensor::GemmFlopsOnThisThread();
   for (auto _ : state) {
     hnet.parameters().ZeroGrad();
     const GeneratedWeights<float> w = hnet.Forward(z);
@@ -58,6 +62,7 @@ void BM_HyperAdapterShared(benchmark::State& state) {
     benchmark::DoNotOptimize(hs[3].grad().data());
   }
   state.SetItemsProcessed(state.iterations());
+  tensor::SetGemmCounters(state, flops_before);
 }
 BENCHMARK(BM_HyperAdapterShared)->Arg(240)->Unit(benchmark::kMillisecond);
 

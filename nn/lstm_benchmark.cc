@@ -19,6 +19,7 @@
 #include "nn/linear.h"
 #include "nn/lstm.h"
 #include "nn/mlp.h"
+#include "tensor/gemm_counters.h"
 #include "tensor/random.h"
 
 namespace ctxrl::nn {
@@ -32,6 +33,7 @@ void BM_LstmEncoderForwardBackward(benchmark::State& state) {
   Rng rng(0);
   const Lstm lstm(width, width, 1, rng);
   const Var x = Var::Parameter(tensor::RandomNormal<float>({batch, tokens, width}, rng));
+  const int64_t flops_before = tensor::GemmFlopsOnThisThread();
   for (auto _ : state) {
     lstm.parameters().ZeroGrad();
     x.ZeroGrad();
@@ -40,6 +42,7 @@ void BM_LstmEncoderForwardBackward(benchmark::State& state) {
     benchmark::DoNotOptimize(x.grad().data());
   }
   state.SetItemsProcessed(state.iterations());
+  tensor::SetGemmCounters(state, flops_before);
 }
 BENCHMARK(BM_LstmEncoderForwardBackward)->Args({240, 25, 32})->Unit(benchmark::kMillisecond);
 
@@ -62,6 +65,7 @@ void BM_LstmEncoderUpdate(benchmark::State& state) {
   const Var s = Var::Constant(tensor::RandomNormal<float>({batch, obs}, rng));
   const Var a = Var::Constant(tensor::RandomUniform<float>({batch, act}, rng, -1, 1));
   const Var ds = Var::Constant(tensor::RandomNormal<float>({batch, obs}, rng, 0, 0.1));
+  const int64_t flops_before = tensor::GemmFlopsOnThisThread();
   for (auto _ : state) {
     const LstmOutput<float> enc = lstm.Forward(autodiff::Relu(input.Forward(context)));
     const Var z = out.Forward(autodiff::Concat<float>({enc.h[0], enc.c[0]}, 1));
@@ -72,6 +76,7 @@ void BM_LstmEncoderUpdate(benchmark::State& state) {
     benchmark::DoNotOptimize(loss.value().data());
   }
   state.SetItemsProcessed(state.iterations());
+  tensor::SetGemmCounters(state, flops_before);
 }
 BENCHMARK(BM_LstmEncoderUpdate)->Args({5, 1})->Args({4, 2})->Unit(benchmark::kMillisecond);
 

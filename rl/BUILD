@@ -138,6 +138,7 @@ cc_binary(
         "//envs:builtin_envs",
         "//envs/mujoco:all_envs",
         "//tensor",
+        "//tensor:gemm_counters",
         "//tensor:random",
         "@com_github_google_benchmark//:benchmark_main",
     ],

@@ -12,6 +12,7 @@
 #include "rl/sac.h"
 #include "rl/sac_config.pb.h"
 #include "rl/trainer.h"
+#include "tensor/gemm_counters.h"
 #include "tensor/random.h"
 #include "tensor/tensor.h"
 
@@ -43,6 +44,7 @@ void RunSacUpdates(benchmark::State& state, int policy_frequency) {
   SacLearner learner(config, dims, nullptr, 0);
   Rng rng(1);
   const TransitionBatch batch = RandomBatch(batch_size, obs, act, rng);
+  const int64_t flops_before = tensor::GemmFlopsOnThisThread();
   for (auto _ : state) {
     auto metrics = learner.Update(batch);
     if (!metrics.ok()) {
@@ -52,6 +54,7 @@ void RunSacUpdates(benchmark::State& state, int policy_frequency) {
     benchmark::DoNotOptimize(metrics->critic_loss);
   }
   state.SetItemsProcessed(state.iterations());
+  tensor::SetGemmCounters(state, flops_before);
 }
 
 // The paper's schedule (critic step every update; two actor and two temperature steps every

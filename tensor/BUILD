@@ -71,6 +71,16 @@ cc_test(
     ],
 )
 
+cc_library(
+    name = "gemm_counters",
+    testonly = True,
+    hdrs = ["gemm_counters.h"],
+    deps = [
+        ":gemm",
+        "@com_github_google_benchmark//:benchmark",
+    ],
+)
+
 cc_binary(
     name = "gemm_benchmark",
     testonly = True,

@@ -96,11 +96,14 @@ void EigenGemm(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, bool t
   if (ta && tb) EigenGemmAccumulate<T, kCol, kCol>(a, lda, b, ldb, alpha, out, m, n, k);
 }
 
+thread_local int64_t gemm_flops = 0;
+
 // one product on raw row-major pointers: C = alpha·op(A)·op(B) + beta·C
 template <typename T>
 void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows,
              int64_t b_cols, bool tb, T alpha, T beta, T* out, int64_t m, int64_t n) {
   const int64_t k = ta ? a_rows : a_cols;
+  gemm_flops += 2 * m * n * k;
   if (m == 0 || n == 0) return;
   if (k == 0) {  // an empty sum: C = beta·C
     MatrixMap<T> C(out, m, n);
@@ -157,6 +160,8 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
 }
 
 }  // namespace
+
+int64_t GemmFlopsOnThisThread() { return gemm_flops; }
 
 Shape GemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b) {
   CTXRL_CHECK(a.rank() == 2 && b.rank() == 2)

@@ -28,6 +28,11 @@ template <typename T>
 void BatchedGemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>& b,
                  bool transpose_b, T alpha, T beta, const BasicTensor<T>& out);
 
+// Floating-point operations (2·m·n·k per product) that Gemm and BatchedGemm ran on the
+// calling thread since it started; benchmarks use it to report the share of the machine's
+// GEMM peak that a whole update reaches.
+int64_t GemmFlopsOnThisThread();
+
 // Result shapes of the two products; CHECK-fail with both shapes on mismatch.
 Shape GemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b);
 Shape BatchedGemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b);

@@ -40,6 +40,44 @@ TEST(GemmTest, MatchesDefinitionForAllTransposes) {
   }
 }
 
+TEST(GemmTest, BlockedShapesMatchDefinitionForAllTransposes) {
+  // wide enough for Eigen's kernels (n >= 16 floats / 8 doubles), k beyond one packing block,
+  // m and n not multiples of the register tiles; and one narrow result (OpenBLAS)
+  Rng rng(2);
+  for (const std::array<int64_t, 3>& mkn : {std::array<int64_t, 3>{37, 700, 33},
+                                            std::array<int64_t, 3>{250, 40, 70},
+                                            std::array<int64_t, 3>{9, 300, 12}}) {
+    const int64_t m = mkn[0], k = mkn[1], n = mkn[2];
+    for (bool ta : {false, true}) {
+      for (bool tb : {false, true}) {
+        const DTensor a = RandomNormal<double>(ta ? Shape({k, m}) : Shape({m, k}), rng);
+        const DTensor b = RandomNormal<double>(tb ? Shape({n, k}) : Shape({k, n}), rng);
+        const DTensor c = RandomNormal<double>({m, n}, rng);
+        const DTensor expected = NaiveProduct(a, ta, b, tb);
+        DTensor out = c.Clone();
+        Gemm(a, ta, b, tb, 1.5, 1.0, out);
+        Tensor out_f = Tensor::Empty({m, n});
+        Gemm(a.Cast<float>(), ta, b.Cast<float>(), tb, 1.0f, 0.0f, out_f);
+        for (int64_t i = 0; i < out.size(); ++i) {
+          ASSERT_NEAR(out[i], 1.5 * expected[i] + c[i], 1e-10) << m << "x" << k << "x" << n;
+          // float sums of k products of unit normals: error ~ sqrt(k) ulp of the terms
+          ASSERT_NEAR(out_f[i], expected[i], 1e-4 * std::sqrt(static_cast<double>(k)))
+              << m << "x" << k << "x" << n << " ta " << ta << " tb " << tb;
+        }
+      }
+    }
+  }
+}
+
+TEST(GemmTest, CountsFlopsOfEveryProduct) {
+  Rng rng(3);
+  const Tensor a = RandomNormal<float>({6, 5}, rng), b = RandomNormal<float>({5, 40}, rng);
+  const int64_t before = GemmFlopsOnThisThread();
+  MatMul(a, b);
+  BatchedMatMul(RandomNormal<float>({3, 6, 5}, rng), b);
+  EXPECT_EQ(GemmFlopsOnThisThread() - before, 2 * 6 * 5 * 40 * (1 + 3));
+}
+
 TEST(GemmTest, VectorShapesMatchDefinitionForAllTransposes) {
   // n = 1 and m = 1 (GEMV) and k = 1 (outer product, GER), with beta 0, 1 and 0.5
   Rng rng(4);
