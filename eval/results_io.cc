@@ -70,9 +70,13 @@ absl::StatusOr<RunResult> ReadRunResult(const std::string& path) {
   return result;
 }
 
+std::string RunFileStem(const std::string& env, const std::string& method, int64_t seed) {
+  return absl::StrCat(EscapeName(env), "__", EscapeName(method), "__seed", seed);
+}
+
 std::string RunResultFileName(const RunResult& result) {
-  return absl::StrCat(EscapeName(result.env()), "__", EscapeName(result.method()), "__seed",
-                      result.seed(), kRunResultSuffix);
+  return absl::StrCat(RunFileStem(result.env(), result.method(), result.seed()),
+                      kRunResultSuffix);
 }
 
 absl::StatusOr<std::string> WriteRunResultToDir(const RunResult& result, const std::string& dir) {

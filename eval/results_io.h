@@ -42,6 +42,8 @@ absl::StatusOr<RunResult> ReadRunResult(const std::string& path);
 // every character outside [A-Za-z0-9_.-] of env and method replaced by a readable
 // escape ("*" -> "-star", anything else -> "_"): "di__DMA-star-SH__seed3.runresult.pb".
 std::string RunResultFileName(const RunResult& result);
+// The same name without the suffix, for a run's other files (its checkpoint).
+std::string RunFileStem(const std::string& env, const std::string& method, int64_t seed);
 
 // Writes `result` into directory `dir` under RunResultFileName. Returns the path.
 // Errors as WriteFileAtomically.

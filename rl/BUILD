@@ -95,6 +95,7 @@ cc_library(
         "//base:check",
         "//base:rng",
         "//base:status_macros",
+        "//nn:checkpoint",
         "//nn:adam",
         "//nn:linear",
         "//nn:mlp",

@@ -9,6 +9,7 @@
 #include "autodiff/ops/ops.h"
 #include "base/check.h"
 #include "base/status_macros.h"
+#include "nn/checkpoint.h"
 #include "nn/polyak.h"
 #include "rl/sac_config.h"
 
@@ -125,8 +126,8 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   q2_target_ = std::make_unique<nn::Mlp>(q_sizes, init);
   nn::CopyParameters(q1_->parameters(), q1_target_->parameters());
   nn::CopyParameters(q2_->parameters(), q2_target_->parameters());
-  log_alpha_ = Var::Parameter(Tensor::Full({1}, static_cast<float>(config.initial_log_alpha())),
-                              "log_alpha");
+  log_alpha_ = temperature_parameters_.Add(
+      "log_alpha", Tensor::Full({1}, static_cast<float>(config.initial_log_alpha())));
 
   actor_parameters_.Extend("trunk", actor_trunk_->parameters());
   actor_parameters_.Extend("mean", mean_head_->parameters());
@@ -135,6 +136,10 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   critic_parameters_.Extend("q2", q2_->parameters());
   target_parameters_.Extend("q1", q1_target_->parameters());
   target_parameters_.Extend("q2", q2_target_->parameters());
+  checkpoint_parameters_.Extend("actor", actor_parameters_);
+  checkpoint_parameters_.Extend("critic", critic_parameters_);
+  checkpoint_parameters_.Extend("target_critic", target_parameters_);
+  checkpoint_parameters_.Extend("temperature", temperature_parameters_);
 
   nn::AdamOptions options;
   options.learning_rate = config.actor_learning_rate();
@@ -143,6 +148,20 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   critic_optimizer_ = std::make_unique<nn::Adam>(critic_parameters_.vars(), options);
   options.learning_rate = config.alpha_learning_rate();
   alpha_optimizer_ = std::make_unique<nn::Adam>(std::vector<Var>{log_alpha_}, options);
+}
+
+absl::Status SacLearner::SaveCheckpoint(const std::string& path) const {
+  return nn::SaveCheckpoint(path, checkpoint_parameters_,
+                            {{"actor", actor_optimizer_.get()},
+                             {"critic", critic_optimizer_.get()},
+                             {"temperature", alpha_optimizer_.get()}});
+}
+
+absl::Status SacLearner::LoadCheckpoint(const std::string& path) {
+  return nn::LoadCheckpoint(path, checkpoint_parameters_,
+                            {{"actor", actor_optimizer_.get()},
+                             {"critic", critic_optimizer_.get()},
+                             {"temperature", alpha_optimizer_.get()}});
 }
 
 double SacLearner::alpha() const {

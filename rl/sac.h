@@ -108,6 +108,15 @@ class SacLearner {
   // The TD target y of (1) for `batch`, [B, 1], drawing a' from the learner's noise stream.
   tensor::Tensor TdTarget(const TransitionBatch& batch);
 
+  // Writes every network (actor, critics, target critics, log alpha) and the state of the
+  // three optimizers to `path` (nn/checkpoint.h: atomic; errors name the file). The noise
+  // streams and the update count are not saved: a restored learner continues with the same
+  // weights and optimizer moments, not with the same random draws.
+  absl::Status SaveCheckpoint(const std::string& path) const;
+  // Restores what SaveCheckpoint wrote, all or nothing (errors as nn::LoadCheckpoint, e.g.
+  // FailedPrecondition naming the first parameter whose shape differs).
+  absl::Status LoadCheckpoint(const std::string& path);
+
   double alpha() const;
   double target_entropy() const { return target_entropy_; }
   int64_t updates() const { return updates_; }
@@ -147,6 +156,8 @@ class SacLearner {
   nn::ParameterSet actor_parameters_;
   nn::ParameterSet critic_parameters_;  // Q1 then Q2
   nn::ParameterSet target_parameters_;  // Q1' then Q2'
+  nn::ParameterSet temperature_parameters_;  // log alpha
+  nn::ParameterSet checkpoint_parameters_;   // all of the above, by role
   std::unique_ptr<nn::Adam> actor_optimizer_;
   std::unique_ptr<nn::Adam> critic_optimizer_;
   std::unique_ptr<nn::Adam> alpha_optimizer_;

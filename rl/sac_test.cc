@@ -1,6 +1,8 @@
 #include "rl/sac.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "autodiff/ops/ops.h"
@@ -237,6 +239,38 @@ TEST(SacTest, SameSeedGivesIdenticalUpdates) {
   }
   TransitionBatch obs = RandomBatch(5, 4, 2, rng);
   EXPECT_EQ(a.Act(obs, false).ToVector(), b.Act(obs, false).ToVector());
+}
+
+// every parameter of a learner, in checkpoint order
+std::vector<std::vector<float>> AllParameters(const SacLearner& learner) {
+  std::vector<std::vector<float>> values;
+  for (const nn::ParameterSet* set : {&learner.actor_parameters(), &learner.critic_parameters(),
+                                      &learner.target_critic_parameters()}) {
+    for (const auto& entry : set->entries()) values.push_back(entry.var.value().ToVector());
+  }
+  values.push_back(learner.log_alpha().value().ToVector());
+  return values;
+}
+
+TEST(SacTest, CheckpointRestoresEveryNetworkAndRejectsOtherShapes) {
+  const std::string path = std::string(std::getenv("TEST_TMPDIR")) + "/sac.checkpoint";
+  SacLearner trained(SmallConfig(), Dims(4, 2), nullptr, 5);
+  Rng rng(6);
+  for (int i = 0; i < 3; ++i) ASSERT_OK(trained.Update(RandomBatch(32, 4, 2, rng)).status());
+  ASSERT_OK(trained.SaveCheckpoint(path));
+
+  SacLearner restored(SmallConfig(), Dims(4, 2), nullptr, 99);
+  ASSERT_NE(AllParameters(restored), AllParameters(trained));
+  ASSERT_OK(restored.LoadCheckpoint(path));
+  EXPECT_EQ(AllParameters(restored), AllParameters(trained));
+  EXPECT_EQ(restored.alpha(), trained.alpha());
+
+  // another observation size: refused, nothing changed
+  SacLearner other(SmallConfig(), Dims(5, 2), nullptr, 7);
+  const auto before = AllParameters(other);
+  EXPECT_THAT(other.LoadCheckpoint(path),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("actor.trunk")));
+  EXPECT_EQ(AllParameters(other), before);
 }
 
 TEST(SacTest, NonFiniteLossIsAnInternalErrorNamingLossAndUpdate) {

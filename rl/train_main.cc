@@ -5,8 +5,10 @@
 //   bazel run //rl:train -- --env=cartpole --method=dr --config='critic_learning_rate: 1e-3'
 //
 // --config takes SacConfig text (rl/sac_config.proto); the flags below override it when set.
-// --out is created if missing; on an error (e.g. a NaN loss) the run stops with a message naming
-// the loss and step, and what it evaluated so far is written there marked incomplete.
+// --out is created if missing; the learner is checkpointed at every evaluation to
+// OUT/checkpoints/<env>__<method>__seed<N>.checkpoint. On an error (e.g. a NaN loss) the run
+// stops with a message naming the loss and step, what it evaluated so far is written to OUT
+// marked incomplete, and the checkpoint of its last evaluation stays.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -91,12 +93,18 @@ absl::Status Run() {
   }
   const std::string out = absl::GetFlag(FLAGS_out);
   if (!out.empty()) {
+    // checkpoints go one level down: the results directory holds run results only
+    const std::string checkpoints = absl::StrCat(out, "/checkpoints");
     std::error_code error;
-    std::filesystem::create_directories(out, error);
+    std::filesystem::create_directories(checkpoints, error);
     if (error) {
       return absl::InvalidArgumentError(
           absl::StrCat("--out=", out, ": cannot create directory: ", error.message()));
     }
+    options.checkpoint_path = absl::StrCat(
+        checkpoints, "/",
+        eval::RunFileStem(options.env, options.method_name, static_cast<int64_t>(options.seed)),
+        ".checkpoint");
   }
 
   eval::RunResult partial;
@@ -106,6 +114,13 @@ absl::Status Run() {
     if (!out.empty() && partial.evaluations_size() > 0) {
       absl::StatusOr<std::string> path = eval::WriteRunResultToDir(partial, out);
       if (path.ok()) std::fprintf(stderr, "partial results written to %s\n", path->c_str());
+    }
+    if (!options.checkpoint_path.empty() && std::filesystem::exists(options.checkpoint_path)) {
+      std::fprintf(stderr, "checkpoint of the last evaluation (step %lld) kept at %s\n",
+                   static_cast<long long>(partial.evaluations_size() > 0
+                                              ? partial.evaluations().rbegin()->step()
+                                              : 0),
+                   options.checkpoint_path.c_str());
     }
     return result.status();
   }

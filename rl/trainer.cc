@@ -447,6 +447,9 @@ absl::Status Trainer::Run(eval::RunResult& result) {
       RecordCurve(step, result);
       CTXRL_RETURN_IF_ERROR(Evaluate(step, result));
       result.set_wall_time_seconds(wall());
+      if (!options_.checkpoint_path.empty()) {
+        CTXRL_RETURN_IF_ERROR(learner_->SaveCheckpoint(options_.checkpoint_path));
+      }
     }
     if (step == config_.total_steps()) break;
     CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kStochastic));

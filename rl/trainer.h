@@ -58,14 +58,18 @@ struct TrainerOptions {
   bool evaluate_eval_sets = true;
   // A progress line on stderr (steps/s, ETA, last evaluation) and log lines per evaluation.
   bool show_progress = true;
+  // Where the learner is checkpointed (SacLearner::SaveCheckpoint) after every evaluation;
+  // empty: never. A run that stops on an error keeps the checkpoint of its last evaluation.
+  std::string checkpoint_path;
 };
 
 // Runs the whole schedule and returns the RunResult (complete = true). Errors:
 // InvalidArgument for a config that fails validation or a replay ring that cannot hold two
 // episodes; NotFound for
 // an unknown env (listing the known ones); env errors; InternalError naming the loss and the
-// step when a loss becomes NaN or infinite. On error, `*partial` (if non-null) receives what
-// the run produced so far (complete = false).
+// step when a loss becomes NaN or infinite; the checkpoint's I/O error naming the file. On error,
+// `*partial` (if non-null) receives what the run produced so far (complete = false), and the
+// checkpoint at options.checkpoint_path (if any) is the one of the last evaluation.
 absl::StatusOr<eval::RunResult> Train(const TrainerOptions& options,
                                       eval::RunResult* partial = nullptr);
 

@@ -1,12 +1,14 @@
 #include "rl/trainer.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "base/status_matchers.h"
 #include "eval/results.pb.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "rl/sac.h"
 #include "rl/sac_config.h"
 
 namespace ctxrl::rl {
@@ -105,6 +107,59 @@ TEST(TrainerTest, NanLossStopsTheRunNamingLossAndStepAndKeepsPartialResults) {
                        HasSubstr("training step 0: context loss is nan at update 0")));
   EXPECT_FALSE(partial.complete());
   EXPECT_EQ(partial.evaluations_size(), 1);  // the step-0 evaluation
+}
+
+// A method whose auxiliary loss diverges at update `at`.
+class LateDivergingModule : public ContextModule {
+ public:
+  explicit LateDivergingModule(int at) : at_(at) {}
+  std::string name() const override { return "late_diverging"; }
+  int window() const override { return 0; }
+  int feature_dim() const override { return 0; }
+  autodiff::Var Features(const TransitionBatch&, bool) override { return autodiff::Var(); }
+  absl::StatusOr<double> Update(const TransitionBatch&) override {
+    return updates_++ == at_ ? std::nan("") : 0.0;
+  }
+
+ private:
+  int at_, updates_ = 0;
+};
+
+TEST(TrainerTest, NanLossKeepsTheCheckpointOfTheLastEvaluation) {
+  const std::string path = std::string(std::getenv("TEST_TMPDIR")) + "/run.checkpoint";
+  TrainerOptions options = TinyOptions();
+  options.checkpoint_path = path;
+  LateDivergingModule module(/*at=*/15);  // evaluations at steps 0 and 10, NaN at step 15
+  options.method = &module;
+  eval::RunResult partial;
+  EXPECT_THAT(Train(options, &partial).status(),
+              StatusIs(absl::StatusCode::kInternal, HasSubstr("training step 15")));
+  EXPECT_EQ(partial.evaluations_size(), 2);
+
+  // the checkpoint holds the learner after 10 updates: it loads, and it is trained
+  SacDimensions dims;
+  dims.observation_dim = 4;  // DI: 2-D position and velocity; 2-D force in [-1, 1]
+  dims.action_dim = 2;
+  dims.action_minimum = {-1.0, -1.0};
+  dims.action_maximum = {1.0, 1.0};
+  SacLearner fresh(options.config, dims, nullptr, options.seed);
+  SacLearner restored(options.config, dims, nullptr, options.seed);
+  ASSERT_OK(restored.LoadCheckpoint(path));
+  const auto& fresh_entries = fresh.actor_parameters().entries();
+  const auto& restored_entries = restored.actor_parameters().entries();
+  bool trained = false;
+  for (size_t i = 0; i < fresh_entries.size(); ++i) {
+    trained = trained || fresh_entries[i].var.value().ToVector() !=
+                             restored_entries[i].var.value().ToVector();
+  }
+  EXPECT_TRUE(trained);
+}
+
+TEST(TrainerTest, UnwritableCheckpointStopsTheRunNamingTheFile) {
+  TrainerOptions options = TinyOptions();
+  options.checkpoint_path = "/nonexistent-dir/run.checkpoint";
+  EXPECT_THAT(Train(options).status(), StatusIs(absl::StatusCode::kNotFound,
+                                                HasSubstr("/nonexistent-dir/run.checkpoint")));
 }
 
 // Window 3, no features: checks what the policy would see when acting. Mid-episode, the last
