@@ -51,13 +51,22 @@ BasicCompiledGraph<T> BasicCompiledGraph<T>::Trace(const Function& fn,
   }
   CTXRL_CHECK(!outputs.empty()) << "CompiledGraph::Trace: the function returned no outputs";
   for (const BasicVar<T>& out : outputs) graph.outputs_.push_back(out.shared_node());
-  for (const auto& node : AllNodes(graph.outputs_)) {
-    if (node->op != nullptr) {
-      CTXRL_CHECK(node->forward || node->is_view)
-          << "op " << node->op->name << " was not traced (created outside the traced function?)";
-      graph.forward_schedule_.push_back(node);
-      if (node->requires_grad) graph.backward_schedule_.push_back(node);
-    } else if (node->requires_grad) {
+  const std::vector<std::shared_ptr<Node<T>>> nodes = AllNodes(graph.outputs_);
+  std::unordered_set<Node<T>*> reached_by_gradient;  // nodes some backward rule writes into
+  for (const auto& node : nodes) {
+    if (node->op == nullptr) continue;
+    CTXRL_CHECK(node->forward || node->is_view)
+        << "op " << node->op->name << " was not traced (created outside the traced function?)";
+    graph.forward_schedule_.push_back(node);
+    if (node->requires_grad) {
+      graph.backward_schedule_.push_back(node);
+      for (const auto& input : node->inputs) reached_by_gradient.insert(input.get());
+    }
+  }
+  // a parameter read only under NoGradScope (a target network's input, say) is not one of this
+  // graph's: Backward must leave its gradient alone
+  for (const auto& node : nodes) {
+    if (node->op == nullptr && node->requires_grad && reached_by_gradient.count(node.get()) > 0) {
       graph.parameters_.push_back(node);
     }
   }

@@ -132,6 +132,38 @@ TEST(CompiledGraphTest, RandomlyComposedGraphsMatchEager) {
   }
 }
 
+TEST(CompiledGraphTest, ParametersReadOnlyWithoutGradientAreNotTheGraphsAndAreReadFresh) {
+  // like a critic loss whose TD target reads the actor and the temperature under NoGradScope:
+  // Backward writes the critic's gradient only, and each replay sees the others' new values
+  Rng rng(5);
+  const Var critic = Var::Parameter(tensor::RandomNormal<float>({3, 1}, rng));
+  const Var actor = Var::Parameter(tensor::RandomNormal<float>({3, 1}, rng));
+  const Var log_alpha = Var::Parameter(Tensor::Full({1}, 0.5f));
+  auto loss_of = [&](const std::vector<Var>& in) {
+    Var target;
+    {
+      NoGradScope no_grad;
+      target = MatMul(in[0], actor) * Detach(Exp(log_alpha));  // Detach of an op output
+    }
+    return std::vector<Var>{Mse(MatMul(in[0], critic), target)};
+  };
+  auto graph = CompiledGraph::Trace(loss_of, {Shape({4, 3})});
+  ASSERT_EQ(graph.parameters().size(), 1u);
+  EXPECT_EQ(graph.parameters()[0].node(), critic.node());
+  const Tensor x = tensor::RandomNormal<float>({4, 3}, rng);
+  actor.value().array() += 1.0f;  // changed after tracing, as optimizer steps do
+  log_alpha.value().Fill(-0.25f);
+  Tensor actor_grad = Tensor::Full({3, 1}, 7.0f);
+  actor.node()->grad = actor_grad;
+  ASSERT_OK(graph.Forward({x}));
+  graph.Backward();
+  critic.ZeroGrad();
+  Var eager = loss_of({Var::Constant(x)})[0];
+  eager.Backward();
+  EXPECT_EQ(graph.output(0).item(), eager.value().item());
+  EXPECT_EQ(actor.grad().ToVector(), std::vector<float>(3, 7.0f));  // untouched
+}
+
 TEST(CompiledGraphTest, WrongInputShapesAreAClearError) {
   ModelData s = MakeModelData(2);
   auto graph = CompiledGraph::Trace(
