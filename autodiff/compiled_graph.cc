@@ -1,6 +1,9 @@
 #include "autodiff/compiled_graph.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "absl/strings/str_cat.h"
@@ -51,18 +54,22 @@ BasicCompiledGraph<T> BasicCompiledGraph<T>::Trace(const Function& fn,
   }
   CTXRL_CHECK(!outputs.empty()) << "CompiledGraph::Trace: the function returned no outputs";
   for (const BasicVar<T>& out : outputs) graph.outputs_.push_back(out.shared_node());
+  outputs.clear();  // the graph's nodes are now held by the graph alone
   const std::vector<std::shared_ptr<Node<T>>> nodes = AllNodes(graph.outputs_);
-  std::unordered_set<Node<T>*> reached_by_gradient;  // nodes some backward rule writes into
   for (const auto& node : nodes) {
     if (node->op == nullptr) continue;
     CTXRL_CHECK(node->forward || node->is_view)
         << "op " << node->op->name << " was not traced (created outside the traced function?)";
     graph.forward_schedule_.push_back(node);
-    if (node->requires_grad) {
-      graph.backward_schedule_.push_back(node);
-      for (const auto& input : node->inputs) reached_by_gradient.insert(input.get());
-    }
   }
+  // backward: the rules on a path from output 0 (dead code for the other outputs)
+  std::unordered_set<Node<T>*> reached_by_gradient;  // nodes some backward rule writes into
+  for (const auto& node : AllNodes(std::vector<std::shared_ptr<Node<T>>>{graph.outputs_[0]})) {
+    if (node->op == nullptr || !node->requires_grad) continue;
+    graph.backward_schedule_.push_back(node);
+    for (const auto& input : node->inputs) reached_by_gradient.insert(input.get());
+  }
+  std::reverse(graph.backward_schedule_.begin(), graph.backward_schedule_.end());
   // a parameter read only under NoGradScope (a target network's input, say) is not one of this
   // graph's: Backward must leave its gradient alone
   for (const auto& node : nodes) {
@@ -70,8 +77,135 @@ BasicCompiledGraph<T> BasicCompiledGraph<T>::Trace(const Function& fn,
       graph.parameters_.push_back(node);
     }
   }
-  std::reverse(graph.backward_schedule_.begin(), graph.backward_schedule_.end());
+  graph.Plan();
   return graph;
+}
+
+template <typename T>
+void BasicCompiledGraph<T>::Plan() {
+  constexpr int64_t kForever = std::numeric_limits<int64_t>::max();
+  const int64_t num_forward = static_cast<int64_t>(forward_schedule_.size());
+  // the node whose buffer a view aliases (views of views included)
+  std::unordered_map<Node<T>*, Node<T>*> root_of;
+  auto root = [&](Node<T>* node) {
+    auto it = root_of.find(node);
+    return it == root_of.end() ? node : it->second;
+  };
+  for (const auto& node : forward_schedule_) {
+    if (node->is_view) root_of[node.get()] = root(node->inputs[0].get());
+  }
+  // lifetimes, in steps: forward op i is step i, backward rule k is step num_forward + k
+  struct Slot {
+    Node<T>* node;
+    bool is_grad;
+    int64_t start, end, size, offset = 0;
+  };
+  std::unordered_map<Node<T>*, int64_t> value_end, grad_start;
+  auto read_at = [&](Node<T>* node, int64_t step) {
+    Node<T>* r = root(node);
+    int64_t& end = value_end[r];
+    end = std::max(end, step);
+  };
+  for (int64_t i = 0; i < num_forward; ++i) {
+    for (const auto& input : forward_schedule_[static_cast<size_t>(i)]->inputs) {
+      read_at(input.get(), i);
+    }
+  }
+  for (size_t k = 0; k < backward_schedule_.size(); ++k) {
+    const int64_t step = num_forward + static_cast<int64_t>(k);
+    Node<T>* node = backward_schedule_[k].get();
+    read_at(node, step);  // a rule may read its own output
+    for (const auto& input : node->inputs) {
+      read_at(input.get(), step);
+      if (input->requires_grad && grad_start.count(input.get()) == 0) grad_start[input.get()] = step;
+    }
+  }
+  for (const auto& out : outputs_) value_end[root(out.get())] = kForever;
+
+  // which buffers something outside the graph holds: a node's value is held by the node and by
+  // each view aliasing it; more holders (an op's closure, a caller's tensor) pin it
+  std::unordered_map<Node<T>*, long> holders;
+  for (const auto& node : forward_schedule_) ++holders[root(node.get())];
+  std::vector<Slot> slots;
+  for (int64_t i = 0; i < num_forward; ++i) {
+    Node<T>* node = forward_schedule_[static_cast<size_t>(i)].get();
+    if (node->is_view) continue;
+    if (node->value.buffer_use_count() != holders[node]) continue;  // pinned: keeps its storage
+    const int64_t end = value_end.count(node) ? value_end[node] : i;
+    slots.push_back({node, false, i, end, node->value.size()});
+  }
+  Node<T>* const output0 = outputs_[0].get();
+  for (size_t k = 0; k < backward_schedule_.size(); ++k) {
+    Node<T>* node = backward_schedule_[k].get();
+    const int64_t own_rule = num_forward + static_cast<int64_t>(k);
+    // output 0's gradient is seeded before the first rule; the others start at their first writer
+    const int64_t start = node == output0 ? num_forward : grad_start.at(node);
+    slots.push_back({node, true, start, own_rule, node->value.size()});
+  }
+
+  // first fit, in order of start: the lowest offset clear of every slot still alive
+  constexpr int64_t kAlign = 64 / static_cast<int64_t>(sizeof(T));  // cache-line offsets
+  auto rounded = [](int64_t n) { return (n + kAlign - 1) / kAlign * kAlign; };
+  std::stable_sort(slots.begin(), slots.end(),
+                   [](const Slot& a, const Slot& b) { return a.start < b.start; });
+  int64_t total = 0;
+  std::vector<const Slot*> placed;
+  for (Slot& slot : slots) {
+    std::vector<const Slot*> live;
+    for (const Slot* other : placed) {
+      if (other->end >= slot.start) live.push_back(other);
+    }
+    std::sort(live.begin(), live.end(),
+              [](const Slot* a, const Slot* b) { return a->offset < b->offset; });
+    int64_t offset = 0;
+    for (const Slot* other : live) {
+      if (offset + slot.size <= other->offset) break;
+      offset = std::max(offset, rounded(other->offset + other->size));
+    }
+    slot.offset = offset;
+    total = std::max(total, rounded(offset + slot.size));
+    unshared_bytes_ += slot.size * static_cast<int64_t>(sizeof(T));
+    placed.push_back(&slot);
+  }
+  arena_bytes_ = total * static_cast<int64_t>(sizeof(T));
+
+  // point the nodes at their slices; views are re-made over their root's new storage
+  struct ViewPlacement {
+    Node<T>* node;
+    Node<T>* root;
+    int64_t offset;  // elements from the root's first element
+  };
+  std::vector<ViewPlacement> views;
+  for (const auto& node : forward_schedule_) {
+    if (!node->is_view) continue;
+    Node<T>* r = root(node.get());
+    views.push_back({node.get(), r, static_cast<int64_t>(node->value.data() - r->value.data())});
+  }
+  arena_ = tensor::BasicTensor<T>::Zeros({std::max<int64_t>(total, 1)});
+  auto slice = [&](int64_t offset, const tensor::Shape& shape) {
+    return arena_.Rows(offset, shape.num_elements()).Reshape(shape);
+  };
+  zero_before_.assign(backward_schedule_.size(), {});
+  for (const Slot& slot : slots) {
+    if (!slot.is_grad) {
+      slot.node->value = slice(slot.offset, slot.node->value.shape());
+      continue;
+    }
+    slot.node->grad = slice(slot.offset, slot.node->value.shape());
+    if (slot.node != output0) {
+      zero_before_[static_cast<size_t>(slot.start - num_forward)].push_back(slot.node->grad);
+    }
+  }
+  for (const ViewPlacement& view : views) {
+    const tensor::BasicTensor<T>& storage = view.root->value;
+    view.node->value = storage.Reshape({storage.size()})
+                           .Rows(view.offset, view.node->value.size())
+                           .Reshape(view.node->value.shape());
+  }
+  // parameters' gradients: their own buffers, allocated now rather than on the first replay
+  for (const auto& p : parameters_) {
+    if (!p->grad.defined()) p->grad = tensor::BasicTensor<T>::Zeros(p->value.shape());
+  }
 }
 
 template <typename T>
@@ -106,20 +240,16 @@ void BasicCompiledGraph<T>::Backward() {
   CTXRL_CHECK_EQ(root.value.size(), 1)
       << "CompiledGraph::Backward needs a scalar output 0, got " << root.value.ShapeString();
   CTXRL_CHECK(root.requires_grad) << "CompiledGraph::Backward: output 0 depends on no parameter";
-  // gradients are overwritten: zero in place what earlier replays allocated
-  for (const auto& node : backward_schedule_) {
-    if (node->grad.defined()) node->grad.SetZero();
-  }
-  for (const auto& p : parameters_) {
-    if (p->grad.defined()) p->grad.SetZero();
-  }
-  if (!root.grad.defined()) root.grad = tensor::BasicTensor<T>::Zeros(root.value.shape());
+  // gradients are overwritten: the parameters' now, every other one when its first writer runs
+  // (its slice may hold another, finished gradient until then)
+  for (const auto& p : parameters_) p->grad.SetZero();
   root.grad.Fill(T(1));
-  for (const auto& node : backward_schedule_) {
-    if (!node->grad.defined()) continue;  // no path from output 0
-    const auto inputs = absl::MakeConstSpan(node->inputs);
+  for (size_t k = 0; k < backward_schedule_.size(); ++k) {
+    for (const tensor::BasicTensor<T>& grad : zero_before_[k]) grad.SetZero();
+    Node<T>& node = *backward_schedule_[k];
+    const auto inputs = absl::MakeConstSpan(node.inputs);
     GradSink<T> sink(inputs);
-    node->backward(OpInputs<T>(inputs), node->value, node->grad, sink);
+    node.backward(OpInputs<T>(inputs), node.value, node.grad, sink);
   }
 }
 

@@ -21,8 +21,17 @@
 // samples are drawn outside and passed in (a constant created inside the traced function is
 // frozen at its traced value). Parameters are read in place, so optimizer updates are seen.
 //
-// Not yet done (issue 7): liveness-based buffer reuse, fusion of elementwise chains, dead-code
-// elimination, and removing the temporaries that some backward rules still allocate.
+// Planning, at trace time:
+//  - dead code: only ops that some output depends on are replayed, and Backward runs only the
+//    rules on a path from output 0 (outputs 1.. are metrics: forward only);
+//  - memory: every intermediate value and gradient gets a slice of one arena, and slices whose
+//    lifetimes do not overlap share memory. A value lives from its op until the last forward
+//    or backward rule that reads it (outputs: for good); a gradient from the first rule that
+//    accumulates into it, when it is zeroed, until its own rule has run. Views (Reshape, rows)
+//    alias their root's slice. A buffer still held outside the graph (a tensor captured by an
+//    op's closure, say) keeps its own storage, so planning never changes a result.
+// Not done (issue 7): fusion of elementwise chains, and overwriting instead of zero-filling a
+// gradient its first writer covers completely.
 #ifndef CTXRL_AUTODIFF_COMPILED_GRAPH_H_
 #define CTXRL_AUTODIFF_COMPILED_GRAPH_H_
 
@@ -62,8 +71,13 @@ class BasicCompiledGraph {
   int num_outputs() const { return static_cast<int>(outputs_.size()); }
   // The leaves that require a gradient, i.e. the trainable parameters the graph reads.
   std::vector<BasicVar<T>> parameters() const;
-  // Ops replayed per Forward().
+  // Ops replayed per Forward(), and backward rules per Backward().
   int num_ops() const { return static_cast<int>(forward_schedule_.size()); }
+  int num_backward_rules() const { return static_cast<int>(backward_schedule_.size()); }
+  // Bytes of the intermediate values and gradients in the arena, and what they would take
+  // without sharing (the sum of their sizes).
+  int64_t arena_bytes() const { return arena_bytes_; }
+  int64_t unshared_bytes() const { return unshared_bytes_; }
 
  private:
   std::vector<std::shared_ptr<Node<T>>> inputs_;
@@ -71,6 +85,13 @@ class BasicCompiledGraph {
   std::vector<std::shared_ptr<Node<T>>> forward_schedule_;   // ops, inputs before users
   std::vector<std::shared_ptr<Node<T>>> backward_schedule_;  // ops needing gradients, reversed
   std::vector<std::shared_ptr<Node<T>>> parameters_;
+  // zero_before_[k]: gradients whose first writer is backward rule k
+  std::vector<std::vector<tensor::BasicTensor<T>>> zero_before_;
+  tensor::BasicTensor<T> arena_;
+  int64_t arena_bytes_ = 0;
+  int64_t unshared_bytes_ = 0;
+
+  void Plan();
 };
 
 using CompiledGraph = BasicCompiledGraph<float>;

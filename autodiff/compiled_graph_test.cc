@@ -164,6 +164,69 @@ TEST(CompiledGraphTest, ParametersReadOnlyWithoutGradientAreNotTheGraphsAndAreRe
   EXPECT_EQ(actor.grad().ToVector(), std::vector<float>(3, 7.0f));  // untouched
 }
 
+TEST(CompiledGraphTest, BuffersWhoseLifetimesDoNotOverlapShareTheArena) {
+  // a deep MLP trained through a no-grad target network of the same depth: the target's
+  // activations die one layer later, and each gradient once its own rule has run
+  Rng rng(9);
+  std::vector<Var> weights, target_weights;
+  for (int layer = 0; layer < 8; ++layer) {
+    weights.push_back(Var::Parameter(tensor::RandomNormal<float>({32, 32}, rng)));
+    target_weights.push_back(Var::Constant(tensor::RandomNormal<float>({32, 32}, rng)));
+  }
+  auto fn = [&](const std::vector<Var>& in) {
+    Var target = in[0];
+    {
+      NoGradScope no_grad;
+      for (const Var& w : target_weights) target = Tanh(MatMul(target, w) * 0.2);
+    }
+    Var h = in[0];
+    for (const Var& w : weights) h = Tanh(MatMul(h, w) * 0.2);
+    return std::vector<Var>{Mse(h, target), Mean(h)};
+  };
+  auto graph = CompiledGraph::Trace(fn, {Shape({16, 32})});
+  EXPECT_LT(graph.arena_bytes(), graph.unshared_bytes() * 2 / 3)
+      << graph.arena_bytes() << " of " << graph.unshared_bytes();
+  EXPECT_LT(graph.num_backward_rules(), graph.num_ops());  // no rules for the target, Mean(h)
+  for (int round = 0; round < 3; ++round) {
+    const Tensor x = tensor::RandomNormal<float>({16, 32}, rng);
+    for (const Var& w : weights) w.ZeroGrad();
+    std::vector<Var> eager = fn({Var::Constant(x)});
+    eager[0].Backward();
+    std::vector<std::vector<float>> eager_grads;
+    for (const Var& w : weights) eager_grads.push_back(w.grad().ToVector());
+    ASSERT_OK(graph.Forward({x}));
+    graph.Backward();
+    EXPECT_EQ(graph.output(0).item(), eager[0].value().item());
+    EXPECT_EQ(graph.output(1).item(), eager[1].value().item());
+    for (size_t i = 0; i < weights.size(); ++i) {
+      EXPECT_EQ(weights[i].grad().ToVector(), eager_grads[i]) << round << " " << i;
+    }
+    weights[3].value().array() *= 0.9f;
+  }
+}
+
+TEST(CompiledGraphTest, AnIntermediateHeldOutsideTheGraphKeepsItsOwnStorage) {
+  // an op whose rules read a tensor captured at trace time (against the op-writing rule, but
+  // possible): the captured intermediate must not be moved into the arena
+  Rng rng(10);
+  const Var w = Var::Parameter(tensor::RandomNormal<float>({4, 4}, rng));
+  auto fn = [&](const std::vector<Var>& in) {
+    const Var h = Tanh(MatMul(in[0], w));
+    const Var gated = Where(h.value(), h * 2.0, h);  // captures h's buffer as the condition
+    return std::vector<Var>{Sum(Square(gated)) + Sum(Square(MatMul(h, w)))};
+  };
+  auto graph = CompiledGraph::Trace(fn, {Shape({3, 4})});
+  const Tensor x = tensor::RandomNormal<float>({3, 4}, rng);
+  w.ZeroGrad();
+  const Var eager = fn({Var::Constant(x)})[0];
+  eager.Backward();
+  const std::vector<float> eager_grad = w.grad().ToVector();
+  ASSERT_OK(graph.Forward({x}));
+  graph.Backward();
+  EXPECT_EQ(graph.output(0).item(), eager.value().item());
+  EXPECT_EQ(w.grad().ToVector(), eager_grad);
+}
+
 TEST(CompiledGraphTest, WrongInputShapesAreAClearError) {
   ModelData s = MakeModelData(2);
   auto graph = CompiledGraph::Trace(

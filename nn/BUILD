@@ -35,6 +35,35 @@ cc_library(
     ],
 )
 
+cc_library(
+    name = "loss_step",
+    srcs = ["loss_step.cc"],
+    hdrs = ["loss_step.h"],
+    deps = [
+        ":adam",
+        "//autodiff:compiled_graph",
+        "//autodiff:var",
+        "//base:check",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "loss_step_test",
+    size = "small",
+    srcs = ["loss_step_test.cc"],
+    deps = [
+        ":adam",
+        ":loss_step",
+        ":mlp",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 cc_test(
     name = "adam_test",
     size = "small",

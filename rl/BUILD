@@ -98,6 +98,7 @@ cc_library(
         "//nn:checkpoint",
         "//nn:adam",
         "//nn:linear",
+        "//nn:loss_step",
         "//nn:mlp",
         "//nn:parameter_set",
         "//nn:polyak",

@@ -10,6 +10,7 @@
 #include "base/check.h"
 #include "base/status_macros.h"
 #include "nn/checkpoint.h"
+#include "nn/loss_step.h"
 #include "nn/polyak.h"
 #include "rl/sac_config.h"
 
@@ -20,6 +21,18 @@ using autodiff::Var;
 using tensor::Tensor;
 
 constexpr double kHalfLog2Pi = 0.91893853320467274178;  // log(2 pi) / 2
+
+// inputs of the traced losses, in order (the features come last, when the module has any)
+enum CriticInput {
+  kObservations,
+  kActions,
+  kRewards,
+  kDiscounts,
+  kNextObservations,
+  kNextNoise,
+  kCriticFeatures
+};
+enum PolicyInput { kPolicyObservations, kPolicyNoise, kPolicyFeatures };
 
 // min(a, b) elementwise for [B, 1] columns, as -max(-a, -b).
 Var MinimumColumns(const Var& a, const Var& b) {
@@ -52,6 +65,12 @@ Var SquashLogStd(const Var& raw, double log_std_min, double log_std_max) {
 SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_std,
                                               const Tensor& noise, const std::vector<float>& scale,
                                               const std::vector<float>& bias) {
+  return SampleSquashedGaussian(mean, log_std, Var::Constant(noise), scale, bias);
+}
+
+SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_std,
+                                              const Var& noise, const std::vector<float>& scale,
+                                              const std::vector<float>& bias) {
   CTXRL_CHECK(mean.shape() == log_std.shape() && mean.shape() == noise.shape())
       << "SampleSquashedGaussian: mean " << mean.ShapeString() << " log_std "
       << log_std.ShapeString() << " noise " << noise.ShapeString();
@@ -62,13 +81,13 @@ SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_st
   for (int64_t j = 0; j < a; ++j) unit = unit && scale[j] == 1.0f && bias[j] == 0.0f;
 
   // reparameterisation: u = mean + std * eps
-  const Var eps = Var::Constant(noise);
+  const Var& eps = noise;
   const Var u = mean + autodiff::Exp(log_std) * eps;
   const Var y = autodiff::Tanh(u);
-  // log N(u; mean, std) = -eps^2 / 2 - log std - log(2 pi) / 2, with eps a constant
-  Tensor gauss = Tensor::Empty(noise.shape());
-  gauss.array() = -0.5f * noise.array().square() - static_cast<float>(kHalfLog2Pi);
-  Var log_normal = Var::Constant(gauss) - log_std;
+  // log N(u; mean, std) = -eps^2 / 2 - log std - log(2 pi) / 2, with eps an input
+  const Var log_normal =
+      autodiff::AddScalar(autodiff::MulScalar(autodiff::Square(eps), -0.5), -kHalfLog2Pi) -
+      log_std;
   // change of variables a = tanh(u) * scale + bias: |da/du| = scale (1 - tanh(u)^2)
   Var one_minus_y2 = autodiff::AddScalar(autodiff::Neg(autodiff::Square(y)), 1.0);
   SquashedGaussianSample sample;
@@ -148,6 +167,14 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   critic_optimizer_ = std::make_unique<nn::Adam>(critic_parameters_.vars(), options);
   options.learning_rate = config.alpha_learning_rate();
   alpha_optimizer_ = std::make_unique<nn::Adam>(std::vector<Var>{log_alpha_}, options);
+
+  const bool compiled = config.compiled_updates();
+  critic_step_ = std::make_unique<nn::LossStep>(
+      [this](const std::vector<Var>& in) { return CriticLossGraph(in); }, compiled);
+  actor_step_ = std::make_unique<nn::LossStep>(
+      [this](const std::vector<Var>& in) { return ActorLossGraph(in); }, compiled);
+  log_prob_step_ = std::make_unique<nn::LossStep>(
+      [this](const std::vector<Var>& in) { return LogProbGraph(in); }, compiled);
 }
 
 absl::Status SacLearner::SaveCheckpoint(const std::string& path) const {
@@ -189,45 +216,81 @@ Var SacLearner::CriticForward(const nn::Mlp& critic, const Var& observations, co
   return nn::MlpForward(x, weights, critic.activation(), critic.output_activation());
 }
 
-SquashedGaussianSample SacLearner::SamplePolicy(const Var& observations, const Var& features,
-                                                Rng& rng) const {
-  const ActorOutput out = ActorForward(observations, features);
-  Tensor noise = Tensor::Empty(out.mean.shape());
+Tensor SacLearner::DrawNoise(int64_t rows, Rng& rng) const {
+  Tensor noise = Tensor::Empty({rows, dims_.action_dim});
   rng.FillNormal(absl::MakeSpan(noise.data(), noise.size()), 0.0f, 1.0f);
+  return noise;
+}
+
+SquashedGaussianSample SacLearner::SamplePolicy(const Var& observations, const Var& features,
+                                                const Var& noise) const {
+  const ActorOutput out = ActorForward(observations, features);
   return SampleSquashedGaussian(out.mean, out.log_std, noise, action_scale_, action_bias_);
 }
 
-Tensor SacLearner::TdTargetWithFeatures(const TransitionBatch& batch, const Var& features) {
-  autodiff::NoGradScope no_grad;
-  const Var next = Var::Constant(batch.next_observations);
-  // (Eq. 3) a' ~ pi(.|s'), soft value min_j Q'_j(s', a') - alpha log pi(a'|s')
-  const SquashedGaussianSample next_sample = SamplePolicy(next, features, update_rng_);
-  const Tensor q1 = CriticForward(*q1_target_, next, next_sample.action, features, false).value();
-  const Tensor q2 = CriticForward(*q2_target_, next, next_sample.action, features, false).value();
-  const Tensor log_prob = next_sample.log_prob.value();
-  const float alpha = static_cast<float>(this->alpha());
-  const float gamma = static_cast<float>(config_.discount());
-  Tensor y = Tensor::Empty({batch.size(), 1});
-  for (int64_t i = 0; i < batch.size(); ++i) {
-    const float soft_value = std::min(q1[i], q2[i]) - alpha * log_prob[i];
-    // the env discount: 0 ends the target at a terminal state, 1 bootstraps a truncation
-    y[i] = batch.rewards[i] + gamma * batch.discounts[i] * soft_value;
+Var SacLearner::AlphaVar() const {
+  if (!config_.autotune_alpha()) {
+    return Var::Constant(Tensor::Full({1}, static_cast<float>(config_.fixed_alpha())));
   }
-  return y;
+  return autodiff::Exp(autodiff::Detach(log_alpha_));  // read at every replay, no gradient
+}
+
+Var SacLearner::TdTargetGraph(const Var& rewards, const Var& discounts,
+                              const Var& next_observations, const Var& next_noise,
+                              const Var& features) const {
+  autodiff::NoGradScope no_grad;
+  // (Eq. 3) a' ~ pi(.|s'), soft value min_j Q'_j(s', a') - alpha log pi(a'|s')
+  const SquashedGaussianSample next = SamplePolicy(next_observations, features, next_noise);
+  const Var q = MinimumColumns(
+      CriticForward(*q1_target_, next_observations, next.action, features, false),
+      CriticForward(*q2_target_, next_observations, next.action, features, false));
+  const Var soft_value = q - next.log_prob * AlphaVar();
+  // the env discount: 0 ends the target at a terminal state, 1 bootstraps a truncation
+  return rewards + autodiff::MulScalar(discounts * soft_value, config_.discount());
+}
+
+std::vector<Var> SacLearner::CriticLossGraph(const std::vector<Var>& in) const {
+  const Var features = in.size() > kCriticFeatures ? in[kCriticFeatures] : Var();
+  const Var y = TdTargetGraph(in[kRewards], in[kDiscounts], in[kNextObservations], in[kNextNoise],
+                              features);
+  const Var q1 = CriticForward(*q1_, in[kObservations], in[kActions], features, false);
+  const Var q2 = CriticForward(*q2_, in[kObservations], in[kActions], features, false);
+  return {autodiff::Mse(q1, y) + autodiff::Mse(q2, y), autodiff::Mean(q1), autodiff::Mean(y)};
+}
+
+std::vector<Var> SacLearner::ActorLossGraph(const std::vector<Var>& in) const {
+  const Var features = in.size() > kPolicyFeatures ? in[kPolicyFeatures] : Var();
+  const Var& observations = in[kPolicyObservations];
+  const SquashedGaussianSample pi = SamplePolicy(observations, features, in[kPolicyNoise]);
+  const Var q = MinimumColumns(CriticForward(*q1_, observations, pi.action, features, true),
+                               CriticForward(*q2_, observations, pi.action, features, true));
+  return {autodiff::Mean(pi.log_prob * AlphaVar() - q), autodiff::Mean(pi.log_prob)};
+}
+
+std::vector<Var> SacLearner::LogProbGraph(const std::vector<Var>& in) const {
+  autodiff::NoGradScope no_grad;
+  const Var features = in.size() > kPolicyFeatures ? in[kPolicyFeatures] : Var();
+  return {autodiff::Mean(
+      SamplePolicy(in[kPolicyObservations], features, in[kPolicyNoise]).log_prob)};
 }
 
 Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
   Var features = context_->Features(batch, /*training=*/true);
   if (features.defined()) features = autodiff::Detach(features);
-  return TdTargetWithFeatures(batch, features);
+  const Tensor noise = DrawNoise(batch.size(), update_rng_);
+  autodiff::NoGradScope no_grad;
+  return TdTargetGraph(Var::Constant(batch.rewards), Var::Constant(batch.discounts),
+                       Var::Constant(batch.next_observations), Var::Constant(noise), features)
+      .value();
 }
 
 absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   const int64_t b = batch.size();
+  const tensor::Shape column({b, 1});
   CTXRL_CHECK(batch.observations.rank() == 2 &&
               batch.observations.dim(1) == dims_.observation_dim && batch.actions.dim(0) == b &&
-              batch.actions.dim(1) == dims_.action_dim && batch.rewards.size() == b &&
-              batch.discounts.size() == b &&
+              batch.actions.dim(1) == dims_.action_dim && batch.rewards.shape() == column &&
+              batch.discounts.shape() == column &&
               batch.next_observations.shape() == batch.observations.shape())
       << "SacLearner::Update batch: observations " << batch.observations.ShapeString()
       << " actions " << batch.actions.ShapeString() << " rewards " << batch.rewards.ShapeString()
@@ -240,47 +303,36 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   CTXRL_RETURN_IF_ERROR(CheckFinite("context", metrics.context_loss, updates_));
   Var features = context_->Features(batch, /*training=*/true);
   if (features.defined()) features = autodiff::Detach(features);  // no RL gradient (§11.7)
-  const Var observations = Var::Constant(batch.observations);
-  const Var actions = Var::Constant(batch.actions);
 
-  // (1) soft TD target y = r + gamma * discount * (min_j Q'_j(s', a') - alpha log pi(a'|s'))
-  const Var y = Var::Constant(TdTargetWithFeatures(batch, features));
-
-  // (2) critic step: both critics, one optimizer
-  critic_optimizer_->ZeroGrad();
-  const Var q1 = CriticForward(*q1_, observations, actions, features, false);
-  const Var q2 = CriticForward(*q2_, observations, actions, features, false);
-  const Var critic_loss = autodiff::Mse(q1, y) + autodiff::Mse(q2, y);
-  metrics.critic_loss = critic_loss.value().item();
+  // (1) + (2) critic step on both critics, towards the soft TD target of a' ~ pi(s')
+  std::vector<Tensor> critic_inputs = {batch.observations, batch.actions,
+                                       batch.rewards,      batch.discounts,
+                                       batch.next_observations, DrawNoise(b, update_rng_)};
+  if (features.defined()) critic_inputs.push_back(features.value());
+  const std::vector<double> critic = critic_step_->Evaluate(critic_inputs);
+  metrics.critic_loss = critic[0];
   CTXRL_RETURN_IF_ERROR(CheckFinite("critic", metrics.critic_loss, updates_));
-  metrics.q1 = q1.value().array().mean();
-  metrics.target = y.value().array().mean();
-  critic_loss.Backward();
-  critic_optimizer_->Step();
+  metrics.q1 = critic[1];
+  metrics.target = critic[2];
+  critic_step_->Apply(*critic_optimizer_);
 
   // (3) delayed policy update, compensated by policy_frequency actor steps (CleanRL)
   if (updates_ % config_.policy_frequency() == 0) {
     metrics.actor_updated = true;
+    std::vector<Tensor> policy_inputs = {batch.observations, Tensor()};
+    if (features.defined()) policy_inputs.push_back(features.value());
     for (int i = 0; i < config_.policy_frequency(); ++i) {
-      actor_optimizer_->ZeroGrad();
-      const SquashedGaussianSample pi = SamplePolicy(observations, features, update_rng_);
-      const Var q = MinimumColumns(CriticForward(*q1_, observations, pi.action, features, true),
-                                   CriticForward(*q2_, observations, pi.action, features, true));
-      const Var actor_loss = autodiff::Mean(autodiff::MulScalar(pi.log_prob, alpha()) - q);
-      metrics.actor_loss = actor_loss.value().item();
+      policy_inputs[kPolicyNoise] = DrawNoise(b, update_rng_);
+      const std::vector<double> actor = actor_step_->Evaluate(policy_inputs);
+      metrics.actor_loss = actor[0];
       CTXRL_RETURN_IF_ERROR(CheckFinite("actor", metrics.actor_loss, updates_));
-      metrics.entropy = -pi.log_prob.value().array().mean();
-      actor_loss.Backward();
-      actor_optimizer_->Step();
+      metrics.entropy = -actor[1];
+      actor_step_->Apply(*actor_optimizer_);
 
       if (config_.autotune_alpha()) {
         // temperature step on a fresh no-grad sample: -mean(alpha (log pi + target entropy))
-        double mean_log_prob;
-        {
-          autodiff::NoGradScope no_grad;
-          mean_log_prob =
-              SamplePolicy(observations, features, update_rng_).log_prob.value().array().mean();
-        }
+        policy_inputs[kPolicyNoise] = DrawNoise(b, update_rng_);
+        const double mean_log_prob = log_prob_step_->Evaluate(policy_inputs)[0];
         alpha_optimizer_->ZeroGrad();
         const Var alpha_loss = autodiff::Sum(
             autodiff::MulScalar(autodiff::Exp(log_alpha_), -(mean_log_prob + target_entropy_)));
@@ -310,7 +362,10 @@ Tensor SacLearner::Act(const TransitionBatch& inputs, bool deterministic) {
   const Var observations = Var::Constant(inputs.observations);
   // acting while collecting uses the module's training-time behaviour (notes §2.4)
   const Var features = context_->Features(inputs, /*training=*/!deterministic);
-  if (!deterministic) return SamplePolicy(observations, features, act_rng_).action.value();
+  if (!deterministic) {
+    const Var noise = Var::Constant(DrawNoise(inputs.observations.dim(0), act_rng_));
+    return SamplePolicy(observations, features, noise).action.value();
+  }
   const ActorOutput out = ActorForward(observations, features);
   Tensor action = autodiff::Tanh(out.mean).value().Clone();
   const int64_t a = dims_.action_dim;

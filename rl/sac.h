@@ -27,6 +27,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -34,6 +35,7 @@
 #include "base/rng.h"
 #include "nn/adam.h"
 #include "nn/linear.h"
+#include "nn/loss_step.h"
 #include "nn/mlp.h"
 #include "nn/parameter_set.h"
 #include "rl/context_module.h"
@@ -59,6 +61,12 @@ struct SquashedGaussianSample {
 SquashedGaussianSample SampleSquashedGaussian(const autodiff::Var& mean,
                                               const autodiff::Var& log_std,
                                               const tensor::Tensor& noise,
+                                              const std::vector<float>& scale,
+                                              const std::vector<float>& bias);
+// The same with the noise as a Var (an input of a traced loss).
+SquashedGaussianSample SampleSquashedGaussian(const autodiff::Var& mean,
+                                              const autodiff::Var& log_std,
+                                              const autodiff::Var& noise,
                                               const std::vector<float>& scale,
                                               const std::vector<float>& bias);
 
@@ -136,9 +144,24 @@ class SacLearner {
   static autodiff::Var CriticForward(const nn::Mlp& critic, const autodiff::Var& observations,
                                      const autodiff::Var& actions, const autodiff::Var& features,
                                      bool frozen);
+  // [rows, action_dim] standard-normal draws from `rng`.
+  tensor::Tensor DrawNoise(int64_t rows, Rng& rng) const;
   SquashedGaussianSample SamplePolicy(const autodiff::Var& observations,
-                                      const autodiff::Var& features, Rng& rng) const;
-  tensor::Tensor TdTargetWithFeatures(const TransitionBatch& batch, const autodiff::Var& features);
+                                      const autodiff::Var& features,
+                                      const autodiff::Var& noise) const;
+  // exp(log alpha) without a gradient (or the fixed alpha), [1].
+  autodiff::Var AlphaVar() const;
+  // y of (1), [B, 1], without a gradient.
+  autodiff::Var TdTargetGraph(const autodiff::Var& rewards, const autodiff::Var& discounts,
+                              const autodiff::Var& next_observations,
+                              const autodiff::Var& next_noise,
+                              const autodiff::Var& features) const;
+  // The three losses as functions of Vars (input orders in sac.cc), written once for the
+  // eager and the compiled update: {critic loss, mean Q1, mean y}; {actor loss, mean log pi};
+  // {mean log pi} of a fresh sample, without a gradient (for the temperature step).
+  std::vector<autodiff::Var> CriticLossGraph(const std::vector<autodiff::Var>& in) const;
+  std::vector<autodiff::Var> ActorLossGraph(const std::vector<autodiff::Var>& in) const;
+  std::vector<autodiff::Var> LogProbGraph(const std::vector<autodiff::Var>& in) const;
 
   SacConfig config_;
   SacDimensions dims_;
@@ -161,6 +184,9 @@ class SacLearner {
   std::unique_ptr<nn::Adam> actor_optimizer_;
   std::unique_ptr<nn::Adam> critic_optimizer_;
   std::unique_ptr<nn::Adam> alpha_optimizer_;
+  std::unique_ptr<nn::LossStep> critic_step_;
+  std::unique_ptr<nn::LossStep> actor_step_;
+  std::unique_ptr<nn::LossStep> log_prob_step_;
   Rng update_rng_;  // noise for the updates
   Rng act_rng_;     // noise for acting
   int64_t updates_ = 0;

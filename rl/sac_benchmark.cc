@@ -30,12 +30,14 @@ TransitionBatch RandomBatch(int64_t b, int obs, int act, Rng& rng) {
   return batch;
 }
 
-// Updates of a SacLearner on a fixed batch, with the given policy_frequency.
-void RunSacUpdates(benchmark::State& state, int policy_frequency) {
+// Updates of a SacLearner on a fixed batch, with the given policy_frequency, compiled (the
+// default) or eager.
+void RunSacUpdates(benchmark::State& state, int policy_frequency, bool compiled = true) {
   const int obs = static_cast<int>(state.range(0)), act = static_cast<int>(state.range(1));
   const int64_t batch_size = state.range(2);
   SacConfig config;
   config.set_policy_frequency(policy_frequency);
+  config.set_compiled_updates(compiled);
   SacDimensions dims;
   dims.observation_dim = obs;
   dims.action_dim = act;
@@ -62,6 +64,15 @@ void RunSacUpdates(benchmark::State& state, int policy_frequency) {
 // peer's update.
 void BM_SacUpdate(benchmark::State& state) { RunSacUpdates(state, /*policy_frequency=*/2); }
 BENCHMARK(BM_SacUpdate)
+    ->Args({4, 2, 240})
+    ->Args({24, 6, 240})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_SacUpdate_Eager(benchmark::State& state) {
+  RunSacUpdates(state, /*policy_frequency=*/2, /*compiled=*/false);
+}
+BENCHMARK(BM_SacUpdate_Eager)
     ->Args({4, 2, 240})
     ->Args({24, 6, 240})
     ->Unit(benchmark::kMillisecond)

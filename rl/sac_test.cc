@@ -353,6 +353,33 @@ TEST(SacTest, ContextFeaturesReachActorAndCritics) {
   EXPECT_NEAR(a[1], -0.5, 0.15);
 }
 
+TEST(SacTest, CompiledUpdatesAreBitIdenticalToEagerOnes) {
+  // the full update (critic, two actor and two temperature steps, Polyak) with context
+  // features and action bounds other than [-1, 1]; 6 updates on changing batches
+  SacConfig eager_config = SmallConfig(), compiled_config = SmallConfig();
+  eager_config.set_compiled_updates(false);
+  compiled_config.set_compiled_updates(true);
+  OneHotContext eager_context, compiled_context;
+  SacLearner eager(eager_config, Dims(3, 2, -2, 3), &eager_context, 21);
+  SacLearner compiled(compiled_config, Dims(3, 2, -2, 3), &compiled_context, 21);
+  Rng rng(22);
+  for (int update = 0; update < 6; ++update) {
+    TransitionBatch batch = RandomBatch(24, 3, 2, rng);
+    for (int64_t i = 0; i < 24; ++i) batch.context_indices[i] = static_cast<int>(i % 2);
+    batch.discounts[5] = 0.0f;
+    ASSERT_OK_AND_ASSIGN(SacMetrics e, eager.Update(batch));
+    ASSERT_OK_AND_ASSIGN(SacMetrics c, compiled.Update(batch));
+    ASSERT_EQ(e.critic_loss, c.critic_loss) << update;
+    ASSERT_EQ(e.q1, c.q1) << update;
+    ASSERT_EQ(e.target, c.target) << update;
+    ASSERT_EQ(e.actor_loss, c.actor_loss) << update;
+    ASSERT_EQ(e.entropy, c.entropy) << update;
+    ASSERT_EQ(e.alpha, c.alpha) << update;
+    ASSERT_EQ(AllParameters(eager), AllParameters(compiled)) << update;
+  }
+  EXPECT_NE(eager.alpha(), 1.0);  // the temperature moved, and identically
+}
+
 TEST(SacTest, LearnsTheBestActionOfAContinuousBandit) {
   // one-step episodes (discount 0), reward -(a - 0.5)^2: the greedy action must approach 0.5
   SacConfig config = SmallConfig();

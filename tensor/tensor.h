@@ -72,6 +72,9 @@ class BasicTensor {
   void SetZero() const { Fill(T(0)); }
   // True when both tensors view the same buffer (not necessarily the same elements).
   bool SharesBufferWith(const BasicTensor& other) const { return buffer_ == other.buffer_; }
+  // How many tensors hold this buffer (this one and every copy or view of it); the compiled
+  // graph's planner uses it to find buffers that something outside the graph still reads.
+  long buffer_use_count() const { return buffer_.use_count(); }
 
   // The values in row-major order; empty for an undefined tensor.
   std::vector<T> ToVector() const;

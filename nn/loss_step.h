@@ -1,0 +1,61 @@
+// File: nn/loss_step.h
+//
+// One optimisation step of a loss written once, as a function of Vars, and run either eagerly
+// or through the compiled path (autodiff/compiled_graph.h): traced on the first call for the
+// inputs' shapes, then replayed into preallocated buffers. Both modes give bit-identical
+// values and gradients, so a learner can switch with a config flag. Every method's update
+// (SAC's critic, actor and temperature steps, a dynamics model) is a LossStep.
+//
+//   LossStep critic([&](const std::vector<Var>& in) { return {Mse(q.Forward(in[0]), in[1])}; },
+//                   /*compiled=*/true);
+//   const std::vector<double> values = critic.Evaluate({x, y});   // outputs, as scalars
+//   if (std::isfinite(values[0])) critic.Apply(adam);             // backward + step
+//
+// Everything that varies between calls must be an input (noise, masks, sampled batches);
+// parameters are read in place, so optimizer steps are seen by the next call. Given inputs of
+// new shapes, the compiled mode traces again (each trace is kept, one per shape list), so a
+// changing batch size costs one trace per size, never a wrong result.
+#ifndef CTXRL_NN_LOSS_STEP_H_
+#define CTXRL_NN_LOSS_STEP_H_
+
+#include <memory>
+#include <vector>
+
+#include "autodiff/compiled_graph.h"
+#include "autodiff/var.h"
+#include "nn/adam.h"
+#include "tensor/tensor.h"
+
+namespace ctxrl::nn {
+
+class LossStep {
+ public:
+  using Function = autodiff::CompiledGraph::Function;
+
+  // `fn` returns scalar (one-element) outputs; output 0 is the loss.
+  LossStep(Function fn, bool compiled);
+
+  // Runs `fn` on `inputs` and returns its outputs' values. REQUIRES: every output has one
+  // element.
+  std::vector<double> Evaluate(const std::vector<tensor::Tensor>& inputs);
+  // After Evaluate: back-propagates output 0 into `optimizer`'s parameters (their gradients
+  // are replaced) and applies one optimizer step.
+  void Apply(Adam& optimizer);
+
+  bool compiled() const { return compiled_; }
+  // Traces made so far (compiled mode): one per distinct list of input shapes.
+  int num_traces() const { return static_cast<int>(graphs_.size()); }
+
+ private:
+  autodiff::CompiledGraph& GraphFor(const std::vector<tensor::Tensor>& inputs);
+
+  Function fn_;
+  bool compiled_;
+  std::vector<std::unique_ptr<autodiff::CompiledGraph>> graphs_;
+  autodiff::CompiledGraph* last_graph_ = nullptr;  // of the last Evaluate (compiled)
+  std::vector<autodiff::Var> last_outputs_;        // of the last Evaluate (eager)
+};
+
+}  // namespace ctxrl::nn
+
+#endif  // CTXRL_NN_LOSS_STEP_H_
