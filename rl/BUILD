@@ -64,8 +64,10 @@ cc_test(
     name = "sac_config_test",
     size = "small",
     srcs = ["sac_config_test.cc"],
+    data = glob(["presets/*.pbtxt"]),
     deps = [
         ":sac_config",
+        "//base:file_io",
         "//base:status_matchers",
         "@com_google_googletest//:gtest_main",
     ],
@@ -192,8 +194,10 @@ cc_test(
 cc_binary(
     name = "train",
     srcs = ["train_main.cc"],
+    data = glob(["presets/*.pbtxt"]),
     deps = [
         ":context_module",
+        "//base:file_io",
         ":sac_config",
         ":trainer",
         "//base:status_macros",

@@ -1,5 +1,6 @@
 #include "rl/sac_config.h"
 
+#include "base/file_io.h"
 #include "base/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -80,6 +81,18 @@ TEST(SacConfigTest, ValidationNamesTheFieldAndValue) {
                 StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.message)))
         << c.text;
   }
+}
+
+TEST(SacConfigTest, ReferenceCodePresetParsesValidatesAndDiffersFromThePaper) {
+  ASSERT_OK_AND_ASSIGN(const std::string text, ReadFile("rl/presets/reference_code.pbtxt"));
+  ASSERT_OK_AND_ASSIGN(const SacConfig preset, ParseSacConfig(text));
+  EXPECT_OK(ValidateSacConfig(preset));
+  const SacConfig paper;
+  EXPECT_EQ(preset.critic_learning_rate(), 1e-3);
+  EXPECT_EQ(paper.critic_learning_rate(), 3e-4);
+  EXPECT_TRUE(preset.terminal_on_truncation());
+  EXPECT_FALSE(paper.terminal_on_truncation());
+  EXPECT_EQ(preset.actor_learning_rate(), paper.actor_learning_rate());
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/file_io.h"
 #include "base/status_macros.h"
 #include "envs/env.h"
 #include "eval/results_io.h"
@@ -42,7 +43,11 @@ ABSL_FLAG(int, num_train_envs, -1, "training contexts, 1..20 (config num_train_e
 ABSL_FLAG(std::string, train_context, "",
           "train on this one fixed context instead of the training set, e.g. "
           "length=0.5,action_factor=1 (evaluation then uses it alone)");
-ABSL_FLAG(std::string, config, "", "SacConfig in protobuf text format");
+ABSL_FLAG(std::string, config_file, "",
+          "SacConfig text file to start from (e.g. rl/presets/reference_code.pbtxt)");
+ABSL_FLAG(std::string, config, "",
+          "SacConfig in protobuf text format, applied over --config_file (a field given here "
+          "replaces the file's, hidden_sizes included)");
 ABSL_FLAG(bool, progress, true, "print a progress line on stderr");
 
 namespace ctxrl::rl {
@@ -51,6 +56,28 @@ namespace {
 const std::vector<std::string>& KnownMethods() {
   static const std::vector<std::string> methods = {"dr"};
   return methods;
+}
+
+// --config_file's SacConfig (defaults if none), then --config's fields over it.
+absl::StatusOr<SacConfig> LoadConfig(const std::string& file, const std::string& text) {
+  SacConfig config;
+  if (!file.empty()) {
+    CTXRL_ASSIGN_OR_RETURN(std::string contents, ReadFile(file));
+    absl::StatusOr<SacConfig> parsed = ParseSacConfig(contents);
+    if (!parsed.ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--config_file=", file, ": ", parsed.status().message()));
+    }
+    config = *std::move(parsed);
+  }
+  absl::StatusOr<SacConfig> overrides = ParseSacConfig(text);
+  if (!overrides.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--config: ", overrides.status().message()));
+  }
+  // MergeFrom replaces singular fields but appends repeated ones: a given list replaces
+  if (overrides->hidden_sizes_size() > 0) config.clear_hidden_sizes();
+  config.MergeFrom(*overrides);
+  return config;
 }
 
 absl::Status Run() {
@@ -63,7 +90,8 @@ absl::Status Run() {
     return absl::InvalidArgumentError(
         absl::StrCat("--seed=", absl::GetFlag(FLAGS_seed), "; expected >= 0"));
   }
-  CTXRL_ASSIGN_OR_RETURN(SacConfig config, ParseSacConfig(absl::GetFlag(FLAGS_config)));
+  CTXRL_ASSIGN_OR_RETURN(SacConfig config, LoadConfig(absl::GetFlag(FLAGS_config_file),
+                                                     absl::GetFlag(FLAGS_config)));
   if (absl::GetFlag(FLAGS_steps) >= 0) config.set_total_steps(absl::GetFlag(FLAGS_steps));
   if (absl::GetFlag(FLAGS_eval_every) >= 0) config.set_eval_every(absl::GetFlag(FLAGS_eval_every));
   if (absl::GetFlag(FLAGS_eval_episodes) >= 0) {
