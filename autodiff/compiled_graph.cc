@@ -185,16 +185,12 @@ void BasicCompiledGraph<T>::Plan() {
   auto slice = [&](int64_t offset, const tensor::Shape& shape) {
     return arena_.Rows(offset, shape.num_elements()).Reshape(shape);
   };
-  zero_before_.assign(backward_schedule_.size(), {});
   for (const Slot& slot : slots) {
     if (!slot.is_grad) {
       slot.node->value = slice(slot.offset, slot.node->value.shape());
       continue;
     }
     slot.node->grad = slice(slot.offset, slot.node->value.shape());
-    if (slot.node != output0) {
-      zero_before_[static_cast<size_t>(slot.start - num_forward)].push_back(slot.node->grad);
-    }
   }
   for (const ViewPlacement& view : views) {
     const tensor::BasicTensor<T>& storage = view.root->value;
@@ -240,16 +236,21 @@ void BasicCompiledGraph<T>::Backward() {
   CTXRL_CHECK_EQ(root.value.size(), 1)
       << "CompiledGraph::Backward needs a scalar output 0, got " << root.value.ShapeString();
   CTXRL_CHECK(root.requires_grad) << "CompiledGraph::Backward: output 0 depends on no parameter";
-  // gradients are overwritten: the parameters' now, every other one when its first writer runs
-  // (its slice may hold another, finished gradient until then)
-  for (const auto& p : parameters_) p->grad.SetZero();
+  // every gradient is logically zero again: its first writer this pass overwrites (or zero-
+  // fills) whatever an earlier pass or another gradient sharing its slice left there
+  for (const auto& p : parameters_) p->grad_stale = true;
+  for (const auto& node : backward_schedule_) node->grad_stale = true;
   root.grad.Fill(T(1));
-  for (size_t k = 0; k < backward_schedule_.size(); ++k) {
-    for (const tensor::BasicTensor<T>& grad : zero_before_[k]) grad.SetZero();
-    Node<T>& node = *backward_schedule_[k];
-    const auto inputs = absl::MakeConstSpan(node.inputs);
+  root.grad_stale = false;
+  for (const auto& node : backward_schedule_) {
+    const auto inputs = absl::MakeConstSpan(node->inputs);
     GradSink<T> sink(inputs);
-    node.backward(OpInputs<T>(inputs), node.value, node.grad, sink);
+    node->backward(OpInputs<T>(inputs), node->value, node->grad, sink);
+  }
+  // a parameter no rule wrote (its only path carried no gradient rule) reads as zero
+  for (const auto& p : parameters_) {
+    if (p->grad_stale) p->grad.SetZero();
+    p->grad_stale = false;
   }
 }
 

@@ -27,11 +27,11 @@
 //  - memory: every intermediate value and gradient gets a slice of one arena, and slices whose
 //    lifetimes do not overlap share memory. A value lives from its op until the last forward
 //    or backward rule that reads it (outputs: for good); a gradient from the first rule that
-//    accumulates into it, when it is zeroed, until its own rule has run. Views (Reshape, rows)
+//    writes it until its own rule has run. That first writer overwrites it (GradSink::
+//    full_write: a GEMM with beta 0, a store) or, for rules that only add, zero-fills it. Views (Reshape, rows)
 //    alias their root's slice. A buffer still held outside the graph (a tensor captured by an
 //    op's closure, say) keeps its own storage, so planning never changes a result.
-// Not done (issue 7): fusion of elementwise chains, and overwriting instead of zero-filling a
-// gradient its first writer covers completely.
+// Not done (issue 7): fusion of elementwise chains.
 #ifndef CTXRL_AUTODIFF_COMPILED_GRAPH_H_
 #define CTXRL_AUTODIFF_COMPILED_GRAPH_H_
 
@@ -85,8 +85,6 @@ class BasicCompiledGraph {
   std::vector<std::shared_ptr<Node<T>>> forward_schedule_;   // ops, inputs before users
   std::vector<std::shared_ptr<Node<T>>> backward_schedule_;  // ops needing gradients, reversed
   std::vector<std::shared_ptr<Node<T>>> parameters_;
-  // zero_before_[k]: gradients whose first writer is backward rule k
-  std::vector<std::vector<tensor::BasicTensor<T>>> zero_before_;
   tensor::BasicTensor<T> arena_;
   int64_t arena_bytes_ = 0;
   int64_t unshared_bytes_ = 0;

@@ -66,8 +66,28 @@ template <typename T>
 const tensor::BasicTensor<T>& GradSink<T>::grad(int i) const {
   Node<T>& node = *nodes_[static_cast<size_t>(i)];
   CTXRL_CHECK(node.requires_grad) << "GradSink::grad(" << i << ") of an input needing none";
-  if (!node.grad.defined()) node.grad = tensor::BasicTensor<T>::Zeros(node.value.shape());
+  if (!node.grad.defined()) {
+    node.grad = tensor::BasicTensor<T>::Zeros(node.value.shape());
+  } else if (node.grad_stale) {
+    node.grad.SetZero();
+  }
+  node.grad_stale = false;
   return node.grad;
+}
+
+template <typename T>
+typename GradSink<T>::Target GradSink<T>::full_write(int i) const {
+  Node<T>& node = *nodes_[static_cast<size_t>(i)];
+  CTXRL_CHECK(node.requires_grad) << "GradSink::full_write(" << i << ") of an input needing none";
+  T beta = T(1);
+  if (!node.grad.defined()) {
+    node.grad = tensor::BasicTensor<T>::Empty(node.value.shape());
+    beta = T(0);
+  } else if (node.grad_stale) {
+    beta = T(0);
+  }
+  node.grad_stale = false;
+  return {node.grad, beta};
 }
 
 template <typename T>

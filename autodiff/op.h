@@ -66,6 +66,16 @@ class GradSink {
   // REQUIRES: needs(i).
   const tensor::BasicTensor<T>& grad(int i) const;
 
+  // For a rule that writes *every* element of input i's gradient in one pass or product:
+  // the buffer and the factor to apply to its current contents, 0 while they are still
+  // logically zero (the first writer of a pass: no zero fill, a store instead of an add) and 1
+  // otherwise. REQUIRES: needs(i); the rule writes grad = beta·grad + contribution everywhere.
+  struct Target {
+    const tensor::BasicTensor<T>& grad;
+    T beta;
+  };
+  Target full_write(int i) const;
+
  private:
   absl::Span<const std::shared_ptr<Node<T>>> nodes_;
 };
@@ -106,6 +116,19 @@ void AccumulateSum(const tensor::BasicTensor<T>& grad, const tensor::BasicTensor
     grad.array() += scale * g.array();
   } else {
     tensor::SumToShape(g, grad, /*accumulate=*/true, scale);
+  }
+}
+
+// The same into input i of `sink`, storing rather than adding when its gradient is fresh.
+template <typename T>
+void AccumulateSum(GradSink<T>& sink, int i, const tensor::BasicTensor<T>& g, T scale) {
+  const typename GradSink<T>::Target target = sink.full_write(i);
+  if (target.beta != T(0)) {
+    AccumulateSum(target.grad, g, scale);
+  } else if (target.grad.shape() == g.shape()) {
+    target.grad.array() = scale * g.array();
+  } else {
+    tensor::SumToShape(g, target.grad, /*accumulate=*/false, scale);
   }
 }
 

@@ -49,6 +49,9 @@ struct Node {
   const OpDef* op = nullptr;  // null for leaves (parameters and constants)
   tensor::BasicTensor<T> value;
   tensor::BasicTensor<T> grad;  // undefined until a backward pass reaches this node
+  // The gradient is logically zero but its buffer still holds an earlier pass's values (a
+  // compiled replay's reused buffers): the first writer overwrites or zero-fills it.
+  bool grad_stale = false;
   bool requires_grad = false;
   std::vector<std::shared_ptr<Node>> inputs;  // empty for leaves and once the graph is freed
   BackwardFn<T> backward;

@@ -31,7 +31,7 @@ BasicVar<T> Add(const BasicVar<T>& a, const BasicVar<T>& b) {
       [](const OpInputs<T>&, const tensor::BasicTensor<T>&, const tensor::BasicTensor<T>& gy,
          GradSink<T>& sink) {
         for (int i = 0; i < 2; ++i) {
-          if (sink.needs(i)) AccumulateSum(sink.grad(i), gy, T(1));
+          if (sink.needs(i)) AccumulateSum(sink, i, gy, T(1));
         }
       });
 }
@@ -47,8 +47,8 @@ BasicVar<T> Sub(const BasicVar<T>& a, const BasicVar<T>& b) {
       },
       [](const OpInputs<T>&, const tensor::BasicTensor<T>&, const tensor::BasicTensor<T>& gy,
          GradSink<T>& sink) {
-        if (sink.needs(0)) AccumulateSum(sink.grad(0), gy, T(1));
-        if (sink.needs(1)) AccumulateSum(sink.grad(1), gy, T(-1));
+        if (sink.needs(0)) AccumulateSum(sink, 0, gy, T(1));
+        if (sink.needs(1)) AccumulateSum(sink, 1, gy, T(-1));
       });
 }
 

@@ -11,7 +11,8 @@ using tensor::BasicTensor;
 CTXRL_AUTODIFF_OP(kMatMul, "matmul");
 CTXRL_AUTODIFF_OP(kBatchedMatMul, "batched_matmul");
 
-// the gradients of y = op(a)·op(b) for one pair of matrices, accumulated (beta = 1):
+// the gradients of y = op(a)·op(b) for one pair of matrices, through `gemm` (which applies
+// the caller's beta):
 // da = dy·op(b)ᵀ (transposed back if a was), db = op(a)ᵀ·dy (likewise)
 template <typename T, typename GemmFn>
 void ProductGradients(const BasicTensor<T>& a, bool ta, const BasicTensor<T>& b, bool tb,
@@ -46,13 +47,17 @@ BasicVar<T> MatMul(const BasicVar<T>& a, const BasicVar<T>& b, bool transpose_a,
       },
       [transpose_a, transpose_b](const OpInputs<T>& in, const BasicTensor<T>&,
                                  const BasicTensor<T>& gy, GradSink<T>& sink) {
-        ProductGradients<T>(in.value(0), transpose_a, in.value(1), transpose_b, gy,
-                            sink.needs(0) ? &sink.grad(0) : nullptr,
-                            sink.needs(1) ? &sink.grad(1) : nullptr,
-                            [](const BasicTensor<T>& x, bool tx, const BasicTensor<T>& z, bool tz,
-                               const BasicTensor<T>& out) {
-                              tensor::Gemm(x, tx, z, tz, T(1), T(1), out);
-                            });
+        // each gradient is one whole product: stored (beta 0) when it is the first writer
+        for (int i = 0; i < 2; ++i) {
+          if (!sink.needs(i)) continue;
+          const typename GradSink<T>::Target target = sink.full_write(i);
+          ProductGradients<T>(in.value(0), transpose_a, in.value(1), transpose_b, gy,
+                              i == 0 ? &target.grad : nullptr, i == 1 ? &target.grad : nullptr,
+                              [&target](const BasicTensor<T>& x, bool tx, const BasicTensor<T>& z,
+                                        bool tz, const BasicTensor<T>& out) {
+                                tensor::Gemm(x, tx, z, tz, T(1), target.beta, out);
+                              });
+        }
       });
 }
 
@@ -75,17 +80,22 @@ BasicVar<T> BatchedMatMul(const BasicVar<T>& a, const BasicVar<T>& b, bool trans
         auto entry = [](const BasicTensor<T>& x, int64_t i) {
           return x.rank() == 2 ? x : x.Rows(i, 1).Reshape({x.dim(1), x.dim(2)});
         };
-        const BasicTensor<T>* ga = sink.needs(0) ? &sink.grad(0) : nullptr;
-        const BasicTensor<T>* gb = sink.needs(1) ? &sink.grad(1) : nullptr;
-        for (int64_t i = 0; i < batch; ++i) {
-          const BasicTensor<T> gai = ga ? entry(*ga, i) : BasicTensor<T>();
-          const BasicTensor<T> gbi = gb ? entry(*gb, i) : BasicTensor<T>();
-          ProductGradients<T>(entry(a_value, i), transpose_a, entry(b_value, i), transpose_b, entry(gy, i),
-                              ga ? &gai : nullptr, gb ? &gbi : nullptr,
-                              [](const BasicTensor<T>& x, bool tx, const BasicTensor<T>& z,
-                                 bool tz, const BasicTensor<T>& out) {
-                                tensor::Gemm(x, tx, z, tz, T(1), T(1), out);
-                              });
+        // each per-entry gradient is one whole product (stored when its buffer is fresh); a
+        // shared rank-2 operand's gradient sums the products of every entry
+        for (int g = 0; g < 2; ++g) {
+          if (!sink.needs(g)) continue;
+          const typename GradSink<T>::Target target = sink.full_write(g);
+          const bool shared = in.value(g).rank() == 2;
+          for (int64_t i = 0; i < batch; ++i) {
+            const BasicTensor<T> out = entry(target.grad, i);
+            const T beta = shared && i > 0 ? T(1) : target.beta;
+            ProductGradients<T>(entry(a_value, i), transpose_a, entry(b_value, i), transpose_b,
+                                entry(gy, i), g == 0 ? &out : nullptr, g == 1 ? &out : nullptr,
+                                [beta](const BasicTensor<T>& x, bool tx, const BasicTensor<T>& z,
+                                       bool tz, const BasicTensor<T>& o) {
+                                  tensor::Gemm(x, tx, z, tz, T(1), beta, o);
+                                });
+          }
         }
       });
 }

@@ -18,7 +18,13 @@ BasicVar<T> UnaryOp(const OpDef& op, const BasicVar<T>& x, Forward fwd, Backward
       },
       [bwd](const OpInputs<T>& in, const tensor::BasicTensor<T>& y,
             const tensor::BasicTensor<T>& gy, GradSink<T>& sink) {
-        if (sink.needs(0)) sink.grad(0).array() += bwd(in.value(0).array(), y.array(), gy.array());
+        if (!sink.needs(0)) return;
+        const typename GradSink<T>::Target target = sink.full_write(0);
+        if (target.beta == T(0)) {
+          target.grad.array() = bwd(in.value(0).array(), y.array(), gy.array());
+        } else {
+          target.grad.array() += bwd(in.value(0).array(), y.array(), gy.array());
+        }
       });
 }
 
