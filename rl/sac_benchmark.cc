@@ -12,6 +12,7 @@
 #include "rl/sac.h"
 #include "rl/sac_config.pb.h"
 #include "rl/trainer.h"
+#include "tensor/gemm.h"
 #include "tensor/gemm_counters.h"
 #include "tensor/random.h"
 #include "tensor/tensor.h"
@@ -32,7 +33,9 @@ TransitionBatch RandomBatch(int64_t b, int obs, int act, Rng& rng) {
 
 // Updates of a SacLearner on a fixed batch, with the given policy_frequency, compiled (the
 // default) or eager.
-void RunSacUpdates(benchmark::State& state, int policy_frequency, bool compiled = true) {
+void RunSacUpdates(benchmark::State& state, int policy_frequency, bool compiled = true,
+                   int gemm_threads = 1) {
+  tensor::SetGemmThreads(gemm_threads);
   const int obs = static_cast<int>(state.range(0)), act = static_cast<int>(state.range(1));
   const int64_t batch_size = state.range(2);
   SacConfig config;
@@ -57,6 +60,7 @@ void RunSacUpdates(benchmark::State& state, int policy_frequency, bool compiled 
   }
   state.SetItemsProcessed(state.iterations());
   tensor::SetGemmCounters(state, flops_before);
+  tensor::SetGemmThreads(1);
 }
 
 // The paper's schedule (critic step every update; two actor and two temperature steps every
@@ -73,6 +77,16 @@ void BM_SacUpdate_Eager(benchmark::State& state) {
   RunSacUpdates(state, /*policy_frequency=*/2, /*compiled=*/false);
 }
 BENCHMARK(BM_SacUpdate_Eager)
+    ->Args({4, 2, 240})
+    ->Args({24, 6, 240})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The same split across two threads (run with both cores: taskset -c 0,1).
+void BM_SacUpdate_TwoThreads(benchmark::State& state) {
+  RunSacUpdates(state, /*policy_frequency=*/2, /*compiled=*/true, /*gemm_threads=*/2);
+}
+BENCHMARK(BM_SacUpdate_TwoThreads)
     ->Args({4, 2, 240})
     ->Args({24, 6, 240})
     ->Unit(benchmark::kMillisecond)

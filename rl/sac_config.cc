@@ -79,6 +79,9 @@ absl::Status ValidateSacConfig(const SacConfig& c) {
   if (c.eval_every() < 1) return Bad("eval_every", static_cast<double>(c.eval_every()), ">= 1");
   if (c.eval_episodes() < 1) return Bad("eval_episodes", c.eval_episodes(), ">= 1");
   if (c.env_threads() < 1) return Bad("env_threads", c.env_threads(), ">= 1");
+  if (c.gemm_threads() < 1 || c.gemm_threads() > 64) {
+    return Bad("gemm_threads", c.gemm_threads(), "in [1, 64]");
+  }
   return absl::OkStatus();
 }
 

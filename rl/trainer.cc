@@ -20,6 +20,7 @@
 #include "rl/replay_buffer.h"
 #include "rl/sac.h"
 #include "rl/sac_config.h"
+#include "tensor/gemm.h"
 #include "tensor/tensor.h"
 
 namespace ctxrl::rl {
@@ -220,6 +221,7 @@ absl::Status Trainer::Setup() {
   method_ = options_.method != nullptr ? options_.method : &no_context_;
   envs::VectorEnvOptions env_options;
   env_options.num_threads = config_.env_threads();
+  tensor::SetGemmThreads(config_.gemm_threads());
   // training contexts: given, or num_train_envs evenly spaced instances of the training set
   std::vector<envs::Context> contexts = options_.train_contexts;
   if (contexts.empty()) {

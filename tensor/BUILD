@@ -53,6 +53,7 @@ cc_library(
     # when Eigen's GEMM kernels are instantiated here
     copts = ["-Wno-maybe-uninitialized"],
     deps = [
+        ":spin_team",
         ":tensor",
         "//base:check",
         "@eigen",
@@ -168,6 +169,24 @@ cc_library(
     srcs = ["thread_pool.cc"],
     hdrs = ["thread_pool.h"],
     deps = ["//base:check"],
+)
+
+cc_library(
+    name = "spin_team",
+    srcs = ["spin_team.cc"],
+    hdrs = ["spin_team.h"],
+    linkopts = ["-pthread"],
+    deps = ["//base:check"],
+)
+
+cc_test(
+    name = "spin_team_test",
+    size = "small",
+    srcs = ["spin_team_test.cc"],
+    deps = [
+        ":spin_team",
+        "@com_google_googletest//:gtest_main",
+    ],
 )
 
 cc_test(

@@ -2,12 +2,16 @@
 
 #include <openblas-pthread/cblas.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <memory>
+#include <mutex>
 #include <type_traits>
 
 #include "Eigen/Core"
 #include "base/check.h"
+#include "tensor/spin_team.h"
 
 namespace ctxrl::tensor {
 namespace {
@@ -96,6 +100,52 @@ void EigenGemm(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, bool t
   if (ta && tb) EigenGemmAccumulate<T, kCol, kCol>(a, lda, b, ldb, alpha, out, m, n, k);
 }
 
+// C = alpha·op(A)·op(B) + beta·C for matrix shapes (m, n, k > 1), C row-major with ldc = n.
+// Eigen's kernel vectorises along n (a row of the result): below one vector register of
+// columns OpenBLAS's narrow kernels are faster (240×256×12: 66 vs 56 GFLOP/s).
+template <typename T>
+void MatrixKernel(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, bool tb, T alpha,
+                  T beta, T* out, int64_t m, int64_t n, int64_t k) {
+  if (n * static_cast<int64_t>(sizeof(T)) >= 64) {
+    EigenGemm(a, lda, ta, b, ldb, tb, alpha, beta, out, m, n, k);
+    return;
+  }
+  UseOneBlasThread();
+  const auto op_a = ta ? CblasTrans : CblasNoTrans, op_b = tb ? CblasTrans : CblasNoTrans;
+  const int im = static_cast<int>(m), in = static_cast<int>(n), ik = static_cast<int>(k);
+  const int ilda = static_cast<int>(lda), ildb = static_cast<int>(ldb);
+  if constexpr (std::is_same_v<T, float>) {
+    cblas_sgemm(CblasRowMajor, op_a, op_b, im, in, ik, alpha, a, ilda, b, ildb, beta, out, in);
+  } else {
+    cblas_dgemm(CblasRowMajor, op_a, op_b, im, in, ik, alpha, a, ilda, b, ildb, beta, out, in);
+  }
+}
+
+// Row blocks of a split product are multiples of this (Eigen's register tile along our m).
+constexpr int64_t kRowQuantum = 8;
+// Below this many FLOPs a product is not split: the hand-off would cost more than it saves.
+constexpr int64_t kMinSplitFlops = int64_t{4} << 20;
+
+// The process's GEMM threads (SetGemmThreads), shared by whichever thread multiplies first.
+struct GemmTeam {
+  explicit GemmTeam(int threads) : team(threads) {}
+  SpinTeam team;
+  std::mutex busy;  // held by the product using the team
+
+  // The team, locked, if a product of this size should be split and the team is free (a
+  // product on another thread meanwhile, or one inside a split, runs alone); else null.
+  static GemmTeam* Claim(int64_t m, int64_t n, int64_t k) {
+    GemmTeam* team = current.load(std::memory_order_acquire);
+    if (team == nullptr || m < 2 * kRowQuantum || 2 * m * n * k < kMinSplitFlops) return nullptr;
+    return team->busy.try_lock() ? team : nullptr;
+  }
+  static std::atomic<GemmTeam*> current;
+};
+std::atomic<GemmTeam*> GemmTeam::current{nullptr};
+std::mutex gemm_threads_mutex;
+std::unique_ptr<GemmTeam> gemm_team;  // owned here, published through GemmTeam::current
+int gemm_threads = 1;
+
 thread_local int64_t gemm_flops = 0;
 
 // one product on raw row-major pointers: C = alpha·op(A)·op(B) + beta·C
@@ -110,14 +160,15 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
     if (beta == T(0)) C.setZero(); else C *= beta;
     return;
   }
-  UseOneBlasThread();
-  const auto op_a = ta ? CblasTrans : CblasNoTrans, op_b = tb ? CblasTrans : CblasNoTrans;
-  const int im = static_cast<int>(m), in = static_cast<int>(n), ik = static_cast<int>(k);
-  const int lda = static_cast<int>(a_cols), ldb = static_cast<int>(b_cols), ldc = in;
+  const int64_t lda = a_cols, ldb = b_cols;
   // vector shapes (per-sample adapter products in a batched GEMM: n = 1 forward, k = 1 for
   // the weight gradient) go to GEMV / GER: sgemm would pack both operands for every entry.
   // Every vector operand here is contiguous (stride 1) whatever the transpose flags.
   if (n == 1 || m == 1 || k == 1) {
+    UseOneBlasThread();
+    const auto op_a = ta ? CblasTrans : CblasNoTrans;
+    const int im = static_cast<int>(m), in = static_cast<int>(n), ldc = in;
+    const int ilda = static_cast<int>(lda), ildb = static_cast<int>(ldb);
     if (beta == T(0)) {  // beta = 0 ignores out's old values (NaNs included), as for GEMM
       MatrixMap<T>(out, m, n).setZero();
     } else if (beta != T(1)) {
@@ -126,18 +177,18 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
     const int ia_rows = static_cast<int>(a_rows), ib_rows = static_cast<int>(b_rows);
     if constexpr (std::is_same_v<T, float>) {
       if (n == 1) {
-        cblas_sgemv(CblasRowMajor, op_a, ia_rows, lda, alpha, a, lda, b, 1, 1.0f, out, 1);
+        cblas_sgemv(CblasRowMajor, op_a, ia_rows, ilda, alpha, a, ilda, b, 1, 1.0f, out, 1);
       } else if (m == 1) {
-        cblas_sgemv(CblasRowMajor, tb ? CblasNoTrans : CblasTrans, ib_rows, ldb, alpha, b, ldb, a,
+        cblas_sgemv(CblasRowMajor, tb ? CblasNoTrans : CblasTrans, ib_rows, ildb, alpha, b, ildb, a,
                     1, 1.0f, out, 1);
       } else {
         cblas_sger(CblasRowMajor, im, in, alpha, a, 1, b, 1, out, ldc);
       }
     } else {
       if (n == 1) {
-        cblas_dgemv(CblasRowMajor, op_a, ia_rows, lda, alpha, a, lda, b, 1, 1.0, out, 1);
+        cblas_dgemv(CblasRowMajor, op_a, ia_rows, ilda, alpha, a, ilda, b, 1, 1.0, out, 1);
       } else if (m == 1) {
-        cblas_dgemv(CblasRowMajor, tb ? CblasNoTrans : CblasTrans, ib_rows, ldb, alpha, b, ldb, a,
+        cblas_dgemv(CblasRowMajor, tb ? CblasNoTrans : CblasTrans, ib_rows, ildb, alpha, b, ildb, a,
                     1, 1.0, out, 1);
       } else {
         cblas_dger(CblasRowMajor, im, in, alpha, a, 1, b, 1, out, ldc);
@@ -145,23 +196,47 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
     }
     return;
   }
-  // Eigen's kernel vectorises along n (a row of the result): below one vector register of
-  // columns OpenBLAS's narrow kernels are faster (240×256×12: 66 vs 56 GFLOP/s)
-  if (n * static_cast<int64_t>(sizeof(T)) >= 64) {
-    EigenGemm(a, lda, ta, b, ldb, tb, alpha, beta, out, m, n, k);
+  if (GemmTeam* team = GemmTeam::Claim(m, n, k)) {
+    // rows of C in contiguous blocks, one per thread; op(A)'s rows start at a + r·lda, or at
+    // a + r when A is read transposed
+    const int parts = team->team.num_threads();
+    const int64_t share = (m + parts - 1) / parts;
+    const int64_t block = (share + kRowQuantum - 1) / kRowQuantum * kRowQuantum;
+    team->team.Run([&](int part) {
+      const int64_t r0 = std::min(m, part * block), r1 = std::min(m, r0 + block);
+      if (r1 > r0) {
+        MatrixKernel(ta ? a + r0 : a + r0 * lda, lda, ta, b, ldb, tb, alpha, beta, out + r0 * n,
+                     r1 - r0, n, k);
+      }
+    });
+    team->busy.unlock();
     return;
   }
-  if constexpr (std::is_same_v<T, float>) {
-    cblas_sgemm(CblasRowMajor, op_a, op_b, im, in, ik, alpha, a, lda, b, ldb, beta, out, ldc);
-  } else {
-    cblas_dgemm(CblasRowMajor, op_a, op_b, im, in, ik, alpha, a, lda, b, ldb, beta, out, ldc);
-  }
+  MatrixKernel(a, lda, ta, b, ldb, tb, alpha, beta, out, m, n, k);
   (void)b_rows;
 }
-
 }  // namespace
 
 int64_t GemmFlopsOnThisThread() { return gemm_flops; }
+
+void SetGemmThreads(int threads) {
+  CTXRL_CHECK_GE(threads, 1) << "SetGemmThreads";
+  std::lock_guard<std::mutex> lock(gemm_threads_mutex);
+  if (threads == gemm_threads) return;
+  // retire the old team once no product holds it
+  if (GemmTeam* old = GemmTeam::current.exchange(nullptr)) {
+    old->busy.lock();
+    old->busy.unlock();
+  }
+  gemm_team = threads > 1 ? std::make_unique<GemmTeam>(threads) : nullptr;
+  GemmTeam::current.store(gemm_team.get(), std::memory_order_release);
+  gemm_threads = threads;
+}
+
+int GemmThreads() {
+  std::lock_guard<std::mutex> lock(gemm_threads_mutex);
+  return gemm_threads;
+}
 
 Shape GemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b) {
   CTXRL_CHECK(a.rank() == 2 && b.rank() == 2)

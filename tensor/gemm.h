@@ -33,6 +33,14 @@ void BatchedGemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>
 // GEMM peak that a whole update reaches.
 int64_t GemmFlopsOnThisThread();
 
+// Threads each product may use, process-wide (default 1). With more than one, products of
+// at least ~4 MFLOP are split by rows of the result across a team of spinning helper threads
+// (tensor/spin_team.h); results then depend on the thread count (blocking per part), never
+// on timing. A product issued while another one holds the team runs on its own thread.
+// REQUIRES: threads >= 1. Not to be called while another thread is multiplying.
+void SetGemmThreads(int threads);
+int GemmThreads();
+
 // Result shapes of the two products; CHECK-fail with both shapes on mismatch.
 Shape GemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b);
 Shape BatchedGemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b);

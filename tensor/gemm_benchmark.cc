@@ -34,6 +34,13 @@ void BM_GemmCtxrl(benchmark::State& state) {
   SetFlops(state, m, k, n);
 }
 
+// ctxrl's Gemm split across two threads (run with both cores: taskset -c 0,1)
+void BM_GemmCtxrlTwoThreads(benchmark::State& state) {
+  SetGemmThreads(2);
+  BM_GemmCtxrl(state);
+  SetGemmThreads(1);
+}
+
 void BM_GemmEigenPlain(benchmark::State& state) {
   using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const int64_t m = state.range(0), k = state.range(1), n = state.range(2);
@@ -94,6 +101,7 @@ void BM_BatchedGemmAdapter(benchmark::State& state) {
       ->Args({1024, 1024, 1024, 0}) /* large square: the machine's peak */
 
 BENCHMARK(BM_GemmCtxrl) CTXRL_GEMM_SHAPES;
+BENCHMARK(BM_GemmCtxrlTwoThreads) CTXRL_GEMM_SHAPES->UseRealTime();
 BENCHMARK(BM_GemmEigenPlain) CTXRL_GEMM_SHAPES;
 BENCHMARK(BM_GemmOpenBlas) CTXRL_GEMM_SHAPES;
 BENCHMARK(BM_BatchedGemmAdapter)->Args({240, 32, 256})->Args({240, 256, 32});

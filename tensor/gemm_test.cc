@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <thread>
+#include <vector>
 
 #include "base/rng.h"
 #include "gtest/gtest.h"
@@ -67,6 +69,52 @@ TEST(GemmTest, BlockedShapesMatchDefinitionForAllTransposes) {
       }
     }
   }
+}
+
+TEST(GemmTest, SplitAcrossThreadsMatchesDefinitionAndCountsFlopsOnce) {
+  SetGemmThreads(2);
+  ASSERT_EQ(GemmThreads(), 2);
+  Rng rng(7);
+  for (const std::array<int64_t, 3>& mkn : {std::array<int64_t, 3>{251, 130, 96},
+                                            std::array<int64_t, 3>{300, 64, 12}}) {
+    const int64_t m = mkn[0], k = mkn[1], n = mkn[2];
+    for (bool ta : {false, true}) {
+      for (bool tb : {false, true}) {
+        const DTensor a = RandomNormal<double>(ta ? Shape({k, m}) : Shape({m, k}), rng);
+        const DTensor b = RandomNormal<double>(tb ? Shape({n, k}) : Shape({k, n}), rng);
+        const DTensor c = RandomNormal<double>({m, n}, rng);
+        const DTensor expected = NaiveProduct(a, ta, b, tb);
+        DTensor out = c.Clone();
+        const int64_t before = GemmFlopsOnThisThread();
+        Gemm(a, ta, b, tb, 2.0, 0.5, out);
+        EXPECT_EQ(GemmFlopsOnThisThread() - before, 2 * m * n * k);
+        for (int64_t i = 0; i < out.size(); ++i) {
+          ASSERT_NEAR(out[i], 2.0 * expected[i] + 0.5 * c[i], 1e-10)
+              << m << "x" << k << "x" << n << " ta " << ta << " tb " << tb << " at " << i;
+        }
+      }
+    }
+  }
+  // products from two threads at once: one borrows the team, the other runs alone
+  const Tensor a = RandomNormal<float>({240, 256}, rng), b = RandomNormal<float>({256, 256}, rng);
+  SetGemmThreads(1);
+  const Tensor reference = MatMul(a, b);
+  SetGemmThreads(2);
+  const Tensor split = MatMul(a, b);
+  std::vector<Tensor> results(2);
+  std::thread other([&] {
+    for (int i = 0; i < 50; ++i) results[1] = MatMul(a, b);
+  });
+  for (int i = 0; i < 50; ++i) results[0] = MatMul(a, b);
+  other.join();
+  for (const Tensor& r : results) {
+    for (int64_t i = 0; i < r.size(); ++i) {
+      ASSERT_NEAR(r[i], reference[i], 1e-3f * (1.0f + std::abs(reference[i])));
+    }
+  }
+  // the same thread count gives the same numbers
+  EXPECT_EQ(MatMul(a, b).ToVector(), split.ToVector());
+  SetGemmThreads(1);
 }
 
 TEST(GemmTest, CountsFlopsOfEveryProduct) {
