@@ -69,3 +69,13 @@ cc_library(
         "@com_google_absl//absl/strings",
     ],
 )
+
+cc_library(
+    name = "heap_counter",
+    testonly = True,
+    srcs = ["heap_counter.cc"],
+    hdrs = ["heap_counter.h"],
+    # replaces operator new/delete; gcc flags the pair falsely
+    copts = ["-Wno-mismatched-new-delete"],
+    alwayslink = True,
+)

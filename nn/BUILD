@@ -205,10 +205,9 @@ cc_binary(
     name = "mlp_step_benchmark",
     testonly = True,
     srcs = ["mlp_step_benchmark.cc"],
-    # the file replaces operator new/delete to count allocations; gcc flags the pair falsely
-    copts = ["-Wno-mismatched-new-delete"],
     tags = ["benchmark"],
     deps = [
+        "//base:heap_counter",
         ":adam",
         "//autodiff:compiled_graph",
         ":init",

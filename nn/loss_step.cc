@@ -8,7 +8,7 @@ namespace ctxrl::nn {
 
 LossStep::LossStep(Function fn, bool compiled) : fn_(std::move(fn)), compiled_(compiled) {}
 
-autodiff::CompiledGraph& LossStep::GraphFor(const std::vector<tensor::Tensor>& inputs) {
+autodiff::CompiledGraph& LossStep::GraphFor(absl::Span<const tensor::Tensor> inputs) {
   auto matches = [&](const autodiff::CompiledGraph& graph) {
     if (graph.num_inputs() != static_cast<int>(inputs.size())) return false;
     for (int i = 0; i < graph.num_inputs(); ++i) {
@@ -27,8 +27,9 @@ autodiff::CompiledGraph& LossStep::GraphFor(const std::vector<tensor::Tensor>& i
   return *graphs_.back();
 }
 
-std::vector<double> LossStep::Evaluate(const std::vector<tensor::Tensor>& inputs) {
-  std::vector<double> values;
+absl::Span<const double> LossStep::Evaluate(absl::Span<const tensor::Tensor> inputs) {
+  std::vector<double>& values = values_;
+  values.clear();
   if (compiled_) {
     last_graph_ = &GraphFor(inputs);
     const absl::Status status = last_graph_->Forward(inputs);

@@ -8,7 +8,7 @@
 //
 //   LossStep critic([&](const std::vector<Var>& in) { return {Mse(q.Forward(in[0]), in[1])}; },
 //                   /*compiled=*/true);
-//   const std::vector<double> values = critic.Evaluate({x, y});   // outputs, as scalars
+//   const absl::Span<const double> values = critic.Evaluate({x, y});  // outputs, as scalars
 //   if (std::isfinite(values[0])) critic.Apply(adam);             // backward + step
 //
 // Everything that varies between calls must be an input (noise, masks, sampled batches);
@@ -21,6 +21,7 @@
 #include <memory>
 #include <vector>
 
+#include "absl/types/span.h"
 #include "autodiff/compiled_graph.h"
 #include "autodiff/var.h"
 #include "nn/adam.h"
@@ -35,9 +36,10 @@ class LossStep {
   // `fn` returns scalar (one-element) outputs; output 0 is the loss.
   LossStep(Function fn, bool compiled);
 
-  // Runs `fn` on `inputs` and returns its outputs' values. REQUIRES: every output has one
-  // element.
-  std::vector<double> Evaluate(const std::vector<tensor::Tensor>& inputs);
+  // Runs `fn` on `inputs` and returns its outputs' values (valid until the next Evaluate).
+  // Compiled, a call on already-traced shapes allocates nothing. REQUIRES: every output has
+  // one element.
+  absl::Span<const double> Evaluate(absl::Span<const tensor::Tensor> inputs);
   // After Evaluate: back-propagates output 0 into `optimizer`'s parameters (their gradients
   // are replaced) and applies one optimizer step.
   void Apply(Adam& optimizer);
@@ -47,13 +49,14 @@ class LossStep {
   int num_traces() const { return static_cast<int>(graphs_.size()); }
 
  private:
-  autodiff::CompiledGraph& GraphFor(const std::vector<tensor::Tensor>& inputs);
+  autodiff::CompiledGraph& GraphFor(absl::Span<const tensor::Tensor> inputs);
 
   Function fn_;
   bool compiled_;
   std::vector<std::unique_ptr<autodiff::CompiledGraph>> graphs_;
   autodiff::CompiledGraph* last_graph_ = nullptr;  // of the last Evaluate (compiled)
   std::vector<autodiff::Var> last_outputs_;        // of the last Evaluate (eager)
+  std::vector<double> values_;                     // of the last Evaluate
 };
 
 }  // namespace ctxrl::nn

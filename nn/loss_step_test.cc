@@ -43,8 +43,11 @@ TEST(LossStepTest, CompiledStepsAreBitIdenticalToEagerAndRetraceForNewShapes) {
     const Tensor x = tensor::RandomNormal<float>({batch, 3}, data);
     Tensor y = Tensor::Empty({batch, 1});
     for (int64_t i = 0; i < batch; ++i) y[i] = x.at(i, 0) - 2 * x.at(i, 1);
-    const std::vector<double> e = eager.Evaluate({x, y});
-    const std::vector<double> c = compiled.Evaluate({x, y});
+    const std::vector<Tensor> inputs = {x, y};
+    const absl::Span<const double> e_values = eager.Evaluate(inputs);
+    const std::vector<double> e(e_values.begin(), e_values.end());
+    const absl::Span<const double> c_values = compiled.Evaluate(inputs);
+    const std::vector<double> c(c_values.begin(), c_values.end());
     ASSERT_EQ(e, c) << "step " << step;
     eager.Apply(eager_adam);
     compiled.Apply(compiled_adam);

@@ -1,28 +1,17 @@
 // One eager training step of a critic-sized MLP (30 → 256 → 256 → 1, batch 240): forward,
 // MSE, backward, Adam. Compare with nn/mlp_step_peer.sh (PyTorch, same shapes) in the same
 // run: see BENCHMARKS.md.
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cstdint>
 
 #include "autodiff/compiled_graph.h"
 #include "autodiff/ops/ops.h"
+#include "base/heap_counter.h"
 #include "base/rng.h"
 #include "benchmark/benchmark.h"
 #include "nn/adam.h"
 #include "nn/init.h"
 #include "tensor/allocator.h"
 #include "tensor/random.h"
-
-// counts every heap allocation of this process (the benchmark's zero-allocation check)
-static std::atomic<int64_t> heap_allocations{0};
-void* operator new(size_t size) {
-  heap_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 namespace ctxrl::nn {
 namespace {
@@ -55,7 +44,7 @@ void BM_MlpTrainStep(benchmark::State& state) {
   graph.input(1).CopyFrom(y.value());
   int64_t allocations = 0;
   for (auto _ : state) {
-    const int64_t before = heap_allocations.load();
+    const int64_t before = HeapAllocations();
     if (compiled) {
       graph.Forward();
       graph.Backward();
@@ -64,7 +53,7 @@ void BM_MlpTrainStep(benchmark::State& state) {
       loss_of(x, y).Backward();
     }
     adam.Step();
-    allocations += heap_allocations.load() - before;
+    allocations += HeapAllocations() - before;
     benchmark::DoNotOptimize(w1.value().data());
   }
   state.counters["heap_allocs_per_step"] =

@@ -134,6 +134,7 @@ cc_binary(
     srcs = ["sac_benchmark.cc"],
     tags = ["benchmark"],
     deps = [
+        "//base:heap_counter",
         ":replay_buffer",
         ":sac",
         ":sac_config_cc_proto",

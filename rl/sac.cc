@@ -175,6 +175,13 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
       [this](const std::vector<Var>& in) { return ActorLossGraph(in); }, compiled);
   log_prob_step_ = std::make_unique<nn::LossStep>(
       [this](const std::vector<Var>& in) { return LogProbGraph(in); }, compiled);
+  // alpha loss = exp(log alpha) * c, c = -(mean log pi + target entropy) an input
+  temperature_input_ = Tensor::Zeros({1});
+  temperature_step_ = std::make_unique<nn::LossStep>(
+      [this](const std::vector<Var>& in) {
+        return std::vector<Var>{autodiff::Sum(autodiff::Exp(log_alpha_) * in[0])};
+      },
+      compiled);
 }
 
 absl::Status SacLearner::SaveCheckpoint(const std::string& path) const {
@@ -304,12 +311,31 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   Var features = context_->Features(batch, /*training=*/true);
   if (features.defined()) features = autodiff::Detach(features);  // no RL gradient (§11.7)
 
+  // inputs of the three losses, in persistent buffers (a compiled update allocates nothing)
+  if (!next_noise_.defined() || next_noise_.dim(0) != b) {
+    next_noise_ = Tensor::Empty({b, dims_.action_dim});
+    policy_noise_ = Tensor::Empty({b, dims_.action_dim});
+  }
+  auto fill_noise = [&](const Tensor& noise) {
+    update_rng_.FillNormal(absl::MakeSpan(noise.data(), noise.size()), 0.0f, 1.0f);
+  };
+  const size_t with_features = features.defined() ? 1 : 0;
+  critic_inputs_.resize(kCriticFeatures + with_features);
+  policy_inputs_.resize(kPolicyFeatures + with_features);
+  if (features.defined()) {
+    critic_inputs_[kCriticFeatures] = features.value();
+    policy_inputs_[kPolicyFeatures] = features.value();
+  }
+
   // (1) + (2) critic step on both critics, towards the soft TD target of a' ~ pi(s')
-  std::vector<Tensor> critic_inputs = {batch.observations, batch.actions,
-                                       batch.rewards,      batch.discounts,
-                                       batch.next_observations, DrawNoise(b, update_rng_)};
-  if (features.defined()) critic_inputs.push_back(features.value());
-  const std::vector<double> critic = critic_step_->Evaluate(critic_inputs);
+  fill_noise(next_noise_);
+  critic_inputs_[kObservations] = batch.observations;
+  critic_inputs_[kActions] = batch.actions;
+  critic_inputs_[kRewards] = batch.rewards;
+  critic_inputs_[kDiscounts] = batch.discounts;
+  critic_inputs_[kNextObservations] = batch.next_observations;
+  critic_inputs_[kNextNoise] = next_noise_;
+  const absl::Span<const double> critic = critic_step_->Evaluate(critic_inputs_);
   metrics.critic_loss = critic[0];
   CTXRL_RETURN_IF_ERROR(CheckFinite("critic", metrics.critic_loss, updates_));
   metrics.q1 = critic[1];
@@ -319,11 +345,11 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   // (3) delayed policy update, compensated by policy_frequency actor steps (CleanRL)
   if (updates_ % config_.policy_frequency() == 0) {
     metrics.actor_updated = true;
-    std::vector<Tensor> policy_inputs = {batch.observations, Tensor()};
-    if (features.defined()) policy_inputs.push_back(features.value());
+    policy_inputs_[kPolicyObservations] = batch.observations;
+    policy_inputs_[kPolicyNoise] = policy_noise_;
     for (int i = 0; i < config_.policy_frequency(); ++i) {
-      policy_inputs[kPolicyNoise] = DrawNoise(b, update_rng_);
-      const std::vector<double> actor = actor_step_->Evaluate(policy_inputs);
+      fill_noise(policy_noise_);
+      const absl::Span<const double> actor = actor_step_->Evaluate(policy_inputs_);
       metrics.actor_loss = actor[0];
       CTXRL_RETURN_IF_ERROR(CheckFinite("actor", metrics.actor_loss, updates_));
       metrics.entropy = -actor[1];
@@ -331,15 +357,12 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
 
       if (config_.autotune_alpha()) {
         // temperature step on a fresh no-grad sample: -mean(alpha (log pi + target entropy))
-        policy_inputs[kPolicyNoise] = DrawNoise(b, update_rng_);
-        const double mean_log_prob = log_prob_step_->Evaluate(policy_inputs)[0];
-        alpha_optimizer_->ZeroGrad();
-        const Var alpha_loss = autodiff::Sum(
-            autodiff::MulScalar(autodiff::Exp(log_alpha_), -(mean_log_prob + target_entropy_)));
-        metrics.alpha_loss = alpha_loss.value().item();
+        fill_noise(policy_noise_);
+        const double mean_log_prob = log_prob_step_->Evaluate(policy_inputs_)[0];
+        temperature_input_[0] = static_cast<float>(-(mean_log_prob + target_entropy_));
+        metrics.alpha_loss = temperature_step_->Evaluate({&temperature_input_, 1})[0];
         CTXRL_RETURN_IF_ERROR(CheckFinite("temperature", metrics.alpha_loss, updates_));
-        alpha_loss.Backward();
-        alpha_optimizer_->Step();
+        temperature_step_->Apply(*alpha_optimizer_);
       }
     }
   }

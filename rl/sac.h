@@ -187,6 +187,11 @@ class SacLearner {
   std::unique_ptr<nn::LossStep> critic_step_;
   std::unique_ptr<nn::LossStep> actor_step_;
   std::unique_ptr<nn::LossStep> log_prob_step_;
+  std::unique_ptr<nn::LossStep> temperature_step_;
+  // the losses' inputs, reused across updates
+  std::vector<tensor::Tensor> critic_inputs_, policy_inputs_;
+  tensor::Tensor next_noise_, policy_noise_;  // [B, A]
+  tensor::Tensor temperature_input_;         // [1]
   Rng update_rng_;  // noise for the updates
   Rng act_rng_;     // noise for acting
   int64_t updates_ = 0;

@@ -6,6 +6,7 @@
 //   taskset -c 1 /work/shared/bench/peer.sh sac --obs 4 --act 2 --batch 240 --threads 1
 #include <cstdint>
 
+#include "base/heap_counter.h"
 #include "base/rng.h"
 #include "benchmark/benchmark.h"
 #include "rl/replay_buffer.h"
@@ -49,7 +50,12 @@ void RunSacUpdates(benchmark::State& state, int policy_frequency, bool compiled 
   SacLearner learner(config, dims, nullptr, 0);
   Rng rng(1);
   const TransitionBatch batch = RandomBatch(batch_size, obs, act, rng);
+  // two warm-up updates (one with and one without the actor steps) trace the compiled losses
+  for (int i = 0; i < 2; ++i) {
+    if (!learner.Update(batch).ok()) state.SkipWithError("warm-up update failed");
+  }
   const int64_t flops_before = tensor::GemmFlopsOnThisThread();
+  const int64_t allocations_before = HeapAllocations();
   for (auto _ : state) {
     auto metrics = learner.Update(batch);
     if (!metrics.ok()) {
@@ -60,6 +66,9 @@ void RunSacUpdates(benchmark::State& state, int policy_frequency, bool compiled 
   }
   state.SetItemsProcessed(state.iterations());
   tensor::SetGemmCounters(state, flops_before);
+  state.counters["heap_allocs/update"] =
+      static_cast<double>(HeapAllocations() - allocations_before) /
+      static_cast<double>(state.iterations());
   tensor::SetGemmThreads(1);
 }
 

@@ -49,9 +49,6 @@ cc_library(
     name = "gemm",
     srcs = ["gemm.cc"],
     hdrs = ["gemm.h"],
-    # GCC 12 false positive inside its own AVX-512 intrinsics (`__m512 __Y = __Y;`), reached
-    # when Eigen's GEMM kernels are instantiated here
-    copts = ["-Wno-maybe-uninitialized"],
     deps = [
         ":spin_team",
         ":tensor",

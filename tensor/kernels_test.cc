@@ -116,6 +116,16 @@ TEST(ShapeOpsTest, ConcatSliceRoundTripAlongEveryAxis) {
     SliceAdd(b, axis, 1, acc);
     SliceAdd(a, axis, 0, acc);
     EXPECT_EQ(acc.ToVector(), x.ToVector()) << axis;
+    // the allocation-free forms: a slice into a given tensor (stored, then added), and back
+    DTensor part = DTensor::Full(b.shape(), 7.0);
+    SliceInto(x, axis, 1, part, /*accumulate=*/false);
+    EXPECT_EQ(part.ToVector(), b.ToVector()) << axis;
+    SliceInto(x, axis, 1, part, /*accumulate=*/true);
+    for (int64_t i = 0; i < part.size(); ++i) EXPECT_EQ(part[i], 2 * b[i]) << axis;
+    DTensor whole = DTensor::Zeros(x.shape());
+    CopyIntoSlice(b, axis, 1, whole);
+    CopyIntoSlice(a, axis, 0, whole);
+    EXPECT_EQ(whole.ToVector(), x.ToVector()) << axis;
   }
   DTensor m = DTensor::FromVector({2, 3}, std::vector<double>{0, 1, 2, 3, 4, 5});
   EXPECT_THAT(Slice(m, 1, 1, 2).ToVector(), ElementsAre(1, 2, 4, 5));

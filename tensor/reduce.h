@@ -12,6 +12,16 @@ namespace ctxrl::tensor {
 template <typename T>
 BasicTensor<T> SumAll(const BasicTensor<T>& x);
 
+// MaxAlong into `out`, which holds x's shape with `axis` reduced (kept as 1 or dropped).
+template <typename T>
+void MaxAlongInto(const BasicTensor<T>& x, int axis, const BasicTensor<T>& out);
+
+// The adjoint of MaxAlong: target (+ when `accumulate`)= dy broadcast along `axis` where x
+// equals its maximum y (ties all receive dy), 0 elsewhere. y, dy: as MaxAlongInto's out.
+template <typename T>
+void MaxAlongAdjoint(const BasicTensor<T>& x, int axis, const BasicTensor<T>& y,
+                     const BasicTensor<T>& dy, const BasicTensor<T>& target, bool accumulate);
+
 // Sum / max along `axis` (negative counts from the end). Result shape: x's with `axis` set to
 // 1 (keep_dims) or removed.
 template <typename T>

@@ -21,14 +21,10 @@ BasicTensor<T> Concat(absl::Span<const BasicTensor<T>> parts, int axis) {
     total += p.shape().dim(a);
   }
   BasicTensor<T> out = BasicTensor<T>::Empty(first.WithDim(a, total));
-  const AxisSplit s = SplitAroundAxis(out.shape(), a);
   int64_t offset = 0;
   for (const BasicTensor<T>& p : parts) {
-    const int64_t chunk = p.shape().dim(a) * s.inner;
-    for (int64_t o = 0; o < s.outer; ++o) {
-      std::copy_n(p.data() + o * chunk, chunk, out.data() + o * total * s.inner + offset);
-    }
-    offset += chunk;
+    CopyIntoSlice(p, a, offset, out);
+    offset += p.shape().dim(a);
   }
   return out;
 }
@@ -46,6 +42,44 @@ BasicTensor<T> Slice(const BasicTensor<T>& x, int axis, int64_t start, int64_t l
                 out.data() + o * length * s.inner);
   }
   return out;
+}
+
+template <typename T>
+void SliceInto(const BasicTensor<T>& source, int axis, int64_t start, const BasicTensor<T>& target,
+               bool accumulate) {
+  const int a = source.shape().NormalizeAxis(axis);
+  const int64_t length = target.shape().dim(a);
+  CTXRL_CHECK(target.shape() == source.shape().WithDim(a, length) && start >= 0 &&
+              start + length <= source.shape().dim(a))
+      << "SliceInto [" << start << ", " << start + length << ") along axis " << a << " of "
+      << source.ShapeString() << " into " << target.ShapeString();
+  const AxisSplit s = SplitAroundAxis(source.shape(), a);
+  using Array = Eigen::Array<T, Eigen::Dynamic, 1>;
+  for (int64_t o = 0; o < s.outer; ++o) {
+    Eigen::Map<const Array> from(source.data() + (o * s.size + start) * s.inner, length * s.inner);
+    Eigen::Map<Array> to(target.data() + o * length * s.inner, length * s.inner);
+    if (accumulate) {
+      to += from;
+    } else {
+      to = from;
+    }
+  }
+}
+
+template <typename T>
+void CopyIntoSlice(const BasicTensor<T>& source, int axis, int64_t start,
+                   const BasicTensor<T>& target) {
+  const int a = target.shape().NormalizeAxis(axis);
+  const int64_t length = source.shape().dim(a);
+  CTXRL_CHECK(source.shape() == target.shape().WithDim(a, length) && start >= 0 &&
+              start + length <= target.shape().dim(a))
+      << "CopyIntoSlice " << source.ShapeString() << " at " << start << " along axis " << a
+      << " into " << target.ShapeString();
+  const AxisSplit s = SplitAroundAxis(target.shape(), a);
+  for (int64_t o = 0; o < s.outer; ++o) {
+    std::copy_n(source.data() + o * length * s.inner, length * s.inner,
+                target.data() + (o * s.size + start) * s.inner);
+  }
 }
 
 template <typename T>
@@ -153,6 +187,8 @@ BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutatio
   template BasicTensor<T> Concat<T>(absl::Span<const BasicTensor<T>>, int);                    \
   template BasicTensor<T> Slice<T>(const BasicTensor<T>&, int, int64_t, int64_t);              \
   template void SliceAdd<T>(const BasicTensor<T>&, int, int64_t, const BasicTensor<T>&);       \
+  template void SliceInto<T>(const BasicTensor<T>&, int, int64_t, const BasicTensor<T>&, bool); \
+  template void CopyIntoSlice<T>(const BasicTensor<T>&, int, int64_t, const BasicTensor<T>&);  \
   template BasicTensor<T> IndexSelect<T>(const BasicTensor<T>&, int, absl::Span<const int64_t>); \
   template void IndexAdd<T>(const BasicTensor<T>&, int, absl::Span<const int64_t>,             \
                             const BasicTensor<T>&);                                            \

@@ -17,6 +17,18 @@ namespace ctxrl::tensor {
 template <typename T>
 BasicTensor<T> Concat(absl::Span<const BasicTensor<T>> parts, int axis);
 
+// target = the elements [start, start + target's extent) of `source` along `axis` (Slice into
+// an existing tensor), or target += them when `accumulate`. REQUIRES: shapes agree elsewhere.
+template <typename T>
+void SliceInto(const BasicTensor<T>& source, int axis, int64_t start, const BasicTensor<T>& target,
+               bool accumulate);
+
+// The elements [start, start + source's extent) of `target` along `axis` = source (the
+// writing inverse of Slice; SliceAdd adds instead). REQUIRES: shapes agree elsewhere.
+template <typename T>
+void CopyIntoSlice(const BasicTensor<T>& source, int axis, int64_t start,
+                   const BasicTensor<T>& target);
+
 // Elements [start, start + length) along `axis`. REQUIRES: in range.
 template <typename T>
 BasicTensor<T> Slice(const BasicTensor<T>& x, int axis, int64_t start, int64_t length);

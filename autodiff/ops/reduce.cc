@@ -54,20 +54,13 @@ BasicVar<T> Max(const BasicVar<T>& x, int axis, bool keep_dims) {
   const tensor::Shape kept = x.shape().WithDim(a, 1);
   return MakeOp<T>(
       kMaxAlong, keep_dims ? kept : x.shape().WithDim(a, -1), {x},
-      [a](const OpInputs<T>& in, const BasicTensor<T>& y) {
-        y.CopyFrom(tensor::MaxAlong(in.value(0), a, /*keep_dims=*/false).Reshape(y.shape()));
-      },
-      [kept](const OpInputs<T>& in, const BasicTensor<T>& y, const BasicTensor<T>& gy,
-             GradSink<T>& sink) {
+      [a](const OpInputs<T>& in, const BasicTensor<T>& y) { tensor::MaxAlongInto(in.value(0), a, y); },
+      [a](const OpInputs<T>& in, const BasicTensor<T>& y, const BasicTensor<T>& gy,
+          GradSink<T>& sink) {
         if (!sink.needs(0)) return;
-        const BasicTensor<T>& x_value = in.value(0);
-        // mask of maximal elements times the broadcast dy
-        BasicTensor<T> hit = BasicTensor<T>::Empty(x_value.shape());
-        tensor::BroadcastBinary(x_value, y.Reshape(kept), hit, false, [](const auto& u, const auto& m) {
-          return (u == m).template cast<T>();
-        });
-        tensor::BroadcastBinary(hit, gy.Reshape(kept), sink.grad(0), true,
-                                [](const auto& h, const auto& g) { return h * g; });
+        // dy reaches the maximal elements (all of them on a tie)
+        const typename GradSink<T>::Target target = sink.full_write(0);
+        tensor::MaxAlongAdjoint(in.value(0), a, y, gy, target.grad, target.beta != T(0));
       });
 }
 

@@ -49,18 +49,21 @@ BasicVar<T> Concat(const std::vector<BasicVar<T>>& parts, int axis) {
   return MakeOp<T>(
       kConcat, parts[0].shape().WithDim(a, total), parts,
       [a](const OpInputs<T>& in, const BasicTensor<T>& y) {
-        std::vector<BasicTensor<T>> values;
-        values.reserve(static_cast<size_t>(in.size()));
-        for (int i = 0; i < in.size(); ++i) values.push_back(in.value(i));
-        y.CopyFrom(tensor::Concat<T>(values, a));
+        int64_t offset = 0;
+        for (int i = 0; i < in.size(); ++i) {
+          tensor::CopyIntoSlice(in.value(i), a, offset, y);
+          offset += in.value(i).dim(a);
+        }
       },
       [a](const OpInputs<T>& in, const BasicTensor<T>&, const BasicTensor<T>& gy,
           GradSink<T>& sink) {
         int64_t offset = 0;
         for (int i = 0; i < in.size(); ++i) {
-          const int64_t length = in.value(i).dim(a);
-          if (sink.needs(i)) sink.grad(i).array() += tensor::Slice(gy, a, offset, length).array();
-          offset += length;
+          if (sink.needs(i)) {
+            const typename GradSink<T>::Target target = sink.full_write(i);
+            tensor::SliceInto(gy, a, offset, target.grad, /*accumulate=*/target.beta != T(0));
+          }
+          offset += in.value(i).dim(a);
         }
       });
 }
