@@ -40,7 +40,8 @@ std::vector<std::shared_ptr<Node<T>>> AllNodes(const std::vector<std::shared_ptr
 
 template <typename T>
 BasicCompiledGraph<T> BasicCompiledGraph<T>::Trace(const Function& fn,
-                                                    const std::vector<tensor::Shape>& input_shapes) {
+                                                    const std::vector<tensor::Shape>& input_shapes,
+                                                    const Options& options) {
   BasicCompiledGraph graph;
   std::vector<BasicVar<T>> inputs;
   for (const tensor::Shape& shape : input_shapes) {
@@ -77,14 +78,13 @@ BasicCompiledGraph<T> BasicCompiledGraph<T>::Trace(const Function& fn,
       graph.parameters_.push_back(node);
     }
   }
-  graph.Plan();
+  graph.Plan(options);
   return graph;
 }
 
 template <typename T>
-void BasicCompiledGraph<T>::Plan() {
+void BasicCompiledGraph<T>::Plan(const Options& options) {
   constexpr int64_t kForever = std::numeric_limits<int64_t>::max();
-  const int64_t num_forward = static_cast<int64_t>(forward_schedule_.size());
   // the node whose buffer a view aliases (views of views included)
   std::unordered_map<Node<T>*, Node<T>*> root_of;
   auto root = [&](Node<T>* node) {
@@ -94,7 +94,22 @@ void BasicCompiledGraph<T>::Plan() {
   for (const auto& node : forward_schedule_) {
     if (node->is_view) root_of[node.get()] = root(node->inputs[0].get());
   }
-  // lifetimes, in steps: forward op i is step i, backward rule k is step num_forward + k
+  // fusion groups: runs of elementwise ops over the same rows, executed block by block
+  const std::vector<int> group_of = options.fuse_elementwise
+                                        ? FusionGroups(root)
+                                        : std::vector<int>(forward_schedule_.size(), -1);
+  // forward steps: one per op, or one for a whole group (its ops interleave block by block,
+  // so every value a member reads or writes is live throughout); backward rule k is step
+  // forward_steps + k
+  std::vector<int64_t> step_of(forward_schedule_.size());
+  int64_t forward_steps = 0;
+  for (size_t i = 0; i < forward_schedule_.size(); ++i) {
+    const bool continues = i > 0 && group_of[i] >= 0 && group_of[i] == group_of[i - 1];
+    if (!continues && i > 0) ++forward_steps;
+    step_of[i] = forward_steps;
+  }
+  if (!forward_schedule_.empty()) ++forward_steps;
+  const int64_t num_forward = forward_steps;
   struct Slot {
     Node<T>* node;
     bool is_grad;
@@ -106,10 +121,8 @@ void BasicCompiledGraph<T>::Plan() {
     int64_t& end = value_end[r];
     end = std::max(end, step);
   };
-  for (int64_t i = 0; i < num_forward; ++i) {
-    for (const auto& input : forward_schedule_[static_cast<size_t>(i)]->inputs) {
-      read_at(input.get(), i);
-    }
+  for (size_t i = 0; i < forward_schedule_.size(); ++i) {
+    for (const auto& input : forward_schedule_[i]->inputs) read_at(input.get(), step_of[i]);
   }
   for (size_t k = 0; k < backward_schedule_.size(); ++k) {
     const int64_t step = num_forward + static_cast<int64_t>(k);
@@ -127,12 +140,13 @@ void BasicCompiledGraph<T>::Plan() {
   std::unordered_map<Node<T>*, long> holders;
   for (const auto& node : forward_schedule_) ++holders[root(node.get())];
   std::vector<Slot> slots;
-  for (int64_t i = 0; i < num_forward; ++i) {
-    Node<T>* node = forward_schedule_[static_cast<size_t>(i)].get();
+  for (size_t i = 0; i < forward_schedule_.size(); ++i) {
+    Node<T>* node = forward_schedule_[i].get();
     if (node->is_view) continue;
     if (node->value.buffer_use_count() != holders[node]) continue;  // pinned: keeps its storage
-    const int64_t end = value_end.count(node) ? value_end[node] : i;
-    slots.push_back({node, false, i, end, node->value.size()});
+    const int64_t start = step_of[i];
+    const int64_t end = value_end.count(node) ? std::max(value_end[node], start) : start;
+    slots.push_back({node, false, start, end, node->value.size()});
   }
   Node<T>* const output0 = outputs_[0].get();
   for (size_t k = 0; k < backward_schedule_.size(); ++k) {
@@ -202,6 +216,98 @@ void BasicCompiledGraph<T>::Plan() {
   for (const auto& p : parameters_) {
     if (!p->grad.defined()) p->grad = tensor::BasicTensor<T>::Zeros(p->value.shape());
   }
+  BuildForwardProgram(group_of);
+}
+
+template <typename T>
+std::vector<int> BasicCompiledGraph<T>::FusionGroups(
+    const std::function<Node<T>*(Node<T>*)>& root) const {
+  // an elementwise op can run on blocks of rows when each input is either sliced along the same
+  // rows (same rank and row count) or constant across rows (fewer dimensions, or one row)
+  auto fusible = [](const Node<T>& node) {
+    if (node.op == nullptr || !node.op->elementwise || node.is_view || node.value.rank() < 1) {
+      return false;
+    }
+    const int64_t rows = node.value.dim(0);
+    if (rows < 2 * kFusionBlockRows) return false;
+    for (const auto& input : node.inputs) {
+      const tensor::BasicTensor<T>& v = input->value;
+      const bool sliced = v.rank() == node.value.rank() && v.dim(0) == rows;
+      const bool constant = v.rank() < node.value.rank() || v.dim(0) == 1;
+      if (!sliced && !constant) return false;
+    }
+    return true;
+  };
+  std::vector<int> group_of(forward_schedule_.size(), -1);
+  int groups = 0;
+  size_t i = 0;
+  while (i < forward_schedule_.size()) {
+    if (!fusible(*forward_schedule_[i])) {
+      ++i;
+      continue;
+    }
+    // extend while the next op is fusible over the same rows and reads the group's members only
+    // directly (a view of a member may shift rows)
+    std::unordered_set<Node<T>*> members = {forward_schedule_[i].get()};
+    size_t j = i + 1;
+    for (; j < forward_schedule_.size(); ++j) {
+      const Node<T>& next = *forward_schedule_[j];
+      if (!fusible(next) || next.value.dim(0) != forward_schedule_[i]->value.dim(0)) break;
+      bool reads_member_view = false;
+      for (const auto& input : next.inputs) {
+        reads_member_view |= input->is_view && members.count(root(input.get())) > 0;
+      }
+      if (reads_member_view) break;
+      members.insert(forward_schedule_[j].get());
+    }
+    if (j - i >= 2) {
+      for (size_t k = i; k < j; ++k) group_of[k] = groups;
+      ++groups;
+    }
+    i = j;
+  }
+  return group_of;
+}
+
+template <typename T>
+void BasicCompiledGraph<T>::BuildForwardProgram(const std::vector<int>& group_of) {
+  // block views of the planned buffers, made once: a replay only calls the rules
+  forward_program_.clear();
+  num_fused_ops_ = 0;
+  size_t i = 0;
+  while (i < forward_schedule_.size()) {
+    const std::shared_ptr<Node<T>>& first = forward_schedule_[i];
+    if (group_of[i] < 0) {
+      if (!first->is_view) forward_program_.push_back({first.get(), {}});
+      ++i;
+      continue;
+    }
+    size_t end = i;
+    while (end < forward_schedule_.size() && group_of[end] == group_of[i]) ++end;
+    ForwardStep step;
+    const int64_t rows = first->value.dim(0);
+    for (int64_t r0 = 0; r0 < rows; r0 += kFusionBlockRows) {
+      const int64_t count = std::min(kFusionBlockRows, rows - r0);
+      for (size_t k = i; k < end; ++k) {
+        Node<T>& node = *forward_schedule_[k];
+        BlockCall call{&node, {}, node.value.Rows(r0, count)};
+        for (const auto& input : node.inputs) {
+          const tensor::BasicTensor<T>& v = input->value;
+          if (v.rank() == node.value.rank() && v.dim(0) == rows) {
+            auto block = std::make_shared<Node<T>>();  // the input's rows [r0, r0 + count)
+            block->value = v.Rows(r0, count);
+            call.inputs.push_back(std::move(block));
+          } else {
+            call.inputs.push_back(input);  // constant across rows: whole
+          }
+        }
+        step.blocks.push_back(std::move(call));
+      }
+    }
+    num_fused_ops_ += static_cast<int>(end - i);
+    forward_program_.push_back(std::move(step));
+    i = end;
+  }
 }
 
 template <typename T>
@@ -224,9 +330,15 @@ absl::Status BasicCompiledGraph<T>::Forward(absl::Span<const tensor::BasicTensor
 
 template <typename T>
 void BasicCompiledGraph<T>::Forward() {
-  for (const auto& node : forward_schedule_) {
-    if (node->is_view) continue;  // aliases its input's buffer, which was just recomputed
-    node->forward(OpInputs<T>(absl::MakeConstSpan(node->inputs)), node->value);
+  // views are not replayed: they alias their input's buffer, which was just recomputed
+  for (const ForwardStep& step : forward_program_) {
+    if (step.node != nullptr) {
+      step.node->forward(OpInputs<T>(absl::MakeConstSpan(step.node->inputs)), step.node->value);
+      continue;
+    }
+    for (const BlockCall& call : step.blocks) {
+      call.node->forward(OpInputs<T>(absl::MakeConstSpan(call.inputs)), call.output);
+    }
   }
 }
 

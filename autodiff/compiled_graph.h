@@ -31,10 +31,16 @@
 //    full_write: a GEMM with beta 0, a store) or, for rules that only add, zero-fills it. Views (Reshape, rows)
 //    alias their root's slice. A buffer still held outside the graph (a tensor captured by an
 //    op's closure, say) keeps its own storage, so planning never changes a result.
-// Not done (issue 7): fusion of elementwise chains.
+//  - fusion (Options::fuse_elementwise): consecutive elementwise ops over the same rows (a bias add and its activation,
+//    the squashed-Gaussian arithmetic) run block by block — every op on rows [0, 16), then
+//    every op on rows [16, 32), ... — so each intermediate block is read back from L1 rather
+//    than from L2 or memory. The ops' own forward rules run on row views of their operands;
+//    blocks start on cache-line boundaries of the same buffers, so results are bit-identical.
+//    Backward rules are not fused.
 #ifndef CTXRL_AUTODIFF_COMPILED_GRAPH_H_
 #define CTXRL_AUTODIFF_COMPILED_GRAPH_H_
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -51,8 +57,20 @@ class BasicCompiledGraph {
  public:
   using Function = std::function<std::vector<BasicVar<T>>(const std::vector<BasicVar<T>>&)>;
 
+  struct Options {
+    // Fuse chains of elementwise ops (see the file comment). Off by default: it measured no
+    // gain here — the SAC update 1-2 % slower fused (every tensor fits in L2 and a block's
+    // dispatch costs about what it saves), an MLP step at batch 240 or 4096 unchanged
+    // (BENCHMARKS.md). Elementwise ops are ~6 % of a compiled SAC update on this CPU.
+    bool fuse_elementwise = false;
+  };
+
   // Traces `fn` on inputs of `input_shapes` (zeros). REQUIRES: fn returns at least one Var.
-  static BasicCompiledGraph Trace(const Function& fn, const std::vector<tensor::Shape>& input_shapes);
+  static BasicCompiledGraph Trace(const Function& fn, const std::vector<tensor::Shape>& input_shapes,
+                                  const Options& options);
+  static BasicCompiledGraph Trace(const Function& fn, const std::vector<tensor::Shape>& input_shapes) {
+    return Trace(fn, input_shapes, Options());
+  }
 
   // Copies `inputs` into the graph's input buffers and replays the forward pass.
   // InvalidArgument naming the input and both shapes if the count or a shape differs from the
@@ -78,6 +96,16 @@ class BasicCompiledGraph {
   // without sharing (the sum of their sizes).
   int64_t arena_bytes() const { return arena_bytes_; }
   int64_t unshared_bytes() const { return unshared_bytes_; }
+  // Fused groups of elementwise ops, and the ops they hold.
+  int num_fused_groups() const {
+    int groups = 0;
+    for (const ForwardStep& step : forward_program_) groups += step.node == nullptr ? 1 : 0;
+    return groups;
+  }
+  int num_fused_ops() const { return num_fused_ops_; }
+
+  // Rows per block of a fused group (16 rows of 256 floats: 16 KiB, an L1's share).
+  static constexpr int64_t kFusionBlockRows = 16;
 
  private:
   std::vector<std::shared_ptr<Node<T>>> inputs_;
@@ -89,7 +117,26 @@ class BasicCompiledGraph {
   int64_t arena_bytes_ = 0;
   int64_t unshared_bytes_ = 0;
 
-  void Plan();
+  // One op applied to one block of rows of a fused group: its inputs (block views, or whole
+  // operands constant across rows) and its output block.
+  struct BlockCall {
+    Node<T>* node;
+    std::vector<std::shared_ptr<Node<T>>> inputs;
+    tensor::BasicTensor<T> output;
+  };
+  // A step of the forward replay: one op, or (node == null) a fused group block by block.
+  struct ForwardStep {
+    Node<T>* node = nullptr;
+    std::vector<BlockCall> blocks;
+  };
+  std::vector<ForwardStep> forward_program_;
+  int num_fused_ops_ = 0;
+
+  void Plan(const Options& options);
+  // The fusion group of each op of forward_schedule_ (-1: none); `root` maps views to the node
+  // whose buffer they alias.
+  std::vector<int> FusionGroups(const std::function<Node<T>*(Node<T>*)>& root) const;
+  void BuildForwardProgram(const std::vector<int>& group_of);
 };
 
 using CompiledGraph = BasicCompiledGraph<float>;

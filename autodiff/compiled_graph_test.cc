@@ -227,6 +227,41 @@ TEST(CompiledGraphTest, AnIntermediateHeldOutsideTheGraphKeepsItsOwnStorage) {
   EXPECT_EQ(w.grad().ToVector(), eager_grad);
 }
 
+TEST(CompiledGraphTest, FusedElementwiseChainsMatchEagerBitForBit) {
+  // 40 rows: blocks of 16, 16 and 8; a bias row, a per-row column and a scalar broadcast into
+  // the chains; the chains' values are also read by backward rules and by a later matmul
+  Rng rng(11);
+  const Var w = Var::Parameter(tensor::RandomNormal<float>({8, 24}, rng));
+  const Var bias = Var::Parameter(tensor::RandomNormal<float>({24}, rng));
+  const Var w2 = Var::Parameter(tensor::RandomNormal<float>({24, 3}, rng));
+  auto fn = [&](const std::vector<Var>& in) {
+    const Var h = Tanh(MatMul(in[0], w) + bias);                       // add, tanh
+    const Var g = Exp(Clamp(h * in[1] - 0.5, -2.0, 2.0)) / (Square(h) + 1.0);  // column [40, 1]
+    const Var out = MatMul(Sigmoid(g) * Relu(h), w2);
+    return std::vector<Var>{Mean(Square(out)) + Mean(Log(AddScalar(Abs(g), 1.0)))};
+  };
+  CompiledGraph::Options fused;
+  fused.fuse_elementwise = true;
+  auto graph = CompiledGraph::Trace(fn, {Shape({40, 8}), Shape({40, 1})}, fused);
+  EXPECT_EQ(CompiledGraph::Trace(fn, {Shape({40, 8}), Shape({40, 1})}).num_fused_groups(), 0);
+  EXPECT_GE(graph.num_fused_groups(), 1);
+  EXPECT_GE(graph.num_fused_ops(), 8);
+  for (int round = 0; round < 3; ++round) {
+    const Tensor x = tensor::RandomNormal<float>({40, 8}, rng);
+    const Tensor c = tensor::RandomNormal<float>({40, 1}, rng);
+    for (const Var& p : {w, bias, w2}) p.ZeroGrad();
+    const Var eager = fn({Var::Constant(x), Var::Constant(c)})[0];
+    eager.Backward();
+    const std::vector<float> gw = w.grad().ToVector(), gb = bias.grad().ToVector();
+    ASSERT_OK(graph.Forward({x, c}));
+    graph.Backward();
+    EXPECT_EQ(graph.output(0).item(), eager.value().item()) << round;
+    EXPECT_EQ(w.grad().ToVector(), gw) << round;
+    EXPECT_EQ(bias.grad().ToVector(), gb) << round;
+    bias.value().array() += 0.1f;
+  }
+}
+
 TEST(CompiledGraphTest, WrongInputShapesAreAClearError) {
   ModelData s = MakeModelData(2);
   auto graph = CompiledGraph::Trace(

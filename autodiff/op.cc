@@ -49,7 +49,8 @@ BasicVar<T> Record(const OpDef& op, tensor::BasicTensor<T> value, std::vector<Ba
 
 }  // namespace
 
-OpDef::OpDef(const char* op_name, bool registered) : name(op_name) {
+OpDef::OpDef(const char* op_name, bool registered, bool is_elementwise)
+    : name(op_name), elementwise(is_elementwise) {
   if (!registered) return;
   OpRegistry& registry = GetOpRegistry();
   std::lock_guard<std::mutex> lock(registry.mutex);

@@ -33,15 +33,21 @@ namespace ctxrl::autodiff {
 // The identity of an op kind. Constructing one registers its name (see RegisteredOps), which
 // lets the gradient-check coverage test find ops that have no check.
 struct OpDef {
-  // `registered` = false keeps a test-only op out of RegisteredOps().
-  explicit OpDef(const char* op_name, bool registered = true);
+  // `registered` = false keeps a test-only op out of RegisteredOps(). `elementwise`: output
+  // element i depends only on element i of the inputs (after broadcasting), and the forward
+  // rule reads nothing but its OpInputs, so a compiled graph may run it on row blocks of its
+  // operands (fusion; autodiff/compiled_graph.h).
+  explicit OpDef(const char* op_name, bool registered = true, bool elementwise = false);
   const char* name;
+  bool elementwise;
 };
 
 // Sorted names of every op linked into this binary.
 std::vector<std::string> RegisteredOps();
 
 #define CTXRL_AUTODIFF_OP(symbol, op_name) static const ::ctxrl::autodiff::OpDef symbol(op_name)
+#define CTXRL_AUTODIFF_ELEMENTWISE_OP(symbol, op_name) \
+  static const ::ctxrl::autodiff::OpDef symbol(op_name, true, /*elementwise=*/true)
 
 // Read access to an op's input values.
 template <typename T>

@@ -37,9 +37,11 @@ void BM_MlpTrainStep(benchmark::State& state) {
     return autodiff::Mse(autodiff::MatMul(h, w3) + b3, targets);
   };
   const bool compiled = state.range(3) != 0;
+  autodiff::CompiledGraph::Options options;
+  options.fuse_elementwise = state.range(3) == 2;
   auto graph = autodiff::CompiledGraph::Trace(
       [&](const std::vector<Var>& traced) { return std::vector<Var>{loss_of(traced[0], traced[1])}; },
-      {x.shape(), y.shape()});
+      {x.shape(), y.shape()}, options);
   graph.input(0).CopyFrom(x.value());
   graph.input(1).CopyFrom(y.value());
   int64_t allocations = 0;
@@ -63,8 +65,17 @@ void BM_MlpTrainStep(benchmark::State& state) {
   state.counters["sys_allocs"] = static_cast<double>(tensor::GetAllocatorStats().system_allocations);
   state.SetItemsProcessed(state.iterations());
 }
-// args: batch, input width, hidden width, compiled (0 = eager, 1 = traced once and replayed)
-BENCHMARK(BM_MlpTrainStep)->Args({240, 30, 256, 0})->Args({240, 30, 256, 1})->Args({240, 6, 256, 0})->Args({240, 6, 256, 1});
+// args: batch, input width, hidden width, mode (0 = eager, 1 = traced once and replayed,
+// 2 = replayed with elementwise fusion); at batch 4096 each activation (4 MiB) is beyond L2,
+// the case fusion is for: 2026-12-12 it measured 65.5 vs 65.7 steps/s, no gain there either
+BENCHMARK(BM_MlpTrainStep)
+    ->Args({240, 30, 256, 0})
+    ->Args({240, 30, 256, 1})
+    ->Args({240, 30, 256, 2})
+    ->Args({240, 6, 256, 0})
+    ->Args({240, 6, 256, 1})
+    ->Args({4096, 30, 256, 1})
+    ->Args({4096, 30, 256, 2});
 
 }  // namespace
 }  // namespace ctxrl::nn

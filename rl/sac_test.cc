@@ -364,8 +364,9 @@ TEST(SacTest, CompiledUpdatesAreBitIdenticalToEagerOnes) {
   SacLearner compiled(compiled_config, Dims(3, 2, -2, 3), &compiled_context, 21);
   Rng rng(22);
   for (int update = 0; update < 6; ++update) {
-    TransitionBatch batch = RandomBatch(24, 3, 2, rng);
-    for (int64_t i = 0; i < 24; ++i) batch.context_indices[i] = static_cast<int>(i % 2);
+    // 40 rows: the compiled losses fuse their elementwise chains in blocks of 16, 16 and 8
+    TransitionBatch batch = RandomBatch(40, 3, 2, rng);
+    for (int64_t i = 0; i < 40; ++i) batch.context_indices[i] = static_cast<int>(i % 2);
     batch.discounts[5] = 0.0f;
     ASSERT_OK_AND_ASSIGN(SacMetrics e, eager.Update(batch));
     ASSERT_OK_AND_ASSIGN(SacMetrics c, compiled.Update(batch));

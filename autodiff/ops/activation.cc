@@ -5,11 +5,11 @@
 namespace ctxrl::autodiff {
 namespace {
 
-CTXRL_AUTODIFF_OP(kRelu, "relu");
-CTXRL_AUTODIFF_OP(kLeakyRelu, "leaky_relu");
-CTXRL_AUTODIFF_OP(kTanh, "tanh");
-CTXRL_AUTODIFF_OP(kSigmoid, "sigmoid");
-CTXRL_AUTODIFF_OP(kSoftplus, "softplus");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kRelu, "relu");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kLeakyRelu, "leaky_relu");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kTanh, "tanh");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kSigmoid, "sigmoid");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kSoftplus, "softplus");
 
 }  // namespace
 

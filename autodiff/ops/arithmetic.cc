@@ -9,13 +9,13 @@ namespace {
 using tensor::BroadcastBinary;
 using tensor::BroadcastShapeOrDie;
 
-CTXRL_AUTODIFF_OP(kAdd, "add");
-CTXRL_AUTODIFF_OP(kSub, "sub");
-CTXRL_AUTODIFF_OP(kMul, "mul");
-CTXRL_AUTODIFF_OP(kDiv, "div");
-CTXRL_AUTODIFF_OP(kNeg, "neg");
-CTXRL_AUTODIFF_OP(kAddScalar, "add_scalar");
-CTXRL_AUTODIFF_OP(kMulScalar, "mul_scalar");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kAdd, "add");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kSub, "sub");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kMul, "mul");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kDiv, "div");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kNeg, "neg");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kAddScalar, "add_scalar");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kMulScalar, "mul_scalar");
 
 }  // namespace
 

@@ -6,13 +6,13 @@
 namespace ctxrl::autodiff {
 namespace {
 
-CTXRL_AUTODIFF_OP(kExp, "exp");
-CTXRL_AUTODIFF_OP(kLog, "log");
-CTXRL_AUTODIFF_OP(kSquare, "square");
-CTXRL_AUTODIFF_OP(kSqrt, "sqrt");
-CTXRL_AUTODIFF_OP(kAbs, "abs");
-CTXRL_AUTODIFF_OP(kClamp, "clamp");
-CTXRL_AUTODIFF_OP(kPow, "pow");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kExp, "exp");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kLog, "log");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kSquare, "square");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kSqrt, "sqrt");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kAbs, "abs");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kClamp, "clamp");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kPow, "pow");
 
 }  // namespace
 
