@@ -32,19 +32,20 @@ SpinTeam::~SpinTeam() {
   for (std::thread& helper : helpers_) helper.join();
 }
 
-void SpinTeam::Run(const std::function<void(int)>& fn) {
+void SpinTeam::RunTask(const void* fn, void (*call)(const void*, int)) {
   if (helpers_.empty()) {
-    fn(0);
+    call(fn, 0);
     return;
   }
-  task_ = &fn;
+  task_ = fn;
+  task_call_ = call;
   remaining_.store(static_cast<int>(helpers_.size()), std::memory_order_relaxed);
   {
     std::lock_guard<std::mutex> lock(mutex_);  // a sleeping helper sees the new generation
     generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
-  fn(0);
+  call(fn, 0);
   while (remaining_.load(std::memory_order_acquire) != 0) CpuRelax();
 }
 
@@ -67,7 +68,7 @@ void SpinTeam::HelperLoop(int part) {
     }
     if (stop_.load()) return;
     seen = generation;
-    (*task_)(part);
+    task_call_(task_, part);
     remaining_.fetch_sub(1, std::memory_order_release);
   }
 }

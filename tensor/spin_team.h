@@ -14,7 +14,6 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
-#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -33,14 +32,20 @@ class SpinTeam {
 
   // Calls fn(part) for every part in [0, num_threads()): part 0 on the calling thread, the
   // others on the helpers; returns when all are done. One Run at a time (callers serialise).
-  void Run(const std::function<void(int)>& fn);
+  // `fn` is called through a pointer, never copied: a Run allocates nothing.
+  template <typename Fn>
+  void Run(const Fn& fn) {
+    RunTask(&fn, [](const void* f, int part) { (*static_cast<const Fn*>(f))(part); });
+  }
 
  private:
+  void RunTask(const void* fn, void (*call)(const void*, int));
   void HelperLoop(int part);
 
   const int64_t spin_microseconds_;
   std::vector<std::thread> helpers_;
-  const std::function<void(int)>* task_ = nullptr;
+  const void* task_ = nullptr;                    // the Fn of the current Run
+  void (*task_call_)(const void*, int) = nullptr;  // calls it for one part
   std::atomic<uint64_t> generation_{0};
   std::atomic<int> remaining_{0};
   std::atomic<bool> stop_{false};
