@@ -75,40 +75,28 @@ void RunSacUpdates(benchmark::State& state, int policy_frequency, bool compiled 
 // The paper's schedule (critic step every update; two actor and two temperature steps every
 // second update; Polyak): items/s = updates/s, on average one actor step per update, as in the
 // peer's update.
+// args: obs, act, batch
+#define CTXRL_SAC_UPDATE_SHAPES \
+  ->Args({4, 2, 240})->Args({24, 6, 240})->Unit(benchmark::kMillisecond)->UseRealTime()
+
 void BM_SacUpdate(benchmark::State& state) { RunSacUpdates(state, /*policy_frequency=*/2); }
-BENCHMARK(BM_SacUpdate)
-    ->Args({4, 2, 240})
-    ->Args({24, 6, 240})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_SacUpdate) CTXRL_SAC_UPDATE_SHAPES;
 
 void BM_SacUpdate_Eager(benchmark::State& state) {
   RunSacUpdates(state, /*policy_frequency=*/2, /*compiled=*/false);
 }
-BENCHMARK(BM_SacUpdate_Eager)
-    ->Args({4, 2, 240})
-    ->Args({24, 6, 240})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_SacUpdate_Eager) CTXRL_SAC_UPDATE_SHAPES;
 
 // The same split across two threads (run with both cores: taskset -c 0,1).
 void BM_SacUpdate_TwoThreads(benchmark::State& state) {
   RunSacUpdates(state, /*policy_frequency=*/2, /*compiled=*/true, /*gemm_threads=*/2);
 }
-BENCHMARK(BM_SacUpdate_TwoThreads)
-    ->Args({4, 2, 240})
-    ->Args({24, 6, 240})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_SacUpdate_TwoThreads) CTXRL_SAC_UPDATE_SHAPES;
 
 // policy_frequency 1: every update is critic + 1 actor + 1 temperature step + Polyak, exactly
 // the peer's "update".
 void BM_SacUpdate_PeerShape(benchmark::State& state) { RunSacUpdates(state, /*policy_frequency=*/1); }
-BENCHMARK(BM_SacUpdate_PeerShape)
-    ->Args({4, 2, 240})
-    ->Args({24, 6, 240})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_SacUpdate_PeerShape) CTXRL_SAC_UPDATE_SHAPES;
 
 // End-to-end: the whole training loop on 20 training contexts (random steps, acting, storing,
 // sampling, updating; evaluation only at the start and end, one episode of the 20 training

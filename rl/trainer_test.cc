@@ -87,33 +87,11 @@ TEST(TrainerTest, InvalidConfigNamesTheField) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("buffer_capacity")));
 }
 
-// A method whose auxiliary loss diverges at once.
+// A method whose auxiliary loss diverges at update `at`.
 class DivergingModule : public ContextModule {
  public:
+  explicit DivergingModule(int at) : at_(at) {}
   std::string name() const override { return "diverging"; }
-  int window() const override { return 0; }
-  int feature_dim() const override { return 0; }
-  autodiff::Var Features(const TransitionBatch&, bool) override { return autodiff::Var(); }
-  absl::StatusOr<double> Update(const TransitionBatch&) override { return std::nan(""); }
-};
-
-TEST(TrainerTest, NanLossStopsTheRunNamingLossAndStepAndKeepsPartialResults) {
-  TrainerOptions options = TinyOptions();
-  DivergingModule module;
-  options.method = &module;
-  eval::RunResult partial;
-  EXPECT_THAT(Train(options, &partial).status(),
-              StatusIs(absl::StatusCode::kInternal,
-                       HasSubstr("training step 0: context loss is nan at update 0")));
-  EXPECT_FALSE(partial.complete());
-  EXPECT_EQ(partial.evaluations_size(), 1);  // the step-0 evaluation
-}
-
-// A method whose auxiliary loss diverges at update `at`.
-class LateDivergingModule : public ContextModule {
- public:
-  explicit LateDivergingModule(int at) : at_(at) {}
-  std::string name() const override { return "late_diverging"; }
   int window() const override { return 0; }
   int feature_dim() const override { return 0; }
   autodiff::Var Features(const TransitionBatch&, bool) override { return autodiff::Var(); }
@@ -125,11 +103,23 @@ class LateDivergingModule : public ContextModule {
   int at_, updates_ = 0;
 };
 
+TEST(TrainerTest, NanLossStopsTheRunNamingLossAndStepAndKeepsPartialResults) {
+  TrainerOptions options = TinyOptions();
+  DivergingModule module(/*at=*/0);
+  options.method = &module;
+  eval::RunResult partial;
+  EXPECT_THAT(Train(options, &partial).status(),
+              StatusIs(absl::StatusCode::kInternal,
+                       HasSubstr("training step 0: context loss is nan at update 0")));
+  EXPECT_FALSE(partial.complete());
+  EXPECT_EQ(partial.evaluations_size(), 1);  // the step-0 evaluation
+}
+
 TEST(TrainerTest, NanLossKeepsTheCheckpointOfTheLastEvaluation) {
   const std::string path = std::string(std::getenv("TEST_TMPDIR")) + "/run.checkpoint";
   TrainerOptions options = TinyOptions();
   options.checkpoint_path = path;
-  LateDivergingModule module(/*at=*/15);  // evaluations at steps 0 and 10, NaN at step 15
+  DivergingModule module(/*at=*/15);  // evaluations at steps 0 and 10, NaN at step 15
   options.method = &module;
   eval::RunResult partial;
   EXPECT_THAT(Train(options, &partial).status(),

@@ -25,6 +25,19 @@ DTensor NaiveProduct(const DTensor& a, bool ta, const DTensor& b, bool tb) {
   return out;
 }
 
+// random operands of an m·k·n product with the given transposes, a random C, and op(a)·op(b)
+struct ProductCase {
+  DTensor a, b, c, expected;
+};
+ProductCase RandomProduct(int64_t m, int64_t k, int64_t n, bool ta, bool tb, Rng& rng) {
+  ProductCase p;
+  p.a = RandomNormal<double>(ta ? Shape({k, m}) : Shape({m, k}), rng);
+  p.b = RandomNormal<double>(tb ? Shape({n, k}) : Shape({k, n}), rng);
+  p.c = RandomNormal<double>({m, n}, rng);
+  p.expected = NaiveProduct(p.a, ta, p.b, tb);
+  return p;
+}
+
 TEST(GemmTest, MatchesDefinitionForAllTransposes) {
   Rng rng(1);
   for (bool ta : {false, true}) {
@@ -52,18 +65,15 @@ TEST(GemmTest, BlockedShapesMatchDefinitionForAllTransposes) {
     const int64_t m = mkn[0], k = mkn[1], n = mkn[2];
     for (bool ta : {false, true}) {
       for (bool tb : {false, true}) {
-        const DTensor a = RandomNormal<double>(ta ? Shape({k, m}) : Shape({m, k}), rng);
-        const DTensor b = RandomNormal<double>(tb ? Shape({n, k}) : Shape({k, n}), rng);
-        const DTensor c = RandomNormal<double>({m, n}, rng);
-        const DTensor expected = NaiveProduct(a, ta, b, tb);
-        DTensor out = c.Clone();
-        Gemm(a, ta, b, tb, 1.5, 1.0, out);
+        const ProductCase p = RandomProduct(m, k, n, ta, tb, rng);
+        DTensor out = p.c.Clone();
+        Gemm(p.a, ta, p.b, tb, 1.5, 1.0, out);
         Tensor out_f = Tensor::Empty({m, n});
-        Gemm(a.Cast<float>(), ta, b.Cast<float>(), tb, 1.0f, 0.0f, out_f);
+        Gemm(p.a.Cast<float>(), ta, p.b.Cast<float>(), tb, 1.0f, 0.0f, out_f);
         for (int64_t i = 0; i < out.size(); ++i) {
-          ASSERT_NEAR(out[i], 1.5 * expected[i] + c[i], 1e-10) << m << "x" << k << "x" << n;
+          ASSERT_NEAR(out[i], 1.5 * p.expected[i] + p.c[i], 1e-10) << m << "x" << k << "x" << n;
           // float sums of k products of unit normals: error ~ sqrt(k) ulp of the terms
-          ASSERT_NEAR(out_f[i], expected[i], 1e-4 * std::sqrt(static_cast<double>(k)))
+          ASSERT_NEAR(out_f[i], p.expected[i], 1e-4 * std::sqrt(static_cast<double>(k)))
               << m << "x" << k << "x" << n << " ta " << ta << " tb " << tb;
         }
       }
@@ -80,16 +90,13 @@ TEST(GemmTest, SplitAcrossThreadsMatchesDefinitionAndCountsFlopsOnce) {
     const int64_t m = mkn[0], k = mkn[1], n = mkn[2];
     for (bool ta : {false, true}) {
       for (bool tb : {false, true}) {
-        const DTensor a = RandomNormal<double>(ta ? Shape({k, m}) : Shape({m, k}), rng);
-        const DTensor b = RandomNormal<double>(tb ? Shape({n, k}) : Shape({k, n}), rng);
-        const DTensor c = RandomNormal<double>({m, n}, rng);
-        const DTensor expected = NaiveProduct(a, ta, b, tb);
-        DTensor out = c.Clone();
+        const ProductCase p = RandomProduct(m, k, n, ta, tb, rng);
+        DTensor out = p.c.Clone();
         const int64_t before = GemmFlopsOnThisThread();
-        Gemm(a, ta, b, tb, 2.0, 0.5, out);
+        Gemm(p.a, ta, p.b, tb, 2.0, 0.5, out);
         EXPECT_EQ(GemmFlopsOnThisThread() - before, 2 * m * n * k);
         for (int64_t i = 0; i < out.size(); ++i) {
-          ASSERT_NEAR(out[i], 2.0 * expected[i] + 0.5 * c[i], 1e-10)
+          ASSERT_NEAR(out[i], 2.0 * p.expected[i] + 0.5 * p.c[i], 1e-10)
               << m << "x" << k << "x" << n << " ta " << ta << " tb " << tb << " at " << i;
         }
       }

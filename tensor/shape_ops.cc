@@ -66,37 +66,43 @@ void SliceInto(const BasicTensor<T>& source, int axis, int64_t start, const Basi
   }
 }
 
+namespace {
+
+// target[..., start:start + source's extent, ...] (+)= source
 template <typename T>
-void CopyIntoSlice(const BasicTensor<T>& source, int axis, int64_t start,
-                   const BasicTensor<T>& target) {
+void WriteSlice(const BasicTensor<T>& source, int axis, int64_t start, const BasicTensor<T>& target,
+                bool accumulate, const char* op) {
   const int a = target.shape().NormalizeAxis(axis);
   const int64_t length = source.shape().dim(a);
   CTXRL_CHECK(source.shape() == target.shape().WithDim(a, length) && start >= 0 &&
               start + length <= target.shape().dim(a))
-      << "CopyIntoSlice " << source.ShapeString() << " at " << start << " along axis " << a
+      << op << " " << source.ShapeString() << " at " << start << " along axis " << a
       << " into " << target.ShapeString();
   const AxisSplit s = SplitAroundAxis(target.shape(), a);
+  using Array = Eigen::Array<T, Eigen::Dynamic, 1>;
   for (int64_t o = 0; o < s.outer; ++o) {
-    std::copy_n(source.data() + o * length * s.inner, length * s.inner,
-                target.data() + (o * s.size + start) * s.inner);
+    Eigen::Map<Array> to(target.data() + (o * s.size + start) * s.inner, length * s.inner);
+    const Eigen::Map<const Array> from(source.data() + o * length * s.inner, length * s.inner);
+    if (accumulate) {
+      to += from;
+    } else {
+      to = from;
+    }
   }
+}
+
+}  // namespace
+
+template <typename T>
+void CopyIntoSlice(const BasicTensor<T>& source, int axis, int64_t start,
+                   const BasicTensor<T>& target) {
+  WriteSlice(source, axis, start, target, /*accumulate=*/false, "CopyIntoSlice");
 }
 
 template <typename T>
 void SliceAdd(const BasicTensor<T>& source, int axis, int64_t start,
               const BasicTensor<T>& target) {
-  const int a = target.shape().NormalizeAxis(axis);
-  const int64_t length = source.shape().dim(a);
-  CTXRL_CHECK(source.shape() == target.shape().WithDim(a, length) && start >= 0 &&
-              start + length <= target.shape().dim(a))
-      << "SliceAdd " << source.ShapeString() << " at " << start << " along axis " << a
-      << " into " << target.ShapeString();
-  const AxisSplit s = SplitAroundAxis(target.shape(), a);
-  using Array = Eigen::Array<T, Eigen::Dynamic, 1>;
-  for (int64_t o = 0; o < s.outer; ++o) {
-    Eigen::Map<Array>(target.data() + (o * s.size + start) * s.inner, length * s.inner) +=
-        Eigen::Map<const Array>(source.data() + o * length * s.inner, length * s.inner);
-  }
+  WriteSlice(source, axis, start, target, /*accumulate=*/true, "SliceAdd");
 }
 
 template <typename T>
