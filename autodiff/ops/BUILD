@@ -36,6 +36,9 @@ cc_library(
     name = "math",
     srcs = ["math.cc"],
     hdrs = ["math.h"],
+    # GCC 12 reports false "used uninitialized" inside its AVX-512 intrinsics
+    # (`_mm512_undefined_ps()`) when Eigen's vectorised pow (the Pow op) inlines here
+    copts = ["-Wno-uninitialized"],
     alwayslink = 1,
     deps = OP_DEPS + [":unary"],
 )
