@@ -144,7 +144,7 @@ TEST_P(OpGradientTest, MatchesCentralDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllOps, OpGradientTest, ::testing::ValuesIn(AllCases()),
-                         [](const ::testing::TestParamInfo<OpCase>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<OpCase>& test) { return test.param.name; });
 
 TEST(OpCoverageTest, EveryRegisteredOpHasAGradientCheck) {
   std::set<std::string> checked;
