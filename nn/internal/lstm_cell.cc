@@ -24,15 +24,13 @@ Strided<T> View(T* data, int64_t rows, int64_t cols, int64_t stride) {
   return Strided<T>(data, rows, cols, Eigen::OuterStride<>(stride));
 }
 
-// the activated gates of step t, [batch, 4·hidden]: σ(a_i), σ(a_f), tanh(a_g), σ(a_o). Temporaries
-// come from the tensor allocator's cache: Eigen's own heap temporaries made glibc trim and
-// re-fault pages every step
+// the activated gates of step t into `gates`, [batch, 4·hidden]: σ(a_i), σ(a_f), tanh(a_g),
+// σ(a_o), with a = projected[:, t] + recurrent
 template <typename T>
-tensor::BasicTensor<T> Activate(const tensor::BasicTensor<T>& projected, int64_t t,
-                                const T* recurrent) {
+void Activate(const tensor::BasicTensor<T>& projected, int64_t t, const T* recurrent,
+              const tensor::BasicTensor<T>& gates) {
   const int64_t batch = projected.dim(0), time = projected.dim(1), four = projected.dim(2);
   const int64_t hidden = four / 4;
-  tensor::BasicTensor<T> gates = tensor::BasicTensor<T>::Empty({batch, four});
   auto a = View<T>(gates.data(), batch, four, four);
   a = View<T>(projected.data() + t * four, batch, four, time * four);
   if (recurrent != nullptr) a += View<T>(const_cast<T*>(recurrent), batch, four, four);
@@ -40,7 +38,6 @@ tensor::BasicTensor<T> Activate(const tensor::BasicTensor<T>& projected, int64_t
   a.leftCols(2 * hidden) = T(0.5) * ((T(0.5) * a.leftCols(2 * hidden)).tanh() + T(1));
   a.middleCols(2 * hidden, hidden) = a.middleCols(2 * hidden, hidden).tanh();
   a.rightCols(hidden) = T(0.5) * ((T(0.5) * a.rightCols(hidden)).tanh() + T(1));
-  return gates;
 }
 
 }  // namespace
@@ -67,12 +64,14 @@ autodiff::BasicVar<T> LstmCell(const autodiff::BasicVar<T>& projected, int64_t t
     prev = static_cast<int>(inputs.size());
     inputs.push_back(c_prev);
   }
+  // the forward pass's activated gates, kept for the backward pass (which used to recompute
+  // them: 11 % of an encoder update); private to this op, rewritten by every (re)play
+  const tensor::BasicTensor<T> gates = tensor::BasicTensor<T>::Empty({batch, 4 * hidden});
   return autodiff::MakeOp<T>(
       kLstmCell, {2, batch, hidden}, std::move(inputs),
-      [t, rec, prev, batch, hidden](const autodiff::OpInputs<T>& in,
-                                    const tensor::BasicTensor<T>& out) {
-        const tensor::BasicTensor<T> gates =
-            Activate(in.value(0), t, rec >= 0 ? in.value(rec).data() : nullptr);
+      [t, rec, prev, batch, hidden, gates](const autodiff::OpInputs<T>& in,
+                                           const tensor::BasicTensor<T>& out) {
+        Activate(in.value(0), t, rec >= 0 ? in.value(rec).data() : nullptr, gates);
         const auto a = View<T>(gates.data(), batch, 4 * hidden, 4 * hidden);
         auto h = View<T>(out.data(), batch, hidden, hidden);
         auto c = View<T>(out.data() + batch * hidden, batch, hidden, hidden);
@@ -82,12 +81,11 @@ autodiff::BasicVar<T> LstmCell(const autodiff::BasicVar<T>& projected, int64_t t
         }
         h = a.rightCols(hidden) * c.tanh();
       },
-      [t, rec, prev, batch, hidden](const autodiff::OpInputs<T>& in,
-                                    const tensor::BasicTensor<T>& out,
-                                    const tensor::BasicTensor<T>& gy, autodiff::GradSink<T>& sink) {
+      [t, rec, prev, batch, hidden, gates](const autodiff::OpInputs<T>& in,
+                                           const tensor::BasicTensor<T>& out,
+                                           const tensor::BasicTensor<T>& gy,
+                                           autodiff::GradSink<T>& sink) {
         const tensor::BasicTensor<T>& proj = in.value(0);
-        const tensor::BasicTensor<T> gates =
-            Activate(proj, t, rec >= 0 ? in.value(rec).data() : nullptr);
         const auto a = View<T>(gates.data(), batch, 4 * hidden, 4 * hidden);
         const auto i = a.leftCols(hidden), f = a.middleCols(hidden, hidden);
         const auto g = a.middleCols(2 * hidden, hidden), o = a.rightCols(hidden);
