@@ -543,6 +543,7 @@ cc_binary(
     srcs = ["lstm_benchmark.cc"],
     tags = ["benchmark"],
     deps = [
+        "//tensor:gemm",
         "//tensor:gemm_counters",
         ":adam",
         ":linear",
@@ -564,6 +565,7 @@ cc_binary(
     srcs = ["hypernetwork_benchmark.cc"],
     tags = ["benchmark"],
     deps = [
+        "//tensor:gemm",
         "//tensor:gemm_counters",
         ":adapter",
         ":hypernetwork",
@@ -583,6 +585,7 @@ cc_binary(
     srcs = ["dmash_update_benchmark.cc"],
     tags = ["benchmark"],
     deps = [
+        "//tensor:gemm",
         "//tensor:gemm_counters",
         ":adam",
         ":adapter",

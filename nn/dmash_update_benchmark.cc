@@ -29,6 +29,7 @@
 #include "nn/normalization.h"
 #include "nn/polyak.h"
 #include "nn/window.h"
+#include "tensor/gemm.h"
 #include "tensor/gemm_counters.h"
 #include "tensor/random.h"
 
@@ -213,6 +214,14 @@ void BM_DmashUpdate(benchmark::State& state) {
   tensor::SetGemmCounters(state, flops_before);
 }
 BENCHMARK(BM_DmashUpdate)->Unit(benchmark::kMillisecond);
+
+// The same with each large product split across two threads (run with taskset -c 0,1).
+void BM_DmashUpdate_TwoThreads(benchmark::State& state) {
+  tensor::SetGemmThreads(2);
+  BM_DmashUpdate(state);
+  tensor::SetGemmThreads(1);
+}
+BENCHMARK(BM_DmashUpdate_TwoThreads)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace ctxrl::nn

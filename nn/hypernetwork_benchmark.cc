@@ -14,6 +14,7 @@
 #include "benchmark/benchmark.h"
 #include "nn/adapter.h"
 #include "nn/hypernetwork.h"
+#include "tensor/gemm.h"
 #include "tensor/gemm_counters.h"
 #include "tensor/random.h"
 
@@ -40,6 +41,14 @@ void BM_HyperAdapterForwardBackward(benchmark::State& state) {
   tensor::SetGemmCounters(state, flops_before);
 }
 BENCHMARK(BM_HyperAdapterForwardBackward)->Arg(240)->Unit(benchmark::kMillisecond);
+
+// The same with each large product split across two threads (run with taskset -c 0,1).
+void BM_HyperAdapterForwardBackward_TwoThreads(benchmark::State& state) {
+  tensor::SetGemmThreads(2);
+  BM_HyperAdapterForwardBackward(state);
+  tensor::SetGemmThreads(1);
+}
+BENCHMARK(BM_HyperAdapterForwardBackward_TwoThreads)->Arg(240)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_HyperAdapterShared(benchmark::State& state) {
   const int64_t batch = state.range(0), features = 256, bottleneck = 32;

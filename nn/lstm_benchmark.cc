@@ -19,6 +19,7 @@
 #include "nn/linear.h"
 #include "nn/lstm.h"
 #include "nn/mlp.h"
+#include "tensor/gemm.h"
 #include "tensor/gemm_counters.h"
 #include "tensor/random.h"
 
@@ -79,6 +80,14 @@ void BM_LstmEncoderUpdate(benchmark::State& state) {
   tensor::SetGemmCounters(state, flops_before);
 }
 BENCHMARK(BM_LstmEncoderUpdate)->Args({5, 1})->Args({4, 2})->Unit(benchmark::kMillisecond);
+
+// The same with each large product split across two threads (run with taskset -c 0,1).
+void BM_LstmEncoderUpdate_TwoThreads(benchmark::State& state) {
+  tensor::SetGemmThreads(2);
+  BM_LstmEncoderUpdate(state);
+  tensor::SetGemmThreads(1);
+}
+BENCHMARK(BM_LstmEncoderUpdate_TwoThreads)->Args({5, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace ctxrl::nn
