@@ -125,6 +125,9 @@ void MatrixKernel(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, boo
 constexpr int64_t kRowQuantum = 8;
 // Below this many FLOPs a product is not split: the hand-off would cost more than it saves.
 constexpr int64_t kMinSplitFlops = int64_t{4} << 20;
+// The same for a batch of products: per-sample GEMVs are memory-bound, and two cores stream
+// more than one, so smaller batches pay (a 240 x [32, 256] x [256, 1] adapter product: 3.9 MFLOP)
+constexpr int64_t kMinBatchSplitFlops = int64_t{1} << 20;
 
 // The process's GEMM threads (SetGemmThreads), shared by whichever thread multiplies first.
 struct GemmTeam {
@@ -134,9 +137,12 @@ struct GemmTeam {
 
   // The team, locked, if a product of this size should be split and the team is free (a
   // product on another thread meanwhile, or one inside a split, runs alone); else null.
-  static GemmTeam* Claim(int64_t m, int64_t n, int64_t k) {
+  // `units` (rows, or batch entries) of `min_units` or more per part are what gets split, if
+  // the product has at least `min_flops`.
+  static GemmTeam* Claim(int64_t flops, int64_t min_flops, int64_t units, int64_t min_units) {
     GemmTeam* team = current.load(std::memory_order_acquire);
-    if (team == nullptr || m < 2 * kRowQuantum || 2 * m * n * k < kMinSplitFlops) return nullptr;
+    if (team == nullptr || flops < min_flops) return nullptr;
+    if (units < min_units * team->team.num_threads()) return nullptr;
     return team->busy.try_lock() ? team : nullptr;
   }
   static std::atomic<GemmTeam*> current;
@@ -151,9 +157,12 @@ thread_local int64_t gemm_flops = 0;
 // one product on raw row-major pointers: C = alpha·op(A)·op(B) + beta·C
 template <typename T>
 void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows,
-             int64_t b_cols, bool tb, T alpha, T beta, T* out, int64_t m, int64_t n) {
+             int64_t b_cols, bool tb, T alpha, T beta, T* out, int64_t m, int64_t n,
+             bool nested = false) {
+  // nested: one part of a product already split by the caller, which counted its FLOPs and
+  // holds the team
   const int64_t k = ta ? a_rows : a_cols;
-  gemm_flops += 2 * m * n * k;
+  if (!nested) gemm_flops += 2 * m * n * k;
   if (m == 0 || n == 0) return;
   if (k == 0) {  // an empty sum: C = beta·C
     MatrixMap<T> C(out, m, n);
@@ -196,7 +205,8 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
     }
     return;
   }
-  if (GemmTeam* team = GemmTeam::Claim(m, n, k)) {
+  GemmTeam* team = nested ? nullptr : GemmTeam::Claim(2 * m * n * k, kMinSplitFlops, m, kRowQuantum);
+  if (team != nullptr) {
     // rows of C in contiguous blocks, one per thread; op(A)'s rows start at a + r·lda, or at
     // a + r when A is read transposed
     const int parts = team->team.num_threads();
@@ -287,10 +297,27 @@ void BatchedGemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>
   const int64_t a_rows = a.dim(ra - 2), a_cols = a.dim(ra - 1);
   const int64_t b_rows = b.dim(rb - 2), b_cols = b.dim(rb - 1);
   const int64_t a_stride = ra == 3 ? a_rows * a_cols : 0, b_stride = rb == 3 ? b_rows * b_cols : 0;
-  for (int64_t i = 0; i < batch; ++i) {
-    GemmRaw(a.data() + i * a_stride, a_rows, a_cols, transpose_a, b.data() + i * b_stride, b_rows,
-            b_cols, transpose_b, alpha, beta, out.data() + i * m * n, m, n);
+  auto entries = [&](int64_t begin, int64_t end, bool nested) {
+    for (int64_t i = begin; i < end; ++i) {
+      GemmRaw(a.data() + i * a_stride, a_rows, a_cols, transpose_a, b.data() + i * b_stride,
+              b_rows, b_cols, transpose_b, alpha, beta, out.data() + i * m * n, m, n, nested);
+    }
+  };
+  // with GEMM threads, the entries (per-sample adapter products: memory-bound GEMVs) are
+  // shared out in contiguous ranges; each entry's product then runs alone
+  const int64_t k = transpose_a ? a_rows : a_cols;
+  const int64_t flops = 2 * m * n * k * batch;
+  if (GemmTeam* team = GemmTeam::Claim(flops, kMinBatchSplitFlops, batch, 1)) {
+    gemm_flops += flops;
+    const int parts = team->team.num_threads();
+    const int64_t share = (batch + parts - 1) / parts;
+    team->team.Run([&](int part) {
+      entries(std::min(batch, part * share), std::min(batch, (part + 1) * share), /*nested=*/true);
+    });
+    team->busy.unlock();
+    return;
   }
+  entries(0, batch, /*nested=*/false);
 }
 
 template <typename T>

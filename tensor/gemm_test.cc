@@ -121,7 +121,16 @@ TEST(GemmTest, SplitAcrossThreadsMatchesDefinitionAndCountsFlopsOnce) {
   }
   // the same thread count gives the same numbers
   EXPECT_EQ(MatMul(a, b).ToVector(), split.ToVector());
+  // batched products share out their entries (per-sample GEMVs and small GEMMs), the same
+  // products as on one thread
+  const Tensor w = RandomNormal<float>({240, 32, 256}, rng), h = RandomNormal<float>({240, 256, 1}, rng);
+  const Tensor shared = RandomNormal<float>({256, 20}, rng);
+  const int64_t before = GemmFlopsOnThisThread();
+  const Tensor gemv_split = BatchedMatMul(w, h), gemm_split = BatchedMatMul(w, shared);
+  EXPECT_EQ(GemmFlopsOnThisThread() - before, 2 * 240 * 32 * 256 * (1 + 20));
   SetGemmThreads(1);
+  EXPECT_EQ(BatchedMatMul(w, h).ToVector(), gemv_split.ToVector());
+  EXPECT_EQ(BatchedMatMul(w, shared).ToVector(), gemm_split.ToVector());
 }
 
 TEST(GemmTest, CountsFlopsOfEveryProduct) {
