@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <memory>
 #include <mutex>
-#include <type_traits>
 
 #include "Eigen/Core"
 #include "base/check.h"
@@ -26,6 +25,33 @@ void UseOneBlasThread() {
     return true;
   }();
   (void)once;
+}
+
+// CBLAS by element type (row-major), so that each call site is written once
+void BlasGemm(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, float alpha,
+              const float* a, int lda, const float* b, int ldb, float beta, float* c, int ldc) {
+  cblas_sgemm(CblasRowMajor, ta, tb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+}
+void BlasGemm(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, double alpha,
+              const double* a, int lda, const double* b, int ldb, double beta, double* c,
+              int ldc) {
+  cblas_dgemm(CblasRowMajor, ta, tb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+}
+// y += alpha·op(A)·x (beta 1: the caller has applied its beta)
+void BlasGemvAdd(CBLAS_TRANSPOSE ta, int rows, int cols, float alpha, const float* a, int lda,
+                 const float* x, float* y) {
+  cblas_sgemv(CblasRowMajor, ta, rows, cols, alpha, a, lda, x, 1, 1.0f, y, 1);
+}
+void BlasGemvAdd(CBLAS_TRANSPOSE ta, int rows, int cols, double alpha, const double* a, int lda,
+                 const double* x, double* y) {
+  cblas_dgemv(CblasRowMajor, ta, rows, cols, alpha, a, lda, x, 1, 1.0, y, 1);
+}
+// C += alpha·x·yᵀ
+void BlasGer(int m, int n, float alpha, const float* x, const float* y, float* c, int ldc) {
+  cblas_sger(CblasRowMajor, m, n, alpha, x, 1, y, 1, c, ldc);
+}
+void BlasGer(int m, int n, double alpha, const double* x, const double* y, double* c, int ldc) {
+  cblas_dger(CblasRowMajor, m, n, alpha, x, 1, y, 1, c, ldc);
 }
 
 // Eigen's GEMM packs both operands into scratch blocks that it allocates and frees on every
@@ -114,11 +140,7 @@ void MatrixKernel(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, boo
   const auto op_a = ta ? CblasTrans : CblasNoTrans, op_b = tb ? CblasTrans : CblasNoTrans;
   const int im = static_cast<int>(m), in = static_cast<int>(n), ik = static_cast<int>(k);
   const int ilda = static_cast<int>(lda), ildb = static_cast<int>(ldb);
-  if constexpr (std::is_same_v<T, float>) {
-    cblas_sgemm(CblasRowMajor, op_a, op_b, im, in, ik, alpha, a, ilda, b, ildb, beta, out, in);
-  } else {
-    cblas_dgemm(CblasRowMajor, op_a, op_b, im, in, ik, alpha, a, ilda, b, ildb, beta, out, in);
-  }
+  BlasGemm(op_a, op_b, im, in, ik, alpha, a, ilda, b, ildb, beta, out, in);
 }
 
 // Row blocks of a split product are multiples of this (Eigen's register tile along our m).
@@ -184,24 +206,12 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
       MatrixMap<T>(out, m, n) *= beta;
     }
     const int ia_rows = static_cast<int>(a_rows), ib_rows = static_cast<int>(b_rows);
-    if constexpr (std::is_same_v<T, float>) {
-      if (n == 1) {
-        cblas_sgemv(CblasRowMajor, op_a, ia_rows, ilda, alpha, a, ilda, b, 1, 1.0f, out, 1);
-      } else if (m == 1) {
-        cblas_sgemv(CblasRowMajor, tb ? CblasNoTrans : CblasTrans, ib_rows, ildb, alpha, b, ildb, a,
-                    1, 1.0f, out, 1);
-      } else {
-        cblas_sger(CblasRowMajor, im, in, alpha, a, 1, b, 1, out, ldc);
-      }
+    if (n == 1) {
+      BlasGemvAdd(op_a, ia_rows, ilda, alpha, a, ilda, b, out);
+    } else if (m == 1) {
+      BlasGemvAdd(tb ? CblasNoTrans : CblasTrans, ib_rows, ildb, alpha, b, ildb, a, out);
     } else {
-      if (n == 1) {
-        cblas_dgemv(CblasRowMajor, op_a, ia_rows, ilda, alpha, a, ilda, b, 1, 1.0, out, 1);
-      } else if (m == 1) {
-        cblas_dgemv(CblasRowMajor, tb ? CblasNoTrans : CblasTrans, ib_rows, ildb, alpha, b, ildb, a,
-                    1, 1.0, out, 1);
-      } else {
-        cblas_dger(CblasRowMajor, im, in, alpha, a, 1, b, 1, out, ldc);
-      }
+      BlasGer(im, in, alpha, a, b, out, ldc);
     }
     return;
   }
