@@ -158,14 +158,10 @@ const OpDef kStopGradient("stop_gradient", /*registered=*/false);
 template <typename T>
 BasicVar<T> Detach(const BasicVar<T>& x) {
   if (!Tracing()) return BasicVar<T>::Constant(x.value());
-  // traced: a view of x with no backward, linked to x so that a replay recomputes x first
-  // (a constant would freeze x's traced value whenever nothing else reads x)
-  auto node = std::make_shared<Node<T>>();
-  node->op = &kStopGradient;
-  node->value = x.value();
-  node->inputs = {x.shared_node()};
-  node->is_view = true;
-  return BasicVar<T>(std::move(node));
+  // traced: a view of x linked to it, so that a replay recomputes x first (a constant would
+  // freeze x's traced value whenever nothing else reads x); NoGradScope gives it no gradient
+  NoGradScope no_gradient;
+  return MakeViewOp<T>(kStopGradient, x.value(), x, BackwardFn<T>());
 }
 
 NoGradScope::NoGradScope() : previous_(grad_enabled) { grad_enabled = false; }
