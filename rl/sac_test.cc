@@ -49,6 +49,19 @@ TransitionBatch RandomBatch(int64_t b, int obs, int act, Rng& rng) {
   return batch;
 }
 
+// One-step bandit episodes: observation 0, discount 0, rows alternating between contexts 0 and
+// 1; actions and rewards are the caller's to fill.
+TransitionBatch BanditBatch(int64_t b) {
+  TransitionBatch batch;
+  batch.observations = Tensor::Zeros({b, 1});
+  batch.next_observations = Tensor::Zeros({b, 1});
+  batch.discounts = Tensor::Zeros({b, 1});
+  batch.rewards = Tensor::Empty({b, 1});
+  batch.context_indices.resize(static_cast<size_t>(b));
+  for (int64_t i = 0; i < b; ++i) batch.context_indices[i] = static_cast<int>(i % 2);
+  return batch;
+}
+
 // Sets the output layer of both target critics to the constant functions `c1` and `c2`.
 void SetTargetCriticsConstant(const SacLearner& learner, float c1, float c2) {
   for (const auto& entry : learner.target_critic_parameters().entries()) {
@@ -329,13 +342,7 @@ TEST(SacTest, ContextFeaturesReachActorAndCritics) {
   SacLearner learner(config, Dims(1, 1), &context, 3);
   Rng rng(12);
   const int64_t b = 64;
-  TransitionBatch batch;
-  batch.observations = Tensor::Zeros({b, 1});
-  batch.next_observations = Tensor::Zeros({b, 1});
-  batch.discounts = Tensor::Zeros({b, 1});
-  batch.rewards = Tensor::Empty({b, 1});
-  batch.context_indices.resize(b);
-  for (int64_t i = 0; i < b; ++i) batch.context_indices[i] = static_cast<int>(i % 2);
+  TransitionBatch batch = BanditBatch(b);
   for (int step = 0; step < 1500; ++step) {
     batch.actions = tensor::RandomUniform<float>({b, 1}, rng, -1, 1);
     for (int64_t i = 0; i < b; ++i) {
@@ -391,11 +398,7 @@ TEST(SacTest, LearnsTheBestActionOfAContinuousBandit) {
   SacLearner learner(config, Dims(1, 1), nullptr, 3);
   Rng rng(11);
   const int64_t b = 64;
-  TransitionBatch batch;
-  batch.observations = Tensor::Zeros({b, 1});
-  batch.next_observations = Tensor::Zeros({b, 1});
-  batch.discounts = Tensor::Zeros({b, 1});
-  batch.rewards = Tensor::Empty({b, 1});
+  TransitionBatch batch = BanditBatch(b);
   for (int step = 0; step < 1500; ++step) {
     batch.actions = tensor::RandomUniform<float>({b, 1}, rng, -1, 1);
     for (int64_t i = 0; i < b; ++i) batch.rewards[i] = -std::pow(batch.actions[i] - 0.5f, 2.0f);
