@@ -1,6 +1,7 @@
 #include "base/heap_counter.h"
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 
@@ -11,7 +12,8 @@ std::atomic<int64_t> heap_allocations{0};
 void* operator new(size_t size) {
   heap_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
+  std::fputs("heap_counter: out of memory\n", stderr);  // no exceptions in ctxrl
+  std::abort();
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, size_t) noexcept { std::free(p); }
