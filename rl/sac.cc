@@ -63,12 +63,6 @@ Var SquashLogStd(const Var& raw, double log_std_min, double log_std_max) {
 }
 
 SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_std,
-                                              const Tensor& noise, const std::vector<float>& scale,
-                                              const std::vector<float>& bias) {
-  return SampleSquashedGaussian(mean, log_std, Var::Constant(noise), scale, bias);
-}
-
-SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_std,
                                               const Var& noise, const std::vector<float>& scale,
                                               const std::vector<float>& bias) {
   CTXRL_CHECK(mean.shape() == log_std.shape() && mean.shape() == noise.shape())

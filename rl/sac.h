@@ -56,14 +56,8 @@ struct SquashedGaussianSample {
 
 // u = mean + exp(log_std) * noise, action = tanh(u) * scale + bias, with the log-density
 // CleanRL computes (the 1e-6 keeps the log finite at |tanh(u)| = 1). mean, log_std: [B, A];
-// noise: [B, A] standard-normal draws (a constant); scale, bias: [A] (action bounds
-// (max - min) / 2 and (max + min) / 2). Gradients flow to mean and log_std.
-SquashedGaussianSample SampleSquashedGaussian(const autodiff::Var& mean,
-                                              const autodiff::Var& log_std,
-                                              const tensor::Tensor& noise,
-                                              const std::vector<float>& scale,
-                                              const std::vector<float>& bias);
-// The same with the noise as a Var (an input of a traced loss).
+// noise: [B, A] standard-normal draws (a constant, or an input of a traced loss); scale, bias:
+// [A] (action bounds (max - min) / 2 and (max + min) / 2). Gradients flow to mean and log_std.
 SquashedGaussianSample SampleSquashedGaussian(const autodiff::Var& mean,
                                               const autodiff::Var& log_std,
                                               const autodiff::Var& noise,

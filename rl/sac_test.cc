@@ -191,7 +191,7 @@ std::vector<double> LogDensityOnGrid(double mean, double log_std, float scale, f
   }
   const SquashedGaussianSample s = SampleSquashedGaussian(
       Var::Constant(Tensor::Full({n, 1}, float(mean))),
-      Var::Constant(Tensor::Full({n, 1}, float(log_std))), noise, {scale}, {bias});
+      Var::Constant(Tensor::Full({n, 1}, float(log_std))), Var::Constant(noise), {scale}, {bias});
   std::vector<double> out(n);
   for (int64_t i = 0; i < n; ++i) {
     EXPECT_NEAR(s.action.value()[i], actions[i], 1e-4 * scale);
