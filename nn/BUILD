@@ -440,10 +440,25 @@ cc_test(
 )
 
 cc_library(
+    name = "generated_adapter",
+    srcs = ["internal/generated_adapter.cc"],
+    hdrs = ["internal/generated_adapter.h"],
+    visibility = ["//nn:__subpackages__"],
+    deps = [
+        "//autodiff:var",
+        "//base:check",
+        "//tensor",
+        "//tensor:gemm",
+        "@eigen",
+    ],
+)
+
+cc_library(
     name = "adapter",
     srcs = ["adapter.cc"],
     hdrs = ["adapter.h"],
     deps = [
+        ":generated_adapter",
         ":hypernetwork",
         "//autodiff:var",
         "//autodiff/ops:activation",
@@ -460,10 +475,13 @@ cc_test(
     size = "small",
     srcs = ["adapter_test.cc"],
     deps = [
+        ":adam",
         ":adapter",
         ":hypernetwork",
+        ":loss_step",
         "//autodiff:gradient_check",
         "//autodiff:var",
+        "//autodiff/ops",
         "//base:rng",
         "//tensor",
         "//tensor:random",

@@ -1,12 +1,27 @@
 #include "nn/adapter.h"
 
+#include <string>
+
 #include "autodiff/ops/activation.h"
 #include "autodiff/ops/arithmetic.h"
 #include "autodiff/ops/matmul.h"
 #include "autodiff/ops/shape.h"
 #include "base/check.h"
+#include "nn/internal/generated_adapter.h"
 
 namespace ctxrl::nn {
+namespace {
+
+// "W1 [32, 256], b1 [32], …"
+std::string ShapesString(const std::vector<GeneratedShape>& shapes) {
+  std::string out;
+  for (const GeneratedShape& s : shapes) {
+    out += (out.empty() ? "" : ", ") + s.name + " " + s.shape.ToString();
+  }
+  return out;
+}
+
+}  // namespace
 
 std::vector<GeneratedShape> AdapterParameterShapes(int64_t features, int64_t bottleneck) {
   CTXRL_CHECK(features > 0 && bottleneck > 0) << "adapter " << features << " -> " << bottleneck;
@@ -49,12 +64,34 @@ autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
                                            weights.Get("W2"), weights.Get("b2")));
 }
 
+template <typename T>
+autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
+                                   const FactoredWeights<T>& weights) {
+  CTXRL_CHECK_EQ(h.rank(), 2) << "adapter input " << h.ShapeString();
+  const std::vector<GeneratedShape>& shapes = weights.shapes;
+  const int64_t k = shapes.empty() || shapes[0].shape.rank() != 2 ? 0 : shapes[0].shape.dim(0);
+  bool adapter_layout = k > 0;
+  if (adapter_layout) {
+    const std::vector<GeneratedShape> expected = AdapterParameterShapes(h.dim(1), k);
+    adapter_layout = shapes.size() == expected.size();
+    for (size_t i = 0; adapter_layout && i < shapes.size(); ++i) {
+      adapter_layout = shapes[i].name == expected[i].name && shapes[i].shape == expected[i].shape;
+    }
+  }
+  CTXRL_CHECK(adapter_layout) << "factored weights " << ShapesString(shapes)
+                              << " are not an adapter's for input " << h.ShapeString();
+  return autodiff::Relu(h + internal::GeneratedAdapter(h, weights.hidden, weights.output.weight,
+                                                       weights.output.bias, k));
+}
+
 #define CTXRL_NN_INSTANTIATE_ADAPTER(T)                                                         \
   template autodiff::BasicVar<T> AdapterForward(                                                \
       const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&, \
       const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&);                              \
   template autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>&,                     \
-                                              const GeneratedWeights<T>&);
+                                              const GeneratedWeights<T>&);                      \
+  template autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>&,                     \
+                                              const FactoredWeights<T>&);
 CTXRL_NN_INSTANTIATE_ADAPTER(float)
 CTXRL_NN_INSTANTIATE_ADAPTER(double)
 #undef CTXRL_NN_INSTANTIATE_ADAPTER

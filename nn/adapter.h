@@ -36,6 +36,15 @@ template <typename T>
 autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
                                    const GeneratedWeights<T>& weights);
 
+// The same with the weights in factored form (HyperNetwork::Factored): equal to
+// ApplyAdapter(h, weights.Materialize()) up to float rounding, gradients included, but the
+// per-sample weights are never formed (nn/internal/generated_adapter.h; at the DMA*-SH sizes
+// ~3x faster forward and backward). REQUIRES: weights.shapes are AdapterParameterShapes(f, k)
+// for h's width f (CHECK-fails naming them).
+template <typename T>
+autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
+                                   const FactoredWeights<T>& weights);
+
 }  // namespace ctxrl::nn
 
 #endif  // CTXRL_NN_ADAPTER_H_

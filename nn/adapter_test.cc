@@ -1,12 +1,16 @@
 #include "nn/adapter.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "autodiff/gradient_check.h"
+#include "autodiff/ops/ops.h"
 #include "base/rng.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "nn/adam.h"
+#include "nn/loss_step.h"
 #include "tensor/random.h"
 
 namespace ctxrl::nn {
@@ -68,6 +72,134 @@ TEST(AdapterTest, GradientMatchesCentralDifferencesWithPerSampleWeights) {
                                             tensor::RandomNormal<double>({batch, f, k}, rng),
                                             tensor::RandomNormal<double>({batch, f}, rng)}),
       autodiff::testing::GradientWithin(1e-6, 1e-8));
+}
+
+// Random factored weights for an adapter (f, k) on a hidden activation of width m.
+template <typename T>
+FactoredWeights<T> RandomFactored(int64_t batch, int64_t f, int64_t k, int64_t m, bool bias,
+                                  Rng& rng) {
+  const std::vector<GeneratedShape> shapes = AdapterParameterShapes(f, k);
+  const int64_t n = NumGenerated(shapes);
+  FactoredWeights<T> w;
+  w.hidden = autodiff::BasicVar<T>::Parameter(
+      tensor::RandomUniform<T>({batch, m}, rng, T(0), T(1)));
+  w.output.weight = autodiff::BasicVar<T>::Parameter(
+      tensor::RandomNormal<T>({n, m}, rng, T(0), T(1) / std::sqrt(T(m * f))));
+  if (bias) {
+    w.output.bias =
+        autodiff::BasicVar<T>::Parameter(tensor::RandomNormal<T>({n}, rng, T(0), T(0.1)));
+  }
+  w.shapes = shapes;
+  return w;
+}
+
+// The factored adapter and the materialised one, with every gradient, on the same weights.
+template <typename T>
+void ExpectFactoredEqualsMaterialized(int64_t batch, int64_t f, int64_t k, int64_t m, bool bias,
+                                      double tolerance) {
+  Rng rng(3);
+  const FactoredWeights<T> w = RandomFactored<T>(batch, f, k, m, bias, rng);
+  const auto h = autodiff::BasicVar<T>::Parameter(tensor::RandomNormal<T>({batch, f}, rng));
+  const auto projection = autodiff::BasicVar<T>::Constant(tensor::RandomNormal<T>({batch, f}, rng));
+  std::vector<autodiff::BasicVar<T>> inputs = {h, w.hidden, w.output.weight};
+  if (bias) inputs.push_back(w.output.bias);
+  std::vector<tensor::BasicTensor<T>> grads[2];
+  tensor::BasicTensor<T> outputs[2];
+  for (int factored = 0; factored < 2; ++factored) {
+    for (const auto& v : inputs) v.ZeroGrad();
+    const autodiff::BasicVar<T> y =
+        factored == 1 ? ApplyAdapter(h, w) : ApplyAdapter(h, w.Materialize());
+    autodiff::Sum(y * projection).Backward();
+    outputs[factored] = y.value();
+    for (const auto& v : inputs) grads[factored].push_back(v.grad().Clone());
+  }
+  const auto close = [tolerance](const tensor::BasicTensor<T>& a, const tensor::BasicTensor<T>& b) {
+    const double scale = std::max(1.0, double{b.array().abs().maxCoeff()});
+    return double{(a.array() - b.array()).abs().maxCoeff()} <= tolerance * scale;
+  };
+  ASSERT_EQ(outputs[1].shape(), tensor::Shape({batch, f}));
+  EXPECT_TRUE(close(outputs[1], outputs[0]));
+  // a non-trivial check: some units are active and some are not
+  EXPECT_GT((outputs[0].array() > T(0)).count(), 0);
+  EXPECT_GT((outputs[0].array() == T(0)).count(), 0);
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    EXPECT_TRUE(close(grads[1][i], grads[0][i])) << "gradient of input " << i;
+    EXPECT_GT(double{grads[0][i].array().abs().maxCoeff()}, 0.0) << "gradient of input " << i;
+  }
+}
+
+TEST(FactoredAdapterTest, EqualsTheMaterialisedAdapterWithGradientsInDouble) {
+  ExpectFactoredEqualsMaterialized<double>(5, 12, 3, 7, /*bias=*/true, 1e-12);
+  ExpectFactoredEqualsMaterialized<double>(5, 12, 3, 7, /*bias=*/false, 1e-12);
+}
+
+TEST(FactoredAdapterTest, EqualsTheMaterialisedAdapterAtDmaShSizesInFloat) {
+  ExpectFactoredEqualsMaterialized<float>(24, 256, 32, 64, /*bias=*/true, 1e-4);
+}
+
+TEST(FactoredAdapterTest, GradientMatchesCentralDifferences) {
+  Rng rng(4);
+  const int64_t batch = 3, f = 5, k = 2, m = 4;
+  const std::vector<GeneratedShape> shapes = AdapterParameterShapes(f, k);
+  const int64_t n = NumGenerated(shapes);
+  for (const bool bias : {true, false}) {
+    const auto fn = [&shapes, bias](const std::vector<DVar>& v) {
+      FactoredWeights<double> w{v[1], {v[2], bias ? v[3] : DVar()}, shapes};
+      return ApplyAdapter(v[0], w);
+    };
+    std::vector<tensor::DTensor> inputs = {tensor::RandomNormal<double>({batch, f}, rng),
+                                           tensor::RandomUniform<double>({batch, m}, rng, 0, 1),
+                                           tensor::RandomNormal<double>({n, m}, rng, 0, 0.5)};
+    if (bias) inputs.push_back(tensor::RandomNormal<double>({n}, rng, 0, 0.5));
+    EXPECT_THAT(autodiff::testing::CheckGradient(fn, inputs),
+                autodiff::testing::GradientWithin(1e-6, 1e-8))
+        << (bias ? "with" : "without") << " bias";
+  }
+}
+
+// The factored adapter in a compiled step (its forward intermediates are private buffers that
+// a replay rewrites) trains exactly as it does eagerly.
+TEST(FactoredAdapterTest, CompiledStepsAreBitIdenticalToEager) {
+  const std::vector<GeneratedShape> shapes = AdapterParameterShapes(16, 4);
+  Rng init_a(6), init_b(6);
+  const HyperNetwork eager_net(3, shapes, init_a, {8}), compiled_net(3, shapes, init_b, {8});
+  Adam eager_adam(eager_net.parameters().vars(), AdamOptions{});
+  Adam compiled_adam(compiled_net.parameters().vars(), AdamOptions{});
+  auto fn_for = [](const HyperNetwork& net) {
+    return [&net](const std::vector<Var>& in) {
+      return std::vector<Var>{autodiff::Mse(ApplyAdapter(in[1], net.Factored(in[0])), in[2])};
+    };
+  };
+  LossStep eager(fn_for(eager_net), /*compiled=*/false);
+  LossStep compiled(fn_for(compiled_net), /*compiled=*/true);
+  Rng data(7);
+  double first_loss = 0, last_loss = 0;
+  for (int step = 0; step < 20; ++step) {
+    const std::vector<Tensor> inputs = {tensor::RandomNormal<float>({6, 3}, data),
+                                        tensor::RandomNormal<float>({6, 16}, data),
+                                        tensor::RandomUniform<float>({6, 16}, data, 0, 1)};
+    const double e = eager.Evaluate(inputs)[0];
+    const double c = compiled.Evaluate(inputs)[0];
+    ASSERT_EQ(e, c) << "step " << step;
+    eager.Apply(eager_adam);
+    compiled.Apply(compiled_adam);
+    for (size_t i = 0; i < eager_net.parameters().entries().size(); ++i) {
+      ASSERT_EQ(eager_net.parameters().entries()[i].var.value().ToVector(),
+                compiled_net.parameters().entries()[i].var.value().ToVector())
+          << "step " << step << ", parameter " << i;
+    }
+    if (step == 0) first_loss = e;
+    last_loss = e;
+  }
+  EXPECT_LT(last_loss, first_loss);  // it is training
+}
+
+TEST(FactoredAdapterDeathTest, WeightsForAnotherNetworkAreNamed) {
+  Rng rng(5);
+  const FactoredWeights<float> w = RandomFactored<float>(2, 8, 2, 3, true, rng);
+  EXPECT_DEATH(ApplyAdapter(Var::Constant(Tensor::Zeros({2, 6})), w),
+               "factored weights W1 \\[2, 8\\], b1 \\[2\\], W2 \\[8, 2\\], b2 \\[8\\] are not an "
+               "adapter's for input \\[2, 6\\]");
 }
 
 TEST(AdapterDeathTest, WeightsForAnotherBatchAreNamed) {

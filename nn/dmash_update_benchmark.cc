@@ -71,7 +71,9 @@ struct Trunk {
     params.Extend("l2", l2.parameters());
     params.Extend("head", head.parameters());
   }
-  Var Forward(const Var& x, const GeneratedWeights<float>& w) const {
+  // w: GeneratedWeights, or FactoredWeights for the consumer that trains the hypernetwork
+  template <typename Weights>
+  Var Forward(const Var& x, const Weights& w) const {
     return head.Forward(ApplyAdapter(l2.Forward(autodiff::Relu(l1.Forward(x))), w));
   }
   Linear l1, l2, head;
@@ -90,7 +92,9 @@ Tensor Gather(const Tensor& source, const std::vector<int64_t>& rows) {
   return out;
 }
 
-void BM_DmashUpdate(benchmark::State& state) {
+// `factored`: the dynamics model (the hypernetwork's one trained consumer) applies the
+// factored weights (the default), else the materialised ones as the peer does.
+void DmashUpdate(benchmark::State& state, bool factored) {
   Rng rng(0);
   const Encoder encoder(rng);
   const HyperNetwork hnet(8, AdapterParameterShapes(256, 32), rng);
@@ -159,8 +163,11 @@ void BM_DmashUpdate(benchmark::State& state) {
     const Var sa = autodiff::Concat<float>({s, a}, 1);
     // 1. dynamics model + encoder + hypernetwork
     {
-      const GeneratedWeights<float> gen = hnet.Forward(encoder.Forward(window, rng));
-      const Var fm_loss = autodiff::Mse(fm.Forward(sa, gen), s2 - s);
+      // factored: the generated weights are not formed (nn/internal/generated_adapter.h)
+      const Var z = encoder.Forward(window, rng);
+      const Var prediction =
+          factored ? fm.Forward(sa, hnet.Factored(z)) : fm.Forward(sa, hnet.Forward(z));
+      const Var fm_loss = autodiff::Mse(prediction, s2 - s);
       opt_fm.ZeroGrad();
       fm_loss.Backward();
       opt_fm.Step();
@@ -213,12 +220,19 @@ void BM_DmashUpdate(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   tensor::SetGemmCounters(state, flops_before);
 }
+
+void BM_DmashUpdate(benchmark::State& state) { DmashUpdate(state, /*factored=*/true); }
 BENCHMARK(BM_DmashUpdate)->Unit(benchmark::kMillisecond);
+
+void BM_DmashUpdate_Materialized(benchmark::State& state) {
+  DmashUpdate(state, /*factored=*/false);
+}
+BENCHMARK(BM_DmashUpdate_Materialized)->Unit(benchmark::kMillisecond);
 
 // The same with each large product split across two threads (run with taskset -c 0,1).
 void BM_DmashUpdate_TwoThreads(benchmark::State& state) {
   tensor::SetGemmThreads(2);
-  BM_DmashUpdate(state);
+  DmashUpdate(state, /*factored=*/true);
   tensor::SetGemmThreads(1);
 }
 BENCHMARK(BM_DmashUpdate_TwoThreads)->Unit(benchmark::kMillisecond)->UseRealTime();

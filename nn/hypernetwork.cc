@@ -65,7 +65,30 @@ GeneratedWeights<T> SplitGenerated(const autodiff::BasicVar<T>& flat,
 }
 
 template <typename T>
-GeneratedWeights<T> HyperNetworkForward(const autodiff::BasicVar<T>& z,
+GeneratedWeights<T> FactoredWeights<T>::Materialize() const {
+  // the output layer block by block, on views of its weight rows: each generated tensor is
+  // one GEMM written in place, equal to slicing the flat output but without the copies
+  const int64_t batch = hidden.dim(0);
+  GeneratedWeights<T> out;
+  int64_t offset = 0;
+  for (const GeneratedShape& s : shapes) {
+    const int64_t n = s.shape.num_elements();
+    const autodiff::BasicVar<T> bias = output.bias.defined()
+                                           ? internal::RowsView(output.bias, offset, n)
+                                           : autodiff::BasicVar<T>();
+    const autodiff::BasicVar<T> block =
+        LinearForward(hidden, internal::RowsView(output.weight, offset, n), bias);
+    std::vector<int64_t> dims = {batch};
+    for (int64_t d : s.shape.dims()) dims.push_back(d);
+    out.names.push_back(s.name);
+    out.tensors.push_back(autodiff::Reshape(block, tensor::Shape(dims)));
+    offset += n;
+  }
+  return out;
+}
+
+template <typename T>
+FactoredWeights<T> HyperNetworkFactored(const autodiff::BasicVar<T>& z,
                                         const std::vector<LinearWeights<T>>& layers,
                                         const std::vector<GeneratedShape>& shapes) {
   CTXRL_CHECK(!layers.empty()) << "HyperNetworkForward with no layers";
@@ -78,28 +101,26 @@ GeneratedWeights<T> HyperNetworkForward(const autodiff::BasicVar<T>& z,
     const std::vector<LinearWeights<T>> trunk(layers.begin(), layers.end() - 1);
     hidden = MlpForward(z, trunk, Activation::kRelu, Activation::kRelu);
   }
-  // the output layer block by block, on views of its weight rows: each generated tensor is
-  // one GEMM written in place, equal to slicing the flat output but without the copies
-  const int64_t batch = z.dim(0);
-  GeneratedWeights<T> out;
-  int64_t offset = 0;
-  for (const GeneratedShape& s : shapes) {
-    const int64_t n = s.shape.num_elements();
-    const autodiff::BasicVar<T> bias =
-        last.bias.defined() ? internal::RowsView(last.bias, offset, n) : autodiff::BasicVar<T>();
-    const autodiff::BasicVar<T> block =
-        LinearForward(hidden, internal::RowsView(last.weight, offset, n), bias);
-    std::vector<int64_t> dims = {batch};
-    for (int64_t d : s.shape.dims()) dims.push_back(d);
-    out.names.push_back(s.name);
-    out.tensors.push_back(autodiff::Reshape(block, tensor::Shape(dims)));
-    offset += n;
-  }
-  return out;
+  return {hidden, last, shapes};
+}
+
+template <typename T>
+GeneratedWeights<T> HyperNetworkForward(const autodiff::BasicVar<T>& z,
+                                        const std::vector<LinearWeights<T>>& layers,
+                                        const std::vector<GeneratedShape>& shapes) {
+  return HyperNetworkFactored(z, layers, shapes).Materialize();
 }
 
 template struct GeneratedWeights<float>;
 template struct GeneratedWeights<double>;
+template struct FactoredWeights<float>;
+template struct FactoredWeights<double>;
+template FactoredWeights<float> HyperNetworkFactored(const autodiff::BasicVar<float>&,
+                                                     const std::vector<LinearWeights<float>>&,
+                                                     const std::vector<GeneratedShape>&);
+template FactoredWeights<double> HyperNetworkFactored(const autodiff::BasicVar<double>&,
+                                                      const std::vector<LinearWeights<double>>&,
+                                                      const std::vector<GeneratedShape>&);
 template GeneratedWeights<float> SplitGenerated(const autodiff::BasicVar<float>&,
                                                 const std::vector<GeneratedShape>&);
 template GeneratedWeights<double> SplitGenerated(const autodiff::BasicVar<double>&,
@@ -122,6 +143,10 @@ HyperNetwork::HyperNetwork(int64_t condition, std::vector<GeneratedShape> target
 
 GeneratedWeights<float> HyperNetwork::Forward(const autodiff::Var& z) const {
   return HyperNetworkForward(z, weights_, targets_);
+}
+
+FactoredWeights<float> HyperNetwork::Factored(const autodiff::Var& z) const {
+  return HyperNetworkFactored(z, weights_, targets_);
 }
 
 }  // namespace ctxrl::nn

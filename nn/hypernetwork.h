@@ -15,6 +15,7 @@
 //   GeneratedWeights<float> w = hnet.Forward(z);      // z [batch, 8]; w.Get("W1") [batch, 32, 256]
 //   Var h_fm = ApplyAdapter(h, w);                    // gradients reach hnet
 //   Var h_q = ApplyAdapter(h2, w.Detached());         // they do not
+//   Var h_fast = ApplyAdapter(h, hnet.Factored(z));   // = h_fm, without forming w (3x faster)
 #ifndef CTXRL_NN_HYPERNETWORK_H_
 #define CTXRL_NN_HYPERNETWORK_H_
 
@@ -52,6 +53,21 @@ struct GeneratedWeights {
   GeneratedWeights Detached() const;
 };
 
+// The generated tensors before the hypernetwork's output layer is multiplied out:
+// G = hidden·weightᵀ + bias, split by `shapes`. A consumer that trains the hypernetwork takes
+// this form, so that G [batch, N] need not exist (ApplyAdapter(h, FactoredWeights) computes
+// the adapter from it directly, nn/internal/generated_adapter.h); Materialize() forms G for
+// consumers that only read it.
+template <typename T>
+struct FactoredWeights {
+  autodiff::BasicVar<T> hidden;  // [batch, m]: the last hidden activation
+  LinearWeights<T> output;       // weight [N, m]; bias [N] or undefined
+  std::vector<GeneratedShape> shapes;
+
+  // The generated tensors, each [batch, shape...] (HyperNetworkForward's result).
+  GeneratedWeights<T> Materialize() const;
+};
+
 // Splits flat [batch, NumGenerated(shapes)] into consecutive row-major pieces in the order
 // of `shapes`. CHECK-fails naming the shapes if the width does not match.
 template <typename T>
@@ -65,6 +81,12 @@ template <typename T>
 GeneratedWeights<T> HyperNetworkForward(const autodiff::BasicVar<T>& z,
                                         const std::vector<LinearWeights<T>>& layers,
                                         const std::vector<GeneratedShape>& shapes);
+// The same up to the output layer: HyperNetworkFactored(…).Materialize() equals
+// HyperNetworkForward(…).
+template <typename T>
+FactoredWeights<T> HyperNetworkFactored(const autodiff::BasicVar<T>& z,
+                                        const std::vector<LinearWeights<T>>& layers,
+                                        const std::vector<GeneratedShape>& shapes);
 
 class HyperNetwork {
  public:
@@ -75,6 +97,8 @@ class HyperNetwork {
 
   // z: [batch, condition] -> the generated tensors, each [batch, shape...].
   GeneratedWeights<float> Forward(const autodiff::Var& z) const;
+  // The same, not multiplied out (for a consumer that trains the hypernetwork).
+  FactoredWeights<float> Factored(const autodiff::Var& z) const;
 
   const std::vector<GeneratedShape>& targets() const { return targets_; }
   int64_t num_generated() const { return NumGenerated(targets_); }

@@ -23,7 +23,9 @@ namespace {
 
 using autodiff::Var;
 
-void BM_HyperAdapterForwardBackward(benchmark::State& state) {
+// `factored`: ApplyAdapter on HyperNetwork::Factored (the default for a consumer that trains
+// the hypernetwork), else on the materialised weights (as the peer does with torch.bmm).
+void HyperAdapterForwardBackward(benchmark::State& state, bool factored) {
   const int64_t batch = state.range(0), features = 256, bottleneck = 32;
   Rng rng(0);
   const HyperNetwork hnet(8, AdapterParameterShapes(features, bottleneck), rng);
@@ -34,21 +36,41 @@ void BM_HyperAdapterForwardBackward(benchmark::State& state) {
     hnet.parameters().ZeroGrad();
     z.ZeroGrad();
     h.ZeroGrad();
-    autodiff::Sum(ApplyAdapter(h, hnet.Forward(z))).Backward();
+    const Var y = factored ? ApplyAdapter(h, hnet.Factored(z)) : ApplyAdapter(h, hnet.Forward(z));
+    autodiff::Sum(y).Backward();
     benchmark::DoNotOptimize(z.grad().data());
   }
   state.SetItemsProcessed(state.iterations());
   tensor::SetGemmCounters(state, flops_before);
 }
+
+void BM_HyperAdapterForwardBackward(benchmark::State& state) {
+  HyperAdapterForwardBackward(state, /*factored=*/true);
+}
 BENCHMARK(BM_HyperAdapterForwardBackward)->Arg(240)->Unit(benchmark::kMillisecond);
+
+void BM_HyperAdapterForwardBackward_Materialized(benchmark::State& state) {
+  HyperAdapterForwardBackward(state, /*factored=*/false);
+}
+BENCHMARK(BM_HyperAdapterForwardBackward_Materialized)->Arg(240)->Unit(benchmark::kMillisecond);
 
 // The same with each large product split across two threads (run with taskset -c 0,1).
 void BM_HyperAdapterForwardBackward_TwoThreads(benchmark::State& state) {
   tensor::SetGemmThreads(2);
-  BM_HyperAdapterForwardBackward(state);
+  HyperAdapterForwardBackward(state, /*factored=*/true);
   tensor::SetGemmThreads(1);
 }
 BENCHMARK(BM_HyperAdapterForwardBackward_TwoThreads)->Arg(240)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_HyperAdapterForwardBackward_Materialized_TwoThreads(benchmark::State& state) {
+  tensor::SetGemmThreads(2);
+  HyperAdapterForwardBackward(state, /*factored=*/false);
+  tensor::SetGemmThreads(1);
+}
+BENCHMARK(BM_HyperAdapterForwardBackward_Materialized_TwoThreads)
+    ->Arg(240)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_HyperAdapterShared(benchmark::State& state) {
   const int64_t batch = state.range(0), features = 256, bottleneck = 32;
@@ -61,9 +83,14 @@ void BM_HyperAdapterShared(benchmark::State& state) {
   const int64_t flops_before = tensor::GemmFlopsOnThisThread();
   for (auto _ : state) {
     hnet.parameters().ZeroGrad();
-    const GeneratedWeights<float> w = hnet.Forward(z);
-    autodiff::Sum(ApplyAdapter(hs[0], w)).Backward();
-    const GeneratedWeights<float> shared = w.Detached();
+    // the trained consumer on the factored form; the others read the weights formed once
+    // without a gradient path
+    autodiff::Sum(ApplyAdapter(hs[0], hnet.Factored(z))).Backward();
+    GeneratedWeights<float> shared;
+    {
+      autodiff::NoGradScope no_grad;
+      shared = hnet.Forward(z);
+    }
     for (int i = 1; i < 4; ++i) {
       hs[static_cast<size_t>(i)].ZeroGrad();
       autodiff::Sum(ApplyAdapter(hs[static_cast<size_t>(i)], shared)).Backward();

@@ -30,6 +30,8 @@ def main():
     p.add_argument("--batch", type=int, default=240)
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--seconds", type=float, default=5.0)
+    p.add_argument("--factored", action="store_true",
+                   help="ctxrl's contraction order (nn/internal/generated_adapter.h) in torch ops")
     a = p.parse_args()
     torch.set_num_threads(a.threads)
     torch.manual_seed(0)
@@ -37,7 +39,30 @@ def main():
     z = torch.randn(a.batch, 8, requires_grad=True)
     h = torch.randn(a.batch, N_HID, requires_grad=True)
 
+    def factored_output():
+        # the generated weights are never formed: W1·h = sum_j u_j (W1_j·h) as h @ P, and
+        # W2·r = (r ⊗ u) @ W2-rows, on the output layer's rows as nn/internal/generated_adapter.cc
+        u = hnet[:4](z)
+        wt, c = hnet[4].weight, hnet[4].bias
+        k, f, m = N_BOT, N_HID, u.shape[1]
+        o = 0
+        w1, c1 = wt[o:o + k * f], c[o:o + k * f]; o += k * f
+        wb1, cb1 = wt[o:o + k], c[o:o + k]; o += k
+        w2, c2 = wt[o:o + f * k], c[o:o + f * k]; o += f * k
+        wb2, cb2 = wt[o:o + f], c[o:o + f]
+        t = (h @ w1.view(k, f, m).permute(1, 0, 2).reshape(f, k * m)).view(-1, k, m)
+        r = F.relu((t * u.unsqueeze(1)).sum(-1) + h @ c1.view(k, f).t() + u @ wb1.t() + cb1)
+        x = (r.unsqueeze(2) * u.unsqueeze(1)).reshape(-1, k * m)
+        return F.relu(h + x @ w2.view(f, k * m).t() + r @ c2.view(f, k).t() + u @ wb2.t() + cb2)
+
     def step():
+        if a.factored:
+            out = factored_output()
+            hnet.zero_grad(set_to_none=True)
+            z.grad = None
+            h.grad = None
+            out.sum().backward()
+            return
         w = hnet(z)
         o = 0
         w1 = w[:, o:o + N_BOT * N_HID].view(-1, N_BOT, N_HID); o += N_BOT * N_HID
@@ -59,7 +84,7 @@ def main():
         n += 1
     dt, c1 = time.perf_counter() - t0, os.times()
     cpu = (c1.user + c1.system) - (c0.user + c0.system)
-    print(json.dumps({"impl": "pytorch", "mode": "hyper_adapter_fwd_bwd", "batch": a.batch,
+    print(json.dumps({"impl": "pytorch", "mode": "hyper_adapter_fwd_bwd" + ("_factored" if a.factored else ""), "batch": a.batch,
                       "threads": a.threads, "iterations": n, "seconds": round(dt, 3),
                       "ups": round(n / dt, 2), "ups_cpu": round(n / cpu, 2),
                       "torch": torch.__version__}))

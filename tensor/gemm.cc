@@ -102,17 +102,20 @@ class PackingBlocking : public Eigen::internal::level3_blocking<T, T> {
 // C += alpha·op(A)·op(B) on row-major pointers with Eigen's blocked kernel
 template <typename T, int kLhsOrder, int kRhsOrder>
 void EigenGemmAccumulate(const T* a, Eigen::Index lda, const T* b, Eigen::Index ldb, T alpha,
-                         T* out, Eigen::Index m, Eigen::Index n, Eigen::Index k) {
+                         T* out, Eigen::Index ldc, Eigen::Index m, Eigen::Index n,
+                         Eigen::Index k) {
   PackingBlocking<T> blocking(m, n, k);
   Eigen::internal::general_matrix_matrix_product<Eigen::Index, T, kLhsOrder, false, T, kRhsOrder,
                                                  false, Eigen::RowMajor, 1>::run(
-      m, n, k, a, lda, b, ldb, out, 1, n, alpha, blocking, nullptr);
+      m, n, k, a, lda, b, ldb, out, 1, ldc, alpha, blocking, nullptr);
 }
 
 template <typename T>
 void EigenGemm(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, bool tb, T alpha, T beta,
-               T* out, int64_t m, int64_t n, int64_t k) {
-  MatrixMap<T> C(out, m, n);
+               T* out, int64_t ldc, int64_t m, int64_t n, int64_t k) {
+  Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>, 0,
+             Eigen::OuterStride<>>
+      C(out, m, n, Eigen::OuterStride<>(ldc));
   if (beta == T(0)) {
     C.setZero();
   } else if (beta != T(1)) {
@@ -120,31 +123,35 @@ void EigenGemm(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, bool t
   }
   // a row-major matrix read transposed is a column-major one with the same leading dimension
   constexpr int kRow = Eigen::RowMajor, kCol = Eigen::ColMajor;
-  if (!ta && !tb) EigenGemmAccumulate<T, kRow, kRow>(a, lda, b, ldb, alpha, out, m, n, k);
-  if (!ta && tb) EigenGemmAccumulate<T, kRow, kCol>(a, lda, b, ldb, alpha, out, m, n, k);
-  if (ta && !tb) EigenGemmAccumulate<T, kCol, kRow>(a, lda, b, ldb, alpha, out, m, n, k);
-  if (ta && tb) EigenGemmAccumulate<T, kCol, kCol>(a, lda, b, ldb, alpha, out, m, n, k);
+  if (!ta && !tb) EigenGemmAccumulate<T, kRow, kRow>(a, lda, b, ldb, alpha, out, ldc, m, n, k);
+  if (!ta && tb) EigenGemmAccumulate<T, kRow, kCol>(a, lda, b, ldb, alpha, out, ldc, m, n, k);
+  if (ta && !tb) EigenGemmAccumulate<T, kCol, kRow>(a, lda, b, ldb, alpha, out, ldc, m, n, k);
+  if (ta && tb) EigenGemmAccumulate<T, kCol, kCol>(a, lda, b, ldb, alpha, out, ldc, m, n, k);
 }
 
-// C = alpha·op(A)·op(B) + beta·C for matrix shapes (m, n, k > 1), C row-major with ldc = n.
+// C = alpha·op(A)·op(B) + beta·C for matrix shapes (m, n, k > 1), C row-major with rows ldc
+// apart.
 // Eigen's kernel vectorises along n (a row of the result): below one vector register of
 // columns OpenBLAS's narrow kernels are faster (240×256×12: 66 vs 56 GFLOP/s).
 template <typename T>
 void MatrixKernel(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, bool tb, T alpha,
-                  T beta, T* out, int64_t m, int64_t n, int64_t k) {
+                  T beta, T* out, int64_t ldc, int64_t m, int64_t n, int64_t k) {
   if (n * static_cast<int64_t>(sizeof(T)) >= 64) {
-    EigenGemm(a, lda, ta, b, ldb, tb, alpha, beta, out, m, n, k);
+    EigenGemm(a, lda, ta, b, ldb, tb, alpha, beta, out, ldc, m, n, k);
     return;
   }
   UseOneBlasThread();
   const auto op_a = ta ? CblasTrans : CblasNoTrans, op_b = tb ? CblasTrans : CblasNoTrans;
   const int im = static_cast<int>(m), in = static_cast<int>(n), ik = static_cast<int>(k);
   const int ilda = static_cast<int>(lda), ildb = static_cast<int>(ldb);
-  BlasGemm(op_a, op_b, im, in, ik, alpha, a, ilda, b, ildb, beta, out, in);
+  BlasGemm(op_a, op_b, im, in, ik, alpha, a, ilda, b, ildb, beta, out, static_cast<int>(ldc));
 }
 
-// Row blocks of a split product are multiples of this (Eigen's register tile along our m).
+// Row blocks of a split product are multiples of this (Eigen's register tile along our m);
+// column blocks, of one 64-byte line (whole vector stores, no line shared between threads).
 constexpr int64_t kRowQuantum = 8;
+template <typename T>
+constexpr int64_t kColumnQuantum = 64 / static_cast<int64_t>(sizeof(T));
 // Below this many FLOPs a product is not split: the hand-off would cost more than it saves.
 constexpr int64_t kMinSplitFlops = int64_t{4} << 20;
 // The same for a batch of products: per-sample GEMVs are memory-bound, and two cores stream
@@ -215,24 +222,35 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
     }
     return;
   }
-  GemmTeam* team = nested ? nullptr : GemmTeam::Claim(2 * m * n * k, kMinSplitFlops, m, kRowQuantum);
+  // each thread packs its part of the split operand and all of the other: a result much
+  // wider than tall is split by columns (a [240, 2048] one: half of B each instead of all of
+  // it). Near-square ones stay split by rows, which measured faster (SAC's [240, 256]: 9 %).
+  const bool by_columns = n >= 4 * m;
+  const int64_t units = by_columns ? n : m;
+  const int64_t quantum = by_columns ? kColumnQuantum<T> : kRowQuantum;
+  GemmTeam* team = nested ? nullptr : GemmTeam::Claim(2 * m * n * k, kMinSplitFlops, units, quantum);
   if (team != nullptr) {
-    // rows of C in contiguous blocks, one per thread; op(A)'s rows start at a + r·lda, or at
-    // a + r when A is read transposed
+    // contiguous blocks of C's rows (or columns), one per thread; op(A)'s row r starts at
+    // a + r·lda, or at a + r when A is read transposed; op(B)'s column c at b + c, or at
+    // b + c·ldb when B is read transposed
     const int parts = team->team.num_threads();
-    const int64_t share = (m + parts - 1) / parts;
-    const int64_t block = (share + kRowQuantum - 1) / kRowQuantum * kRowQuantum;
+    const int64_t share = (units + parts - 1) / parts;
+    const int64_t block = (share + quantum - 1) / quantum * quantum;
     team->team.Run([&](int part) {
-      const int64_t r0 = std::min(m, part * block), r1 = std::min(m, r0 + block);
-      if (r1 > r0) {
-        MatrixKernel(ta ? a + r0 : a + r0 * lda, lda, ta, b, ldb, tb, alpha, beta, out + r0 * n,
-                     r1 - r0, n, k);
+      const int64_t u0 = std::min(units, part * block), u1 = std::min(units, u0 + block);
+      if (u1 <= u0) return;
+      if (by_columns) {
+        MatrixKernel(a, lda, ta, tb ? b + u0 * ldb : b + u0, ldb, tb, alpha, beta, out + u0, n,
+                     m, u1 - u0, k);
+      } else {
+        MatrixKernel(ta ? a + u0 : a + u0 * lda, lda, ta, b, ldb, tb, alpha, beta, out + u0 * n,
+                     n, u1 - u0, n, k);
       }
     });
     team->busy.unlock();
     return;
   }
-  MatrixKernel(a, lda, ta, b, ldb, tb, alpha, beta, out, m, n, k);
+  MatrixKernel(a, lda, ta, b, ldb, tb, alpha, beta, out, n, m, n, k);
   (void)b_rows;
 }
 }  // namespace

@@ -85,8 +85,10 @@ TEST(GemmTest, SplitAcrossThreadsMatchesDefinitionAndCountsFlopsOnce) {
   SetGemmThreads(2);
   ASSERT_EQ(GemmThreads(), 2);
   Rng rng(7);
-  for (const std::array<int64_t, 3>& mkn : {std::array<int64_t, 3>{251, 130, 96},
-                                            std::array<int64_t, 3>{300, 64, 12}}) {
+  // split by rows and (n >= 4m) by columns, with partial last blocks
+  for (const std::array<int64_t, 3>& mkn :
+       {std::array<int64_t, 3>{251, 130, 96}, std::array<int64_t, 3>{300, 64, 12},
+        std::array<int64_t, 3>{60, 130, 251}, std::array<int64_t, 3>{10, 3000, 40}}) {
     const int64_t m = mkn[0], k = mkn[1], n = mkn[2];
     for (bool ta : {false, true}) {
       for (bool tb : {false, true}) {
