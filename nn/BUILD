@@ -310,14 +310,15 @@ cc_test(
 )
 
 cc_library(
-    name = "lstm_cell",
-    srcs = ["internal/lstm_cell.cc"],
-    hdrs = ["internal/lstm_cell.h"],
+    name = "lstm_layer",
+    srcs = ["internal/lstm_layer.cc"],
+    hdrs = ["internal/lstm_layer.h"],
     visibility = ["//nn:__subpackages__"],
     deps = [
         "//autodiff:var",
         "//base:check",
         "//tensor",
+        "//tensor:gemm",
         "@eigen",
     ],
 )
@@ -329,8 +330,9 @@ cc_library(
     deps = [
         ":init",
         ":linear",
-        ":lstm_cell",
+        ":lstm_layer",
         ":parameter_set",
+        ":rows_view",
         "//autodiff:var",
         "//autodiff/ops:activation",
         "//autodiff/ops:arithmetic",
@@ -347,6 +349,7 @@ cc_test(
     srcs = ["lstm_test.cc"],
     deps = [
         ":lstm",
+        ":lstm_layer",
         "//autodiff:gradient_check",
         "//autodiff:var",
         "//autodiff/ops:shape",

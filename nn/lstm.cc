@@ -8,7 +8,8 @@
 #include "autodiff/ops/shape.h"
 #include "base/check.h"
 #include "nn/init.h"
-#include "nn/internal/lstm_cell.h"
+#include "nn/internal/lstm_layer.h"
+#include "nn/internal/rows_view.h"
 #include "nn/linear.h"
 
 namespace ctxrl::nn {
@@ -38,41 +39,33 @@ LstmOutput<T> LstmForward(const std::vector<LstmLayerWeights<T>>& layers,
       << "LSTM initial c has " << initial.c.size() << " layers, the stack " << layers.size();
   const int64_t batch = x.dim(0), time = x.dim(1);
   LstmOutput<T> out;
-  V input = x;
+  V input = autodiff::Permute(x, {1, 0, 2});  // time-major
   for (size_t l = 0; l < layers.size(); ++l) {
     const LstmLayerWeights<T>& w = layers[l];
     const int64_t hidden = w.w_hh.dim(1);
     CTXRL_CHECK(w.w_hh.rank() == 2 && w.w_hh.dim(0) == 4 * hidden && w.w_ih.rank() == 2 &&
                 w.w_ih.dim(0) == 4 * hidden && w.w_ih.dim(1) == input.dim(2))
-        << "LSTM layer " << l << ": input " << input.ShapeString() << ", w_ih "
+        << "LSTM layer " << l << ": input "
+        << (l == 0 ? x.ShapeString() : "[" + std::to_string(input.dim(2)) + " wide]") << ", w_ih "
         << w.w_ih.ShapeString() << ", w_hh " << w.w_hh.ShapeString();
     V bias = w.b_ih;
     if (w.b_hh.defined()) bias = bias.defined() ? bias + w.b_hh : w.b_hh;
-    // every step's input projection in one GEMM: [batch, time, 4·hidden]
+    // every step's input projection in one GEMM, then the whole time loop in one op
+    // (nn/internal/lstm_layer.h); time-major, so that each step is a contiguous [batch, ·]
     const V projected = LinearForward(input, w.w_ih, bias);
-    V h = initial.h.empty() ? V() : initial.h[l];
-    V c = initial.c.empty() ? V() : initial.c[l];
+    const V h = initial.h.empty() ? V() : initial.h[l];
+    const V c = initial.c.empty() ? V() : initial.c[l];
     for (const V* s : {&h, &c}) {
       CTXRL_CHECK(!s->defined() || (s->rank() == 2 && s->dim(0) == batch && s->dim(1) == hidden))
           << "LSTM layer " << l << " initial state " << s->ShapeString() << ", want [" << batch
           << ", " << hidden << "]";
     }
-    std::vector<V> hs;
-    hs.reserve(static_cast<size_t>(time));
-    for (int64_t t = 0; t < time; ++t) {
-      const V recurrent =
-          h.defined() ? autodiff::MatMul(h, w.w_hh, false, /*transpose_b=*/true) : V();
-      // the gates' nonlinear part in one fused op (nn/internal/lstm_cell.h)
-      const V state = internal::LstmCell(projected, t, recurrent, c);
-      h = internal::StatePart(state, 0);
-      c = internal::StatePart(state, 1);
-      hs.push_back(h);
-    }
-    out.h.push_back(h);
-    out.c.push_back(c);
-    input = StackSteps(hs);
+    const V states = internal::LstmLayer(projected, w.w_hh, h, c);  // h_0 … h_{T−1}, c_{T−1}
+    out.h.push_back(autodiff::Reshape(internal::RowsView(states, time - 1, 1), {batch, hidden}));
+    out.c.push_back(autodiff::Reshape(internal::RowsView(states, time, 1), {batch, hidden}));
+    input = internal::RowsView(states, 0, time);
   }
-  out.sequence = input;
+  out.sequence = autodiff::Permute(input, {1, 0, 2});
   return out;
 }
 

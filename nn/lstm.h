@@ -8,10 +8,10 @@
 // Layer l > 0 takes layer l − 1's h sequence as input. The initial state is zero unless
 // given. Initialisation is PyTorch's: every weight and bias U(±1/sqrt(hidden)).
 //
-// The input projection x·W_ihᵀ + (b_ih + b_hh) of a layer is one GEMM over all steps; only
-// the recurrent product h·W_hhᵀ runs per step. The gates' nonlinear part is one fused op per
-// step (nn/internal/lstm_cell.h): composed from primitives it was ~14 ops per step and the
-// encoder benchmark was overhead-bound. Like every layer in nn/ the arithmetic is a function
+// The input projection x·W_ihᵀ + (b_ih + b_hh) of a layer is one GEMM over all steps; the
+// time loop (the recurrent product h·W_hhᵀ and the gates' nonlinear part, per step) is one op
+// per layer (nn/internal/lstm_layer.h): composed from primitives it was ~14 ops per step and
+// the encoder benchmark was overhead-bound. Like every layer in nn/ the arithmetic is a function
 // template over the scalar (nn/linear.h explains why), gradient-checked in double.
 //
 //   Lstm lstm(/*input=*/32, /*hidden=*/32, /*layers=*/1, rng);

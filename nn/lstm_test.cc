@@ -8,6 +8,7 @@
 #include "base/rng.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "nn/internal/lstm_layer.h"
 #include "tensor/random.h"
 
 namespace ctxrl::nn {
@@ -149,11 +150,33 @@ TEST(LstmTest, GradientMatchesCentralDifferencesOverSeveralSteps) {
 TEST(LstmTest, GradientMatchesWithoutBiasesFromZeroState) {
   Rng rng(5);
   const auto fn = [](const std::vector<DVar>& v) {
-    return LstmForward<double>({{v[1], v[2], DVar(), DVar()}}, v[0]).h[0];
+    const LstmOutput<double> out = LstmForward<double>({{v[1], v[2], DVar(), DVar()}}, v[0]);
+    return autodiff::Concat<double>({out.h[0], out.c[0]}, 1);
   };
-  EXPECT_THAT(CheckGradient(fn, {tensor::RandomNormal<double>({3, 5, 2}, rng),
-                                 tensor::RandomNormal<double>({12, 2}, rng),
-                                 tensor::RandomNormal<double>({12, 3}, rng)}),
+  for (const int64_t time : {1, 5}) {
+    EXPECT_THAT(CheckGradient(fn, {tensor::RandomNormal<double>({3, time, 2}, rng),
+                                   tensor::RandomNormal<double>({12, 2}, rng),
+                                   tensor::RandomNormal<double>({12, 3}, rng)}),
+                GradientWithin(1e-5, 1e-7))
+        << time << " steps";
+  }
+}
+
+// Two layers reading one projection: the second to back-propagate adds to a gradient the
+// first has written (rather than writing its own in place).
+TEST(LstmLayerTest, GradientMatchesWhenTheProjectionHasAnotherConsumer) {
+  Rng rng(8);
+  const int64_t time = 3, batch = 2, hidden = 2;
+  const auto fn = [](const std::vector<DVar>& v) {
+    return autodiff::Concat<double>({internal::LstmLayer(v[0], v[1], v[3], v[4]),
+                                     internal::LstmLayer(v[0], v[2], DVar(), DVar())},
+                                    2);
+  };
+  EXPECT_THAT(CheckGradient(fn, {tensor::RandomNormal<double>({time, batch, 4 * hidden}, rng),
+                                 tensor::RandomNormal<double>({4 * hidden, hidden}, rng),
+                                 tensor::RandomNormal<double>({4 * hidden, hidden}, rng),
+                                 tensor::RandomNormal<double>({batch, hidden}, rng),
+                                 tensor::RandomNormal<double>({batch, hidden}, rng)}),
               GradientWithin(1e-5, 1e-7));
 }
 

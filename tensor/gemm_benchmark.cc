@@ -98,6 +98,10 @@ void BM_BatchedGemmAdapter(benchmark::State& state) {
       ->Args({240, 256, 256, 1}) /* same, weight transposed */         \
       ->Args({240, 64, 16672, 0}) /* hypernetwork output layer */      \
       ->Args({240, 256, 12, 0}) /* narrow output layer (OpenBLAS) */   \
+      ->Args({240, 32, 128, 1}) /* LSTM step h·W_hhᵀ, batch-major */   \
+      ->Args({128, 32, 240, 0}) /* the same feature-major: W_hh·hᵀ */  \
+      ->Args({240, 128, 32, 0}) /* LSTM step back, da·W_hh */          \
+      ->Args({32, 128, 240, 0}) /* the same feature-major */           \
       ->Args({1024, 1024, 1024, 0}) /* large square: the machine's peak */
 
 BENCHMARK(BM_GemmCtxrl) CTXRL_GEMM_SHAPES;

@@ -1,0 +1,180 @@
+#include "nn/internal/lstm_layer.h"
+
+#include <cstring>
+#include <vector>
+
+#include "Eigen/Core"
+#include "autodiff/op.h"
+#include "base/check.h"
+#include "tensor/gemm.h"
+#include "tensor/tensor.h"
+
+namespace ctxrl::nn::internal {
+namespace {
+
+CTXRL_AUTODIFF_OP(kLstmLayer, "nn_lstm_layer");
+
+using tensor::BasicTensor;
+
+template <typename T>
+using Rows = Eigen::Array<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// [rows, cols] row-major array views of contiguous data
+template <typename T>
+Eigen::Map<Rows<T>> View(const BasicTensor<T>& t, int64_t rows, int64_t cols) {
+  return Eigen::Map<Rows<T>>(t.data(), rows, cols);
+}
+
+// step t of a time-major [time, batch, width] buffer, as a [batch, width] tensor view
+template <typename T>
+BasicTensor<T> Step(const BasicTensor<T>& x, int64_t t) {
+  return x.Rows(t, 1).Reshape({x.dim(1), x.dim(2)});
+}
+
+// steps [t0, t0 + count) of a time-major buffer as one [count·batch, width] matrix
+template <typename T>
+BasicTensor<T> Steps(const BasicTensor<T>& x, int64_t t0, int64_t count) {
+  return x.Rows(t0, count).Reshape({count * x.dim(1), x.dim(2)});
+}
+
+// x = σ(x) as autodiff::Sigmoid computes it: (1 + tanh(x/2)) / 2
+template <typename Block>
+void SigmoidInPlace(Block x) {
+  using T = typename Block::Scalar;
+  x = T(0.5) * ((T(0.5) * x).tanh() + T(1));
+}
+
+}  // namespace
+
+template <typename T>
+autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
+                                const autodiff::BasicVar<T>& w_hh, const autodiff::BasicVar<T>& h0,
+                                const autodiff::BasicVar<T>& c0) {
+  CTXRL_CHECK(w_hh.rank() == 2 && w_hh.dim(0) == 4 * w_hh.dim(1) && projected.rank() == 3 &&
+              projected.dim(0) >= 1 && projected.dim(2) == w_hh.dim(0))
+      << "LstmLayer: projected " << projected.ShapeString() << " (time-major) for w_hh "
+      << w_hh.ShapeString();
+  const int64_t time = projected.dim(0), batch = projected.dim(1), hidden = w_hh.dim(1);
+  const int64_t four = 4 * hidden;
+  std::vector<autodiff::BasicVar<T>> inputs = {projected, w_hh};
+  int h0_index = -1, c0_index = -1;
+  for (const auto& [state, index] : {std::pair{&h0, &h0_index}, std::pair{&c0, &c0_index}}) {
+    if (!state->defined()) continue;
+    CTXRL_CHECK(state->rank() == 2 && state->dim(0) == batch && state->dim(1) == hidden)
+        << "LstmLayer initial state " << state->ShapeString() << " for projected "
+        << projected.ShapeString();
+    *index = static_cast<int>(inputs.size());
+    inputs.push_back(*state);
+  }
+  // forward values kept for backward; private to this op, rewritten by every (re)play
+  const BasicTensor<T> gates = BasicTensor<T>::Empty({time, batch, four});  // activated
+  const BasicTensor<T> cells = BasicTensor<T>::Empty({time, batch, hidden});
+  const BasicTensor<T> tanh_cells = BasicTensor<T>::Empty({time, batch, hidden});
+  return autodiff::MakeOp<T>(
+      kLstmLayer, {time + 1, batch, hidden}, std::move(inputs),
+      [time, batch, hidden, four, h0_index, c0_index, gates, cells, tanh_cells](
+          const autodiff::OpInputs<T>& in, const BasicTensor<T>& out) {
+        const BasicTensor<T>& w = in.value(1);
+        for (int64_t t = 0; t < time; ++t) {
+          const BasicTensor<T> a_t = Step(gates, t);
+          a_t.CopyFrom(Step(in.value(0), t));
+          const bool has_h = t > 0 || h0_index >= 0;
+          if (has_h) {
+            const BasicTensor<T> h_prev = t > 0 ? Step(out, t - 1) : in.value(h0_index);
+            tensor::Gemm(h_prev, false, w, true, T(1), T(1), a_t);
+          }
+          auto a = View(a_t, batch, four);
+          SigmoidInPlace(a.leftCols(2 * hidden));
+          a.middleCols(2 * hidden, hidden) = a.middleCols(2 * hidden, hidden).tanh();
+          SigmoidInPlace(a.rightCols(hidden));
+          auto c = View(Step(cells, t), batch, hidden);
+          c = a.leftCols(hidden) * a.middleCols(2 * hidden, hidden);
+          if (t > 0) {
+            c += a.middleCols(hidden, hidden) * View(Step(cells, t - 1), batch, hidden);
+          } else if (c0_index >= 0) {
+            c += a.middleCols(hidden, hidden) * View(in.value(c0_index), batch, hidden);
+          }
+          auto tc = View(Step(tanh_cells, t), batch, hidden);
+          tc = c.tanh();
+          View(Step(out, t), batch, hidden) = a.rightCols(hidden) * tc;
+        }
+        Step(out, time).CopyFrom(Step(cells, time - 1));
+      },
+      [time, batch, hidden, four, h0_index, c0_index, gates, cells, tanh_cells](
+          const autodiff::OpInputs<T>& in, const BasicTensor<T>& out, const BasicTensor<T>& gy,
+          autodiff::GradSink<T>& sink) {
+        const BasicTensor<T>& w = in.value(1);
+        const bool need_p = sink.needs(0), need_w = sink.needs(1);
+        const bool need_h0 = h0_index >= 0 && sink.needs(h0_index);
+        const bool need_c0 = c0_index >= 0 && sink.needs(c0_index);
+        // every step's gate gradients, time-major: written straight into the projection's
+        // gradient when this is its first writer (each element exactly once)
+        const typename autodiff::GradSink<T>::Target p_target =
+            need_p ? sink.full_write(0)
+                   : typename autodiff::GradSink<T>::Target{in.value(0), T(1)};
+        const bool in_place = need_p && p_target.beta == T(0);
+        const BasicTensor<T> da_all =
+            in_place ? p_target.grad : BasicTensor<T>::Empty({time, batch, four});
+        // dL/dh_t and dL/dc_t, carried back one step at a time
+        BasicTensor<T> dh_t = Step(gy, time - 1).Clone();
+        BasicTensor<T> dc_t = Step(gy, time).Clone();
+        for (int64_t t = time - 1; t >= 0; --t) {
+          const auto a = View(Step(gates, t), batch, four);
+          const auto i = a.leftCols(hidden), f = a.middleCols(hidden, hidden);
+          const auto g = a.middleCols(2 * hidden, hidden), o = a.rightCols(hidden);
+          const auto tc = View(Step(tanh_cells, t), batch, hidden);
+          auto dh = View(dh_t, batch, hidden);
+          auto dc = View(dc_t, batch, hidden);
+          auto da = View(Step(da_all, t), batch, four);
+          // total dL/dc_t: from c_{t+1} (and the output) and through h_t = o·tanh(c_t)
+          dc += dh * o * (T(1) - tc.square());
+          da.leftCols(hidden) = dc * g * i * (T(1) - i);
+          if (t > 0 || c0_index >= 0) {
+            const BasicTensor<T> c_prev = t > 0 ? Step(cells, t - 1) : in.value(c0_index);
+            da.middleCols(hidden, hidden) = dc * View(c_prev, batch, hidden) * f * (T(1) - f);
+          } else {
+            da.middleCols(hidden, hidden).setZero();
+          }
+          da.middleCols(2 * hidden, hidden) = dc * i * (T(1) - g.square());
+          da.rightCols(hidden) = dh * tc * o * (T(1) - o);
+          dc *= f;  // now dL/dc_{t−1} from this step
+          if (t > 0) {
+            dh_t.CopyFrom(Step(gy, t - 1));
+            tensor::Gemm(Step(da_all, t), false, w, false, T(1), T(1), dh_t);
+          } else if (need_h0) {
+            const typename autodiff::GradSink<T>::Target target = sink.full_write(h0_index);
+            tensor::Gemm(Step(da_all, 0), false, w, false, T(1), target.beta, target.grad);
+          }
+        }
+        if (need_c0) {
+          const typename autodiff::GradSink<T>::Target target = sink.full_write(c0_index);
+          if (target.beta == T(0)) {
+            target.grad.CopyFrom(dc_t);
+          } else {
+            target.grad.array() += dc_t.array();
+          }
+        }
+        if (need_w) {
+          // dW_hh = Σ_t da_tᵀ·h_{t−1}: steps 1… against h_0…, one product over all of them
+          const typename autodiff::GradSink<T>::Target target = sink.full_write(1);
+          tensor::Gemm(Steps(da_all, 1, time - 1), true, Steps(out, 0, time - 1), false, T(1),
+                       target.beta, target.grad);
+          if (h0_index >= 0) {
+            tensor::Gemm(Step(da_all, 0), true, in.value(h0_index), false, T(1), T(1),
+                         target.grad);
+          }
+        }
+        if (need_p && !in_place) p_target.grad.array() += da_all.array();
+      });
+}
+
+#define CTXRL_NN_INSTANTIATE_LSTM_LAYER(T)                                                     \
+  template autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>&,                      \
+                                           const autodiff::BasicVar<T>&,                      \
+                                           const autodiff::BasicVar<T>&,                      \
+                                           const autodiff::BasicVar<T>&);
+CTXRL_NN_INSTANTIATE_LSTM_LAYER(float)
+CTXRL_NN_INSTANTIATE_LSTM_LAYER(double)
+#undef CTXRL_NN_INSTANTIATE_LSTM_LAYER
+
+}  // namespace ctxrl::nn::internal
