@@ -20,13 +20,13 @@ autodiff::BasicVar<T> LinearForward(const autodiff::BasicVar<T>& x,
   // flatten leading axes so that the product is a single GEMM
   const bool flat = x.rank() == 2;
   const autodiff::BasicVar<T> x2 = flat ? x : autodiff::Reshape(x, {x.value().size() / in, in});
-  autodiff::BasicVar<T> y = autodiff::MatMul(x2, weight, /*transpose_a=*/false,
-                                             /*transpose_b=*/true);
   if (bias.defined()) {
     CTXRL_CHECK(bias.rank() == 1 && bias.dim(0) == out)
         << "Linear bias " << bias.ShapeString() << " weight " << weight.ShapeString();
-    y = y + bias;
   }
+  const autodiff::BasicVar<T> y =
+      bias.defined() ? autodiff::Affine(x2, weight, bias)
+                     : autodiff::MatMul(x2, weight, /*transpose_a=*/false, /*transpose_b=*/true);
   if (flat) return y;
   std::vector<int64_t> dims(x.shape().dims().begin(), x.shape().dims().end());
   dims.back() = out;

@@ -1,6 +1,9 @@
 #include "autodiff/ops/matmul.h"
 
+#include <cstring>
+
 #include "autodiff/op.h"
+#include "base/check.h"
 #include "tensor/gemm.h"
 
 namespace ctxrl::autodiff {
@@ -10,6 +13,7 @@ using tensor::BasicTensor;
 
 CTXRL_AUTODIFF_OP(kMatMul, "matmul");
 CTXRL_AUTODIFF_OP(kBatchedMatMul, "batched_matmul");
+CTXRL_AUTODIFF_OP(kAffine, "affine");
 
 // the gradients of y = op(a)·op(b) for one pair of matrices, through `gemm` (which applies
 // the caller's beta):
@@ -100,9 +104,39 @@ BasicVar<T> BatchedMatMul(const BasicVar<T>& a, const BasicVar<T>& b, bool trans
       });
 }
 
+template <typename T>
+BasicVar<T> Affine(const BasicVar<T>& x, const BasicVar<T>& weight, const BasicVar<T>& bias) {
+  const tensor::Shape shape = tensor::GemmShape(x.shape(), false, weight.shape(), true);
+  CTXRL_CHECK(bias.rank() == 1 && bias.dim(0) == shape.dim(1))
+      << "Affine bias " << bias.ShapeString() << " for x " << x.ShapeString() << " weight "
+      << weight.ShapeString();
+  return MakeOp<T>(
+      kAffine, shape, {x, weight, bias},
+      [](const OpInputs<T>& in, const BasicTensor<T>& y) {
+        const BasicTensor<T>& b = in.value(2);
+        for (int64_t r = 0; r < y.dim(0); ++r) {
+          std::memcpy(y.data() + r * y.dim(1), b.data(), static_cast<size_t>(y.dim(1)) * sizeof(T));
+        }
+        tensor::Gemm(in.value(0), false, in.value(1), true, T(1), T(1), y);
+      },
+      [](const OpInputs<T>& in, const BasicTensor<T>&, const BasicTensor<T>& gy,
+         GradSink<T>& sink) {
+        if (sink.needs(0)) {
+          const typename GradSink<T>::Target target = sink.full_write(0);
+          tensor::Gemm(gy, false, in.value(1), false, T(1), target.beta, target.grad);
+        }
+        if (sink.needs(1)) {
+          const typename GradSink<T>::Target target = sink.full_write(1);
+          tensor::Gemm(gy, true, in.value(0), false, T(1), target.beta, target.grad);
+        }
+        if (sink.needs(2)) AccumulateSum(sink, 2, gy, T(1));
+      });
+}
+
 #define CTXRL_INSTANTIATE(T)                                                              \
   template BasicVar<T> MatMul<T>(const BasicVar<T>&, const BasicVar<T>&, bool, bool);     \
-  template BasicVar<T> BatchedMatMul<T>(const BasicVar<T>&, const BasicVar<T>&, bool, bool);
+  template BasicVar<T> BatchedMatMul<T>(const BasicVar<T>&, const BasicVar<T>&, bool, bool); \
+  template BasicVar<T> Affine<T>(const BasicVar<T>&, const BasicVar<T>&, const BasicVar<T>&);
 CTXRL_INSTANTIATE(float)
 CTXRL_INSTANTIATE(double)
 #undef CTXRL_INSTANTIATE

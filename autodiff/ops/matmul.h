@@ -21,6 +21,13 @@ template <typename T>
 BasicVar<T> BatchedMatMul(const BasicVar<T>& a, const BasicVar<T>& b, bool transpose_a = false,
                           bool transpose_b = false);
 
+// x·weightᵀ + bias, a Linear layer in one op: the product accumulates onto the broadcast bias
+// (no zero fill, no separate add pass, and no copy of the output gradient in backward).
+// x [n, in]; weight [out, in]; bias [out] -> [n, out]. Equal to MatMul(x, weight, false, true)
+// + bias, bit for bit when in fits one GEMM depth block. CHECK-fails naming the shapes.
+template <typename T>
+BasicVar<T> Affine(const BasicVar<T>& x, const BasicVar<T>& weight, const BasicVar<T>& bias);
+
 }  // namespace ctxrl::autodiff
 
 #endif  // CTXRL_AUTODIFF_OPS_MATMUL_H_

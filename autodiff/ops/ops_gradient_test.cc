@@ -82,6 +82,7 @@ std::vector<OpCase> AllCases() {
       {"matmul_ta", {Shape({4, 3}), Shape({4, 2})}, [](V v) { return MatMul(v[0], v[1], true, false); }},
       {"matmul_tb", {Shape({3, 4}), Shape({2, 4})}, [](V v) { return MatMul(v[0], v[1], false, true); }},
       {"matmul_tatb", {Shape({4, 3}), Shape({2, 4})}, [](V v) { return MatMul(v[0], v[1], true, true); }},
+      {"affine", {Shape({3, 4}), Shape({2, 4}), Shape({2})}, [](V v) { return Affine(v[0], v[1], v[2]); }},
       {"batched_matmul", {Shape({3, 2, 4}), Shape({3, 4, 1})}, [](V v) { return BatchedMatMul(v[0], v[1]); }},
       {"batched_matmul_shared_b", {Shape({3, 2, 4}), Shape({4, 5})},
        [](V v) { return BatchedMatMul(v[0], v[1]); }},
