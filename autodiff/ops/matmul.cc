@@ -114,8 +114,9 @@ BasicVar<T> Affine(const BasicVar<T>& x, const BasicVar<T>& weight, const BasicV
       kAffine, shape, {x, weight, bias},
       [](const OpInputs<T>& in, const BasicTensor<T>& y) {
         const BasicTensor<T>& b = in.value(2);
-        for (int64_t r = 0; r < y.dim(0); ++r) {
-          std::memcpy(y.data() + r * y.dim(1), b.data(), static_cast<size_t>(y.dim(1)) * sizeof(T));
+        const int64_t rows = y.dim(0), cols = y.dim(1);
+        for (int64_t r = 0; r < rows; ++r) {
+          std::memcpy(y.data() + r * cols, b.data(), static_cast<size_t>(cols) * sizeof(T));
         }
         tensor::Gemm(in.value(0), false, in.value(1), true, T(1), T(1), y);
       },
