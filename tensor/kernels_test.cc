@@ -150,6 +150,12 @@ TEST(ShapeOpsTest, PermuteMovesAxes) {
   DTensor y = Permute(x, p);
   EXPECT_EQ(y.shape(), Shape({4, 2, 5, 3}));
   EXPECT_EQ(Permute(y, InversePermutation(p)).ToVector(), x.ToVector());
+  // the last axis kept (copied as whole rows): [batch, time, features] -> time-major
+  const DTensor z = Permute(x.Reshape({6, 4, 5}), std::vector<int>{1, 0, 2});
+  ASSERT_EQ(z.shape(), Shape({4, 6, 5}));
+  for (int64_t t = 0; t < 4; ++t)
+    for (int64_t b = 0; b < 6; ++b)
+      for (int64_t f = 0; f < 5; ++f) EXPECT_EQ(z[(t * 6 + b) * 5 + f], x[(b * 4 + t) * 5 + f]);
 }
 
 TEST(KernelsDeathTest, IncompatibleShapesAreNamed) {

@@ -181,11 +181,21 @@ BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutatio
   }
   T* o = out.data();
   const T* in = x.data();
-  for (int64_t i0 = 0; i0 < d[0]; ++i0)
-    for (int64_t i1 = 0; i1 < d[1]; ++i1)
-      for (int64_t i2 = 0; i2 < d[2]; ++i2)
-        for (int64_t i3 = 0; i3 < d[3]; ++i3)
-          *o++ = in[i0 * st[0] + i1 * st[1] + i2 * st[2] + i3 * st[3]];
+  // the last axis kept in place (a time-major view of [batch, time, features]): whole rows
+  const bool rows = st[3] == 1;
+  for (int64_t i0 = 0; i0 < d[0]; ++i0) {
+    for (int64_t i1 = 0; i1 < d[1]; ++i1) {
+      for (int64_t i2 = 0; i2 < d[2]; ++i2) {
+        const T* row = in + i0 * st[0] + i1 * st[1] + i2 * st[2];
+        if (rows) {
+          std::memcpy(o, row, static_cast<size_t>(d[3]) * sizeof(T));
+          o += d[3];
+          continue;
+        }
+        for (int64_t i3 = 0; i3 < d[3]; ++i3) *o++ = row[i3 * st[3]];
+      }
+    }
+  }
   return out;
 }
 
