@@ -1,6 +1,5 @@
 #include "nn/internal/lstm_layer.h"
 
-#include <cstring>
 #include <vector>
 
 #include "Eigen/Core"
@@ -19,12 +18,6 @@ using tensor::BasicTensor;
 template <typename T>
 using Rows = Eigen::Array<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// [rows, cols] row-major array views of contiguous data
-template <typename T>
-Eigen::Map<Rows<T>> View(const BasicTensor<T>& t, int64_t rows, int64_t cols) {
-  return Eigen::Map<Rows<T>>(t.data(), rows, cols);
-}
-
 // step t of a time-major [time, batch, width] buffer, as a [batch, width] tensor view
 template <typename T>
 BasicTensor<T> Step(const BasicTensor<T>& x, int64_t t) {
@@ -42,6 +35,51 @@ template <typename Block>
 void SigmoidInPlace(Block x) {
   using T = typename Block::Scalar;
   x = T(0.5) * ((T(0.5) * x).tanh() + T(1));
+}
+
+// One step's nonlinear part for `rows` rows: a [rows, 4H] pre-activations in, activated gates
+// out; c_prev [rows, H] or null (zero); c, tanh(c) and h [rows, H] out.
+template <typename T>
+void CellForward(T* a_data, const T* c_prev, T* c_data, T* tc_data, T* h_data, int64_t rows,
+                 int64_t hidden) {
+  auto a = Eigen::Map<Rows<T>>(a_data, rows, 4 * hidden);
+  SigmoidInPlace(a.leftCols(2 * hidden));
+  a.middleCols(2 * hidden, hidden) = a.middleCols(2 * hidden, hidden).tanh();
+  SigmoidInPlace(a.rightCols(hidden));
+  auto c = Eigen::Map<Rows<T>>(c_data, rows, hidden);
+  c = a.leftCols(hidden) * a.middleCols(2 * hidden, hidden);
+  if (c_prev != nullptr) {
+    c += a.middleCols(hidden, hidden) * Eigen::Map<const Rows<T>>(c_prev, rows, hidden);
+  }
+  auto tc = Eigen::Map<Rows<T>>(tc_data, rows, hidden);
+  tc = c.tanh();
+  Eigen::Map<Rows<T>>(h_data, rows, hidden) = a.rightCols(hidden) * tc;
+}
+
+// Its backward for the same rows: a (activated), c_prev (or null), tanh(c), dh = dL/dh_t;
+// dc holds dL/dc_t from later steps and leaves holding dL/dc_{t−1}; da [rows, 4H] out.
+template <typename T>
+void CellBackward(const T* a_data, const T* c_prev, const T* tc_data, const T* dh_data,
+                  T* dc_data, T* da_data, int64_t rows, int64_t hidden) {
+  const auto a = Eigen::Map<const Rows<T>>(a_data, rows, 4 * hidden);
+  const auto i = a.leftCols(hidden), f = a.middleCols(hidden, hidden);
+  const auto g = a.middleCols(2 * hidden, hidden), o = a.rightCols(hidden);
+  const auto tc = Eigen::Map<const Rows<T>>(tc_data, rows, hidden);
+  const auto dh = Eigen::Map<const Rows<T>>(dh_data, rows, hidden);
+  auto dc = Eigen::Map<Rows<T>>(dc_data, rows, hidden);
+  auto da = Eigen::Map<Rows<T>>(da_data, rows, 4 * hidden);
+  // total dL/dc_t: from c_{t+1} (and the output) and through h_t = o·tanh(c_t)
+  dc += dh * o * (T(1) - tc.square());
+  da.leftCols(hidden) = dc * g * i * (T(1) - i);
+  if (c_prev != nullptr) {
+    da.middleCols(hidden, hidden) =
+        dc * Eigen::Map<const Rows<T>>(c_prev, rows, hidden) * f * (T(1) - f);
+  } else {
+    da.middleCols(hidden, hidden).setZero();
+  }
+  da.middleCols(2 * hidden, hidden) = dc * i * (T(1) - g.square());
+  da.rightCols(hidden) = dh * tc * o * (T(1) - o);
+  dc *= f;
 }
 
 }  // namespace
@@ -83,20 +121,11 @@ autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
             const BasicTensor<T> h_prev = t > 0 ? Step(out, t - 1) : in.value(h0_index);
             tensor::Gemm(h_prev, false, w, true, T(1), T(1), a_t);
           }
-          auto a = View(a_t, batch, four);
-          SigmoidInPlace(a.leftCols(2 * hidden));
-          a.middleCols(2 * hidden, hidden) = a.middleCols(2 * hidden, hidden).tanh();
-          SigmoidInPlace(a.rightCols(hidden));
-          auto c = View(Step(cells, t), batch, hidden);
-          c = a.leftCols(hidden) * a.middleCols(2 * hidden, hidden);
-          if (t > 0) {
-            c += a.middleCols(hidden, hidden) * View(Step(cells, t - 1), batch, hidden);
-          } else if (c0_index >= 0) {
-            c += a.middleCols(hidden, hidden) * View(in.value(c0_index), batch, hidden);
-          }
-          auto tc = View(Step(tanh_cells, t), batch, hidden);
-          tc = c.tanh();
-          View(Step(out, t), batch, hidden) = a.rightCols(hidden) * tc;
+          const T* c_prev = t > 0               ? Step(cells, t - 1).data()
+                            : c0_index >= 0 ? in.value(c0_index).data()
+                                            : nullptr;
+          CellForward(a_t.data(), c_prev, Step(cells, t).data(), Step(tanh_cells, t).data(),
+                      Step(out, t).data(), batch, hidden);
         }
         Step(out, time).CopyFrom(Step(cells, time - 1));
       },
@@ -119,25 +148,11 @@ autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
         BasicTensor<T> dh_t = Step(gy, time - 1).Clone();
         BasicTensor<T> dc_t = Step(gy, time).Clone();
         for (int64_t t = time - 1; t >= 0; --t) {
-          const auto a = View(Step(gates, t), batch, four);
-          const auto i = a.leftCols(hidden), f = a.middleCols(hidden, hidden);
-          const auto g = a.middleCols(2 * hidden, hidden), o = a.rightCols(hidden);
-          const auto tc = View(Step(tanh_cells, t), batch, hidden);
-          auto dh = View(dh_t, batch, hidden);
-          auto dc = View(dc_t, batch, hidden);
-          auto da = View(Step(da_all, t), batch, four);
-          // total dL/dc_t: from c_{t+1} (and the output) and through h_t = o·tanh(c_t)
-          dc += dh * o * (T(1) - tc.square());
-          da.leftCols(hidden) = dc * g * i * (T(1) - i);
-          if (t > 0 || c0_index >= 0) {
-            const BasicTensor<T> c_prev = t > 0 ? Step(cells, t - 1) : in.value(c0_index);
-            da.middleCols(hidden, hidden) = dc * View(c_prev, batch, hidden) * f * (T(1) - f);
-          } else {
-            da.middleCols(hidden, hidden).setZero();
-          }
-          da.middleCols(2 * hidden, hidden) = dc * i * (T(1) - g.square());
-          da.rightCols(hidden) = dh * tc * o * (T(1) - o);
-          dc *= f;  // now dL/dc_{t−1} from this step
+          const T* c_prev = t > 0               ? Step(cells, t - 1).data()
+                            : c0_index >= 0 ? in.value(c0_index).data()
+                                            : nullptr;
+          CellBackward(Step(gates, t).data(), c_prev, Step(tanh_cells, t).data(), dh_t.data(),
+                       dc_t.data(), Step(da_all, t).data(), batch, hidden);
           if (t > 0) {
             dh_t.CopyFrom(Step(gy, t - 1));
             tensor::Gemm(Step(da_all, t), false, w, false, T(1), T(1), dh_t);
