@@ -47,6 +47,18 @@ void BM_LstmEncoderForwardBackward(benchmark::State& state) {
 }
 BENCHMARK(BM_LstmEncoderForwardBackward)->Args({240, 25, 32})->Unit(benchmark::kMillisecond);
 
+// The same on two GEMM threads (run with taskset -c 0,1): the time loop runs on half the
+// batch per thread, and the large products split.
+void BM_LstmEncoderForwardBackward_TwoThreads(benchmark::State& state) {
+  tensor::SetGemmThreads(2);
+  BM_LstmEncoderForwardBackward(state);
+  tensor::SetGemmThreads(1);
+}
+BENCHMARK(BM_LstmEncoderForwardBackward_TwoThreads)
+    ->Args({240, 25, 32})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 void BM_LstmEncoderUpdate(benchmark::State& state) {
   const int64_t obs = state.range(0), act = state.range(1);
   const int64_t batch = 256, tokens = 25;

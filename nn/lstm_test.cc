@@ -4,11 +4,13 @@
 #include <vector>
 
 #include "autodiff/gradient_check.h"
+#include "autodiff/ops/ops.h"
 #include "autodiff/ops/shape.h"
 #include "base/rng.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nn/internal/lstm_layer.h"
+#include "tensor/gemm.h"
 #include "tensor/random.h"
 
 namespace ctxrl::nn {
@@ -159,6 +161,36 @@ TEST(LstmTest, GradientMatchesWithoutBiasesFromZeroState) {
                                    tensor::RandomNormal<double>({12, 3}, rng)}),
                 GradientWithin(1e-5, 1e-7))
         << time << " steps";
+  }
+}
+
+// The batch split across two GEMM threads (the time loop runs per half) gives the values and
+// gradients of one thread.
+TEST(LstmLayerTest, TwoThreadsMatchOne) {
+  Rng rng(9);
+  const Lstm lstm(5, 16, 1, rng);
+  const Var x = Var::Parameter(tensor::RandomNormal<float>({37, 6, 5}, rng));
+  const Var h0 = Var::Parameter(tensor::RandomNormal<float>({37, 16}, rng));
+  const Var c0 = Var::Parameter(tensor::RandomNormal<float>({37, 16}, rng));
+  std::vector<std::vector<float>> results[2];
+  for (const int threads : {1, 2}) {
+    tensor::SetGemmThreads(threads);
+    lstm.parameters().ZeroGrad();
+    for (const Var& v : {x, h0, c0}) v.ZeroGrad();
+    const LstmOutput<float> out = lstm.Forward(x, {{h0}, {c0}});
+    autodiff::Sum(autodiff::Concat<float>({out.h[0], out.c[0]}, 1)).Backward();
+    std::vector<std::vector<float>>& r = results[threads - 1];
+    r = {out.h[0].value().ToVector(), out.c[0].value().ToVector(), x.grad().ToVector(),
+         h0.grad().ToVector(), c0.grad().ToVector()};
+    for (const auto& e : lstm.parameters().entries()) r.push_back(e.var.grad().ToVector());
+  }
+  tensor::SetGemmThreads(1);
+  for (size_t i = 0; i < results[0].size(); ++i) {
+    ASSERT_EQ(results[0][i].size(), results[1][i].size());
+    for (size_t j = 0; j < results[0][i].size(); ++j) {
+      ASSERT_NEAR(results[1][i][j], results[0][i][j], 1e-5f * (1 + std::abs(results[0][i][j])))
+          << "result " << i << ", element " << j;
+    }
   }
 }
 

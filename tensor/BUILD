@@ -53,6 +53,7 @@ cc_library(
         ":spin_team",
         ":tensor",
         "//base:check",
+        "@com_google_absl//absl/functional:function_ref",
         "@eigen",
         "@openblas",
     ],

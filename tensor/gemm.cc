@@ -271,6 +271,28 @@ void SetGemmThreads(int threads) {
   gemm_threads = threads;
 }
 
+void ParallelOnGemmThreads(absl::FunctionRef<void(int part, int parts)> task) {
+  GemmTeam* team = GemmTeam::current.load(std::memory_order_acquire);
+  if (team == nullptr || !team->busy.try_lock()) {
+    task(0, 1);
+    return;
+  }
+  // holding the team, products inside the parts run alone on their threads; a helper's
+  // FLOPs move to the caller's counter
+  const int parts = team->team.num_threads();
+  std::atomic<int64_t> helper_flops{0};
+  team->team.Run([&](int part) {
+    const int64_t before = gemm_flops;
+    task(part, parts);
+    if (part != 0) {
+      helper_flops.fetch_add(gemm_flops - before, std::memory_order_relaxed);
+      gemm_flops = before;
+    }
+  });
+  team->busy.unlock();
+  gemm_flops += helper_flops.load(std::memory_order_relaxed);
+}
+
 int GemmThreads() {
   std::lock_guard<std::mutex> lock(gemm_threads_mutex);
   return gemm_threads;

@@ -9,6 +9,7 @@
 #ifndef CTXRL_TENSOR_GEMM_H_
 #define CTXRL_TENSOR_GEMM_H_
 
+#include "absl/functional/function_ref.h"
 #include "tensor/tensor.h"
 
 namespace ctxrl::tensor {
@@ -40,6 +41,13 @@ int64_t GemmFlopsOnThisThread();
 // REQUIRES: threads >= 1. Not to be called while another thread is multiplying.
 void SetGemmThreads(int threads);
 int GemmThreads();
+
+// Calls task(part, parts) for every part in [0, parts) on the GEMM threads, parts =
+// GemmThreads() (task(0, 1) inline with one thread, or while the threads are busy), for work
+// that splits into independent pieces each larger than one product: an LSTM's time loop, by
+// rows of the batch. Products inside a part run on that part's thread, and their FLOPs count
+// on the caller's (GemmFlopsOnThisThread). REQUIRES: task does not call this again.
+void ParallelOnGemmThreads(absl::FunctionRef<void(int part, int parts)> task);
 
 // Result shapes of the two products; CHECK-fail with both shapes on mismatch.
 Shape GemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b);

@@ -135,6 +135,32 @@ TEST(GemmTest, SplitAcrossThreadsMatchesDefinitionAndCountsFlopsOnce) {
   EXPECT_EQ(BatchedMatMul(w, shared).ToVector(), gemm_split.ToVector());
 }
 
+TEST(GemmTest, ParallelPartsRunOnceEachAndCountTheirFlopsOnTheCaller) {
+  Rng rng(8);
+  const Tensor a = RandomNormal<float>({16, 8}, rng), b = RandomNormal<float>({8, 4}, rng);
+  const Tensor reference = MatMul(a, b);
+  for (const int threads : {1, 2}) {
+    SetGemmThreads(threads);
+    std::vector<int> calls(2, 0);
+    std::vector<Tensor> products(2);
+    int seen_parts = 0;
+    const int64_t before = GemmFlopsOnThisThread();
+    ParallelOnGemmThreads([&](int part, int parts) {
+      ++calls[static_cast<size_t>(part)];
+      if (part == 0) seen_parts = parts;
+      products[static_cast<size_t>(part)] = MatMul(a, b);
+    });
+    EXPECT_EQ(seen_parts, threads);
+    EXPECT_EQ(calls[0], 1);
+    EXPECT_EQ(calls[1], threads == 2 ? 1 : 0);
+    EXPECT_EQ(GemmFlopsOnThisThread() - before, threads * 2 * 16 * 8 * 4);
+    for (int p = 0; p < threads; ++p) {
+      EXPECT_EQ(products[static_cast<size_t>(p)].ToVector(), reference.ToVector());
+    }
+  }
+  SetGemmThreads(1);
+}
+
 TEST(GemmTest, CountsFlopsOfEveryProduct) {
   Rng rng(3);
   const Tensor a = RandomNormal<float>({6, 5}, rng), b = RandomNormal<float>({5, 40}, rng);

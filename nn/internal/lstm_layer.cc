@@ -24,6 +24,12 @@ BasicTensor<T> Step(const BasicTensor<T>& x, int64_t t) {
   return x.Rows(t, 1).Reshape({x.dim(1), x.dim(2)});
 }
 
+// rows [r0, r0 + n) of step t
+template <typename T>
+BasicTensor<T> StepRows(const BasicTensor<T>& x, int64_t t, int64_t r0, int64_t n) {
+  return Step(x, t).Rows(r0, n);
+}
+
 // steps [t0, t0 + count) of a time-major buffer as one [count·batch, width] matrix
 template <typename T>
 BasicTensor<T> Steps(const BasicTensor<T>& x, int64_t t0, int64_t count) {
@@ -113,20 +119,28 @@ autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
       [time, batch, hidden, four, h0_index, c0_index, gates, cells, tanh_cells](
           const autodiff::OpInputs<T>& in, const BasicTensor<T>& out) {
         const BasicTensor<T>& w = in.value(1);
-        for (int64_t t = 0; t < time; ++t) {
-          const BasicTensor<T> a_t = Step(gates, t);
-          a_t.CopyFrom(Step(in.value(0), t));
-          const bool has_h = t > 0 || h0_index >= 0;
-          if (has_h) {
-            const BasicTensor<T> h_prev = t > 0 ? Step(out, t - 1) : in.value(h0_index);
-            tensor::Gemm(h_prev, false, w, true, T(1), T(1), a_t);
+        const BasicTensor<T> h0v = h0_index >= 0 ? in.value(h0_index) : BasicTensor<T>();
+        const BasicTensor<T> c0v = c0_index >= 0 ? in.value(c0_index) : BasicTensor<T>();
+        // the batch's rows are independent through time: split them across the GEMM threads
+        tensor::ParallelOnGemmThreads([&](int part, int parts) {
+          const int64_t r0 = batch * part / parts, n = batch * (part + 1) / parts - r0;
+          if (n == 0) return;
+          for (int64_t t = 0; t < time; ++t) {
+            const BasicTensor<T> a_t = StepRows(gates, t, r0, n);
+            a_t.CopyFrom(StepRows(in.value(0), t, r0, n));
+            if (t > 0) {
+              tensor::Gemm(StepRows(out, t - 1, r0, n), false, w, true, T(1), T(1), a_t);
+            } else if (h0_index >= 0) {
+              tensor::Gemm(h0v.Rows(r0, n), false, w, true, T(1), T(1), a_t);
+            }
+            const T* c_prev = t > 0               ? StepRows(cells, t - 1, r0, n).data()
+                              : c0_index >= 0 ? c0v.Rows(r0, n).data()
+                                              : nullptr;
+            CellForward(a_t.data(), c_prev, StepRows(cells, t, r0, n).data(),
+                        StepRows(tanh_cells, t, r0, n).data(), StepRows(out, t, r0, n).data(), n,
+                        hidden);
           }
-          const T* c_prev = t > 0               ? Step(cells, t - 1).data()
-                            : c0_index >= 0 ? in.value(c0_index).data()
-                                            : nullptr;
-          CellForward(a_t.data(), c_prev, Step(cells, t).data(), Step(tanh_cells, t).data(),
-                      Step(out, t).data(), batch, hidden);
-        }
+        });
         Step(out, time).CopyFrom(Step(cells, time - 1));
       },
       [time, batch, hidden, four, h0_index, c0_index, gates, cells, tanh_cells](
@@ -147,20 +161,34 @@ autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
         // dL/dh_t and dL/dc_t, carried back one step at a time
         BasicTensor<T> dh_t = Step(gy, time - 1).Clone();
         BasicTensor<T> dc_t = Step(gy, time).Clone();
-        for (int64_t t = time - 1; t >= 0; --t) {
-          const T* c_prev = t > 0               ? Step(cells, t - 1).data()
-                            : c0_index >= 0 ? in.value(c0_index).data()
-                                            : nullptr;
-          CellBackward(Step(gates, t).data(), c_prev, Step(tanh_cells, t).data(), dh_t.data(),
-                       dc_t.data(), Step(da_all, t).data(), batch, hidden);
-          if (t > 0) {
-            dh_t.CopyFrom(Step(gy, t - 1));
-            tensor::Gemm(Step(da_all, t), false, w, false, T(1), T(1), dh_t);
-          } else if (need_h0) {
-            const typename autodiff::GradSink<T>::Target target = sink.full_write(h0_index);
-            tensor::Gemm(Step(da_all, 0), false, w, false, T(1), target.beta, target.grad);
-          }
+        BasicTensor<T> h0_grad;
+        T h0_beta = T(1);
+        if (need_h0) {
+          const typename autodiff::GradSink<T>::Target target = sink.full_write(h0_index);
+          h0_grad = target.grad;
+          h0_beta = target.beta;
         }
+        const BasicTensor<T> c0v = c0_index >= 0 ? in.value(c0_index) : BasicTensor<T>();
+        tensor::ParallelOnGemmThreads([&](int part, int parts) {
+          const int64_t r0 = batch * part / parts, n = batch * (part + 1) / parts - r0;
+          if (n == 0) return;
+          const BasicTensor<T> dh = dh_t.Rows(r0, n), dc = dc_t.Rows(r0, n);
+          for (int64_t t = time - 1; t >= 0; --t) {
+            const T* c_prev = t > 0               ? StepRows(cells, t - 1, r0, n).data()
+                              : c0_index >= 0 ? c0v.Rows(r0, n).data()
+                                              : nullptr;
+            const BasicTensor<T> da = StepRows(da_all, t, r0, n);
+            CellBackward(StepRows(gates, t, r0, n).data(), c_prev,
+                         StepRows(tanh_cells, t, r0, n).data(), dh.data(), dc.data(), da.data(), n,
+                         hidden);
+            if (t > 0) {
+              dh.CopyFrom(StepRows(gy, t - 1, r0, n));
+              tensor::Gemm(da, false, w, false, T(1), T(1), dh);
+            } else if (need_h0) {
+              tensor::Gemm(da, false, w, false, T(1), h0_beta, h0_grad.Rows(r0, n));
+            }
+          }
+        });
         if (need_c0) {
           const typename autodiff::GradSink<T>::Target target = sink.full_write(c0_index);
           if (target.beta == T(0)) {
