@@ -11,9 +11,9 @@
 // One item = one update; compare items/s with the peer's "ups":
 //   taskset -c 1 bazel-bin/nn/dmash_update_benchmark --benchmark_min_time=5
 //   taskset -c 1 /work/shared/bench/peer.sh dmash --threads 1 --adapter bmm --seconds 8
-// 2026-12-12, loaded machine, medians of 3 (wall): 15.4 vs 10.8 updates/s (1.43x); with the
-// peer on the same AVX2 BLAS kernels as ours: 13.5 vs 7.2 (1.88x); the reference's per-sample
-// loop (--adapter loop): 1.58.
+// BM_DmashUpdate trains the hypernetwork through the factored weights
+// (nn/internal/generated_adapter.h); _Materialized through the formed ones, as the peer does.
+// Figures: BENCHMARKS.md.
 #include <cmath>
 #include <cstring>
 #include <vector>

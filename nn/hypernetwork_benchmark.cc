@@ -1,12 +1,13 @@
 // Hypernetwork + per-sample adapter throughput at the DMA*-SH shapes: batch 240, z ∈ R⁸ →
 // 64 → 64 → 16 672 generated numbers, applied to a 256-wide trunk activation h as
 // h ← ReLU(h + A(h)), forward and backward into the hypernetwork and h.
-//   BM_HyperAdapterForwardBackward: one consumer (the dynamics model's trunk).
-//     Peer: nn/hypernetwork_benchmark_peer.py (run as its docstring says). 2026-12-12, medians
-//     of 3 per CPU-second: 42.5 vs 34.4 (1.24x); peer on the same AVX2 BLAS kernels: 42.8 vs
-//     28.0 (1.53x). GEMM-bound: the output layer is 3 × 0.51 GFLOP forward and backward.
+//   BM_HyperAdapterForwardBackward: one consumer (the dynamics model's trunk), on the
+//     factored weights (nn/internal/generated_adapter.h); _Materialized: on the formed weights,
+//     as the peer does. Peer: nn/hypernetwork_benchmark_peer.py (run as its docstring says;
+//     --factored writes the factored form in torch ops). Figures: BENCHMARKS.md.
 //   BM_HyperAdapterShared: the DMA*-SH pattern — the forward model back-propagates into the
-//     hypernetwork; three more consumers (actor, Q1, Q2) use the detached weights.
+//     hypernetwork; three more consumers (actor, Q1, Q2) use the weights formed once without a
+//     gradient path.
 #include <vector>
 
 #include "autodiff/ops/ops.h"

@@ -1,15 +1,15 @@
 // LSTM context-encoder throughput.
 //   BM_LstmEncoderForwardBackward: the shape — batch 240 windows × 25 tokens, 32 wide,
-//     LSTM(32, 32), forward to the final h and back (no optimizer).
+//     LSTM(32, 32), forward to the final h and back (no optimizer). Peer:
+//     nn/lstm_benchmark_peer.py (run as its docstring says).
 //   BM_LstmEncoderUpdate: exactly the PyTorch peer's `peer.sh lstm` update
 //     (/work/shared/bench/sac_update_bench.py, mode lstm): 256 windows × 25 tokens of
 //     [s, a, s'] → Linear 32 + ReLU → LSTM(32) → cat(h_T, c_T) → Linear 8 = z → dynamics MLP
-//     (s, a, z) → 256 → 256 → obs, MSE on Δs, Adam; args: obs, act. Compare items/s with the
-//     peer's "ups" in the same run (one item = one update):
+//     (s, a, z) → 256 → 256 → obs, MSE on Δs, Adam; args: obs, act. One item = one update:
 //       taskset -c 1 bazel-bin/nn/lstm_benchmark --benchmark_min_time=3
 //       taskset -c 1 /work/shared/bench/peer.sh lstm --threads 1 --seconds 5
-//     2026-12-12, loaded machine, medians of 3 per CPU-second: 126 vs 111 (1.14x); with the
-//     peer on the same AVX2 BLAS kernels as ours: 136 vs 96 (1.42x).
+//   _TwoThreads: with two GEMM threads (taskset -c 0,1; the peers with --threads 2).
+// Figures: BENCHMARKS.md.
 #include <vector>
 
 #include "autodiff/ops/ops.h"

@@ -102,6 +102,7 @@ void BM_BatchedGemmAdapter(benchmark::State& state) {
       ->Args({128, 32, 240, 0}) /* the same feature-major: W_hh·hᵀ */  \
       ->Args({240, 128, 32, 0}) /* LSTM step back, da·W_hh */          \
       ->Args({32, 128, 240, 0}) /* the same feature-major */           \
+      ->Args({128, 6000, 32, 0}) /* LSTM dW_ih-like: narrow n, deep k */ \
       ->Args({1024, 1024, 1024, 0}) /* large square: the machine's peak */
 
 BENCHMARK(BM_GemmCtxrl) CTXRL_GEMM_SHAPES;
