@@ -9,6 +9,8 @@
 //     input projection; the activations and c_t, h_t follow in one pass;
 //   backward: each step writes its gate gradients straight into the projection's gradient
 //     (every element once), and dW_hh is one product over all steps after the loop.
+// The batch's rows are independent through time, so with several GEMM threads each runs the
+// whole loop on its share of them (tensor::ParallelOnGemmThreads).
 #ifndef CTXRL_NN_INTERNAL_LSTM_LAYER_H_
 #define CTXRL_NN_INTERNAL_LSTM_LAYER_H_
 
