@@ -2,24 +2,21 @@
 """PyTorch peer of nn/hypernetwork_benchmark.cc (BM_HyperAdapterForwardBackward): batch 240,
 z 8 -> 64 -> 64 -> 16 672 generated adapter weights (W1 32x256, b1, W2 256x32, b2) applied to a
 256-wide h as h <- relu(h + A(h)) with torch.bmm, forward and backward into the hypernetwork,
-z and h. Run it as the shared peer.sh runs its scripts (same environment):
+z and h; --factored writes ctxrl's contraction order (nn/internal/generated_adapter.h) in torch
+ops instead. Run it with peer.sh's environment:
 
-  unset OPENBLAS_CORETYPE OPENBLAS_L2_SIZE
-  LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/openblas-openmp MALLOC_MMAP_THRESHOLD_=1073741824 \
-  MALLOC_TRIM_THRESHOLD_=1073741824 MALLOC_TOP_PAD_=268435456 \
-  taskset -c 1 /usr/bin/python3 nn/hypernetwork_benchmark_peer.py --threads 1
+  taskset -c 1 nn/run_peer.sh hypernetwork_benchmark_peer.py --threads 1 [--factored]
 
 Prints one JSON line; "ups" is forward+backward passes per second (wall) and "ups_cpu" per
 CPU-second of this process.
 """
 import argparse
-import json
-import os
-import time
 
 import torch
 import torch.nn as nn
 import torch.nn.functional as F
+
+from peer_timing import measure, report
 
 N_HID, N_BOT = 256, 32
 N_GEN = N_BOT * N_HID + N_BOT + N_HID * N_BOT + N_HID
@@ -76,18 +73,8 @@ def main():
         h.grad = None
         out.sum().backward()
 
-    for _ in range(5):
-        step()
-    n, t0, c0 = 0, time.perf_counter(), os.times()
-    while time.perf_counter() - t0 < a.seconds:
-        step()
-        n += 1
-    dt, c1 = time.perf_counter() - t0, os.times()
-    cpu = (c1.user + c1.system) - (c0.user + c0.system)
-    print(json.dumps({"impl": "pytorch", "mode": "hyper_adapter_fwd_bwd" + ("_factored" if a.factored else ""), "batch": a.batch,
-                      "threads": a.threads, "iterations": n, "seconds": round(dt, 3),
-                      "ups": round(n / dt, 2), "ups_cpu": round(n / cpu, 2),
-                      "torch": torch.__version__}))
+    report("hyper_adapter_fwd_bwd" + ("_factored" if a.factored else ""),
+           {"batch": a.batch, "threads": a.threads}, measure(step, a.seconds, warmup=5))
 
 
 if __name__ == "__main__":

@@ -1,24 +1,19 @@
 #!/usr/bin/env python3
 """PyTorch peer of nn/lstm_benchmark.cc (BM_LstmEncoderForwardBackward): torch.nn.LSTM(32, 32)
 over batch 240 x 25 tokens x 32 features, forward to the final h, sum, backward into the
-weights and the input (no optimizer). Run it as the shared peer.sh runs its scripts (same
-environment):
+weights and the input (no optimizer). Run it with peer.sh's environment:
 
-  unset OPENBLAS_CORETYPE OPENBLAS_L2_SIZE
-  LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/openblas-openmp MALLOC_MMAP_THRESHOLD_=1073741824 \
-  MALLOC_TRIM_THRESHOLD_=1073741824 MALLOC_TOP_PAD_=268435456 \
-  taskset -c 1 /usr/bin/python3 nn/lstm_benchmark_peer.py --threads 1
+  taskset -c 1 nn/run_peer.sh lstm_benchmark_peer.py --threads 1
 
 Prints one JSON line; "ups" is forward+backward passes per second (wall) and "ups_cpu" per
 CPU-second of this process.
 """
 import argparse
-import json
-import os
-import time
 
 import torch
 import torch.nn as nn
+
+from peer_timing import measure, report
 
 
 def main():
@@ -40,18 +35,9 @@ def main():
         x.grad = None
         h[-1].sum().backward()
 
-    for _ in range(20):
-        step()
-    n, t0, c0 = 0, time.perf_counter(), os.times()
-    while time.perf_counter() - t0 < a.seconds:
-        step()
-        n += 1
-    dt, c1 = time.perf_counter() - t0, os.times()
-    cpu = (c1.user + c1.system) - (c0.user + c0.system)
-    print(json.dumps({"impl": "pytorch", "mode": "lstm_encoder_fwd_bwd", "batch": a.batch,
-                      "tokens": a.tokens, "width": a.width, "threads": a.threads,
-                      "iterations": n, "seconds": round(dt, 3), "ups": round(n / dt, 2),
-                      "ups_cpu": round(n / cpu, 2), "torch": torch.__version__}))
+    report("lstm_encoder_fwd_bwd",
+           {"batch": a.batch, "tokens": a.tokens, "width": a.width, "threads": a.threads},
+           measure(step, a.seconds, warmup=20))
 
 
 if __name__ == "__main__":

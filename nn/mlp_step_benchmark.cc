@@ -1,6 +1,6 @@
 // One eager training step of a critic-sized MLP (30 → 256 → 256 → 1, batch 240): forward,
-// MSE, backward, Adam. Compare with nn/mlp_step_peer.sh (PyTorch, same shapes) in the same
-// run: see BENCHMARKS.md.
+// MSE, backward, Adam. Compare with `nn/run_peer.sh mlp_step_peer.py` (PyTorch, same shapes)
+// in the same run: see BENCHMARKS.md.
 #include <cstdint>
 
 #include "autodiff/compiled_graph.h"

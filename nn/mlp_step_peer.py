@@ -1,10 +1,15 @@
 #!/usr/bin/env python3
 """PyTorch peer of nn/mlp_step_benchmark.cc: one MLP (in -> 256 -> 256 -> 1, batch 240)
-forward + MSE + backward + Adam step. Prints steps/s (wall and process CPU time: on a shared machine compare CPU-time rates) as JSON. Run through mlp_step_peer.sh."""
-import argparse, json, time
+forward + MSE + backward + Adam step. Prints one JSON line: "ups" steps per second of wall
+time, "ups_cpu" per CPU-second (on a shared machine compare CPU-time rates). Run it with
+peer.sh's environment: taskset -c 1 nn/run_peer.sh [--same-blas-kernels] mlp_step_peer.py"""
+import argparse
+
 import torch
 import torch.nn as nn
 import torch.nn.functional as F
+
+from peer_timing import measure, report
 
 p = argparse.ArgumentParser()
 p.add_argument("--batch", type=int, default=240)
@@ -25,12 +30,5 @@ def step():
     F.mse_loss(net(x), y).backward()
     opt.step()
 
-for _ in range(50):
-    step()
-n, t0, c0 = 0, time.perf_counter(), time.process_time()
-while time.perf_counter() - t0 < a.seconds:
-    step()
-    n += 1
-dt, dc = time.perf_counter() - t0, time.process_time() - c0
-print(json.dumps({"mode": "mlp_step", "batch": a.batch, "inp": a.inp, "threads": a.threads,
-                  "steps_per_s": n / dt, "cpu_steps_per_s": n / dc, "torch": torch.__version__}))
+report("mlp_step", {"batch": a.batch, "inp": a.inp, "threads": a.threads},
+       measure(step, a.seconds, warmup=50))

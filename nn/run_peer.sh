@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Runs nn/mlp_step_peer.py the way ../shared/bench/peer.sh runs its peers (Debian's PyTorch with
-# OpenBLAS choosing its own kernels, glibc malloc kept off mmap), for this benchmark process only.
-#   nn/mlp_step_peer.sh [--same-blas-kernels] [--inp 30 --threads 1 --seconds 5]
+# Runs one of nn/'s PyTorch peers (nn/*_peer.py) the way ../shared/bench/peer.sh runs its own:
+# Debian's PyTorch with OpenBLAS choosing its own (AVX-512) kernels and glibc malloc kept off
+# mmap, for this benchmark process only (never in tests or CI).
+#   nn/run_peer.sh [--same-blas-kernels] lstm_benchmark_peer.py [--threads 1 --seconds 5]
 # --same-blas-kernels keeps this machine's OPENBLAS_CORETYPE (AVX2 kernels, as ctxrl's tests and
 # runs use) so that both sides run the same GEMM kernels.
 set -euo pipefail
 same_kernels=0
 if [ "${1:-}" = "--same-blas-kernels" ]; then same_kernels=1; shift; fi
+script=${1:?usage: nn/run_peer.sh [--same-blas-kernels] NAME_peer.py [options]}; shift
 here=$(cd "$(dirname "$0")" && pwd)
 py=/usr/bin/python3
 lib=/usr/lib/x86_64-linux-gnu
@@ -16,4 +18,4 @@ fi
 [ "$same_kernels" -eq 1 ] || unset OPENBLAS_CORETYPE OPENBLAS_L2_SIZE
 export LD_LIBRARY_PATH=$lib/openblas-openmp \
   MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824 MALLOC_TOP_PAD_=268435456
-exec "$py" "$here/mlp_step_peer.py" "$@"
+exec "$py" "$here/$(basename "$script")" "$@"
