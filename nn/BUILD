@@ -487,6 +487,7 @@ cc_test(
         "//autodiff:gradient_check",
         "//autodiff:var",
         "//autodiff/ops",
+        "//base:heap_counter",
         "//base:rng",
         "//tensor",
         "//tensor:random",

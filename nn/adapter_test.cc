@@ -6,6 +6,7 @@
 
 #include "autodiff/gradient_check.h"
 #include "autodiff/ops/ops.h"
+#include "base/heap_counter.h"
 #include "base/rng.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -179,10 +180,13 @@ TEST(FactoredAdapterTest, CompiledStepsAreBitIdenticalToEager) {
                                         tensor::RandomNormal<float>({6, 16}, data),
                                         tensor::RandomUniform<float>({6, 16}, data, 0, 1)};
     const double e = eager.Evaluate(inputs)[0];
+    const int64_t allocations_before = HeapAllocations();
     const double c = compiled.Evaluate(inputs)[0];
+    compiled.Apply(compiled_adam);
+    // once traced, a replay allocates nothing (the op keeps its scratch)
+    if (step > 0) EXPECT_EQ(HeapAllocations() - allocations_before, 0) << "step " << step;
     ASSERT_EQ(e, c) << "step " << step;
     eager.Apply(eager_adam);
-    compiled.Apply(compiled_adam);
     for (size_t i = 0; i < eager_net.parameters().entries().size(); ++i) {
       ASSERT_EQ(eager_net.parameters().entries()[i].var.value().ToVector(),
                 compiled_net.parameters().entries()[i].var.value().ToVector())

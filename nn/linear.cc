@@ -20,10 +20,7 @@ autodiff::BasicVar<T> LinearForward(const autodiff::BasicVar<T>& x,
   // flatten leading axes so that the product is a single GEMM
   const bool flat = x.rank() == 2;
   const autodiff::BasicVar<T> x2 = flat ? x : autodiff::Reshape(x, {x.value().size() / in, in});
-  if (bias.defined()) {
-    CTXRL_CHECK(bias.rank() == 1 && bias.dim(0) == out)
-        << "Linear bias " << bias.ShapeString() << " weight " << weight.ShapeString();
-  }
+  // Affine checks the bias against the weight, naming both
   const autodiff::BasicVar<T> y =
       bias.defined() ? autodiff::Affine(x2, weight, bias)
                      : autodiff::MatMul(x2, weight, /*transpose_a=*/false, /*transpose_b=*/true);

@@ -251,7 +251,6 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
     return;
   }
   MatrixKernel(a, lda, ta, b, ldb, tb, alpha, beta, out, n, m, n, k);
-  (void)b_rows;
 }
 }  // namespace
 

@@ -160,6 +160,10 @@ autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
   const BasicTensor<T> t = BasicTensor<T>::Empty({l.batch, l.k * l.m});  // h·p
   const BasicTensor<T> x = BasicTensor<T>::Empty({l.batch, l.k * l.m});  // r ⊗ u
   const BasicTensor<T> r = BasicTensor<T>::Empty({l.batch, l.k});        // ReLU(W1·h + b1)
+  // backward's scratch, kept with the op so that a (compiled) step allocates nothing
+  const BasicTensor<T> dx = BasicTensor<T>::Empty({l.batch, l.k * l.m});  // d(r ⊗ u), d(h·p)
+  const BasicTensor<T> dr = BasicTensor<T>::Empty({l.batch, l.k});
+  const BasicTensor<T> dp = BasicTensor<T>::Empty({l.f, l.k * l.m});
   return autodiff::MakeOp<T>(
       kGeneratedAdapter, {l.batch, l.f}, std::move(inputs),
       [l, has_bias, p, t, x, r](const autodiff::OpInputs<T>& in, const BasicTensor<T>& y) {
@@ -187,8 +191,9 @@ autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
           AddRow(c.cb2, y);
         }
       },
-      [l, has_bias, p, t, x, r](const autodiff::OpInputs<T>& in, const BasicTensor<T>&,
-                                const BasicTensor<T>& gy, autodiff::GradSink<T>& sink) {
+      [l, has_bias, p, t, x, r, dx, dr, dp](const autodiff::OpInputs<T>& in,
+                                            const BasicTensor<T>&, const BasicTensor<T>& gy,
+                                            autodiff::GradSink<T>& sink) {
         const BasicTensor<T>& hv = in.value(0);
         const BasicTensor<T>& u = in.value(1);
         const Blocks<T> w(in.value(2), l);
@@ -199,8 +204,6 @@ autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
         const T beta_w = need_w ? sink.full_write(2).beta : T(1);
         const T beta_c = need_c ? sink.full_write(3).beta : T(1);
         const Blocks<T> gw(need_w ? sink.grad(2) : in.value(2), l);
-        BasicTensor<T> dx = BasicTensor<T>::Empty({l.batch, l.k * l.m});
-        BasicTensor<T> dr = BasicTensor<T>::Empty({l.batch, l.k});
         // the W2 / b2 half
         if (need_w) {
           tensor::Gemm(gy, true, x, false, T(1), beta_w, gw.w2);
@@ -229,7 +232,6 @@ autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
         dr.array() = (r.array() > T(0)).select(dr.array(), T(0));
         Outer(dr.data(), u.data(), l, dx.data());
         if (need_w) {
-          BasicTensor<T> dp = BasicTensor<T>::Empty({l.f, l.k * l.m});
           tensor::Gemm(hv, true, dx, false, T(1), T(0), dp);
           UngroupInto(dp.data(), l, beta_w, gw.w1.data());
           tensor::Gemm(dr, true, u, false, T(1), beta_w, gw.wb1);

@@ -114,6 +114,9 @@ autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
   const BasicTensor<T> gates = BasicTensor<T>::Empty({time, batch, four});  // activated
   const BasicTensor<T> cells = BasicTensor<T>::Empty({time, batch, hidden});
   const BasicTensor<T> tanh_cells = BasicTensor<T>::Empty({time, batch, hidden});
+  // backward's dL/dh_t and dL/dc_t, carried back one step at a time
+  const BasicTensor<T> dh_t = BasicTensor<T>::Empty({batch, hidden});
+  const BasicTensor<T> dc_t = BasicTensor<T>::Empty({batch, hidden});
   return autodiff::MakeOp<T>(
       kLstmLayer, {time + 1, batch, hidden}, std::move(inputs),
       [time, batch, hidden, four, h0_index, c0_index, gates, cells, tanh_cells](
@@ -143,7 +146,7 @@ autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
         });
         Step(out, time).CopyFrom(Step(cells, time - 1));
       },
-      [time, batch, hidden, four, h0_index, c0_index, gates, cells, tanh_cells](
+      [time, batch, hidden, four, h0_index, c0_index, gates, cells, tanh_cells, dh_t, dc_t](
           const autodiff::OpInputs<T>& in, const BasicTensor<T>& out, const BasicTensor<T>& gy,
           autodiff::GradSink<T>& sink) {
         const BasicTensor<T>& w = in.value(1);
@@ -158,9 +161,8 @@ autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
         const bool in_place = need_p && p_target.beta == T(0);
         const BasicTensor<T> da_all =
             in_place ? p_target.grad : BasicTensor<T>::Empty({time, batch, four});
-        // dL/dh_t and dL/dc_t, carried back one step at a time
-        BasicTensor<T> dh_t = Step(gy, time - 1).Clone();
-        BasicTensor<T> dc_t = Step(gy, time).Clone();
+        dh_t.CopyFrom(Step(gy, time - 1));
+        dc_t.CopyFrom(Step(gy, time));
         BasicTensor<T> h0_grad;
         T h0_beta = T(1);
         if (need_h0) {
