@@ -91,7 +91,7 @@ template <typename T>
 FactoredWeights<T> HyperNetworkFactored(const autodiff::BasicVar<T>& z,
                                         const std::vector<LinearWeights<T>>& layers,
                                         const std::vector<GeneratedShape>& shapes) {
-  CTXRL_CHECK(!layers.empty()) << "HyperNetworkForward with no layers";
+  CTXRL_CHECK(!layers.empty()) << "hypernetwork with no layers";
   const LinearWeights<T>& last = layers.back();
   CTXRL_CHECK(last.weight.rank() == 2 && last.weight.dim(0) == NumGenerated(shapes))
       << "hypernetwork output layer " << last.weight.ShapeString() << " for "
