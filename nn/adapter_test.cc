@@ -184,7 +184,9 @@ TEST(FactoredAdapterTest, CompiledStepsAreBitIdenticalToEager) {
     const double c = compiled.Evaluate(inputs)[0];
     compiled.Apply(compiled_adam);
     // once traced, a replay allocates nothing (the op keeps its scratch)
-    if (step > 0) EXPECT_EQ(HeapAllocations() - allocations_before, 0) << "step " << step;
+    if (step > 0) {
+      EXPECT_EQ(HeapAllocations() - allocations_before, 0) << "step " << step;
+    }
     ASSERT_EQ(e, c) << "step " << step;
     eager.Apply(eager_adam);
     for (size_t i = 0; i < eager_net.parameters().entries().size(); ++i) {
