@@ -1,5 +1,5 @@
 # Evaluation (DESIGN.md §1, §6): zero-shot statistics, context-representation analysis,
-# the results format and the `aggregate` report tool.
+# the `aggregate` report tool (the results format is //results).
 package(default_visibility = ["//:__subpackages__"])
 
 # gcc 12 reports false -W(maybe-)uninitialized inside its own AVX-512 intrinsics when they
@@ -50,44 +50,6 @@ cc_binary(
         ":statistics",
         "//base:rng",
         "@com_github_google_benchmark//:benchmark_main",
-    ],
-)
-
-proto_library(
-    name = "results_proto",
-    srcs = ["results.proto"],
-)
-
-cc_proto_library(
-    name = "results_cc_proto",
-    deps = [":results_proto"],
-)
-
-cc_library(
-    name = "results_io",
-    srcs = ["results_io.cc"],
-    hdrs = ["results_io.h"],
-    deps = [
-        ":results_cc_proto",
-        "//base:file_io",
-        "//base:status_macros",
-        "@com_google_absl//absl/status",
-        "@com_google_absl//absl/status:statusor",
-        "@com_google_absl//absl/strings",
-    ],
-)
-
-cc_test(
-    name = "results_io_test",
-    size = "small",
-    srcs = ["results_io_test.cc"],
-    deps = [
-        ":results_cc_proto",
-        ":results_io",
-        "//base:status_matchers",
-        "@com_google_absl//absl/status",
-        "@com_google_absl//absl/strings",
-        "@com_google_googletest//:gtest_main",
     ],
 )
 
@@ -146,11 +108,12 @@ cc_library(
     copts = EIGEN_COPTS,
     deps = [
         ":representation",
-        ":results_cc_proto",
-        ":results_io",
         ":statistics",
         "//base:rng",
         "//base:status_macros",
+        "//results:results_cc_proto",
+        "//results:results_io",
+        "//results:scoring",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
@@ -167,10 +130,10 @@ cc_test(
     copts = EIGEN_COPTS,
     deps = [
         ":report",
-        ":results_cc_proto",
-        ":results_io",
         ":synthetic_results",
         "//base:status_matchers",
+        "//results:results_cc_proto",
+        "//results:results_io",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/strings",
         "@com_google_googletest//:gtest_main",
@@ -183,12 +146,12 @@ cc_library(
     srcs = ["synthetic_results.cc"],
     hdrs = ["synthetic_results.h"],
     deps = [
-        ":results_cc_proto",
-        ":results_io",
         ":statistics",
         "//base:check",
         "//base:rng",
         "//base:status_macros",
+        "//results:results_cc_proto",
+        "//results:results_io",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/strings",
     ],
@@ -199,10 +162,10 @@ cc_binary(
     testonly = True,
     srcs = ["make_synthetic_results.cc"],
     deps = [
-        ":results_cc_proto",
-        ":results_io",
         ":synthetic_results",
         "//base:status_macros",
+        "//results:results_cc_proto",
+        "//results:results_io",
         "@com_google_absl//absl/flags:flag",
         "@com_google_absl//absl/flags:parse",
         "@com_google_absl//absl/status",
@@ -221,8 +184,8 @@ cc_binary(
     data = ["plot_results.py"],
     deps = [
         ":report",
-        ":results_io",
         "//base:status_macros",
+        "//results:results_io",
         "@bazel_tools//tools/cpp/runfiles",
         "@com_google_absl//absl/flags:flag",
         "@com_google_absl//absl/flags:parse",

@@ -32,7 +32,7 @@
 #include "absl/strings/str_join.h"
 #include "base/status_macros.h"
 #include "eval/report.h"
-#include "eval/results_io.h"
+#include "results/results_io.h"
 #include "tools/cpp/runfiles/runfiles.h"
 
 ABSL_FLAG(std::string, results, "", "Results directory to read (required).");
@@ -108,7 +108,7 @@ absl::Status Aggregate(const char* argv0) {
     return absl::InvalidArgumentError(
         absl::StrCat("--bootstrap_reps must be > 0, got ", absl::GetFlag(FLAGS_bootstrap_reps)));
   }
-  CTXRL_ASSIGN_OR_RETURN(ResultsDir dir, ResultsDir::Open(results_dir));
+  CTXRL_ASSIGN_OR_RETURN(results::ResultsDir dir, results::ResultsDir::Open(results_dir));
   std::cerr << "read " << dir.runs().size() << " complete runs from " << results_dir << "; "
             << dir.skipped().size() << " files skipped\n"
             << dir.SkippedReport();

@@ -19,9 +19,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "base/status_macros.h"
-#include "eval/results.pb.h"
-#include "eval/results_io.h"
 #include "eval/synthetic_results.h"
+#include "results/results.pb.h"
+#include "results/results_io.h"
 
 ABSL_FLAG(std::string, out, "", "Directory to write into; created if missing (required).");
 ABSL_FLAG(std::string, envs, "di,di_friction,ode,cartpole,ball_in_cup,walker",
@@ -57,9 +57,9 @@ absl::Status Main() {
     const std::string bytes = MakeSyntheticRun(options.envs[0], 0, 99, options).SerializeAsString();
     CTXRL_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(out, "/truncated.runresult.pb"),
                                               bytes.substr(0, bytes.size() / 3)));
-    RunResult running = MakeSyntheticRun(options.envs[0], 0, 98, options);
+    results::RunResult running = MakeSyntheticRun(options.envs[0], 0, 98, options);
     running.set_complete(false);
-    CTXRL_RETURN_IF_ERROR(WriteRunResultToDir(running, out).status());
+    CTXRL_RETURN_IF_ERROR(results::WriteRunResultToDir(running, out).status());
   }
   std::cerr << "wrote synthetic results to " << out << "\n";
   return absl::OkStatus();

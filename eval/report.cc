@@ -23,12 +23,18 @@
 #include "base/rng.h"
 #include "base/status_macros.h"
 #include "eval/representation.h"
-#include "eval/results.pb.h"
-#include "eval/results_io.h"
 #include "eval/statistics.h"
+#include "results/results.pb.h"
+#include "results/results_io.h"
+#include "results/scoring.h"
 
 namespace ctxrl::eval {
 namespace {
+
+using results::AverageEpisodicReturn;
+using results::ContextSetName;
+using results::PaperContextSets;
+using results::RunScore;
 
 constexpr const char* kPaperMethods[] = {"DR",  "Amago",     "Concat", "DA",
                                          "DMA", "DMA-Pearl", "DMA*",   "DMA*-SH"};
@@ -48,45 +54,43 @@ uint64_t IntervalSeed(uint64_t seed, std::initializer_list<absl::string_view> pa
   return h;
 }
 
-std::string RunName(const RunResult& run) {
+std::string RunName(const results::RunResult& run) {
   return absl::StrCat("(", run.env(), ", ", run.method(), ", seed ", run.seed(), ")");
 }
 
 // Per-set AER at every evaluation and the run score, for one run.
 struct ScoredRun {
   int64_t seed = 0;
-  std::map<ContextSet, std::vector<std::pair<int64_t, double>>> aer_by_step;
-  std::map<ContextSet, double> score;
-  const RunResult* run = nullptr;
+  std::map<results::ContextSet, std::vector<std::pair<int64_t, double>>> aer_by_step;
+  std::map<results::ContextSet, double> score;
+  const results::RunResult* run = nullptr;
 };
 
-absl::StatusOr<ScoredRun> ScoreRun(const RunResult& run) {
+absl::StatusOr<ScoredRun> ScoreRun(const results::RunResult& run) {
   ScoredRun scored;
   scored.seed = run.seed();
   scored.run = &run;
-  for (const Evaluation& evaluation : run.evaluations()) {
-    for (const SetEvaluation& set : evaluation.sets()) {
+  for (const results::Evaluation& evaluation : run.evaluations()) {
+    for (const results::SetEvaluation& set : evaluation.sets()) {
       if (set.contexts().empty()) {
         return absl::InvalidArgumentError(absl::StrCat("run ", RunName(run), ": set ",
                                                        ContextSetName(set.set()), " at step ",
                                                        evaluation.step(), " has no contexts"));
       }
       std::vector<double> context_means;
-      for (const ContextReturns& context : set.contexts()) {
+      for (const results::ContextReturns& context : set.contexts()) {
         if (context.episode_returns().empty()) {
           return absl::InvalidArgumentError(absl::StrCat(
               "run ", RunName(run), ": set ", ContextSetName(set.set()), " at step ",
               evaluation.step(), ", context ", context.context_index(), " has no episode returns"));
         }
-        double sum = 0.0;
-        for (double r : context.episode_returns()) sum += r;
-        context_means.push_back(sum / static_cast<double>(context.episode_returns_size()));
+        context_means.push_back(results::ContextMeanReturn(context));
       }
       scored.aer_by_step[set.set()].emplace_back(evaluation.step(),
                                                  AverageEpisodicReturn(context_means));
     }
   }
-  for (ContextSet set : PaperContextSets()) {
+  for (results::ContextSet set : PaperContextSets()) {
     auto it = scored.aer_by_step.find(set);
     if (it == scored.aer_by_step.end()) {
       return absl::InvalidArgumentError(
@@ -111,9 +115,9 @@ std::pair<double, double> MeanStd(const std::vector<double>& values) {
   return {mean, std::sqrt(var / static_cast<double>(values.size()))};
 }
 
-absl::Status AddRepresentation(const RunResult& run, const ReportOptions& options, bool want_tsne,
+absl::Status AddRepresentation(const results::RunResult& run, const ReportOptions& options, bool want_tsne,
                                std::vector<double>& r2_out, std::vector<TsnePoint>& tsne_out) {
-  const RepresentationSamples& samples = run.representation();
+  const results::RepresentationSamples& samples = run.representation();
   const int z_dim = samples.z_dim();
   const int n = samples.context_index_size();
   if (z_dim <= 0 || n == 0 || static_cast<int64_t>(samples.z_size()) != int64_t{n} * z_dim) {
@@ -207,7 +211,7 @@ std::string AerMarkdown(const Report& report) {
       "evaluations). Bold: within 99% of the best in the row. *Norm. Mean*: mean over envs of "
       "the min-max normalised mean.\n";
   std::vector<std::string> sets;
-  for (ContextSet set : PaperContextSets()) sets.push_back(ContextSetName(set));
+  for (results::ContextSet set : PaperContextSets()) sets.push_back(ContextSetName(set));
   sets.push_back("all");
   for (const std::string& set : sets) {
     absl::StrAppend(&md, "\n## ", set, "\n\n");
@@ -257,23 +261,6 @@ std::string AerMarkdown(const Report& report) {
 
 }  // namespace
 
-std::string ContextSetName(ContextSet set) {
-  switch (set) {
-    case CONTEXT_SET_TRAIN:
-      return "train";
-    case CONTEXT_SET_EVAL_IN:
-      return "eval_in";
-    case CONTEXT_SET_EVAL_OUT:
-      return "eval_out";
-    default:
-      return "unspecified";
-  }
-}
-
-std::vector<ContextSet> PaperContextSets() {
-  return {CONTEXT_SET_TRAIN, CONTEXT_SET_EVAL_IN, CONTEXT_SET_EVAL_OUT};
-}
-
 std::vector<std::string> OrderMethods(std::vector<std::string> methods) {
   std::set<std::string> unique(methods.begin(), methods.end());
   std::vector<std::string> ordered;
@@ -284,7 +271,7 @@ std::vector<std::string> OrderMethods(std::vector<std::string> methods) {
   return ordered;
 }
 
-absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const ReportOptions& options) {
+absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs, const ReportOptions& options) {
   if (runs.empty()) return absl::InvalidArgumentError("no complete runs to report on");
   Report report;
 
@@ -292,7 +279,7 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
   std::map<std::string, std::map<std::string, std::vector<ScoredRun>>> grid;
   std::vector<std::string> methods;
   std::set<std::string> envs;
-  for (const RunResult& run : runs) {
+  for (const results::RunResult& run : runs) {
     CTXRL_RETURN_IF_ERROR(BoundsForEnv(run.env()).status());
     CTXRL_ASSIGN_OR_RETURN(ScoredRun scored, ScoreRun(run));
     grid[run.env()][run.method()].push_back(std::move(scored));
@@ -318,7 +305,7 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
       const std::vector<ScoredRun>& scored = it->second;
       double mean_of_means = 0.0;
       double mean_of_stds = 0.0;
-      for (ContextSet set : PaperContextSets()) {
+      for (results::ContextSet set : PaperContextSets()) {
         std::vector<double> scores;
         std::map<int64_t, std::vector<double>> by_step;
         for (const ScoredRun& run : scored) {
@@ -358,7 +345,7 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
   }
   if (!tasks.empty()) {
     // normalised score matrices [seeds, tasks] per method and set
-    std::map<std::pair<std::string, ContextSet>, ScoreMatrix> matrices;
+    std::map<std::pair<std::string, results::ContextSet>, ScoreMatrix> matrices;
     for (const std::string& method : report.methods) {
       size_t rows = SIZE_MAX;
       for (const std::string& env : tasks) rows = std::min(rows, grid[env][method].size());
@@ -369,7 +356,7 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
               " seeds, only the lowest ", rows, " used so every env has the same number of runs"));
         }
       }
-      for (ContextSet set : PaperContextSets()) {
+      for (results::ContextSet set : PaperContextSets()) {
         ScoreMatrix m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(tasks.size()));
         for (size_t t = 0; t < tasks.size(); ++t) {
           const NormalizationBounds bounds = *BoundsForEnv(tasks[t]);
@@ -381,7 +368,7 @@ absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const Repor
         matrices[{method, set}] = std::move(m);
       }
     }
-    for (ContextSet set : PaperContextSets()) {
+    for (results::ContextSet set : PaperContextSets()) {
       for (size_t mi = 0; mi < report.methods.size(); ++mi) {
         const std::string& method = report.methods[mi];
         const ScoreMatrix& m = matrices[{method, set}];
@@ -478,7 +465,7 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
   std::string poi_md =
       "# Probability of improvement P(row > column)\n\nMann-Whitney U / (n m) per env, averaged "
       "over envs; 95% stratified independent bootstrap CIs.\n";
-  for (ContextSet set : PaperContextSets()) {
+  for (results::ContextSet set : PaperContextSets()) {
     const std::string name = ContextSetName(set);
     absl::StrAppend(&poi_md, "\n## ", name, "\n\n");
     std::vector<std::string> header = {"X \\ Y"};

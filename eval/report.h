@@ -27,16 +27,10 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/types/span.h"
-#include "eval/results.pb.h"
 #include "eval/statistics.h"
+#include "results/results.pb.h"
 
 namespace ctxrl::eval {
-
-// "train", "eval_in", "eval_out" (and "unspecified").
-std::string ContextSetName(ContextSet set);
-
-// The three sets in the paper's order.
-std::vector<ContextSet> PaperContextSets();
 
 // Methods in the paper's Table 2 order first (DR, Amago, Concat, DA, DMA, DMA-Pearl,
 // DMA*, DMA*-SH), any others after them in name order. Duplicates are removed.
@@ -121,7 +115,7 @@ struct Report {
 // InvalidArgument if `runs` is empty, a run has no evaluation of some set, a context
 // has no episode returns, or representation samples are malformed — messages name the
 // run (env, method, seed) and what is wrong.
-absl::StatusOr<Report> BuildReport(absl::Span<const RunResult> runs, const ReportOptions& options);
+absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs, const ReportOptions& options);
 
 // Writes, into the existing directory `out_dir`, atomically each:
 //   aer.csv, aer.md, iqm.csv, iqm.md, poi.csv, poi.md, learning_curves.csv,

@@ -8,11 +8,11 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "base/status_matchers.h"
-#include "eval/results.pb.h"
-#include "eval/results_io.h"
 #include "eval/synthetic_results.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "results/results.pb.h"
+#include "results/results_io.h"
 
 namespace ctxrl::eval {
 namespace {
@@ -24,21 +24,21 @@ using ::testing::StartsWith;
 
 // A run whose set s has, at evaluation e, one context with episode returns
 // {aer[s][e] - 1, aer[s][e] + 1}: the set's AER at e is exactly aer[s][e].
-RunResult MakeRun(const std::string& env, const std::string& method, int seed,
+results::RunResult MakeRun(const std::string& env, const std::string& method, int seed,
                   const std::vector<std::vector<double>>& aer) {
-  RunResult run;
+  results::RunResult run;
   run.set_env(env);
   run.set_method(method);
   run.set_seed(seed);
   run.set_complete(true);
   for (size_t e = 0; e < aer[0].size(); ++e) {
-    Evaluation* evaluation = run.add_evaluations();
+    results::Evaluation* evaluation = run.add_evaluations();
     evaluation->set_step(static_cast<int64_t>(1000 * (e + 1)));
-    const ContextSet sets[] = {CONTEXT_SET_TRAIN, CONTEXT_SET_EVAL_IN, CONTEXT_SET_EVAL_OUT};
+    const results::ContextSet sets[] = {results::CONTEXT_SET_TRAIN, results::CONTEXT_SET_EVAL_IN, results::CONTEXT_SET_EVAL_OUT};
     for (int s = 0; s < 3; ++s) {
-      SetEvaluation* set = evaluation->add_sets();
+      results::SetEvaluation* set = evaluation->add_sets();
       set->set_set(sets[s]);
-      ContextReturns* context = set->add_contexts();
+      results::ContextReturns* context = set->add_contexts();
       context->add_episode_returns(aer[static_cast<size_t>(s)][e] - 1.0);
       context->add_episode_returns(aer[static_cast<size_t>(s)][e] + 1.0);
     }
@@ -47,7 +47,7 @@ RunResult MakeRun(const std::string& env, const std::string& method, int seed,
 }
 
 // The same AER on every set.
-RunResult FlatRun(const std::string& env, const std::string& method, int seed,
+results::RunResult FlatRun(const std::string& env, const std::string& method, int seed,
                   const std::vector<double>& aer) {
   return MakeRun(env, method, seed, {aer, aer, aer});
 }
@@ -61,7 +61,7 @@ const AerRow* FindAer(const Report& report, const std::string& env, const std::s
 }
 
 TEST(ReportTest, AerIsMeanAndPopulationStdOfMaxOfLastTwoEvaluations) {
-  std::vector<RunResult> runs = {
+  std::vector<results::RunResult> runs = {
       // train scores: max(50, 30) = 50 and max(20, 70) = 70 -> mean 60, std 10
       // eval_in: max(5, 5) = 5 and max(1, 9) = 9 -> mean 7, std 2
       // eval_out: the early 90 does not count: 20 and 40 -> mean 30, std 10
@@ -83,7 +83,7 @@ TEST(ReportTest, AerIsMeanAndPopulationStdOfMaxOfLastTwoEvaluations) {
 }
 
 TEST(ReportTest, LearningCurveAveragesSeedsPerStep) {
-  std::vector<RunResult> runs = {FlatRun("di", "DR", 0, {10, 30}),
+  std::vector<results::RunResult> runs = {FlatRun("di", "DR", 0, {10, 30}),
                                  FlatRun("di", "DR", 1, {20, 50})};
   ASSERT_OK_AND_ASSIGN(Report report, BuildReport(runs, ReportOptions{}));
   std::vector<std::string> train;
@@ -97,7 +97,7 @@ TEST(ReportTest, IqmAndPoiOverNormalisedScoreMatrix) {
   // DR: di 10 20 30 40 (/100), ode 20 40 60 80 (/200): pooled 0.1 0.1 0.2 0.2 0.3 0.3 0.4 0.4;
   // IQM drops two from each end -> 0.25; task means 0.25 0.25 -> median 0.25; gap 0.75.
   // Concat is better than DR on every run of every env -> POI 1 and 0.
-  std::vector<RunResult> runs;
+  std::vector<results::RunResult> runs;
   for (int seed = 0; seed < 4; ++seed) {
     runs.push_back(FlatRun("di", "DR", seed, {10.0 * (seed + 1)}));
     runs.push_back(FlatRun("ode", "DR", seed, {20.0 * (seed + 1)}));
@@ -135,12 +135,12 @@ TEST(ReportTest, IntervalOfAMethodDoesNotDependOnOtherMethods) {
   SyntheticOptions synthetic;
   synthetic.methods = {"DR", "Concat", "DMA"};
   synthetic.representation = false;
-  std::vector<RunResult> two;
-  std::vector<RunResult> three;
+  std::vector<results::RunResult> two;
+  std::vector<results::RunResult> three;
   for (const std::string& env : synthetic.envs) {
     for (int m = 0; m < 3; ++m) {
       for (int seed = 0; seed < 3; ++seed) {
-        RunResult run = MakeSyntheticRun(env, m, seed, synthetic);
+        results::RunResult run = MakeSyntheticRun(env, m, seed, synthetic);
         if (m != 1) two.push_back(run);  // DR and DMA only
         three.push_back(run);
       }
@@ -158,7 +158,7 @@ TEST(ReportTest, IntervalOfAMethodDoesNotDependOnOtherMethods) {
 }
 
 TEST(ReportTest, EnvMissingForAMethodIsLeftOutOfIqmWithWarning) {
-  std::vector<RunResult> runs = {
+  std::vector<results::RunResult> runs = {
       FlatRun("di", "DR", 0, {10}), FlatRun("di", "DMA", 0, {20}),
       FlatRun("walker", "DR", 0, {500}),  // no DMA run on walker
   };
@@ -171,7 +171,7 @@ TEST(ReportTest, EnvMissingForAMethodIsLeftOutOfIqmWithWarning) {
 }
 
 TEST(ReportTest, UnequalSeedCountsAreTruncatedWithWarning) {
-  std::vector<RunResult> runs = {FlatRun("di", "DR", 0, {10}), FlatRun("di", "DR", 1, {20}),
+  std::vector<results::RunResult> runs = {FlatRun("di", "DR", 0, {10}), FlatRun("di", "DR", 1, {20}),
                                  FlatRun("ode", "DR", 0, {10})};
   ASSERT_OK_AND_ASSIGN(Report report, BuildReport(runs, ReportOptions{}));
   EXPECT_EQ(report.iqm[0].num_runs, 1);
@@ -182,7 +182,7 @@ TEST(ReportTest, UnequalSeedCountsAreTruncatedWithWarning) {
 TEST(ReportTest, RejectsUnknownEnvAndMissingSet) {
   EXPECT_THAT(BuildReport({FlatRun("cartpol", "DR", 0, {1})}, ReportOptions{}),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("known: di")));
-  RunResult no_eval_out = FlatRun("di", "DR", 0, {1});
+  results::RunResult no_eval_out = FlatRun("di", "DR", 0, {1});
   no_eval_out.mutable_evaluations(0)->mutable_sets()->RemoveLast();
   EXPECT_THAT(BuildReport({no_eval_out}, ReportOptions{}),
               StatusIs(absl::StatusCode::kInvalidArgument,
@@ -195,7 +195,7 @@ TEST(ReportTest, RepresentationProbeRanksSyntheticMethods) {
   SyntheticOptions synthetic;
   synthetic.envs = {"cartpole"};
   synthetic.seeds = 2;
-  std::vector<RunResult> runs;
+  std::vector<results::RunResult> runs;
   for (int m = 0; m < 3; ++m) {
     for (int seed = 0; seed < 2; ++seed)
       runs.push_back(MakeSyntheticRun("cartpole", m, seed, synthetic));
@@ -215,7 +215,7 @@ TEST(ReportTest, RepresentationProbeRanksSyntheticMethods) {
 TEST(ReportTest, WritesEveryTable) {
   SyntheticOptions synthetic;
   synthetic.seeds = 3;
-  std::vector<RunResult> runs;
+  std::vector<results::RunResult> runs;
   for (const std::string& env : synthetic.envs) {
     for (int m = 0; m < 3; ++m) {
       for (int seed = 0; seed < 3; ++seed)

@@ -62,18 +62,6 @@ IntervalEstimate Summarise(double point, std::vector<double> replicates, double 
 
 }  // namespace
 
-double AverageEpisodicReturn(absl::Span<const double> per_context_mean_returns) {
-  CTXRL_CHECK(!per_context_mean_returns.empty()) << "AER of an empty context set";
-  return MeanOf(per_context_mean_returns);
-}
-
-double RunScore(absl::Span<const double> aer_per_evaluation) {
-  CTXRL_CHECK(!aer_per_evaluation.empty()) << "run score of a run with no evaluation";
-  const size_t n = aer_per_evaluation.size();
-  if (n == 1) return aer_per_evaluation[0];
-  return std::max(aer_per_evaluation[n - 2], aer_per_evaluation[n - 1]);
-}
-
 absl::StatusOr<NormalizationBounds> BoundsForEnv(absl::string_view env) {
   for (const EnvBounds& entry : kEnvBounds) {
     if (env == entry.name) return entry.bounds;

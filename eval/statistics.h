@@ -3,9 +3,8 @@
 // Zero-shot statistics of the paper's §5.1, computed as the reference does
 // (notes/mission-anchors.md §4):
 //
-//   * AER: the average episodic return over the contexts of one context set;
-//   * min-max normalisation with per-environment return bounds;
-//   * the run score of a set: the maximum of the last two evaluations;
+//   * min-max normalisation with per-environment return bounds (the AER of a set and a
+//     run's score are results/scoring.h);
 //   * aggregate metrics over a score matrix [runs, tasks]: IQM (scipy's
 //     trim_mean(x, 0.25) over all entries), median and mean of the per-task means,
 //     and the optimality gap (rliable's definitions);
@@ -40,17 +39,8 @@ namespace ctxrl::eval {
 // [num_runs, num_tasks]
 using ScoreMatrix = Eigen::MatrixXd;
 
-// ---- per-run quantities -------------------------------------------------------------
-
-// The average episodic return (AER) of one context set at one evaluation: the mean
-// over contexts of each context's mean episodic return.
-// `per_context_mean_returns`: [num_contexts]. REQUIRES: non-empty.
-double AverageEpisodicReturn(absl::Span<const double> per_context_mean_returns);
-
-// The reference's score of a run for one context set: the maximum of the last two
-// evaluations of the set's AER (one evaluation: that one).
-// `aer_per_evaluation`: [num_evaluations], in evaluation order. REQUIRES: non-empty.
-double RunScore(absl::Span<const double> aer_per_evaluation);
+// ---- normalisation ------------------------------------------------------------------
+// (Per-run quantities, the AER and the run score, are results/scoring.h.)
 
 // Return bounds used for min-max normalisation (paper §5.3).
 struct NormalizationBounds {

@@ -26,18 +26,6 @@ ScoreMatrix Matrix(int rows, int cols, std::vector<double> row_major) {
   return m;
 }
 
-TEST(AverageEpisodicReturnTest, AveragesContexts) {
-  EXPECT_DOUBLE_EQ(AverageEpisodicReturn({10.0, 20.0, 60.0}), 30.0);
-}
-
-TEST(RunScoreTest, TakesMaximumOfLastTwoEvaluationsOnly) {
-  EXPECT_DOUBLE_EQ(RunScore({1.0, 5.0, 3.0}), 5.0);
-  EXPECT_DOUBLE_EQ(RunScore({1.0, 3.0, 5.0}), 5.0);
-  // an early peak does not count
-  EXPECT_DOUBLE_EQ(RunScore({9.0, 2.0, 4.0}), 4.0);
-  EXPECT_DOUBLE_EQ(RunScore({7.0}), 7.0);
-}
-
 TEST(NormalizationTest, UsesPaperBounds) {
   ASSERT_OK_AND_ASSIGN(NormalizationBounds di, BoundsForEnv("di"));
   EXPECT_DOUBLE_EQ(Normalize(50.0, di), 0.5);

@@ -8,9 +8,9 @@
 #include "base/check.h"
 #include "base/rng.h"
 #include "base/status_macros.h"
-#include "eval/results.pb.h"
-#include "eval/results_io.h"
 #include "eval/statistics.h"
+#include "results/results.pb.h"
+#include "results/results_io.h"
 
 namespace ctxrl::eval {
 namespace {
@@ -27,7 +27,7 @@ uint64_t StableHash(const std::string& s) {
 
 }  // namespace
 
-RunResult MakeSyntheticRun(const std::string& env, int method_index, int64_t seed,
+results::RunResult MakeSyntheticRun(const std::string& env, int method_index, int64_t seed,
                            const SyntheticOptions& options) {
   const int num_methods = static_cast<int>(options.methods.size());
   CTXRL_CHECK(method_index >= 0 && method_index < num_methods) << "method " << method_index;
@@ -40,25 +40,25 @@ RunResult MakeSyntheticRun(const std::string& env, int method_index, int64_t see
                 .Fork(StableHash(env))
                 .Fork(static_cast<uint64_t>(method_index * 1000 + seed));
 
-  RunResult run;
+  results::RunResult run;
   run.set_env(env);
   run.set_method(options.methods[static_cast<size_t>(method_index)]);
   run.set_seed(seed);
   run.set_config_text(
       absl::StrCat("env: \"", env, "\" method: \"", run.method(), "\" seed: ", seed));
-  const ContextSet sets[] = {CONTEXT_SET_TRAIN, CONTEXT_SET_EVAL_IN, CONTEXT_SET_EVAL_OUT};
+  const results::ContextSet sets[] = {results::CONTEXT_SET_TRAIN, results::CONTEXT_SET_EVAL_IN, results::CONTEXT_SET_EVAL_OUT};
   const double set_penalty[] = {0.0, 0.1, 0.2};
   for (int e = 0; e < options.evaluations; ++e) {
-    Evaluation* evaluation = run.add_evaluations();
+    results::Evaluation* evaluation = run.add_evaluations();
     evaluation->set_step(int64_t{5000} * (e + 1));
     const double progress = static_cast<double>(e + 1) / options.evaluations;
     for (int s = 0; s < 3; ++s) {
-      SetEvaluation* set = evaluation->add_sets();
+      results::SetEvaluation* set = evaluation->add_sets();
       set->set_set(sets[s]);
       for (int c = 0; c < options.contexts; ++c) {
-        ContextReturns* context = set->add_contexts();
+        results::ContextReturns* context = set->add_contexts();
         context->set_context_index(c);
-        ContextValue* mass = context->add_values();
+        results::ContextValue* mass = context->add_values();
         mass->set_name("mass");
         mass->set_value(0.5 + 0.25 * c);
         for (int k = 0; k < options.episodes; ++k) {
@@ -68,15 +68,15 @@ RunResult MakeSyntheticRun(const std::string& env, int method_index, int64_t see
         }
       }
     }
-    LearningCurvePoint* point = run.add_learning_curve();
+    results::LearningCurvePoint* point = run.add_learning_curve();
     point->set_step(evaluation->step());
     point->set_mean_episode_return(progress * skill * bounds->upper);
   }
   if (options.representation) {
     constexpr int kZDim = 8;
-    RepresentationSamples* samples = run.mutable_representation();
+    results::RepresentationSamples* samples = run.mutable_representation();
     samples->set_step(int64_t{5000} * options.evaluations);
-    samples->set_set(CONTEXT_SET_TRAIN);
+    samples->set_set(results::CONTEXT_SET_TRAIN);
     samples->set_z_dim(kZDim);
     samples->add_context_names("mass");
     samples->add_context_names("actuator_factor");
@@ -108,7 +108,7 @@ absl::Status WriteSyntheticResults(const std::string& dir, const SyntheticOption
     for (int m = 0; m < static_cast<int>(options.methods.size()); ++m) {
       for (int seed = 0; seed < options.seeds; ++seed) {
         CTXRL_RETURN_IF_ERROR(
-            WriteRunResultToDir(MakeSyntheticRun(env, m, seed, options), dir).status());
+            results::WriteRunResultToDir(MakeSyntheticRun(env, m, seed, options), dir).status());
       }
     }
   }

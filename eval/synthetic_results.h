@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "eval/results.pb.h"
+#include "results/results.pb.h"
 
 namespace ctxrl::eval {
 
@@ -41,7 +41,7 @@ struct SyntheticOptions {
 
 // The run of env, methods[method_index], seed. REQUIRES: method_index in range and env
 // known to BoundsForEnv.
-RunResult MakeSyntheticRun(const std::string& env, int method_index, int64_t seed,
+results::RunResult MakeSyntheticRun(const std::string& env, int method_index, int64_t seed,
                            const SyntheticOptions& options);
 
 // Writes every (env, method, seed) run into `dir` (which must exist) with

@@ -25,7 +25,7 @@
 #include "base/file_io.h"
 #include "base/status_macros.h"
 #include "envs/env.h"
-#include "eval/results_io.h"
+#include "results/results_io.h"
 #include "rl/context_module.h"
 #include "rl/sac_config.h"
 #include "rl/trainer.h"
@@ -131,16 +131,16 @@ absl::Status Run() {
     }
     options.checkpoint_path = absl::StrCat(
         checkpoints, "/",
-        eval::RunFileStem(options.env, options.method_name, static_cast<int64_t>(options.seed)),
+        results::RunFileStem(options.env, options.method_name, static_cast<int64_t>(options.seed)),
         ".checkpoint");
   }
 
-  eval::RunResult partial;
-  absl::StatusOr<eval::RunResult> result = Train(options, &partial);
+  results::RunResult partial;
+  absl::StatusOr<results::RunResult> result = Train(options, &partial);
   if (!result.ok()) {
     // keep what the run produced (complete = false: aggregation reports it as partial)
     if (!out.empty() && partial.evaluations_size() > 0) {
-      absl::StatusOr<std::string> path = eval::WriteRunResultToDir(partial, out);
+      absl::StatusOr<std::string> path = results::WriteRunResultToDir(partial, out);
       if (path.ok()) std::fprintf(stderr, "partial results written to %s\n", path->c_str());
     }
     if (!options.checkpoint_path.empty() && std::filesystem::exists(options.checkpoint_path)) {
@@ -155,7 +155,7 @@ absl::Status Run() {
   std::printf("%s", ResultTable(*result).c_str());
   std::printf("wall time %.1f s\n", result->wall_time_seconds());
   if (!out.empty()) {
-    CTXRL_ASSIGN_OR_RETURN(std::string path, eval::WriteRunResultToDir(*result, out));
+    CTXRL_ASSIGN_OR_RETURN(std::string path, results::WriteRunResultToDir(*result, out));
     std::printf("wrote %s\n", path.c_str());
   }
   return absl::OkStatus();

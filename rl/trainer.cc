@@ -28,25 +28,25 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-eval::ContextSet ToProtoSet(envs::ContextSetKind kind) {
+results::ContextSet ToProtoSet(envs::ContextSetKind kind) {
   switch (kind) {
     case envs::ContextSetKind::kTrain:
-      return eval::CONTEXT_SET_TRAIN;
+      return results::CONTEXT_SET_TRAIN;
     case envs::ContextSetKind::kEvalIn:
-      return eval::CONTEXT_SET_EVAL_IN;
+      return results::CONTEXT_SET_EVAL_IN;
     case envs::ContextSetKind::kEvalOut:
-      return eval::CONTEXT_SET_EVAL_OUT;
+      return results::CONTEXT_SET_EVAL_OUT;
   }
-  return eval::CONTEXT_SET_UNSPECIFIED;
+  return results::CONTEXT_SET_UNSPECIFIED;
 }
 
-const char* SetName(eval::ContextSet set) {
+const char* SetName(results::ContextSet set) {
   switch (set) {
-    case eval::CONTEXT_SET_TRAIN:
+    case results::CONTEXT_SET_TRAIN:
       return "train";
-    case eval::CONTEXT_SET_EVAL_IN:
+    case results::CONTEXT_SET_EVAL_IN:
       return "eval_in";
-    case eval::CONTEXT_SET_EVAL_OUT:
+    case results::CONTEXT_SET_EVAL_OUT:
       return "eval_out";
     default:
       return "?";
@@ -180,7 +180,7 @@ class Trainer {
   explicit Trainer(const TrainerOptions& options)
       : options_(options), config_(options.config), progress_(options.show_progress, 0) {}
 
-  absl::Status Run(eval::RunResult& result);
+  absl::Status Run(results::RunResult& result);
 
  private:
   absl::Status Setup();
@@ -195,8 +195,8 @@ class Trainer {
   // One vector step of the training env; stores the transitions and restarts the episodes
   // when they end.
   absl::Status TrainingStep(ActMode mode);
-  absl::Status Evaluate(int64_t step, eval::RunResult& result);
-  void RecordCurve(int64_t step, eval::RunResult& result);
+  absl::Status Evaluate(int64_t step, results::RunResult& result);
+  void RecordCurve(int64_t step, results::RunResult& result);
 
   TrainerOptions options_;
   SacConfig config_;
@@ -206,7 +206,7 @@ class Trainer {
   std::unique_ptr<envs::VectorEnv> train_env_;
   std::unique_ptr<ActingWindows> train_windows_;
   Rng random_actions_{0};
-  std::vector<std::pair<eval::ContextSet, std::unique_ptr<envs::VectorEnv>>> eval_envs_;
+  std::vector<std::pair<results::ContextSet, std::unique_ptr<envs::VectorEnv>>> eval_envs_;
   std::unique_ptr<MultiContextReplayBuffer> buffer_;
   std::unique_ptr<SacLearner> learner_;
   int obs_dim_ = 0, act_dim_ = 0;
@@ -245,7 +245,7 @@ absl::Status Trainer::Setup() {
     CTXRL_ASSIGN_OR_RETURN(
         train_eval, envs::VectorEnv::Create(options_.env, contexts, eval_seed, 0, env_options));
   }
-  eval_envs_.emplace_back(eval::CONTEXT_SET_TRAIN, std::move(train_eval));
+  eval_envs_.emplace_back(results::CONTEXT_SET_TRAIN, std::move(train_eval));
   if (options_.evaluate_eval_sets) {
     for (envs::ContextSetKind kind :
          {envs::ContextSetKind::kEvalIn, envs::ContextSetKind::kEvalOut}) {
@@ -373,28 +373,28 @@ absl::Status Trainer::TrainingStep(ActMode mode) {
   return absl::OkStatus();
 }
 
-void Trainer::RecordCurve(int64_t step, eval::RunResult& result) {
+void Trainer::RecordCurve(int64_t step, results::RunResult& result) {
   if (curve_count_ == 0) return;
-  eval::LearningCurvePoint* point = result.add_learning_curve();
+  results::LearningCurvePoint* point = result.add_learning_curve();
   point->set_step(step);
   point->set_mean_episode_return(curve_sum_ / curve_count_);
   curve_sum_ = 0.0;
   curve_count_ = 0;
 }
 
-absl::Status Trainer::Evaluate(int64_t step, eval::RunResult& result) {
-  eval::Evaluation* evaluation = result.add_evaluations();
+absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
+  results::Evaluation* evaluation = result.add_evaluations();
   evaluation->set_step(step);
   std::string summary = absl::StrCat("@", step);
   for (auto& [set, env] : eval_envs_) {
     const int n = env->num_envs();
-    eval::SetEvaluation* set_result = evaluation->add_sets();
+    results::SetEvaluation* set_result = evaluation->add_sets();
     set_result->set_set(set);
     for (int i = 0; i < n; ++i) {
-      eval::ContextReturns* context = set_result->add_contexts();
+      results::ContextReturns* context = set_result->add_contexts();
       context->set_context_index(i);
       for (const auto& [name, value] : env->contexts()[i].values) {
-        eval::ContextValue* v = context->add_values();
+        results::ContextValue* v = context->add_values();
         v->set_name(name);
         v->set_value(value);
       }
@@ -423,7 +423,7 @@ absl::Status Trainer::Evaluate(int64_t step, eval::RunResult& result) {
   return absl::OkStatus();
 }
 
-absl::Status Trainer::Run(eval::RunResult& result) {
+absl::Status Trainer::Run(results::RunResult& result) {
   const Clock::time_point start = Clock::now();
   result.set_env(options_.env);
   result.set_method(options_.method_name);
@@ -475,10 +475,10 @@ double StoredDiscount(double env_discount, bool truncated, bool terminal_on_trun
   return truncated && terminal_on_truncation ? 0.0 : env_discount;
 }
 
-double SetAverageReturn(const eval::SetEvaluation& set) {
+double SetAverageReturn(const results::SetEvaluation& set) {
   if (set.contexts_size() == 0) return 0.0;
   double total = 0.0;
-  for (const eval::ContextReturns& context : set.contexts()) {
+  for (const results::ContextReturns& context : set.contexts()) {
     double sum = 0.0;
     for (double r : context.episode_returns()) sum += r;
     total += context.episode_returns_size() > 0 ? sum / context.episode_returns_size() : 0.0;
@@ -486,17 +486,17 @@ double SetAverageReturn(const eval::SetEvaluation& set) {
   return total / set.contexts_size();
 }
 
-std::string ResultTable(const eval::RunResult& result) {
+std::string ResultTable(const results::RunResult& result) {
   std::string out = absl::StrFormat("%s / %s / seed %d\n%10s", result.env(), result.method(),
                                     result.seed(), "step");
   if (result.evaluations_size() == 0) return out + "\n(no evaluations)\n";
-  for (const eval::SetEvaluation& set : result.evaluations(0).sets()) {
+  for (const results::SetEvaluation& set : result.evaluations(0).sets()) {
     absl::StrAppendFormat(&out, " %10s", SetName(set.set()));
   }
   out += "\n";
-  for (const eval::Evaluation& evaluation : result.evaluations()) {
+  for (const results::Evaluation& evaluation : result.evaluations()) {
     absl::StrAppendFormat(&out, "%10d", evaluation.step());
-    for (const eval::SetEvaluation& set : evaluation.sets()) {
+    for (const results::SetEvaluation& set : evaluation.sets()) {
       absl::StrAppendFormat(&out, " %10.2f", SetAverageReturn(set));
     }
     out += "\n";
@@ -514,8 +514,8 @@ std::string ResultTable(const eval::RunResult& result) {
   return out + "\n";
 }
 
-absl::StatusOr<eval::RunResult> Train(const TrainerOptions& options, eval::RunResult* partial) {
-  eval::RunResult result;
+absl::StatusOr<results::RunResult> Train(const TrainerOptions& options, results::RunResult* partial) {
+  results::RunResult result;
   Trainer trainer(options);
   const absl::Status status = trainer.Run(result);
   if (!status.ok()) {

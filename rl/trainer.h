@@ -34,7 +34,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "envs/env.h"
-#include "eval/results.pb.h"
+#include "results/results.pb.h"
 #include "rl/context_module.h"
 #include "rl/sac_config.pb.h"
 
@@ -70,19 +70,19 @@ struct TrainerOptions {
 // step when a loss becomes NaN or infinite; the checkpoint's I/O error naming the file. On error,
 // `*partial` (if non-null) receives what the run produced so far (complete = false), and the
 // checkpoint at options.checkpoint_path (if any) is the one of the last evaluation.
-absl::StatusOr<eval::RunResult> Train(const TrainerOptions& options,
-                                      eval::RunResult* partial = nullptr);
+absl::StatusOr<results::RunResult> Train(const TrainerOptions& options,
+                                      results::RunResult* partial = nullptr);
 
 // The discount stored for a transition: the env's, or 0 on truncation when
 // terminal_on_truncation.
 double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation);
 
 // The mean over contexts of the per-context mean episode return (the set's AER) of `set`.
-double SetAverageReturn(const eval::SetEvaluation& set);
+double SetAverageReturn(const results::SetEvaluation& set);
 
 // A table, one row per evaluation: step, then the AER of each evaluated set; the last line
 // gives the run score (max of the last two evaluations, notes §4).
-std::string ResultTable(const eval::RunResult& result);
+std::string ResultTable(const results::RunResult& result);
 
 }  // namespace ctxrl::rl
 

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "base/status_matchers.h"
-#include "eval/results.pb.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "results/results.pb.h"
 #include "rl/sac.h"
 #include "rl/sac_config.h"
 
@@ -34,7 +34,7 @@ TrainerOptions TinyOptions() {
 }
 
 TEST(TrainerTest, RunsTheScheduleAndEvaluatesAllThreeSets) {
-  ASSERT_OK_AND_ASSIGN(eval::RunResult result, Train(TinyOptions()));
+  ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(TinyOptions()));
   EXPECT_TRUE(result.complete());
   EXPECT_EQ(result.env(), "di");
   EXPECT_EQ(result.method(), "DR");
@@ -42,15 +42,15 @@ TEST(TrainerTest, RunsTheScheduleAndEvaluatesAllThreeSets) {
   ASSERT_EQ(result.evaluations_size(), 3);
   const int64_t steps[] = {0, 10, 20};
   for (int e = 0; e < 3; ++e) {
-    const eval::Evaluation& evaluation = result.evaluations(e);
+    const results::Evaluation& evaluation = result.evaluations(e);
     EXPECT_EQ(evaluation.step(), steps[e]);
     ASSERT_EQ(evaluation.sets_size(), 3);
-    EXPECT_EQ(evaluation.sets(0).set(), eval::CONTEXT_SET_TRAIN);
-    EXPECT_EQ(evaluation.sets(1).set(), eval::CONTEXT_SET_EVAL_IN);
-    EXPECT_EQ(evaluation.sets(2).set(), eval::CONTEXT_SET_EVAL_OUT);
-    for (const eval::SetEvaluation& set : evaluation.sets()) {
+    EXPECT_EQ(evaluation.sets(0).set(), results::CONTEXT_SET_TRAIN);
+    EXPECT_EQ(evaluation.sets(1).set(), results::CONTEXT_SET_EVAL_IN);
+    EXPECT_EQ(evaluation.sets(2).set(), results::CONTEXT_SET_EVAL_OUT);
+    for (const results::SetEvaluation& set : evaluation.sets()) {
       ASSERT_EQ(set.contexts_size(), 20);  // every set is evaluated on all its 20 contexts
-      for (const eval::ContextReturns& context : set.contexts()) {
+      for (const results::ContextReturns& context : set.contexts()) {
         ASSERT_EQ(context.episode_returns_size(), 1);
         EXPECT_GE(context.episode_returns(0), 0.0);
         EXPECT_LE(context.episode_returns(0), 100.0);  // DI: at most 1 per step, 100 steps
@@ -63,8 +63,8 @@ TEST(TrainerTest, RunsTheScheduleAndEvaluatesAllThreeSets) {
 }
 
 TEST(TrainerTest, SameSeedGivesTheSameRun) {
-  ASSERT_OK_AND_ASSIGN(eval::RunResult a, Train(TinyOptions()));
-  ASSERT_OK_AND_ASSIGN(eval::RunResult b, Train(TinyOptions()));
+  ASSERT_OK_AND_ASSIGN(results::RunResult a, Train(TinyOptions()));
+  ASSERT_OK_AND_ASSIGN(results::RunResult b, Train(TinyOptions()));
   a.clear_wall_time_seconds();
   b.clear_wall_time_seconds();
   EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
@@ -107,7 +107,7 @@ TEST(TrainerTest, NanLossStopsTheRunNamingLossAndStepAndKeepsPartialResults) {
   TrainerOptions options = TinyOptions();
   DivergingModule module(/*at=*/0);
   options.method = &module;
-  eval::RunResult partial;
+  results::RunResult partial;
   EXPECT_THAT(Train(options, &partial).status(),
               StatusIs(absl::StatusCode::kInternal,
                        HasSubstr("training step 0: context loss is nan at update 0")));
@@ -121,7 +121,7 @@ TEST(TrainerTest, NanLossKeepsTheCheckpointOfTheLastEvaluation) {
   options.checkpoint_path = path;
   DivergingModule module(/*at=*/15);  // evaluations at steps 0 and 10, NaN at step 15
   options.method = &module;
-  eval::RunResult partial;
+  results::RunResult partial;
   EXPECT_THAT(Train(options, &partial).status(),
               StatusIs(absl::StatusCode::kInternal, HasSubstr("training step 15")));
   EXPECT_EQ(partial.evaluations_size(), 2);
@@ -191,7 +191,7 @@ TEST(TrainerTest, ActingWindowsAreThePreviousTransitionsOrTheWarmUp) {
   TrainerOptions options = TinyOptions();  // batch 2 x 4 = 8 rows
   WindowCheckingModule module(8);
   options.method = &module;
-  ASSERT_OK_AND_ASSIGN(eval::RunResult result, Train(options));
+  ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));
   // no training episode starts after the random phase (30 steps < 100); 3 evaluations x
   // 3 sets x 1 episode of 20 contexts start with a warm-up window
   EXPECT_EQ(module.first_steps_, 3 * 3 * 20);
@@ -217,7 +217,7 @@ TEST(TrainerTest, FixedTrainingContextsAreUsedForTrainingAndTheTrainEvaluation) 
   context.values = {{"mass", 1.0}, {"action_factor", 1.0}};
   options.train_contexts = {context};
   options.evaluate_eval_sets = false;
-  ASSERT_OK_AND_ASSIGN(eval::RunResult result, Train(options));
+  ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));
   ASSERT_EQ(result.evaluations(0).sets_size(), 1);
   ASSERT_EQ(result.evaluations(0).sets(0).contexts_size(), 1);
   EXPECT_EQ(result.evaluations(0).sets(0).contexts(0).values(0).value(), 1.0);

@@ -8,9 +8,9 @@ cc_test(
     srcs = ["sac_learns_cartpole_test.cc"],
     deps = [
         "//base:status_matchers",
-        "//envs:env",
         "//envs/mujoco:all_envs",
-        "//eval:results_cc_proto",
+        "//envs:env",
+        "//results:results_cc_proto",
         "//rl:trainer",
         "@com_google_googletest//:gtest_main",
     ],
@@ -23,7 +23,7 @@ cc_test(
     deps = [
         "//base:status_matchers",
         "//envs:builtin_envs",
-        "//eval:results_cc_proto",
+        "//results:results_cc_proto",
         "//rl:trainer",
         "@com_google_googletest//:gtest_main",
     ],

@@ -16,8 +16,8 @@
 
 #include "base/status_matchers.h"
 #include "envs/env.h"
-#include "eval/results.pb.h"
 #include "gtest/gtest.h"
+#include "results/results.pb.h"
 #include "rl/trainer.h"
 
 namespace ctxrl {
@@ -41,7 +41,7 @@ TEST(SacLearnsCartpoleTest, BalancesTheDefaultPoleWithinTheBudget) {
   options.config.set_eval_episodes(2);
   options.seed = 0;
   options.show_progress = false;
-  ASSERT_OK_AND_ASSIGN(eval::RunResult result, rl::Train(options));
+  ASSERT_OK_AND_ASSIGN(results::RunResult result, rl::Train(options));
   ASSERT_GE(result.evaluations_size(), 2);
   const double initial = rl::SetAverageReturn(result.evaluations(0).sets(0));
   const double final_return =

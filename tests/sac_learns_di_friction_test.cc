@@ -16,8 +16,8 @@
 #include <string>
 
 #include "base/status_matchers.h"
-#include "eval/results.pb.h"
 #include "gtest/gtest.h"
+#include "results/results.pb.h"
 #include "rl/trainer.h"
 
 namespace ctxrl {
@@ -36,7 +36,7 @@ TEST(SacLearnsDiFrictionTest, ReachesTheGoalOnTrainingContextsWithinTheBudget) {
   options.evaluate_eval_sets = false;
   options.seed = 0;
   options.show_progress = false;
-  ASSERT_OK_AND_ASSIGN(eval::RunResult result, rl::Train(options));
+  ASSERT_OK_AND_ASSIGN(results::RunResult result, rl::Train(options));
   std::printf("%s", rl::ResultTable(result).c_str());
   const double final_return =
       rl::SetAverageReturn(result.evaluations(result.evaluations_size() - 1).sets(0));

@@ -1,4 +1,4 @@
-#include "eval/results_io.h"
+#include "results/results_io.h"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -20,9 +20,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
 #include "base/status_macros.h"
-#include "eval/results.pb.h"
+#include "results/results.pb.h"
 
-namespace ctxrl::eval {
+namespace ctxrl::results {
 namespace {
 
 absl::Status ErrnoError(int error, absl::string_view what, absl::string_view path) {
@@ -157,4 +157,4 @@ std::string ResultsDir::SkippedReport() const {
   return report;
 }
 
-}  // namespace ctxrl::eval
+}  // namespace ctxrl::results

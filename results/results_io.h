@@ -1,6 +1,6 @@
-// File: eval/results_io.h
+// File: results/results_io.h
 //
-// Reading and writing RunResult files (eval/results.proto) and listing a results
+// Reading and writing RunResult files (results/results.proto) and listing a results
 // directory (DESIGN.md §6). Writes are atomic: the bytes go to a temporary file in the
 // target's directory, are fsync'ed, and the file is renamed over the target, so a
 // reader sees either the old file or the whole new one, and a failed write (full disk,
@@ -10,8 +10,8 @@
 //   CTXRL_ASSIGN_OR_RETURN(ResultsDir dir, ResultsDir::Open("/runs/main"));
 //   for (const RunResult& run : dir.runs()) ...;
 //   std::cerr << dir.SkippedReport();  // corrupt, partial and unrecognised files
-#ifndef CTXRL_EVAL_RESULTS_IO_H_
-#define CTXRL_EVAL_RESULTS_IO_H_
+#ifndef CTXRL_RESULTS_RESULTS_IO_H_
+#define CTXRL_RESULTS_RESULTS_IO_H_
 
 #include <string>
 #include <vector>
@@ -20,9 +20,9 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "base/file_io.h"
-#include "eval/results.pb.h"
+#include "results/results.pb.h"
 
-namespace ctxrl::eval {
+namespace ctxrl::results {
 
 // File-name suffix of run results.
 inline constexpr absl::string_view kRunResultSuffix = ".runresult.pb";
@@ -88,6 +88,6 @@ class ResultsDir {
   std::vector<SkippedFile> skipped_;
 };
 
-}  // namespace ctxrl::eval
+}  // namespace ctxrl::results
 
-#endif  // CTXRL_EVAL_RESULTS_IO_H_
+#endif  // CTXRL_RESULTS_RESULTS_IO_H_

@@ -1,4 +1,4 @@
-#include "eval/results_io.h"
+#include "results/results_io.h"
 
 #include <dirent.h>
 #include <signal.h>
@@ -14,11 +14,11 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "base/status_matchers.h"
-#include "eval/results.pb.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "results/results.pb.h"
 
-namespace ctxrl::eval {
+namespace ctxrl::results {
 namespace {
 
 using ::ctxrl::testing::IsOk;
@@ -217,4 +217,4 @@ TEST(ResultsDirTest, MissingDirectoryIsNotFound) {
 }
 
 }  // namespace
-}  // namespace ctxrl::eval
+}  // namespace ctxrl::results
