@@ -60,6 +60,22 @@ cc_test(
 )
 
 cc_library(
+    name = "progress",
+    srcs = ["progress.cc"],
+    hdrs = ["progress.h"],
+)
+
+cc_test(
+    name = "progress_test",
+    size = "small",
+    srcs = ["progress_test.cc"],
+    deps = [
+        ":progress",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "file_io",
     srcs = ["file_io.cc"],
     hdrs = ["file_io.h"],

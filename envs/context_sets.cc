@@ -117,6 +117,15 @@ absl::StatusOr<std::vector<ContextRange>> ContextRanges(absl::string_view env) {
                                           "'; known: ", absl::StrJoin(ContextSetEnvNames(), ", ")));
 }
 
+std::vector<double> ContextVector(const std::vector<ContextRange>& ranges, const Context& context) {
+  std::vector<double> values;
+  values.reserve(ranges.size());
+  for (const ContextRange& range : ranges) {
+    values.push_back(context.Get(range.name, range.default_value));
+  }
+  return values;
+}
+
 std::vector<double> ContextSetValues(const ContextRange& range, ContextSetKind kind) {
   if (!range.listed_values.empty()) return range.listed_values;
   const double lo = range.train_min, hi = range.train_max;

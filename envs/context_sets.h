@@ -63,6 +63,10 @@ std::vector<std::string> ContextSetEnvNames();
 // The varied parameters of `env`, in Table 1 order. NotFound naming `env` and the known names.
 absl::StatusOr<std::vector<ContextRange>> ContextRanges(absl::string_view env);
 
+// The explicit context of `context`: the value of each parameter of `ranges`, in order, one the
+// context does not name taking its range's default (what context-aware methods read).
+std::vector<double> ContextVector(const std::vector<ContextRange>& ranges, const Context& context);
+
 // The sorted value list of one parameter in a set (50 values for a continuous parameter, the
 // list itself for a listed one).
 std::vector<double> ContextSetValues(const ContextRange& range, ContextSetKind kind);

@@ -138,6 +138,16 @@ TEST(ContextSetsTest, WalkerTrainMatchesTheListedInstances) {
        {12.71, 0.949},  {13.31, 0.5816}, {13.71, 1.2143}, {14.31, 0.8469}, {14.71, 1.5}});
 }
 
+TEST(ContextSetsTest, ContextVectorFollowsTheRangesOrderAndFillsDefaults) {
+  ASSERT_OK_AND_ASSIGN(std::vector<ContextRange> ranges, ContextRanges("di"));
+  Context context;
+  context.values = {{"action_factor", -1.0}, {"mass", 0.7}};
+  EXPECT_EQ(ContextVector(ranges, context), (std::vector<double>{0.7, -1.0}));
+  Context mass_only;
+  mass_only.values = {{"mass", 2.0}};
+  EXPECT_EQ(ContextVector(ranges, mass_only), (std::vector<double>{2.0, ranges[1].default_value}));
+}
+
 TEST(ContextSetsTest, OdeEvalOutCoversBothTails) {
   const Pairs set = SetOf("ode", ContextSetKind::kEvalOut);
   EXPECT_EQ(set.front().first, -10.0);

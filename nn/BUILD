@@ -495,6 +495,38 @@ cc_test(
     ],
 )
 
+cc_library(
+    name = "adapted_mlp",
+    srcs = ["adapted_mlp.cc"],
+    hdrs = ["adapted_mlp.h"],
+    deps = [
+        ":adapter",
+        ":linear",
+        ":mlp",
+        ":parameter_set",
+        "//autodiff:var",
+        "//autodiff/ops:activation",
+        "//base:check",
+        "//base:rng",
+    ],
+)
+
+cc_test(
+    name = "adapted_mlp_test",
+    size = "small",
+    srcs = ["adapted_mlp_test.cc"],
+    deps = [
+        ":adapted_mlp",
+        ":hypernetwork",
+        ":mlp",
+        "//autodiff/ops",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 proto_library(
     name = "checkpoint_proto",
     srcs = ["checkpoint.proto"],

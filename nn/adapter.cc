@@ -1,6 +1,7 @@
 #include "nn/adapter.h"
 
 #include <string>
+#include <variant>
 
 #include "autodiff/ops/activation.h"
 #include "autodiff/ops/arithmetic.h"
@@ -95,5 +96,14 @@ autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
 CTXRL_NN_INSTANTIATE_ADAPTER(float)
 CTXRL_NN_INSTANTIATE_ADAPTER(double)
 #undef CTXRL_NN_INSTANTIATE_ADAPTER
+
+autodiff::Var ApplyAdapter(const autodiff::Var& h, const AdapterWeights& weights) {
+  CTXRL_CHECK(!std::holds_alternative<std::monostate>(weights))
+      << "ApplyAdapter without weights for input " << h.ShapeString();
+  if (const auto* formed = std::get_if<GeneratedWeights<float>>(&weights)) {
+    return ApplyAdapter(h, *formed);
+  }
+  return ApplyAdapter(h, std::get<FactoredWeights<float>>(weights));
+}
 
 }  // namespace ctxrl::nn

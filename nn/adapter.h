@@ -10,6 +10,7 @@
 #define CTXRL_NN_ADAPTER_H_
 
 #include <cstdint>
+#include <variant>
 #include <vector>
 
 #include "autodiff/var.h"
@@ -44,6 +45,15 @@ autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
 template <typename T>
 autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
                                    const FactoredWeights<T>& weights);
+
+// The per-sample weights one network's adapter applies: none, formed (for consumers that only
+// read them), or factored (for the consumer whose loss trains the hypernetwork).
+using AdapterWeights =
+    std::variant<std::monostate, GeneratedWeights<float>, FactoredWeights<float>>;
+
+// ReLU(h + A(h)) with whichever form `weights` holds. h: [batch, f] -> [batch, f].
+// REQUIRES: `weights` is not empty (CHECK-fails naming h's shape).
+autodiff::Var ApplyAdapter(const autodiff::Var& h, const AdapterWeights& weights);
 
 }  // namespace ctxrl::nn
 

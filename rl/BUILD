@@ -74,12 +74,42 @@ cc_test(
 )
 
 cc_library(
-    name = "context_module",
-    hdrs = ["context_module.h"],
+    name = "context_method",
+    hdrs = ["context_method.h"],
     deps = [
         ":replay_buffer",
+        ":sac_config_cc_proto",
         "//autodiff:var",
+        "//envs:context_sets",
+        "//nn:adam",
+        "//nn:adapter",
+        "//nn:parameter_set",
+        "//tensor",
         "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_library(
+    name = "acting_windows",
+    srcs = ["acting_windows.cc"],
+    hdrs = ["acting_windows.h"],
+    deps = [
+        ":replay_buffer",
+        "//base:check",
+        "//tensor",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "acting_windows_test",
+    size = "small",
+    srcs = ["acting_windows_test.cc"],
+    deps = [
+        ":acting_windows",
+        ":replay_buffer",
+        "@com_google_googletest//:gtest_main",
     ],
 )
 
@@ -88,7 +118,7 @@ cc_library(
     srcs = ["sac.cc"],
     hdrs = ["sac.h"],
     deps = [
-        ":context_module",
+        ":context_method",
         ":replay_buffer",
         ":sac_config",
         ":sac_config_cc_proto",
@@ -98,10 +128,9 @@ cc_library(
         "//base:rng",
         "//base:status_macros",
         "//nn:adam",
+        "//nn:adapted_mlp",
         "//nn:checkpoint",
-        "//nn:linear",
         "//nn:loss_step",
-        "//nn:mlp",
         "//nn:parameter_set",
         "//nn:polyak",
         "//tensor",
@@ -155,12 +184,13 @@ cc_library(
     srcs = ["trainer.cc"],
     hdrs = ["trainer.h"],
     deps = [
-        ":context_module",
+        ":acting_windows",
+        ":context_method",
         ":replay_buffer",
         ":sac",
         ":sac_config",
         ":sac_config_cc_proto",
-        "//base:check",
+        "//base:progress",
         "//base:rng",
         "//base:status_macros",
         "//envs:context_sets",
@@ -168,6 +198,7 @@ cc_library(
         "//envs:registry",
         "//envs:vector_env",
         "//results:results_cc_proto",
+        "//results:scoring",
         "//tensor",
         "//tensor:gemm",
         "@com_google_absl//absl/status",
@@ -182,7 +213,7 @@ cc_test(
     size = "small",
     srcs = ["trainer_test.cc"],
     deps = [
-        ":context_module",
+        ":context_method",
         ":sac_config",
         ":trainer",
         "//autodiff:var",
@@ -199,7 +230,7 @@ cc_binary(
     srcs = ["train_main.cc"],
     data = glob(["presets/*.pbtxt"]),
     deps = [
-        ":context_module",
+        ":context_method",
         ":sac_config",
         ":trainer",
         "//base:file_io",

@@ -22,6 +22,13 @@ MultiContextReplayBuffer::MultiContextReplayBuffer(const ReplayBufferOptions& op
   CTXRL_CHECK_GE(options.action_dim, 1);
   CTXRL_CHECK_GE(options.window, 0);
   CTXRL_CHECK_GT(options.capacity_per_context, options.window);
+  CTXRL_CHECK(options.contexts.empty() ||
+              static_cast<int>(options.contexts.size()) == options.num_contexts)
+      << options.contexts.size() << " context rows for " << options.num_contexts << " rings";
+  for (const std::vector<double>& context : options.contexts) {
+    CTXRL_CHECK(!context.empty() && context.size() == options.contexts[0].size())
+        << "context rows of widths " << context.size() << " and " << options.contexts[0].size();
+  }
   rings_.resize(options.num_contexts);
   const int64_t n = options.capacity_per_context;
   for (Ring& ring : rings_) {
@@ -123,6 +130,9 @@ TransitionBatch MultiContextReplayBuffer::Sample(int batch_per_context, Rng& rng
   batch.next_observations = tensor::Tensor::Empty({b, o});
   batch.discounts = tensor::Tensor::Empty({b, 1});
   batch.context_indices.resize(b);
+  const int64_t context_dim =
+      options_.contexts.empty() ? 0 : static_cast<int64_t>(options_.contexts[0].size());
+  if (context_dim > 0) batch.contexts = tensor::Tensor::Empty({b, context_dim});
   if (k > 0) {
     batch.window_observations = tensor::Tensor::Empty({b, k, o});
     batch.window_actions = tensor::Tensor::Empty({b, k, a});
@@ -137,6 +147,9 @@ TransitionBatch MultiContextReplayBuffer::Sample(int batch_per_context, Rng& rng
     for (int j = 0; j < batch_per_context; ++j, ++row) {
       const int64_t t = ring.transitions[first + rng.UniformInt(available)];
       batch.context_indices[row] = c;
+      for (int64_t i = 0; i < context_dim; ++i) {
+        batch.contexts[row * context_dim + i] = static_cast<float>(options_.contexts[c][i]);
+      }
       CopySlot(ring, t, batch.observations.data() + row * o, batch.actions.data() + row * a,
                batch.rewards.data() + row, batch.next_observations.data() + row * o,
                batch.discounts.data() + row);
@@ -150,23 +163,6 @@ TransitionBatch MultiContextReplayBuffer::Sample(int batch_per_context, Rng& rng
     }
   }
   return batch;
-}
-
-void MultiContextReplayBuffer::LatestWindow(int context, TransitionBatch& out) const {
-  CTXRL_CHECK(context >= 0 && context < options_.num_contexts) << "context " << context;
-  const int o = options_.observation_dim, a = options_.action_dim, k = options_.window;
-  CTXRL_CHECK_GT(k, 0) << "LatestWindow needs window > 0";
-  const Ring& ring = rings_[context];
-  CTXRL_CHECK(ring.started) << "LatestWindow before StartEpisode in context " << context;
-  out.window_observations = tensor::Tensor::Empty({1, k, o});
-  out.window_actions = tensor::Tensor::Empty({1, k, a});
-  out.window_rewards = tensor::Tensor::Empty({1, k, 1});
-  out.window_next_observations = tensor::Tensor::Empty({1, k, o});
-  for (int i = 0; i < k; ++i) {
-    CopySlot(ring, ring.written - k + i, out.window_observations.data() + i * o,
-             out.window_actions.data() + i * a, out.window_rewards.data() + i,
-             out.window_next_observations.data() + i * o, nullptr);
-  }
 }
 
 }  // namespace ctxrl::rl

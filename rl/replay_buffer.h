@@ -30,6 +30,9 @@
 //   buffer.StartEpisode(c, first_observation);
 //   buffer.Add(c, {obs, action, reward, next_obs, discount});
 //   TransitionBatch batch = buffer.Sample(/*batch_per_context=*/12, rng);
+//
+// What an acting policy conditions on (the window before the next step of each env instance)
+// is rl/acting_windows.h's, for training and evaluation envs alike.
 #ifndef CTXRL_RL_REPLAY_BUFFER_H_
 #define CTXRL_RL_REPLAY_BUFFER_H_
 
@@ -51,6 +54,9 @@ struct ReplayBufferOptions {
   int action_dim = 0;
   // K, the number of previous transitions returned with each sample; 0 for none.
   int window = 0;
+  // The true context of each ring, [num_contexts][context_dim] (the env's explicit context,
+  // envs::ContextVector), returned with every sample; empty for none (context_dim 0).
+  std::vector<std::vector<double>> contexts;
 };
 
 // One transition s --a--> s' with reward r. `discount` is the env's: 0 at a true terminal
@@ -70,7 +76,10 @@ struct TransitionBatch {
   tensor::Tensor rewards;            // [B, 1]
   tensor::Tensor next_observations;  // [B, observation_dim]
   tensor::Tensor discounts;          // [B, 1]; 0 terminal, 1 otherwise
-  std::vector<int> context_indices;  // [B], the training context of each row
+  std::vector<int> context_indices;  // [B], the ring (training context instance) of each row
+  // The true context of each row, [B, context_dim] (raw values, Table 1's parameter order);
+  // undefined when there is none. When acting or evaluating, the context of each env instance.
+  tensor::Tensor contexts;
   // The K transitions before each row's, oldest first; undefined when window == 0.
   tensor::Tensor window_observations;       // [B, K, observation_dim]
   tensor::Tensor window_actions;            // [B, K, action_dim]
@@ -82,7 +91,7 @@ struct TransitionBatch {
 class MultiContextReplayBuffer {
  public:
   // REQUIRES: num_contexts >= 1, observation_dim >= 1, action_dim >= 1, window >= 0,
-  // capacity_per_context > window.
+  // capacity_per_context > window; contexts empty or num_contexts rows of one width.
   explicit MultiContextReplayBuffer(const ReplayBufferOptions& options);
 
   const ReplayBufferOptions& options() const { return options_; }
@@ -108,10 +117,6 @@ class MultiContextReplayBuffer {
   // give the same batch. REQUIRES: CanSample(), batch_per_context >= 1.
   TransitionBatch Sample(int batch_per_context, Rng& rng) const;
 
-  // The window for the *next* transition of `context`'s current episode (its last K slots):
-  // what an acting policy conditions on. Tensors [1, K, dim] in `out`'s window fields; other
-  // fields untouched. REQUIRES: window > 0, an episode was started in `context`.
-  void LatestWindow(int context, TransitionBatch& out) const;
 
  private:
   struct Ring {

@@ -98,11 +98,6 @@ TEST(ReplayBufferTest, WarmUpRolloutIsTheFirstTransitionsWindow) {
   EXPECT_EQ(b.window_actions.ToVector(), (std::vector<float>{7, 8}));
   EXPECT_EQ(b.window_rewards.ToVector(), (std::vector<float>{0.5f, 0.25f}));
   EXPECT_EQ(b.window_next_observations.ToVector(), (std::vector<float>{0, -2, 0, -3}));
-  // what the policy acts on next: the last K slots, i.e. warm-up token 1 and the transition
-  TransitionBatch latest;
-  buffer.LatestWindow(0, latest);
-  EXPECT_EQ(latest.window_observations.ToVector(), (std::vector<float>{0, -2, 0, 0}));
-  EXPECT_EQ(latest.window_actions.ToVector(), (std::vector<float>{8, 1}));
 }
 
 TEST(ReplayBufferTest, SamplesAreStratifiedOverContexts) {
@@ -117,11 +112,28 @@ TEST(ReplayBufferTest, SamplesAreStratifiedOverContexts) {
   TransitionBatch b = buffer.Sample(per_context, rng);
   ASSERT_EQ(b.size(), contexts * per_context);
   EXPECT_FALSE(b.window_observations.defined());
+  EXPECT_FALSE(b.contexts.defined());
   for (int64_t row = 0; row < b.size(); ++row) {
     const int c = static_cast<int>(row / per_context);
     EXPECT_EQ(b.context_indices[row], c);
     EXPECT_EQ(b.observations.at(row, 0), float(c));
     EXPECT_EQ(b.next_observations.at(row, 0), float(c));
+  }
+}
+
+TEST(ReplayBufferTest, EveryRowCarriesTheTrueContextOfItsRing) {
+  ReplayBufferOptions options = Options(3, 100, 0);
+  options.contexts = {{0.5, -1.0}, {1.0, 1.0}, {1.5, -1.0}};
+  MultiContextReplayBuffer buffer(options);
+  Filler fill{buffer};
+  for (int c = 0; c < 3; ++c) fill.Episode(c, 0, 5);
+  Rng rng(2);
+  const TransitionBatch b = buffer.Sample(4, rng);
+  ASSERT_EQ(b.contexts.shape(), tensor::Shape({12, 2}));
+  for (int64_t row = 0; row < b.size(); ++row) {
+    const std::vector<double>& truth = options.contexts[b.context_indices[row]];
+    EXPECT_EQ(b.contexts.at(row, 0), static_cast<float>(truth[0])) << row;
+    EXPECT_EQ(b.contexts.at(row, 1), static_cast<float>(truth[1])) << row;
   }
 }
 

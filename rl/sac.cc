@@ -22,18 +22,6 @@ using tensor::Tensor;
 
 constexpr double kHalfLog2Pi = 0.91893853320467274178;  // log(2 pi) / 2
 
-// inputs of the traced losses, in order (the features come last, when the module has any)
-enum CriticInput {
-  kObservations,
-  kActions,
-  kRewards,
-  kDiscounts,
-  kNextObservations,
-  kNextNoise,
-  kCriticFeatures
-};
-enum PolicyInput { kPolicyObservations, kPolicyNoise, kPolicyFeatures };
-
 // min(a, b) elementwise for [B, 1] columns, as -max(-a, -b).
 Var MinimumColumns(const Var& a, const Var& b) {
   return autodiff::Neg(
@@ -55,6 +43,41 @@ Var ConcatDefined(std::vector<Var> parts) {
 }
 
 }  // namespace
+
+// The critic loss's inputs by name. Flatten() gives the order the traced function receives
+// them in and Unflatten() reads them back: the fixed inputs, then the method's conditioning.
+struct SacLearner::CriticLossInputs {
+  template <typename T>
+  struct Named {
+    T observations, actions, rewards, discounts, next_observations, next_noise;
+    absl::Span<const T> conditioning;
+
+    void Flatten(std::vector<T>& out) const {
+      out.assign({observations, actions, rewards, discounts, next_observations, next_noise});
+      out.insert(out.end(), conditioning.begin(), conditioning.end());
+    }
+    static Named Unflatten(const std::vector<T>& in) {
+      return {in[0], in[1], in[2], in[3], in[4], in[5], absl::MakeConstSpan(in).subspan(6)};
+    }
+  };
+};
+
+// The actor and log-probability losses' inputs by name, as CriticLossInputs.
+struct SacLearner::PolicyLossInputs {
+  template <typename T>
+  struct Named {
+    T observations, noise;
+    absl::Span<const T> conditioning;
+
+    void Flatten(std::vector<T>& out) const {
+      out.assign({observations, noise});
+      out.insert(out.end(), conditioning.begin(), conditioning.end());
+    }
+    static Named Unflatten(const std::vector<T>& in) {
+      return {in[0], in[1], absl::MakeConstSpan(in).subspan(2)};
+    }
+  };
+};
 
 Var SquashLogStd(const Var& raw, double log_std_min, double log_std_max) {
   const double half_range = 0.5 * (log_std_max - log_std_min);
@@ -98,16 +121,18 @@ SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_st
   return sample;
 }
 
-SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, ContextModule* context,
+SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, ContextMethod* method,
                        uint64_t seed)
     : config_(config),
       dims_(dims),
-      context_(context != nullptr ? context : &no_context_),
+      method_(method != nullptr ? method : &no_method_),
       update_rng_(seed, 1),
       act_rng_(seed, 2) {
   CTXRL_CHECK(ValidateSacConfig(config).ok()) << ValidateSacConfig(config).message();
-  const int o = dims.observation_dim, a = dims.action_dim, f = context_->feature_dim();
-  CTXRL_CHECK(o >= 1 && a >= 1) << "SacLearner dims obs " << o << " act " << a;
+  const ConditioningSpec spec = method_->spec();
+  const int o = dims.observation_dim, a = dims.action_dim, f = spec.feature_dim;
+  CTXRL_CHECK(o >= 1 && a >= 1 && f >= 0)
+      << "SacLearner dims obs " << o << " act " << a << " features " << f;
   CTXRL_CHECK(static_cast<int>(dims.action_minimum.size()) == a &&
               static_cast<int>(dims.action_maximum.size()) == a)
       << "action bounds sizes " << dims.action_minimum.size() << "/" << dims.action_maximum.size()
@@ -124,35 +149,42 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   // networks, initialised in CleanRL's order: actor, Q1, Q2; targets are copies
   Rng init(seed, 0);
   const std::vector<int64_t> hidden = HiddenSizes(config);
-  std::vector<int64_t> trunk_sizes = {o + f};
-  trunk_sizes.insert(trunk_sizes.end(), hidden.begin(), hidden.end());
-  actor_trunk_ =
-      std::make_unique<nn::Mlp>(trunk_sizes, init, nn::Activation::kRelu, nn::Activation::kRelu);
-  mean_head_ = std::make_unique<nn::Linear>(hidden.back(), a, true, init);
-  log_std_head_ = std::make_unique<nn::Linear>(hidden.back(), a, true, init);
-  std::vector<int64_t> q_sizes = {o + a + f};
-  q_sizes.insert(q_sizes.end(), hidden.begin(), hidden.end());
-  q_sizes.push_back(1);
-  q1_ = std::make_unique<nn::Mlp>(q_sizes, init);
-  q2_ = std::make_unique<nn::Mlp>(q_sizes, init);
-  q1_target_ = std::make_unique<nn::Mlp>(q_sizes, init);
-  q2_target_ = std::make_unique<nn::Mlp>(q_sizes, init);
-  nn::CopyParameters(q1_->parameters(), q1_target_->parameters());
-  nn::CopyParameters(q2_->parameters(), q2_target_->parameters());
+  actor_ = std::make_unique<nn::AdaptedMlp>(o + f, hidden,
+                                            std::vector<nn::HeadSpec>{{"mean", a}, {"log_std", a}},
+                                            spec.adapter, init);
+  const auto make_critic = [&] {
+    return std::make_unique<nn::AdaptedMlp>(o + a + f, hidden, std::vector<nn::HeadSpec>{{"q", 1}},
+                                            spec.adapter, init);
+  };
+  q1_ = make_critic();
+  q2_ = make_critic();
+  q1_target_ = make_critic();
+  q2_target_ = make_critic();
   log_alpha_ = temperature_parameters_.Add(
       "log_alpha", Tensor::Full({1}, static_cast<float>(config.initial_log_alpha())));
 
-  actor_parameters_.Extend("trunk", actor_trunk_->parameters());
-  actor_parameters_.Extend("mean", mean_head_->parameters());
-  actor_parameters_.Extend("log_std", log_std_head_->parameters());
-  critic_parameters_.Extend("q1", q1_->parameters());
-  critic_parameters_.Extend("q2", q2_->parameters());
-  target_parameters_.Extend("q1", q1_target_->parameters());
-  target_parameters_.Extend("q2", q2_target_->parameters());
+  // what each loss trains: SAC's networks and the method's parameters of the same network
+  actor_parameters_.Extend("", actor_->parameters());
+  actor_parameters_.Extend("method", method_->RlParameters(SacNetwork::kActor));
+  const nn::AdaptedMlp* online[2] = {q1_.get(), q2_.get()};
+  const nn::AdaptedMlp* target[2] = {q1_target_.get(), q2_target_.get()};
+  const SacNetwork method_online[2] = {SacNetwork::kCritic1, SacNetwork::kCritic2};
+  const SacNetwork method_target[2] = {SacNetwork::kTargetCritic1, SacNetwork::kTargetCritic2};
+  for (int i = 0; i < 2; ++i) {
+    online_critic_[i].Extend("", online[i]->parameters());
+    online_critic_[i].Extend("method", method_->RlParameters(method_online[i]));
+    target_critic_[i].Extend("", target[i]->parameters());
+    target_critic_[i].Extend("method", method_->RlParameters(method_target[i]));
+    nn::CopyParameters(online_critic_[i], target_critic_[i]);
+    const std::string name = absl::StrCat("q", i + 1);
+    critic_parameters_.Extend(name, online_critic_[i]);
+    target_parameters_.Extend(name, target_critic_[i]);
+  }
   checkpoint_parameters_.Extend("actor", actor_parameters_);
   checkpoint_parameters_.Extend("critic", critic_parameters_);
   checkpoint_parameters_.Extend("target_critic", target_parameters_);
   checkpoint_parameters_.Extend("temperature", temperature_parameters_);
+  checkpoint_parameters_.Extend("method", method_->OwnParameters());
 
   nn::AdamOptions options;
   options.learning_rate = config.actor_learning_rate();
@@ -178,18 +210,25 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
       compiled);
 }
 
+std::vector<std::pair<std::string, nn::Adam*>> SacLearner::Optimizers() const {
+  std::vector<std::pair<std::string, nn::Adam*>> optimizers = {
+      {"actor", actor_optimizer_.get()},
+      {"critic", critic_optimizer_.get()},
+      {"temperature", alpha_optimizer_.get()}};
+  for (const auto& [name, optimizer] : method_->OwnOptimizers()) {
+    optimizers.emplace_back(absl::StrCat("method.", name), optimizer);
+  }
+  return optimizers;
+}
+
 absl::Status SacLearner::SaveCheckpoint(const std::string& path) const {
-  return nn::SaveCheckpoint(path, checkpoint_parameters_,
-                            {{"actor", actor_optimizer_.get()},
-                             {"critic", critic_optimizer_.get()},
-                             {"temperature", alpha_optimizer_.get()}});
+  std::vector<std::pair<std::string, const nn::Adam*>> optimizers;
+  for (const auto& [name, optimizer] : Optimizers()) optimizers.emplace_back(name, optimizer);
+  return nn::SaveCheckpoint(path, checkpoint_parameters_, optimizers);
 }
 
 absl::Status SacLearner::LoadCheckpoint(const std::string& path) {
-  return nn::LoadCheckpoint(path, checkpoint_parameters_,
-                            {{"actor", actor_optimizer_.get()},
-                             {"critic", critic_optimizer_.get()},
-                             {"temperature", alpha_optimizer_.get()}});
+  return nn::LoadCheckpoint(path, checkpoint_parameters_, Optimizers());
 }
 
 double SacLearner::alpha() const {
@@ -197,24 +236,22 @@ double SacLearner::alpha() const {
                                   : config_.fixed_alpha();
 }
 
-SacLearner::ActorOutput SacLearner::ActorForward(const Var& observations,
-                                                 const Var& features) const {
-  const Var h = actor_trunk_->Forward(ConcatDefined({observations, features}));
-  return {mean_head_->Forward(h),
-          SquashLogStd(log_std_head_->Forward(h), config_.log_std_min(), config_.log_std_max())};
+Conditioning SacLearner::Condition(SacNetwork network, absl::Span<const Var> inputs,
+                                   bool no_grad) const {
+  if (!no_grad) return method_->Condition(network, inputs);
+  autodiff::NoGradScope scope;
+  return method_->Condition(network, inputs);
 }
 
-Var SacLearner::CriticForward(const nn::Mlp& critic, const Var& observations, const Var& actions,
-                              const Var& features, bool frozen) {
-  const Var x = ConcatDefined({observations, actions, features});
-  if (!frozen) return critic.Forward(x);
-  // the same weights as constants: the actor loss reaches the actions, not the critic
-  std::vector<nn::LinearWeights<float>> weights;
-  for (const nn::Linear& layer : critic.layers()) {
-    weights.push_back({Var::Constant(layer.weight().value()),
-                       layer.bias().defined() ? Var::Constant(layer.bias().value()) : Var()});
-  }
-  return nn::MlpForward(x, weights, critic.activation(), critic.output_activation());
+SacLearner::ActorOutput SacLearner::ActorForward(const Var& observations,
+                                                 const Conditioning& c) const {
+  const std::vector<Var> out = actor_->Forward(ConcatDefined({observations, c.features}), c.adapter);
+  return {out[0], SquashLogStd(out[1], config_.log_std_min(), config_.log_std_max())};
+}
+
+Var SacLearner::CriticForward(const nn::AdaptedMlp& critic, const Var& observations,
+                              const Var& actions, const Conditioning& c, bool frozen) {
+  return critic.Forward(ConcatDefined({observations, actions, c.features}), c.adapter, frozen)[0];
 }
 
 Tensor SacLearner::DrawNoise(int64_t rows, Rng& rng) const {
@@ -223,9 +260,9 @@ Tensor SacLearner::DrawNoise(int64_t rows, Rng& rng) const {
   return noise;
 }
 
-SquashedGaussianSample SacLearner::SamplePolicy(const Var& observations, const Var& features,
+SquashedGaussianSample SacLearner::SamplePolicy(const Var& observations, const Conditioning& c,
                                                 const Var& noise) const {
-  const ActorOutput out = ActorForward(observations, features);
+  const ActorOutput out = ActorForward(observations, c);
   return SampleSquashedGaussian(out.mean, out.log_std, noise, action_scale_, action_bias_);
 }
 
@@ -238,50 +275,64 @@ Var SacLearner::AlphaVar() const {
 
 Var SacLearner::TdTargetGraph(const Var& rewards, const Var& discounts,
                               const Var& next_observations, const Var& next_noise,
-                              const Var& features) const {
+                              absl::Span<const Var> conditioning) const {
   autodiff::NoGradScope no_grad;
-  // (Eq. 3) a' ~ pi(.|s'), soft value min_j Q'_j(s', a') - alpha log pi(a'|s')
-  const SquashedGaussianSample next = SamplePolicy(next_observations, features, next_noise);
+  // (Eq. 3) a' ~ pi(.|s'), soft value min_j Q'_j(s', a') - alpha log pi(a'|s'); the context of
+  // s' is that of s (one episode, one context)
+  const SquashedGaussianSample next = SamplePolicy(
+      next_observations, Condition(SacNetwork::kActor, conditioning, true), next_noise);
   const Var q = MinimumColumns(
-      CriticForward(*q1_target_, next_observations, next.action, features, false),
-      CriticForward(*q2_target_, next_observations, next.action, features, false));
+      CriticForward(*q1_target_, next_observations, next.action,
+                    Condition(SacNetwork::kTargetCritic1, conditioning, true), false),
+      CriticForward(*q2_target_, next_observations, next.action,
+                    Condition(SacNetwork::kTargetCritic2, conditioning, true), false));
   const Var soft_value = q - next.log_prob * AlphaVar();
   // the env discount: 0 ends the target at a terminal state, 1 bootstraps a truncation
   return rewards + autodiff::MulScalar(discounts * soft_value, config_.discount());
 }
 
-std::vector<Var> SacLearner::CriticLossGraph(const std::vector<Var>& in) const {
-  const Var features = in.size() > kCriticFeatures ? in[kCriticFeatures] : Var();
-  const Var y = TdTargetGraph(in[kRewards], in[kDiscounts], in[kNextObservations], in[kNextNoise],
-                              features);
-  const Var q1 = CriticForward(*q1_, in[kObservations], in[kActions], features, false);
-  const Var q2 = CriticForward(*q2_, in[kObservations], in[kActions], features, false);
+std::vector<Var> SacLearner::CriticLossGraph(const std::vector<Var>& flat) const {
+  const auto in = CriticLossInputs::Named<Var>::Unflatten(flat);
+  const Var y = TdTargetGraph(in.rewards, in.discounts, in.next_observations, in.next_noise,
+                              in.conditioning);
+  const Var q1 = CriticForward(*q1_, in.observations, in.actions,
+                               Condition(SacNetwork::kCritic1, in.conditioning, false), false);
+  const Var q2 = CriticForward(*q2_, in.observations, in.actions,
+                               Condition(SacNetwork::kCritic2, in.conditioning, false), false);
   return {autodiff::Mse(q1, y) + autodiff::Mse(q2, y), autodiff::Mean(q1), autodiff::Mean(y)};
 }
 
-std::vector<Var> SacLearner::ActorLossGraph(const std::vector<Var>& in) const {
-  const Var features = in.size() > kPolicyFeatures ? in[kPolicyFeatures] : Var();
-  const Var& observations = in[kPolicyObservations];
-  const SquashedGaussianSample pi = SamplePolicy(observations, features, in[kPolicyNoise]);
-  const Var q = MinimumColumns(CriticForward(*q1_, observations, pi.action, features, true),
-                               CriticForward(*q2_, observations, pi.action, features, true));
+std::vector<Var> SacLearner::ActorLossGraph(const std::vector<Var>& flat) const {
+  const auto in = PolicyLossInputs::Named<Var>::Unflatten(flat);
+  const SquashedGaussianSample pi = SamplePolicy(
+      in.observations, Condition(SacNetwork::kActor, in.conditioning, false), in.noise);
+  // the critics as constants: the actor loss trains the actor (and the method's actor part)
+  const Var q = MinimumColumns(
+      CriticForward(*q1_, in.observations, pi.action,
+                    Condition(SacNetwork::kCritic1, in.conditioning, true), true),
+      CriticForward(*q2_, in.observations, pi.action,
+                    Condition(SacNetwork::kCritic2, in.conditioning, true), true));
   return {autodiff::Mean(pi.log_prob * AlphaVar() - q), autodiff::Mean(pi.log_prob)};
 }
 
-std::vector<Var> SacLearner::LogProbGraph(const std::vector<Var>& in) const {
+std::vector<Var> SacLearner::LogProbGraph(const std::vector<Var>& flat) const {
   autodiff::NoGradScope no_grad;
-  const Var features = in.size() > kPolicyFeatures ? in[kPolicyFeatures] : Var();
+  const auto in = PolicyLossInputs::Named<Var>::Unflatten(flat);
   return {autodiff::Mean(
-      SamplePolicy(in[kPolicyObservations], features, in[kPolicyNoise]).log_prob)};
+      SamplePolicy(in.observations, Condition(SacNetwork::kActor, in.conditioning, true),
+                   in.noise)
+          .log_prob)};
 }
 
 Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
-  Var features = context_->Features(batch, /*training=*/true);
-  if (features.defined()) features = autodiff::Detach(features);
+  const std::vector<Tensor> conditioning = method_->ConditioningInputs(batch, /*training=*/true);
   const Tensor noise = DrawNoise(batch.size(), update_rng_);
   autodiff::NoGradScope no_grad;
+  std::vector<Var> conditioning_vars;
+  for (const Tensor& t : conditioning) conditioning_vars.push_back(Var::Constant(t));
   return TdTargetGraph(Var::Constant(batch.rewards), Var::Constant(batch.discounts),
-                       Var::Constant(batch.next_observations), Var::Constant(noise), features)
+                       Var::Constant(batch.next_observations), Var::Constant(noise),
+                       conditioning_vars)
       .value();
 }
 
@@ -299,13 +350,14 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   SacMetrics metrics;
   metrics.update = updates_;
 
-  // the context module's own loss (dynamics model, KL, ...); nothing for DR
-  CTXRL_ASSIGN_OR_RETURN(metrics.context_loss, context_->Update(batch));
+  // (0) the method's own losses (dynamics model, KL; nothing for DR), and the conditioning
+  // inputs of this update's RL steps (constants: RL losses never reach what made them)
+  CTXRL_ASSIGN_OR_RETURN(const MethodUpdate method, method_->Update(batch));
+  metrics.context_loss = method.loss;
   CTXRL_RETURN_IF_ERROR(CheckFinite("context", metrics.context_loss, updates_));
-  Var features = context_->Features(batch, /*training=*/true);
-  if (features.defined()) features = autodiff::Detach(features);  // no RL gradient (§11.7)
+  const absl::Span<const Tensor> conditioning = method.conditioning_inputs;
 
-  // inputs of the three losses, in persistent buffers (a compiled update allocates nothing)
+  // the losses' inputs live in persistent buffers (a compiled update allocates nothing)
   if (!next_noise_.defined() || next_noise_.dim(0) != b) {
     next_noise_ = Tensor::Empty({b, dims_.action_dim});
     policy_noise_ = Tensor::Empty({b, dims_.action_dim});
@@ -313,22 +365,13 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   auto fill_noise = [&](const Tensor& noise) {
     update_rng_.FillNormal(absl::MakeSpan(noise.data(), noise.size()), 0.0f, 1.0f);
   };
-  const size_t with_features = features.defined() ? 1 : 0;
-  critic_inputs_.resize(kCriticFeatures + with_features);
-  policy_inputs_.resize(kPolicyFeatures + with_features);
-  if (features.defined()) {
-    critic_inputs_[kCriticFeatures] = features.value();
-    policy_inputs_[kPolicyFeatures] = features.value();
-  }
 
   // (1) + (2) critic step on both critics, towards the soft TD target of a' ~ pi(s')
   fill_noise(next_noise_);
-  critic_inputs_[kObservations] = batch.observations;
-  critic_inputs_[kActions] = batch.actions;
-  critic_inputs_[kRewards] = batch.rewards;
-  critic_inputs_[kDiscounts] = batch.discounts;
-  critic_inputs_[kNextObservations] = batch.next_observations;
-  critic_inputs_[kNextNoise] = next_noise_;
+  CriticLossInputs::Named<Tensor>{batch.observations,      batch.actions, batch.rewards,
+                                  batch.discounts,         batch.next_observations,
+                                  next_noise_,             conditioning}
+      .Flatten(critic_inputs_);
   const absl::Span<const double> critic = critic_step_->Evaluate(critic_inputs_);
   metrics.critic_loss = critic[0];
   CTXRL_RETURN_IF_ERROR(CheckFinite("critic", metrics.critic_loss, updates_));
@@ -339,8 +382,8 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   // (3) delayed policy update, compensated by policy_frequency actor steps (CleanRL)
   if (updates_ % config_.policy_frequency() == 0) {
     metrics.actor_updated = true;
-    policy_inputs_[kPolicyObservations] = batch.observations;
-    policy_inputs_[kPolicyNoise] = policy_noise_;
+    PolicyLossInputs::Named<Tensor>{batch.observations, policy_noise_, conditioning}.Flatten(
+        policy_inputs_);
     for (int i = 0; i < config_.policy_frequency(); ++i) {
       fill_noise(policy_noise_);
       const absl::Span<const double> actor = actor_step_->Evaluate(policy_inputs_);
@@ -361,10 +404,9 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
     }
   }
 
-  // (4) Polyak averaging of the target critics
+  // (4) Polyak averaging of the target critics (the method's critic parameters included)
   if (updates_ % config_.target_network_frequency() == 0) {
-    nn::PolyakUpdate(q1_->parameters(), q1_target_->parameters(), config_.tau());
-    nn::PolyakUpdate(q2_->parameters(), q2_target_->parameters(), config_.tau());
+    for (int i = 0; i < 2; ++i) nn::PolyakUpdate(online_critic_[i], target_critic_[i], config_.tau());
   }
   metrics.alpha = alpha();
   ++updates_;
@@ -375,15 +417,19 @@ Tensor SacLearner::Act(const TransitionBatch& inputs, bool deterministic) {
   CTXRL_CHECK(inputs.observations.rank() == 2 &&
               inputs.observations.dim(1) == dims_.observation_dim)
       << "SacLearner::Act observations " << inputs.observations.ShapeString();
+  // acting while collecting uses the method's training-time behaviour (docs/algorithms.md)
+  const std::vector<Tensor> conditioning =
+      method_->ConditioningInputs(inputs, /*training=*/!deterministic);
   autodiff::NoGradScope no_grad;
+  std::vector<Var> conditioning_vars;
+  for (const Tensor& t : conditioning) conditioning_vars.push_back(Var::Constant(t));
+  const Conditioning c = method_->Condition(SacNetwork::kActor, conditioning_vars);
   const Var observations = Var::Constant(inputs.observations);
-  // acting while collecting uses the module's training-time behaviour (notes §2.4)
-  const Var features = context_->Features(inputs, /*training=*/!deterministic);
   if (!deterministic) {
     const Var noise = Var::Constant(DrawNoise(inputs.observations.dim(0), act_rng_));
-    return SamplePolicy(observations, features, noise).action.value();
+    return SamplePolicy(observations, c, noise).action.value();
   }
-  const ActorOutput out = ActorForward(observations, features);
+  const ActorOutput out = ActorForward(observations, c);
   Tensor action = autodiff::Tanh(out.mean).value().Clone();
   const int64_t a = dims_.action_dim;
   for (int64_t i = 0; i < action.size(); ++i) {

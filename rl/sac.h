@@ -1,18 +1,22 @@
 // File: rl/sac.h
 //
 // Soft Actor-Critic (Haarnoja et al. 2018) as CleanRL's sac_continuous_action.py
-// (notes/mission-anchors.md §2.1, §3, §6), for the contextual setting: inputs are extended by
-// a ContextModule's features (DR: none).
+// (docs/algorithms.md, "SAC"), for the contextual setting: a ContextMethod (rl/context_method.h)
+// conditions every network with features f appended to its input and/or the weights of an
+// adapter after its trunk (DR: neither).
 //
-// Networks (hidden sizes from the config, 2 x 256 by default, ReLU, PyTorch default init):
-//   actor     trunk(s, f) -> mean head, log_std head;
+// Networks (nn/adapted_mlp.h; hidden sizes from the config, 2 x 256 by default, ReLU, PyTorch
+// default init; with the method's adapter, h <- ReLU(h + A(h)) after the trunk):
+//   actor     trunk(s, f) [-> adapter] -> mean head, log_std head;
 //             log_std = min + (max - min) (tanh(raw) + 1) / 2   (in [-5, 2])
 //             u = mean + exp(log_std) * eps, eps ~ N(0, I);  a = tanh(u) * scale + bias
 //             log pi(a|s) = sum_j [log N(u_j; mean_j, std_j) - log(scale_j (1 - tanh(u_j)^2) +
 //             1e-6)]
-//   critics   Q1, Q2 (s, a, f) -> 1, with Polyak-averaged targets Q1', Q2'.
+//   critics   Q1, Q2 (s, a, f) [-> adapter] -> 1, with Polyak-averaged targets Q1', Q2' (and
+//             Polyak copies of the method's critic parameters, e.g. DA's hypernetworks).
 //   alpha     exp(log alpha), learned towards the target entropy -|A| (or fixed).
 // Update(batch), CleanRL's loop body:
+//   (0) the method's own losses, and what this update's RL steps condition on
 //   (1) y = r + gamma * discount * (min_j Q'_j(s', a') - alpha log pi(a'|s')),  a' ~ pi(s')
 //   (2) critic step on MSE(Q1, y) + MSE(Q2, y)
 //   (3) every policy_frequency-th update, policy_frequency times: actor step on
@@ -38,7 +42,8 @@
 #include "nn/loss_step.h"
 #include "nn/mlp.h"
 #include "nn/parameter_set.h"
-#include "rl/context_module.h"
+#include "nn/adapted_mlp.h"
+#include "rl/context_method.h"
 #include "rl/replay_buffer.h"
 #include "rl/sac_config.pb.h"
 #include "tensor/tensor.h"
@@ -75,7 +80,7 @@ struct SacMetrics {
   double alpha_loss = 0.0;
   double alpha = 0.0;         // after the update
   double entropy = 0.0;       // -mean log pi(a|s) at the last actor step
-  double context_loss = 0.0;  // the ContextModule's auxiliary loss
+  double context_loss = 0.0;  // the method's own loss (dynamics model, KL)
 };
 
 struct SacDimensions {
@@ -88,10 +93,12 @@ struct SacDimensions {
 class SacLearner {
  public:
   // Networks initialised from Rng(seed) (actor, Q1, Q2 in this order, targets copied from
-  // Q1, Q2); action noise from an independent stream of the same seed. `context` (not owned,
-  // must outlive the learner) supplies extra inputs; null means none (DR).
-  // REQUIRES: a config that passed ValidateSacConfig; dimensions >= 1 and bounds as stated.
-  SacLearner(const SacConfig& config, const SacDimensions& dims, ContextModule* context,
+  // Q1, Q2, the method's target parameters from its critic ones); action noise from an
+  // independent stream of the same seed. `method` (not owned, must outlive the learner)
+  // conditions the networks and trains itself; null means none (DR). REQUIRES: a config that
+  // passed ValidateSacConfig; dimensions >= 1 and bounds as stated; with the method's
+  // adapter, the adapter's width is the trunk's (hidden_sizes' last).
+  SacLearner(const SacConfig& config, const SacDimensions& dims, ContextMethod* method,
              uint64_t seed);
   SacLearner(const SacLearner&) = delete;
   SacLearner& operator=(const SacLearner&) = delete;
@@ -102,16 +109,17 @@ class SacLearner {
   // [B, observation_dim], [B, action_dim], [B, 1].
   absl::StatusOr<SacMetrics> Update(const TransitionBatch& batch);
 
-  // Actions for the rows of `inputs` (observations [N, observation_dim], plus what the context
-  // module reads): [N, action_dim] within the action bounds. Stochastic draws come from the
+  // Actions for the rows of `inputs` (observations [N, observation_dim], plus what the method
+  // reads: contexts, windows): [N, action_dim] within the action bounds. Stochastic draws come from the
   // learner's acting stream; `deterministic` returns tanh(mean) * scale + bias.
   tensor::Tensor Act(const TransitionBatch& inputs, bool deterministic);
 
   // The TD target y of (1) for `batch`, [B, 1], drawing a' from the learner's noise stream.
   tensor::Tensor TdTarget(const TransitionBatch& batch);
 
-  // Writes every network (actor, critics, target critics, log alpha) and the state of the
-  // three optimizers to `path` (nn/checkpoint.h: atomic; errors name the file). The noise
+  // Writes every network (actor, critics, target critics, log alpha), the method's parameters
+  // and the state of every optimizer (SAC's three and the method's) to `path`
+  // (nn/checkpoint.h: atomic; errors name the file). The noise
   // streams and the update count are not saved: a restored learner continues with the same
   // weights and optimizer moments, not with the same random draws.
   absl::Status SaveCheckpoint(const std::string& path) const;
@@ -128,20 +136,26 @@ class SacLearner {
   const autodiff::Var& log_alpha() const { return log_alpha_; }
 
  private:
+  struct CriticLossInputs;
+  struct PolicyLossInputs;
   struct ActorOutput {
     autodiff::Var mean;     // [B, A]
     autodiff::Var log_std;  // [B, A]
   };
-  ActorOutput ActorForward(const autodiff::Var& observations, const autodiff::Var& features) const;
-  // Q(s, a, f) of one critic, [B, 1]. `frozen` uses the weights as constants (no gradient to
-  // the critic, for the actor loss).
-  static autodiff::Var CriticForward(const nn::Mlp& critic, const autodiff::Var& observations,
-                                     const autodiff::Var& actions, const autodiff::Var& features,
+  // The method's conditioning of `network` from the traced conditioning inputs; with
+  // `no_grad`, computed as constants (critics inside the actor loss).
+  Conditioning Condition(SacNetwork network, absl::Span<const autodiff::Var> inputs,
+                         bool no_grad) const;
+  ActorOutput ActorForward(const autodiff::Var& observations, const Conditioning& c) const;
+  // Q(s, a) of one critic, [B, 1]. `frozen` uses its weights as constants (no gradient to the
+  // critic, for the actor loss).
+  static autodiff::Var CriticForward(const nn::AdaptedMlp& critic,
+                                     const autodiff::Var& observations,
+                                     const autodiff::Var& actions, const Conditioning& c,
                                      bool frozen);
   // [rows, action_dim] standard-normal draws from `rng`.
   tensor::Tensor DrawNoise(int64_t rows, Rng& rng) const;
-  SquashedGaussianSample SamplePolicy(const autodiff::Var& observations,
-                                      const autodiff::Var& features,
+  SquashedGaussianSample SamplePolicy(const autodiff::Var& observations, const Conditioning& c,
                                       const autodiff::Var& noise) const;
   // exp(log alpha) without a gradient (or the fixed alpha), [1].
   autodiff::Var AlphaVar() const;
@@ -149,32 +163,35 @@ class SacLearner {
   autodiff::Var TdTargetGraph(const autodiff::Var& rewards, const autodiff::Var& discounts,
                               const autodiff::Var& next_observations,
                               const autodiff::Var& next_noise,
-                              const autodiff::Var& features) const;
-  // The three losses as functions of Vars (input orders in sac.cc), written once for the
-  // eager and the compiled update: {critic loss, mean Q1, mean y}; {actor loss, mean log pi};
-  // {mean log pi} of a fresh sample, without a gradient (for the temperature step).
+                              absl::Span<const autodiff::Var> conditioning) const;
+  // The three losses as functions of their named inputs (CriticLossInputs, PolicyLossInputs
+  // in sac.cc), written once for the eager and the compiled update: {critic loss, mean Q1,
+  // mean y}; {actor loss, mean log pi}; {mean log pi} of a fresh sample, without a gradient
+  // (for the temperature step).
   std::vector<autodiff::Var> CriticLossGraph(const std::vector<autodiff::Var>& in) const;
   std::vector<autodiff::Var> ActorLossGraph(const std::vector<autodiff::Var>& in) const;
   std::vector<autodiff::Var> LogProbGraph(const std::vector<autodiff::Var>& in) const;
+  // Every optimizer with its checkpoint name.
+  std::vector<std::pair<std::string, nn::Adam*>> Optimizers() const;
 
   SacConfig config_;
   SacDimensions dims_;
-  ContextModule* context_;
-  NoContextModule no_context_;
+  ContextMethod* method_;
+  NoContextMethod no_method_;
   std::vector<float> action_scale_;  // [A]
   std::vector<float> action_bias_;   // [A]
   double target_entropy_;
 
-  std::unique_ptr<nn::Mlp> actor_trunk_;
-  std::unique_ptr<nn::Linear> mean_head_;
-  std::unique_ptr<nn::Linear> log_std_head_;
-  std::unique_ptr<nn::Mlp> q1_, q2_, q1_target_, q2_target_;
+  std::unique_ptr<nn::AdaptedMlp> actor_;  // heads "mean", "log_std"
+  std::unique_ptr<nn::AdaptedMlp> q1_, q2_, q1_target_, q2_target_;  // head "q"
   autodiff::Var log_alpha_;  // [1]
-  nn::ParameterSet actor_parameters_;
-  nn::ParameterSet critic_parameters_;  // Q1 then Q2
-  nn::ParameterSet target_parameters_;  // Q1' then Q2'
+  nn::ParameterSet actor_parameters_;   // the actor and the method's actor parameters
+  nn::ParameterSet online_critic_[2];   // Q_i and the method's parameters of Q_i
+  nn::ParameterSet target_critic_[2];   // their Polyak copies
+  nn::ParameterSet critic_parameters_;  // online_critic_[0] then [1]
+  nn::ParameterSet target_parameters_;  // target_critic_[0] then [1]
   nn::ParameterSet temperature_parameters_;  // log alpha
-  nn::ParameterSet checkpoint_parameters_;   // all of the above, by role
+  nn::ParameterSet checkpoint_parameters_;   // all of the above and the method's own, by role
   std::unique_ptr<nn::Adam> actor_optimizer_;
   std::unique_ptr<nn::Adam> critic_optimizer_;
   std::unique_ptr<nn::Adam> alpha_optimizer_;
@@ -182,7 +199,7 @@ class SacLearner {
   std::unique_ptr<nn::LossStep> actor_step_;
   std::unique_ptr<nn::LossStep> log_prob_step_;
   std::unique_ptr<nn::LossStep> temperature_step_;
-  // the losses' inputs, reused across updates
+  // the losses' inputs (CriticLossInputs, PolicyLossInputs flattened), reused across updates
   std::vector<tensor::Tensor> critic_inputs_, policy_inputs_;
   tensor::Tensor next_noise_, policy_noise_;  // [B, A]
   tensor::Tensor temperature_input_;         // [1]

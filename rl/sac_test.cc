@@ -65,7 +65,7 @@ TransitionBatch BanditBatch(int64_t b) {
 // Sets the output layer of both target critics to the constant functions `c1` and `c2`.
 void SetTargetCriticsConstant(const SacLearner& learner, float c1, float c2) {
   for (const auto& entry : learner.target_critic_parameters().entries()) {
-    const bool output_layer = entry.name.find(".2.") != std::string::npos;  // layers 0, 1, 2
+    const bool output_layer = entry.name.find(".q.") != std::string::npos;  // the "q" head
     if (!output_layer) continue;
     const bool is_bias = entry.name.find("bias") != std::string::npos;
     const float c = entry.name.rfind("q1", 0) == 0 ? c1 : c2;
@@ -313,20 +313,27 @@ TEST(SacTest, ActionsStayInsideTheBounds) {
   EXPECT_EQ(learner.Act(inputs, true).ToVector(), learner.Act(inputs, true).ToVector());
 }
 
-// An explicit-context module (as Concat will be): the one-hot of each row's context index.
-class OneHotContext : public ContextModule {
+// An explicit-context method (as Concat is): the one-hot of each row's context index as
+// features of every network.
+class OneHotContext : public ContextMethod {
  public:
   std::string name() const override { return "one_hot"; }
-  int window() const override { return 0; }
-  int feature_dim() const override { return 2; }
-  Var Features(const TransitionBatch& batch, bool) override {
+  ConditioningSpec spec() const override {
+    ConditioningSpec spec;
+    spec.feature_dim = 2;
+    return spec;
+  }
+  std::vector<Tensor> ConditioningInputs(const TransitionBatch& batch, bool) override {
     Tensor f = Tensor::Zeros({batch.observations.dim(0), 2});
     for (int64_t i = 0; i < f.dim(0); ++i) f.at(i, batch.context_indices[i]) = 1.0f;
-    return Var::Constant(f);
+    return {f};
   }
-  absl::StatusOr<double> Update(const TransitionBatch&) override {
+  absl::StatusOr<MethodUpdate> Update(const TransitionBatch& batch) override {
     ++updates;
-    return 0.0;
+    return MethodUpdate{0.0, ConditioningInputs(batch, true)};
+  }
+  Conditioning Condition(SacNetwork, absl::Span<const Var> inputs) const override {
+    return {inputs[0], {}};
   }
   int updates = 0;
 };
@@ -351,7 +358,7 @@ TEST(SacTest, ContextFeaturesReachActorAndCritics) {
     }
     ASSERT_OK(learner.Update(batch).status());
   }
-  EXPECT_EQ(context.updates, 1500);  // the module's own step runs once per update
+  EXPECT_EQ(context.updates, 1500);  // the method's own step runs once per update
   TransitionBatch query;
   query.observations = Tensor::Zeros({2, 1});
   query.context_indices = {0, 1};

@@ -26,7 +26,6 @@
 #include "base/status_macros.h"
 #include "envs/env.h"
 #include "results/results_io.h"
-#include "rl/context_module.h"
 #include "rl/sac_config.h"
 #include "rl/trainer.h"
 
@@ -105,13 +104,10 @@ absl::Status Run() {
   }
   CTXRL_RETURN_IF_ERROR(ValidateSacConfig(config));
 
-  NoContextModule dr;
   TrainerOptions options;
   options.env = absl::GetFlag(FLAGS_env);
   options.config = config;
   options.seed = static_cast<uint64_t>(absl::GetFlag(FLAGS_seed));
-  options.method = &dr;
-  options.method_name = dr.name();
   options.show_progress = absl::GetFlag(FLAGS_progress);
   if (!absl::GetFlag(FLAGS_train_context).empty()) {
     CTXRL_ASSIGN_OR_RETURN(envs::Context context,
@@ -131,7 +127,7 @@ absl::Status Run() {
     }
     options.checkpoint_path = absl::StrCat(
         checkpoints, "/",
-        results::RunFileStem(options.env, options.method_name, static_cast<int64_t>(options.seed)),
+        results::RunFileStem(options.env, "DR", static_cast<int64_t>(options.seed)),
         ".checkpoint");
   }
 

@@ -1,22 +1,20 @@
 #include "rl/trainer.h"
 
-#include <unistd.h>
-
-#include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <deque>
+#include <functional>
 #include <memory>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "base/check.h"
+#include "base/progress.h"
 #include "base/rng.h"
 #include "base/status_macros.h"
 #include "envs/context_sets.h"
 #include "envs/registry.h"
 #include "envs/vector_env.h"
+#include "results/scoring.h"
+#include "rl/acting_windows.h"
 #include "rl/replay_buffer.h"
 #include "rl/sac.h"
 #include "rl/sac_config.h"
@@ -40,156 +38,37 @@ results::ContextSet ToProtoSet(envs::ContextSetKind kind) {
   return results::CONTEXT_SET_UNSPECIFIED;
 }
 
-const char* SetName(results::ContextSet set) {
-  switch (set) {
-    case results::CONTEXT_SET_TRAIN:
-      return "train";
-    case results::CONTEXT_SET_EVAL_IN:
-      return "eval_in";
-    case results::CONTEXT_SET_EVAL_OUT:
-      return "eval_out";
-    default:
-      return "?";
-  }
-}
-
-std::string Duration(double seconds) {
-  const int64_t s = static_cast<int64_t>(seconds + 0.5);
-  if (s >= 3600) return absl::StrFormat("%dh%02dm", s / 3600, (s % 3600) / 60);
-  if (s >= 60) return absl::StrFormat("%dm%02ds", s / 60, s % 60);
-  return absl::StrFormat("%ds", s);
-}
-
-tensor::Tensor ObservationTensor(const envs::VectorTimeStep& ts) {
-  tensor::Tensor obs = tensor::Tensor::Empty({ts.num_envs, ts.observation_dim});
-  for (int64_t i = 0; i < obs.size(); ++i) obs[i] = static_cast<float>(ts.observations[i]);
-  return obs;
-}
-
-// One line per second (in place on a terminal, every 10 s otherwise) on stderr.
-class Progress {
- public:
-  Progress(bool enabled, int64_t total) : enabled_(enabled), total_(total), tty_(isatty(2)) {}
-  void Update(int64_t done, const char* phase, const std::string& last_eval) {
-    if (!enabled_) return;
-    const Clock::time_point now = Clock::now();
-    const double since = std::chrono::duration<double>(now - last_print_).count();
-    if (done < total_ && since < (tty_ ? 1.0 : 10.0)) return;
-    last_print_ = now;
-    // the rate since the previous line (random steps are much faster than training steps)
-    const double window = std::chrono::duration<double>(now - window_start_).count();
-    const double rate = window > 0 ? (done - window_done_) / window : 0.0;
-    window_start_ = now;
-    window_done_ = done;
-    const double eta = rate > 0 ? (total_ - done) / rate : 0.0;
-    std::fprintf(stderr, "%s[%s] step %lld/%lld  %.0f steps/s  ETA %s  last eval: %s%s",
-                 tty_ ? "\r\033[K" : "", phase, static_cast<long long>(done),
-                 static_cast<long long>(total_), rate, Duration(eta).c_str(),
-                 last_eval.empty() ? "-" : last_eval.c_str(), tty_ ? "" : "\n");
-    std::fflush(stderr);
-  }
-  void Log(const std::string& line) {
-    if (!enabled_) return;
-    std::fprintf(stderr, "%s%s\n", tty_ ? "\r\033[K" : "", line.c_str());
-  }
-  void Finish() {
-    if (enabled_ && tty_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  bool enabled_;
-  int64_t total_;
-  bool tty_;
-  Clock::time_point window_start_ = Clock::now();
-  int64_t window_done_ = 0;
-  Clock::time_point last_print_ = Clock::time_point();
-};
-
-// The last K transitions of every instance of a VectorEnv, oldest first: what the policy's
-// context module sees when acting (the window *before* the transition about to be taken).
-class ActingWindows {
- public:
-  ActingWindows(int num_envs, int window, int obs_dim, int act_dim)
-      : k_(window), o_(obs_dim), a_(act_dim), tokens_(num_envs) {}
-
-  struct Token {
-    std::vector<double> observation, action, next_observation;
-    double reward = 0.0;
-  };
-
-  int window() const { return k_; }
-  // K padding tokens from the first observation (as the replay buffer's padding).
-  void Pad(int i, absl::Span<const double> first) {
-    tokens_[i].clear();
-    for (int k = 0; k < k_; ++k) {
-      tokens_[i].push_back({{first.begin(), first.end()},
-                            std::vector<double>(a_, 0.0),
-                            {first.begin(), first.end()},
-                            0.0});
-    }
-  }
-  void Push(int i, absl::Span<const double> obs, absl::Span<const double> act, double reward,
-            absl::Span<const double> next) {
-    if (k_ == 0) return;
-    tokens_[i].push_back(
-        {{obs.begin(), obs.end()}, {act.begin(), act.end()}, {next.begin(), next.end()}, reward});
-    while (static_cast<int>(tokens_[i].size()) > k_) tokens_[i].pop_front();
-  }
-  // The tokens of instance i as replay prefix views (valid while this object is unchanged).
-  std::vector<TransitionView> Views(int i) const {
-    std::vector<TransitionView> views;
-    for (const Token& t : tokens_[i]) {
-      views.push_back({t.observation, t.action, t.reward, t.next_observation, 1.0});
-    }
-    return views;
-  }
-  // Writes the window tensors [num_envs, K, ...] of `batch`.
-  void Fill(TransitionBatch& batch) const {
-    if (k_ == 0) return;
-    const int64_t n = static_cast<int64_t>(tokens_.size());
-    batch.window_observations = tensor::Tensor::Empty({n, k_, o_});
-    batch.window_actions = tensor::Tensor::Empty({n, k_, a_});
-    batch.window_rewards = tensor::Tensor::Empty({n, k_, 1});
-    batch.window_next_observations = tensor::Tensor::Empty({n, k_, o_});
-    for (int64_t i = 0; i < n; ++i) {
-      CTXRL_CHECK_EQ(static_cast<int>(tokens_[i].size()), k_) << "window of instance " << i;
-      for (int k = 0; k < k_; ++k) {
-        const Token& t = tokens_[i][k];
-        const int64_t w = i * k_ + k;
-        for (int j = 0; j < o_; ++j) {
-          batch.window_observations[w * o_ + j] = static_cast<float>(t.observation[j]);
-          batch.window_next_observations[w * o_ + j] = static_cast<float>(t.next_observation[j]);
-        }
-        for (int j = 0; j < a_; ++j)
-          batch.window_actions[w * a_ + j] = static_cast<float>(t.action[j]);
-        batch.window_rewards[w] = static_cast<float>(t.reward);
-      }
-    }
-  }
-
- private:
-  int k_, o_, a_;
-  std::vector<std::deque<Token>> tokens_;
+// A vector env the policy acts in, with the acting windows and true contexts of its instances.
+struct ActingEnv {
+  std::unique_ptr<envs::VectorEnv> env;
+  std::unique_ptr<ActingWindows> windows;
+  tensor::Tensor contexts;  // [num_envs, context_dim]; undefined without an explicit context
 };
 
 // How actions are chosen.
 enum class ActMode { kRandom, kStochastic, kDeterministic };
 
+// Called for every instance's transition of a vector step: (instance, transition, truncated).
+using TransitionSink = std::function<void(int, const TransitionView&, bool)>;
+
 class Trainer {
  public:
   explicit Trainer(const TrainerOptions& options)
-      : options_(options), config_(options.config), progress_(options.show_progress, 0) {}
+      : options_(options), config_(options.config), progress_(false, 0) {}
 
   absl::Status Run(results::RunResult& result);
 
  private:
   absl::Status Setup();
-  // Actions [num_envs * action_dim] for the current observations of `env`.
-  std::vector<double> Actions(const envs::VectorEnv& env, const ActingWindows& windows,
-                              ActMode mode);
-  // Resets `env` and, with a window, pads it or fills it by a K-step warm-up rollout followed
-  // by another reset (DESIGN.md §5).
-  absl::Status BeginEpisodes(envs::VectorEnv& env, ActingWindows& windows, ActMode mode);
+  absl::StatusOr<ActingEnv> MakeActingEnv(std::unique_ptr<envs::VectorEnv> env) const;
+  // Actions [num_envs * action_dim] for the current observations of `acting`.
+  std::vector<double> Actions(const ActingEnv& acting, ActMode mode);
+  // The one act / step / push-window loop: a vector step of `acting` in `mode`, each
+  // instance's transition pushed into its window and handed to `sink` (if any).
+  absl::Status Step(ActingEnv& acting, ActMode mode, const TransitionSink& sink);
+  // Resets `acting` and, with a window, pads it or fills it by a K-step warm-up rollout
+  // followed by another reset (docs/protocol.md).
+  absl::Status BeginEpisodes(ActingEnv& acting, ActMode mode);
   // BeginEpisodes for the training env, and the replay buffer's episode starts.
   absl::Status BeginTrainingEpisodes(ActMode mode);
   // One vector step of the training env; stores the transitions and restarts the episodes
@@ -200,13 +79,12 @@ class Trainer {
 
   TrainerOptions options_;
   SacConfig config_;
-  Progress progress_;
-  NoContextModule no_context_;
-  ContextModule* method_ = nullptr;
-  std::unique_ptr<envs::VectorEnv> train_env_;
-  std::unique_ptr<ActingWindows> train_windows_;
+  ProgressBar progress_;
+  std::unique_ptr<ContextMethod> method_;
+  std::vector<envs::ContextRange> context_ranges_;
+  ActingEnv train_;
+  std::vector<std::pair<results::ContextSet, ActingEnv>> eval_;
   Rng random_actions_{0};
-  std::vector<std::pair<results::ContextSet, std::unique_ptr<envs::VectorEnv>>> eval_envs_;
   std::unique_ptr<MultiContextReplayBuffer> buffer_;
   std::unique_ptr<SacLearner> learner_;
   int obs_dim_ = 0, act_dim_ = 0;
@@ -216,9 +94,24 @@ class Trainer {
   std::string last_eval_;
 };
 
+absl::StatusOr<ActingEnv> Trainer::MakeActingEnv(std::unique_ptr<envs::VectorEnv> env) const {
+  ActingEnv acting;
+  const int n = env->num_envs();
+  acting.windows = std::make_unique<ActingWindows>(n, method_->spec().window, obs_dim_, act_dim_);
+  if (!context_ranges_.empty()) {
+    const int64_t c = static_cast<int64_t>(context_ranges_.size());
+    acting.contexts = tensor::Tensor::Empty({n, c});
+    for (int i = 0; i < n; ++i) {
+      const std::vector<double> values = envs::ContextVector(context_ranges_, env->contexts()[i]);
+      for (int64_t j = 0; j < c; ++j) acting.contexts[i * c + j] = static_cast<float>(values[j]);
+    }
+  }
+  acting.env = std::move(env);
+  return acting;
+}
+
 absl::Status Trainer::Setup() {
   CTXRL_RETURN_IF_ERROR(ValidateSacConfig(config_));
-  method_ = options_.method != nullptr ? options_.method : &no_context_;
   envs::VectorEnvOptions env_options;
   env_options.num_threads = config_.env_threads();
   tensor::SetGemmThreads(config_.gemm_threads());
@@ -232,8 +125,35 @@ absl::Status Trainer::Setup() {
       contexts.push_back(all[index]);
     }
   }
-  CTXRL_ASSIGN_OR_RETURN(train_env_, envs::VectorEnv::Create(options_.env, contexts, options_.seed,
-                                                             /*set_stream=*/0, env_options));
+  CTXRL_ASSIGN_OR_RETURN(
+      std::unique_ptr<envs::VectorEnv> train_env,
+      envs::VectorEnv::Create(options_.env, contexts, options_.seed, /*set_stream=*/0, env_options));
+  const envs::EnvSpec& spec = train_env->spec();
+  obs_dim_ = spec.observation.dim;
+  act_dim_ = spec.action.dim;
+  // the explicit context, for the envs of the paper's Table 1 (none for others)
+  absl::StatusOr<std::vector<envs::ContextRange>> ranges = envs::ContextRanges(options_.env);
+  if (ranges.ok()) context_ranges_ = *std::move(ranges);
+
+  // the method, built for this env and these networks
+  MethodEnvironment environment;
+  environment.env = options_.env;
+  environment.observation_dim = obs_dim_;
+  environment.action_dim = act_dim_;
+  environment.context = context_ranges_;
+  environment.sac = config_;
+  environment.sac.clear_hidden_sizes();
+  for (int64_t width : HiddenSizes(config_)) {
+    environment.sac.add_hidden_sizes(static_cast<int32_t>(width));
+  }
+  environment.seed = options_.seed;
+  if (options_.make_method) {
+    CTXRL_ASSIGN_OR_RETURN(method_, options_.make_method(environment));
+  } else {
+    method_ = std::make_unique<NoContextMethod>();
+  }
+  CTXRL_ASSIGN_OR_RETURN(train_, MakeActingEnv(std::move(train_env)));
+
   // evaluation envs: a derived seed, so that no evaluation episode replays a training one
   const uint64_t eval_seed = MixBits(options_.seed ^ 0x6576616c5f736565ULL);
   std::unique_ptr<envs::VectorEnv> train_eval;
@@ -245,28 +165,32 @@ absl::Status Trainer::Setup() {
     CTXRL_ASSIGN_OR_RETURN(
         train_eval, envs::VectorEnv::Create(options_.env, contexts, eval_seed, 0, env_options));
   }
-  eval_envs_.emplace_back(results::CONTEXT_SET_TRAIN, std::move(train_eval));
+  CTXRL_ASSIGN_OR_RETURN(ActingEnv train_acting, MakeActingEnv(std::move(train_eval)));
+  eval_.emplace_back(results::CONTEXT_SET_TRAIN, std::move(train_acting));
   if (options_.evaluate_eval_sets) {
     for (envs::ContextSetKind kind :
          {envs::ContextSetKind::kEvalIn, envs::ContextSetKind::kEvalOut}) {
       CTXRL_ASSIGN_OR_RETURN(
           std::unique_ptr<envs::VectorEnv> env,
           envs::VectorEnv::CreateForContextSet(options_.env, kind, eval_seed, env_options));
-      eval_envs_.emplace_back(ToProtoSet(kind), std::move(env));
+      CTXRL_ASSIGN_OR_RETURN(ActingEnv acting, MakeActingEnv(std::move(env)));
+      eval_.emplace_back(ToProtoSet(kind), std::move(acting));
     }
   }
 
-  const envs::EnvSpec& spec = train_env_->spec();
-  obs_dim_ = spec.observation.dim;
-  act_dim_ = spec.action.dim;
-  const int n = train_env_->num_envs();
+  const int n = train_.env->num_envs();
+  const int window = method_->spec().window;
   ReplayBufferOptions buffer_options;
   buffer_options.num_contexts = n;
   buffer_options.capacity_per_context = config_.buffer_capacity() / n;
   buffer_options.observation_dim = obs_dim_;
   buffer_options.action_dim = act_dim_;
-  buffer_options.window = method_->window();
-  const int64_t episode_slots = spec.max_episode_steps + method_->window();
+  buffer_options.window = window;
+  for (int i = 0; i < n && !context_ranges_.empty(); ++i) {
+    buffer_options.contexts.push_back(
+        envs::ContextVector(context_ranges_, train_.env->contexts()[i]));
+  }
+  const int64_t episode_slots = spec.max_episode_steps + window;
   if (buffer_options.capacity_per_context < 2 * episode_slots) {
     return absl::InvalidArgumentError(absl::StrCat(
         "SacConfig.buffer_capacity = ", config_.buffer_capacity(), " gives ",
@@ -280,20 +204,18 @@ absl::Status Trainer::Setup() {
   dims.action_dim = act_dim_;
   dims.action_minimum = spec.action.minimum;
   dims.action_maximum = spec.action.maximum;
-  learner_ = std::make_unique<SacLearner>(config_, dims, method_, options_.seed);
-  train_windows_ = std::make_unique<ActingWindows>(n, method_->window(), obs_dim_, act_dim_);
+  learner_ = std::make_unique<SacLearner>(config_, dims, method_.get(), options_.seed);
   random_actions_ = Rng(options_.seed, 3);
   episode_returns_.assign(n, 0.0);
   return absl::OkStatus();
 }
 
-std::vector<double> Trainer::Actions(const envs::VectorEnv& env, const ActingWindows& windows,
-                                     ActMode mode) {
-  const int n = env.num_envs();
+std::vector<double> Trainer::Actions(const ActingEnv& acting, ActMode mode) {
+  const int n = acting.env->num_envs();
   std::vector<double> actions(static_cast<size_t>(n) * act_dim_);
   if (mode == ActMode::kRandom) {
-    // (notes §3) uniformly random actions before learning starts
-    const envs::BoundedSpec& bounds = env.spec().action;
+    // uniformly random actions before learning starts
+    const envs::BoundedSpec& bounds = acting.env->spec().action;
     for (size_t k = 0; k < actions.size(); ++k) {
       const int j = static_cast<int>(k % act_dim_);
       actions[k] = random_actions_.Uniform(bounds.minimum[j], bounds.maximum[j]);
@@ -301,72 +223,79 @@ std::vector<double> Trainer::Actions(const envs::VectorEnv& env, const ActingWin
     return actions;
   }
   TransitionBatch inputs;
-  inputs.observations = ObservationTensor(env.timestep());
+  const envs::VectorTimeStep& ts = acting.env->timestep();
+  inputs.observations = tensor::Tensor::Empty({ts.num_envs, ts.observation_dim});
+  for (int64_t i = 0; i < inputs.observations.size(); ++i) {
+    inputs.observations[i] = static_cast<float>(ts.observations[i]);
+  }
   inputs.context_indices.resize(n);
   for (int i = 0; i < n; ++i) inputs.context_indices[i] = i;
-  windows.Fill(inputs);
+  inputs.contexts = acting.contexts;
+  acting.windows->Fill(inputs);
   const tensor::Tensor a = learner_->Act(inputs, mode == ActMode::kDeterministic);
   for (int64_t k = 0; k < a.size(); ++k) actions[k] = a[k];
   return actions;
 }
 
-absl::Status Trainer::BeginEpisodes(envs::VectorEnv& env, ActingWindows& windows, ActMode mode) {
-  CTXRL_RETURN_IF_ERROR(env.Reset());
-  const int n = env.num_envs();
-  if (windows.window() == 0) return absl::OkStatus();
-  for (int i = 0; i < n; ++i) windows.Pad(i, env.timestep().observation(i));
+absl::Status Trainer::Step(ActingEnv& acting, ActMode mode, const TransitionSink& sink) {
+  const std::vector<double> actions = Actions(acting, mode);
+  // the observations before the step: copy, the env overwrites its timestep
+  const std::vector<double> observations = acting.env->timestep().observations;
+  CTXRL_RETURN_IF_ERROR(acting.env->Step(actions));
+  const envs::VectorTimeStep& ts = acting.env->timestep();
+  for (int i = 0; i < acting.env->num_envs(); ++i) {
+    TransitionView transition;
+    transition.observation = absl::MakeConstSpan(&observations[i * obs_dim_], obs_dim_);
+    transition.action = absl::MakeConstSpan(&actions[i * act_dim_], act_dim_);
+    transition.reward = ts.rewards[i];
+    transition.next_observation = ts.observation(i);
+    transition.discount = ts.discounts[i];
+    acting.windows->Push(i, transition);
+    if (sink) sink(i, transition, ts.truncated[i] != 0);
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Trainer::BeginEpisodes(ActingEnv& acting, ActMode mode) {
+  CTXRL_RETURN_IF_ERROR(acting.env->Reset());
+  if (acting.windows->window() == 0) return absl::OkStatus();
+  for (int i = 0; i < acting.env->num_envs(); ++i) {
+    acting.windows->Pad(i, acting.env->timestep().observation(i));
+  }
   if (!config_.context_warm_up()) return absl::OkStatus();
   // warm-up: K steps in the same contexts fill the window, then the real episode starts
-  for (int k = 0; k < windows.window() && !env.timestep().last(); ++k) {
-    const std::vector<double> observations = env.timestep().observations;
-    const std::vector<double> actions = Actions(env, windows, mode);
-    CTXRL_RETURN_IF_ERROR(env.Step(actions));
-    for (int i = 0; i < n; ++i) {
-      windows.Push(i, absl::MakeConstSpan(&observations[i * obs_dim_], obs_dim_),
-                   absl::MakeConstSpan(&actions[i * act_dim_], act_dim_), env.timestep().rewards[i],
-                   env.timestep().observation(i));
-    }
+  for (int k = 0; k < acting.windows->window() && !acting.env->timestep().last(); ++k) {
+    CTXRL_RETURN_IF_ERROR(Step(acting, mode, nullptr));
   }
-  return env.Reset();
+  return acting.env->Reset();
 }
 
 absl::Status Trainer::BeginTrainingEpisodes(ActMode mode) {
-  CTXRL_RETURN_IF_ERROR(BeginEpisodes(*train_env_, *train_windows_, mode));
-  for (int i = 0; i < train_env_->num_envs(); ++i) {
-    if (train_windows_->window() > 0 && config_.context_warm_up()) {
-      buffer_->StartEpisode(i, train_windows_->Views(i));
+  CTXRL_RETURN_IF_ERROR(BeginEpisodes(train_, mode));
+  for (int i = 0; i < train_.env->num_envs(); ++i) {
+    if (train_.windows->window() > 0 && config_.context_warm_up()) {
+      buffer_->StartEpisode(i, train_.windows->Views(i));
     } else {
-      buffer_->StartEpisode(i, train_env_->timestep().observation(i));
+      buffer_->StartEpisode(i, train_.env->timestep().observation(i));
     }
   }
   return absl::OkStatus();
 }
 
 absl::Status Trainer::TrainingStep(ActMode mode) {
-  const int n = train_env_->num_envs();
-  const std::vector<double> actions = Actions(*train_env_, *train_windows_, mode);
-  // the observations before the step: copy, the env overwrites its timestep
-  const std::vector<double> observations = train_env_->timestep().observations;
-  CTXRL_RETURN_IF_ERROR(train_env_->Step(actions));
-  const envs::VectorTimeStep& ts = train_env_->timestep();
-  for (int i = 0; i < n; ++i) {
-    TransitionView transition;
-    transition.observation = absl::MakeConstSpan(&observations[i * obs_dim_], obs_dim_);
-    transition.action = absl::MakeConstSpan(&actions[i * act_dim_], act_dim_);
-    transition.reward = ts.rewards[i];
-    transition.next_observation = ts.observation(i);
-    transition.discount =
-        StoredDiscount(ts.discounts[i], ts.truncated[i] != 0, config_.terminal_on_truncation());
-    buffer_->Add(i, transition);
-    train_windows_->Push(i, transition.observation, transition.action, transition.reward,
-                         transition.next_observation);
-    episode_returns_[i] += ts.rewards[i];
-  }
-  if (ts.last()) {
-    for (int i = 0; i < n; ++i) {
-      curve_sum_ += episode_returns_[i];
+  CTXRL_RETURN_IF_ERROR(
+      Step(train_, mode, [&](int i, const TransitionView& transition, bool truncated) {
+        TransitionView stored = transition;
+        stored.discount =
+            StoredDiscount(transition.discount, truncated, config_.terminal_on_truncation());
+        buffer_->Add(i, stored);
+        episode_returns_[i] += transition.reward;
+      }));
+  if (train_.env->timestep().last()) {
+    for (double& episode_return : episode_returns_) {
+      curve_sum_ += episode_return;
       ++curve_count_;
-      episode_returns_[i] = 0.0;
+      episode_return = 0.0;
     }
     CTXRL_RETURN_IF_ERROR(BeginTrainingEpisodes(mode));
   }
@@ -377,7 +306,7 @@ void Trainer::RecordCurve(int64_t step, results::RunResult& result) {
   if (curve_count_ == 0) return;
   results::LearningCurvePoint* point = result.add_learning_curve();
   point->set_step(step);
-  point->set_mean_episode_return(curve_sum_ / curve_count_);
+  point->set_mean_episode_return(curve_sum_ / static_cast<double>(curve_count_));
   curve_sum_ = 0.0;
   curve_count_ = 0;
 }
@@ -386,37 +315,32 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
   results::Evaluation* evaluation = result.add_evaluations();
   evaluation->set_step(step);
   std::string summary = absl::StrCat("@", step);
-  for (auto& [set, env] : eval_envs_) {
-    const int n = env->num_envs();
+  for (auto& [set, acting] : eval_) {
+    const int n = acting.env->num_envs();
     results::SetEvaluation* set_result = evaluation->add_sets();
     set_result->set_set(set);
     for (int i = 0; i < n; ++i) {
       results::ContextReturns* context = set_result->add_contexts();
       context->set_context_index(i);
-      for (const auto& [name, value] : env->contexts()[i].values) {
+      for (const auto& [name, value] : acting.env->contexts()[i].values) {
         results::ContextValue* v = context->add_values();
         v->set_name(name);
         v->set_value(value);
       }
     }
-    ActingWindows windows(n, method_->window(), obs_dim_, act_dim_);
     for (int e = 0; e < config_.eval_episodes(); ++e) {
-      CTXRL_RETURN_IF_ERROR(BeginEpisodes(*env, windows, ActMode::kDeterministic));
+      CTXRL_RETURN_IF_ERROR(BeginEpisodes(acting, ActMode::kDeterministic));
       std::vector<double> returns(n, 0.0);
-      while (!env->timestep().last()) {
-        const std::vector<double> observations = env->timestep().observations;
-        const std::vector<double> actions = Actions(*env, windows, ActMode::kDeterministic);
-        CTXRL_RETURN_IF_ERROR(env->Step(actions));
-        for (int i = 0; i < n; ++i) {
-          returns[i] += env->timestep().rewards[i];
-          windows.Push(i, absl::MakeConstSpan(&observations[i * obs_dim_], obs_dim_),
-                       absl::MakeConstSpan(&actions[i * act_dim_], act_dim_),
-                       env->timestep().rewards[i], env->timestep().observation(i));
-        }
+      while (!acting.env->timestep().last()) {
+        CTXRL_RETURN_IF_ERROR(Step(acting, ActMode::kDeterministic,
+                                   [&](int i, const TransitionView& transition, bool) {
+                                     returns[i] += transition.reward;
+                                   }));
       }
       for (int i = 0; i < n; ++i) set_result->mutable_contexts(i)->add_episode_returns(returns[i]);
     }
-    absl::StrAppendFormat(&summary, " %s %.1f", SetName(set), SetAverageReturn(*set_result));
+    absl::StrAppendFormat(&summary, " %s %.1f", results::ContextSetName(set),
+                          results::SetAverageReturn(*set_result));
   }
   last_eval_ = summary;
   progress_.Log(absl::StrCat("evaluation ", summary));
@@ -426,15 +350,16 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
 absl::Status Trainer::Run(results::RunResult& result) {
   const Clock::time_point start = Clock::now();
   result.set_env(options_.env);
-  result.set_method(options_.method_name);
   result.set_seed(static_cast<int64_t>(options_.seed));
-  result.set_config_text(SacConfigToText(config_));
+  result.set_config_text(options_.config_text.empty() ? SacConfigToText(config_)
+                                                      : options_.config_text);
   CTXRL_RETURN_IF_ERROR(Setup());
+  result.set_method(method_->name());
   const int64_t total = config_.learning_starts() + config_.total_steps();
-  progress_ = Progress(options_.show_progress, total);
+  progress_ = ProgressBar(options_.show_progress, total);
   auto wall = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
 
-  // (notes §3) learning_starts vector steps of uniformly random actions
+  // learning_starts vector steps of uniformly random actions
   CTXRL_RETURN_IF_ERROR(BeginTrainingEpisodes(ActMode::kRandom));
   for (int64_t step = 0; step < config_.learning_starts(); ++step) {
     CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kRandom));
@@ -475,46 +400,35 @@ double StoredDiscount(double env_discount, bool truncated, bool terminal_on_trun
   return truncated && terminal_on_truncation ? 0.0 : env_discount;
 }
 
-double SetAverageReturn(const results::SetEvaluation& set) {
-  if (set.contexts_size() == 0) return 0.0;
-  double total = 0.0;
-  for (const results::ContextReturns& context : set.contexts()) {
-    double sum = 0.0;
-    for (double r : context.episode_returns()) sum += r;
-    total += context.episode_returns_size() > 0 ? sum / context.episode_returns_size() : 0.0;
-  }
-  return total / set.contexts_size();
-}
-
 std::string ResultTable(const results::RunResult& result) {
   std::string out = absl::StrFormat("%s / %s / seed %d\n%10s", result.env(), result.method(),
                                     result.seed(), "step");
   if (result.evaluations_size() == 0) return out + "\n(no evaluations)\n";
-  for (const results::SetEvaluation& set : result.evaluations(0).sets()) {
-    absl::StrAppendFormat(&out, " %10s", SetName(set.set()));
+  const results::Evaluation& first = result.evaluations(0);
+  for (const results::SetEvaluation& set : first.sets()) {
+    absl::StrAppendFormat(&out, " %10s", results::ContextSetName(set.set()));
   }
   out += "\n";
+  // each set's AER per evaluation, by the set's position in the first evaluation
+  std::vector<std::vector<double>> aer(static_cast<size_t>(first.sets_size()));
   for (const results::Evaluation& evaluation : result.evaluations()) {
     absl::StrAppendFormat(&out, "%10d", evaluation.step());
-    for (const results::SetEvaluation& set : evaluation.sets()) {
-      absl::StrAppendFormat(&out, " %10.2f", SetAverageReturn(set));
+    for (int s = 0; s < evaluation.sets_size(); ++s) {
+      const double value = results::SetAverageReturn(evaluation.sets(s));
+      if (s < first.sets_size()) aer[static_cast<size_t>(s)].push_back(value);
+      absl::StrAppendFormat(&out, " %10.2f", value);
     }
     out += "\n";
   }
-  // run score per set: max of the last two evaluations (notes §4)
   absl::StrAppendFormat(&out, "%10s", "score");
-  const int last = result.evaluations_size() - 1;
-  for (int s = 0; s < result.evaluations(last).sets_size(); ++s) {
-    double score = SetAverageReturn(result.evaluations(last).sets(s));
-    if (last > 0 && result.evaluations(last - 1).sets_size() > s) {
-      score = std::max(score, SetAverageReturn(result.evaluations(last - 1).sets(s)));
-    }
-    absl::StrAppendFormat(&out, " %10.2f", score);
+  for (const std::vector<double>& per_evaluation : aer) {
+    absl::StrAppendFormat(&out, " %10.2f", results::RunScore(per_evaluation));
   }
   return out + "\n";
 }
 
-absl::StatusOr<results::RunResult> Train(const TrainerOptions& options, results::RunResult* partial) {
+absl::StatusOr<results::RunResult> Train(const TrainerOptions& options,
+                                         results::RunResult* partial) {
   results::RunResult result;
   Trainer trainer(options);
   const absl::Status status = trainer.Run(result);

@@ -1,7 +1,7 @@
 // File: rl/trainer.h
 //
-// The training loop of the paper's zero-shot protocol (notes/mission-anchors.md §3, DESIGN.md
-// §5): SAC on a vector env with one instance per training context, then deterministic
+// The training loop of the paper's zero-shot protocol (docs/protocol.md): SAC, conditioned by a
+// context method, on a vector env with one instance per training context, then deterministic
 // evaluation on the three context sets.
 //
 //   learning_starts vector steps of uniformly random actions (all instances step together);
@@ -12,10 +12,12 @@
 // An evaluation runs eval_episodes episodes per context of each set (train, eval_in,
 // eval_out) with the deterministic policy and records every episode's return.
 //
+// Every env instance the policy acts in — training or evaluation — is given its true context
+// (the replay batch and the acting inputs carry it), which context-aware methods read.
 // Methods with a context window K > 0 act on the K transitions before the current step of
 // each instance; at every episode start that window is padding, or, with context_warm_up, a
-// K-step rollout in the same context followed by a reset (DESIGN.md §5). The warm-up is the
-// stored prefix of the episode's first transition in the replay buffer.
+// K-step rollout in the same context followed by a reset (docs/protocol.md). The warm-up is
+// the stored prefix of the episode's first transition in the replay buffer.
 //
 // Transitions are stored with the env's discount (0 terminal, 1 truncated or mid-episode),
 // or 0 on truncation too when config.terminal_on_truncation is set (the reference's choice).
@@ -35,7 +37,7 @@
 #include "absl/status/statusor.h"
 #include "envs/env.h"
 #include "results/results.pb.h"
-#include "rl/context_module.h"
+#include "rl/context_method.h"
 #include "rl/sac_config.pb.h"
 
 namespace ctxrl::rl {
@@ -47,9 +49,10 @@ struct TrainerOptions {
   // Learner and schedule; must pass ValidateSacConfig.
   SacConfig config;
   uint64_t seed = 0;
-  // The method (not owned; null = DR) and its name in the paper's spelling.
-  ContextModule* method = nullptr;
-  std::string method_name = "DR";
+  // Builds the method once the env is known (null: DR). The RunResult's method is its name().
+  MethodFactory make_method;
+  // RunResult.config_text: the run's whole config as text; empty: the SacConfig's.
+  std::string config_text;
   // Training contexts. Empty: num_train_envs instances of the env's training set, evenly
   // spaced over its 20 (all 20 by default). Non-empty (e.g. one fixed context): exactly these,
   // num_train_envs is then ignored, and the "train" evaluation uses these contexts.
@@ -65,8 +68,8 @@ struct TrainerOptions {
 
 // Runs the whole schedule and returns the RunResult (complete = true). Errors:
 // InvalidArgument for a config that fails validation or a replay ring that cannot hold two
-// episodes; NotFound for
-// an unknown env (listing the known ones); env errors; InternalError naming the loss and the
+// episodes; NotFound for an unknown env (listing the known ones); the method factory's errors;
+// env errors; InternalError naming the loss and the
 // step when a loss becomes NaN or infinite; the checkpoint's I/O error naming the file. On error,
 // `*partial` (if non-null) receives what the run produced so far (complete = false), and the
 // checkpoint at options.checkpoint_path (if any) is the one of the last evaluation.
@@ -77,11 +80,8 @@ absl::StatusOr<results::RunResult> Train(const TrainerOptions& options,
 // terminal_on_truncation.
 double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation);
 
-// The mean over contexts of the per-context mean episode return (the set's AER) of `set`.
-double SetAverageReturn(const results::SetEvaluation& set);
-
 // A table, one row per evaluation: step, then the AER of each evaluated set; the last line
-// gives the run score (max of the last two evaluations, notes §4).
+// gives the run score (results/scoring.h: max of the last two evaluations).
 std::string ResultTable(const results::RunResult& result);
 
 }  // namespace ctxrl::rl

@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <memory>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "base/status_matchers.h"
 #include "gmock/gmock.h"
@@ -87,16 +91,20 @@ TEST(TrainerTest, InvalidConfigNamesTheField) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("buffer_capacity")));
 }
 
-// A method whose auxiliary loss diverges at update `at`.
-class DivergingModule : public ContextModule {
+// A method whose own loss diverges at update `at`.
+class DivergingMethod : public ContextMethod {
  public:
-  explicit DivergingModule(int at) : at_(at) {}
+  explicit DivergingMethod(int at) : at_(at) {}
   std::string name() const override { return "diverging"; }
-  int window() const override { return 0; }
-  int feature_dim() const override { return 0; }
-  autodiff::Var Features(const TransitionBatch&, bool) override { return autodiff::Var(); }
-  absl::StatusOr<double> Update(const TransitionBatch&) override {
-    return updates_++ == at_ ? std::nan("") : 0.0;
+  ConditioningSpec spec() const override { return {}; }
+  std::vector<tensor::Tensor> ConditioningInputs(const TransitionBatch&, bool) override {
+    return {};
+  }
+  absl::StatusOr<MethodUpdate> Update(const TransitionBatch&) override {
+    return MethodUpdate{updates_++ == at_ ? std::nan("") : 0.0, {}};
+  }
+  Conditioning Condition(SacNetwork, absl::Span<const autodiff::Var>) const override {
+    return {};
   }
 
  private:
@@ -105,8 +113,9 @@ class DivergingModule : public ContextModule {
 
 TEST(TrainerTest, NanLossStopsTheRunNamingLossAndStepAndKeepsPartialResults) {
   TrainerOptions options = TinyOptions();
-  DivergingModule module(/*at=*/0);
-  options.method = &module;
+  options.make_method = [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
+    return std::make_unique<DivergingMethod>(/*at=*/0);
+  };
   results::RunResult partial;
   EXPECT_THAT(Train(options, &partial).status(),
               StatusIs(absl::StatusCode::kInternal,
@@ -119,8 +128,10 @@ TEST(TrainerTest, NanLossKeepsTheCheckpointOfTheLastEvaluation) {
   const std::string path = std::string(std::getenv("TEST_TMPDIR")) + "/run.checkpoint";
   TrainerOptions options = TinyOptions();
   options.checkpoint_path = path;
-  DivergingModule module(/*at=*/15);  // evaluations at steps 0 and 10, NaN at step 15
-  options.method = &module;
+  // evaluations at steps 0 and 10, NaN at step 15
+  options.make_method = [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
+    return std::make_unique<DivergingMethod>(/*at=*/15);
+  };
   results::RunResult partial;
   EXPECT_THAT(Train(options, &partial).status(),
               StatusIs(absl::StatusCode::kInternal, HasSubstr("training step 15")));
@@ -155,14 +166,19 @@ TEST(TrainerTest, UnwritableCheckpointStopsTheRunNamingTheFile) {
 // Window 3, no features: checks what the policy would see when acting. Mid-episode, the last
 // window token must be the transition that led to the current observation; the only other
 // case is an episode's first step, whose window is the warm-up rollout (or padding).
-class WindowCheckingModule : public ContextModule {
+struct WindowCounts {
+  int first_steps = 0, warm_up_windows = 0;
+};
+class WindowCheckingMethod : public ContextMethod {
  public:
-  explicit WindowCheckingModule(int64_t update_batch) : update_batch_(update_batch) {}
+  explicit WindowCheckingMethod(WindowCounts* counts) : counts_(counts) {}
   std::string name() const override { return "window_check"; }
-  int window() const override { return 3; }
-  int feature_dim() const override { return 0; }
-  autodiff::Var Features(const TransitionBatch& batch, bool) override {
-    if (batch.size() == update_batch_) return autodiff::Var();  // replay batches: buffer tests
+  ConditioningSpec spec() const override {
+    ConditioningSpec spec;
+    spec.window = 3;
+    return spec;
+  }
+  std::vector<tensor::Tensor> ConditioningInputs(const TransitionBatch& batch, bool) override {
     const int64_t k = 3, o = batch.observations.dim(1), a = batch.window_actions.dim(2);
     EXPECT_EQ(batch.window_observations.dim(1), k);
     for (int64_t i = 0; i < batch.size(); ++i) {
@@ -174,34 +190,117 @@ class WindowCheckingModule : public ContextModule {
       for (int64_t t = 0; t < k * a; ++t)
         padding = padding && batch.window_actions[i * k * a + t] == 0;
       if (!chained) {
-        ++first_steps_;
-        warm_up_windows_ += !padding;
+        ++counts_->first_steps;
+        counts_->warm_up_windows += !padding;
       }
     }
-    return autodiff::Var();
+    return {};
   }
-  absl::StatusOr<double> Update(const TransitionBatch&) override { return 0.0; }
-  int first_steps_ = 0, warm_up_windows_ = 0;
+  // replay batches are the buffer's tests, not this one's
+  absl::StatusOr<MethodUpdate> Update(const TransitionBatch&) override { return MethodUpdate(); }
+  Conditioning Condition(SacNetwork, absl::Span<const autodiff::Var>) const override {
+    return {};
+  }
 
  private:
-  int64_t update_batch_;
+  WindowCounts* counts_;
 };
 
+MethodFactory WindowChecking(WindowCounts* counts) {
+  return [counts](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
+    return std::make_unique<WindowCheckingMethod>(counts);
+  };
+}
+
 TEST(TrainerTest, ActingWindowsAreThePreviousTransitionsOrTheWarmUp) {
-  TrainerOptions options = TinyOptions();  // batch 2 x 4 = 8 rows
-  WindowCheckingModule module(8);
-  options.method = &module;
+  TrainerOptions options = TinyOptions();
+  WindowCounts counts;
+  options.make_method = WindowChecking(&counts);
   ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));
+  EXPECT_EQ(result.method(), "window_check");
   // no training episode starts after the random phase (30 steps < 100); 3 evaluations x
   // 3 sets x 1 episode of 20 contexts start with a warm-up window
-  EXPECT_EQ(module.first_steps_, 3 * 3 * 20);
-  EXPECT_EQ(module.warm_up_windows_, 3 * 3 * 20);
+  EXPECT_EQ(counts.first_steps, 3 * 3 * 20);
+  EXPECT_EQ(counts.warm_up_windows, 3 * 3 * 20);
 
   options.config.set_context_warm_up(false);
-  WindowCheckingModule padded(8);
-  options.method = &padded;
+  WindowCounts padded;
+  options.make_method = WindowChecking(&padded);
   ASSERT_OK(Train(options).status());
-  EXPECT_EQ(padded.first_steps_, 0);  // padding ends with the first observation itself
+  EXPECT_EQ(padded.first_steps, 0);  // padding ends with the first observation itself
+}
+
+// Records the true contexts the method is given: when acting (by `training`, i.e. collecting
+// or evaluating) and in replay batches (with each row's ring).
+struct SeenContexts {
+  std::set<std::vector<float>> acting_training, acting_evaluation;
+  std::map<int, std::set<std::vector<float>>> replay_by_ring;
+};
+class ContextRecordingMethod : public ContextMethod {
+ public:
+  explicit ContextRecordingMethod(SeenContexts* seen) : seen_(seen) {}
+  std::string name() const override { return "context_recording"; }
+  ConditioningSpec spec() const override { return {}; }
+  std::vector<tensor::Tensor> ConditioningInputs(const TransitionBatch& batch,
+                                                 bool training) override {
+    for (int64_t i = 0; i < batch.size(); ++i) {
+      (training ? seen_->acting_training : seen_->acting_evaluation).insert(Row(batch, i));
+    }
+    return {};
+  }
+  absl::StatusOr<MethodUpdate> Update(const TransitionBatch& batch) override {
+    for (int64_t i = 0; i < batch.size(); ++i) {
+      seen_->replay_by_ring[batch.context_indices[i]].insert(Row(batch, i));
+    }
+    return MethodUpdate();
+  }
+  Conditioning Condition(SacNetwork, absl::Span<const autodiff::Var>) const override {
+    return {};
+  }
+
+ private:
+  static std::vector<float> Row(const TransitionBatch& batch, int64_t i) {
+    EXPECT_EQ(batch.contexts.shape(), tensor::Shape({batch.size(), 2}));
+    return {batch.contexts.at(i, 0), batch.contexts.at(i, 1)};
+  }
+  SeenContexts* seen_;
+};
+
+TEST(TrainerTest, EveryActingAndReplayedRowCarriesItsTrueContext) {
+  TrainerOptions options = TinyOptions();  // DI: (mass, action_factor); 2 training contexts
+  SeenContexts seen;
+  options.make_method = [&seen](const MethodEnvironment& environment)
+      -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
+    EXPECT_EQ(environment.context.size(), 2u);
+    EXPECT_EQ(environment.context[0].name, "mass");
+    return std::make_unique<ContextRecordingMethod>(&seen);
+  };
+  ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));
+  // the contexts of each set as the result records them
+  std::map<results::ContextSet, std::set<std::vector<float>>> by_set;
+  for (const results::SetEvaluation& set : result.evaluations(0).sets()) {
+    for (const results::ContextReturns& context : set.contexts()) {
+      std::vector<float> row(2);
+      for (const results::ContextValue& v : context.values()) {
+        row[v.name() == "mass" ? 0 : 1] = static_cast<float>(v.value());
+      }
+      by_set[set.set()].insert(row);
+    }
+  }
+  // evaluation acts on all three sets with their own contexts (not training ones by index)
+  std::set<std::vector<float>> all_sets;
+  for (const auto& [set, rows] : by_set) all_sets.insert(rows.begin(), rows.end());
+  EXPECT_EQ(seen.acting_evaluation, all_sets);
+  EXPECT_EQ(by_set[results::CONTEXT_SET_EVAL_OUT].size(), 20u);
+  // collecting acts on the 2 training contexts; each replay ring holds exactly one of them
+  EXPECT_EQ(seen.acting_training.size(), 2u);
+  ASSERT_EQ(seen.replay_by_ring.size(), 2u);
+  std::set<std::vector<float>> replayed;
+  for (const auto& [ring, rows] : seen.replay_by_ring) {
+    EXPECT_EQ(rows.size(), 1u) << "ring " << ring;
+    replayed.insert(rows.begin(), rows.end());
+  }
+  EXPECT_EQ(replayed, seen.acting_training);
 }
 
 TEST(TrainerTest, StoredDiscountBootstrapsTruncationUnlessThePresetSaysTerminal) {

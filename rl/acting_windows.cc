@@ -1,0 +1,62 @@
+#include "rl/acting_windows.h"
+
+#include "base/check.h"
+#include "tensor/tensor.h"
+
+namespace ctxrl::rl {
+
+ActingWindows::ActingWindows(int num_envs, int window, int observation_dim, int action_dim)
+    : k_(window), o_(observation_dim), a_(action_dim), tokens_(num_envs) {
+  CTXRL_CHECK(num_envs >= 1 && window >= 0 && observation_dim >= 1 && action_dim >= 1)
+      << "ActingWindows envs " << num_envs << " window " << window << " obs " << observation_dim
+      << " act " << action_dim;
+}
+
+void ActingWindows::Pad(int i, absl::Span<const double> first) {
+  tokens_[i].clear();
+  for (int k = 0; k < k_; ++k) {
+    tokens_[i].push_back(
+        {{first.begin(), first.end()}, std::vector<double>(a_, 0.0), {first.begin(), first.end()}, 0.0});
+  }
+}
+
+void ActingWindows::Push(int i, const TransitionView& t) {
+  if (k_ == 0) return;
+  tokens_[i].push_back({{t.observation.begin(), t.observation.end()},
+                        {t.action.begin(), t.action.end()},
+                        {t.next_observation.begin(), t.next_observation.end()},
+                        t.reward});
+  while (static_cast<int>(tokens_[i].size()) > k_) tokens_[i].pop_front();
+}
+
+std::vector<TransitionView> ActingWindows::Views(int i) const {
+  std::vector<TransitionView> views;
+  for (const Token& t : tokens_[i]) {
+    views.push_back({t.observation, t.action, t.reward, t.next_observation, 1.0});
+  }
+  return views;
+}
+
+void ActingWindows::Fill(TransitionBatch& batch) const {
+  if (k_ == 0) return;
+  const int64_t n = static_cast<int64_t>(tokens_.size());
+  batch.window_observations = tensor::Tensor::Empty({n, k_, o_});
+  batch.window_actions = tensor::Tensor::Empty({n, k_, a_});
+  batch.window_rewards = tensor::Tensor::Empty({n, k_, 1});
+  batch.window_next_observations = tensor::Tensor::Empty({n, k_, o_});
+  for (int64_t i = 0; i < n; ++i) {
+    CTXRL_CHECK_EQ(static_cast<int>(tokens_[i].size()), k_) << "window of instance " << i;
+    for (int k = 0; k < k_; ++k) {
+      const Token& t = tokens_[i][k];
+      const int64_t w = i * k_ + k;
+      for (int j = 0; j < o_; ++j) {
+        batch.window_observations[w * o_ + j] = static_cast<float>(t.observation[j]);
+        batch.window_next_observations[w * o_ + j] = static_cast<float>(t.next_observation[j]);
+      }
+      for (int j = 0; j < a_; ++j) batch.window_actions[w * a_ + j] = static_cast<float>(t.action[j]);
+      batch.window_rewards[w] = static_cast<float>(t.reward);
+    }
+  }
+}
+
+}  // namespace ctxrl::rl
