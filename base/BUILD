@@ -1,4 +1,5 @@
-# Cross-cutting helpers: checks, status macros and matchers, the seeded RNG, the progress bar.
+# Cross-cutting helpers: checks, status macros and matchers, the seeded RNG, the progress bar,
+# file I/O and protobuf text format (every config parses through text_proto).
 package(default_visibility = ["//:__subpackages__"])
 
 cc_library(
@@ -72,6 +73,29 @@ cc_test(
     deps = [
         ":progress",
         "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "text_proto",
+    srcs = ["text_proto.cc"],
+    hdrs = ["text_proto.h"],
+    deps = [
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+        "@com_google_protobuf//:protobuf",
+    ],
+)
+
+cc_test(
+    name = "text_proto_test",
+    size = "small",
+    srcs = ["text_proto_test.cc"],
+    deps = [
+        ":status_matchers",
+        ":text_proto",
+        "@com_google_googletest//:gtest_main",
+        "@com_google_protobuf//:protobuf",
     ],
 )
 

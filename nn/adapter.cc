@@ -40,22 +40,34 @@ autodiff::BasicVar<T> AdapterForward(const autodiff::BasicVar<T>& h,
                                      const autodiff::BasicVar<T>& b2) {
   CTXRL_CHECK_EQ(h.rank(), 2) << "adapter input " << h.ShapeString();
   const int64_t batch = h.dim(0), f = h.dim(1);
-  CTXRL_CHECK(w1.rank() == 3 && w1.dim(0) == batch && w1.dim(2) == f)
+  CTXRL_CHECK(w1.rank() == 3 && w1.dim(0) >= 1 && batch % w1.dim(0) == 0 && w1.dim(2) == f)
       << "adapter W1 " << w1.ShapeString() << " for input " << h.ShapeString();
-  const int64_t k = w1.dim(1);
-  CTXRL_CHECK(b1.rank() == 2 && b1.dim(0) == batch && b1.dim(1) == k && w2.rank() == 3 &&
-              w2.dim(0) == batch && w2.dim(1) == f && w2.dim(2) == k && b2.rank() == 2 &&
-              b2.dim(0) == batch && b2.dim(1) == f)
+  const int64_t groups = w1.dim(0), k = w1.dim(1);
+  CTXRL_CHECK(b1.rank() == 2 && b1.dim(0) == groups && b1.dim(1) == k && w2.rank() == 3 &&
+              w2.dim(0) == groups && w2.dim(1) == f && w2.dim(2) == k && b2.rank() == 2 &&
+              b2.dim(0) == groups && b2.dim(1) == f)
       << "adapter tensors for input " << h.ShapeString() << ": W1 " << w1.ShapeString() << " b1 "
       << b1.ShapeString() << " W2 " << w2.ShapeString() << " b2 " << b2.ShapeString();
-  // per-sample matrix-vector products as batched GEMMs with n = 1
+  if (groups == batch) {
+    // per-sample matrix-vector products as batched GEMMs with n = 1
+    const autodiff::BasicVar<T> u = autodiff::Relu(
+        autodiff::Reshape(autodiff::BatchedMatMul(w1, autodiff::Reshape(h, {batch, f, 1})),
+                          {batch, k}) +
+        b1);
+    return autodiff::Reshape(autodiff::BatchedMatMul(w2, autodiff::Reshape(u, {batch, k, 1})),
+                             {batch, f}) +
+           b2;
+  }
+  // rows in `groups` consecutive blocks of r, each block sharing its weights: one product of
+  // [r, f]·W1ᵀ per block instead of r matrix-vector products
+  const int64_t r = batch / groups;
   const autodiff::BasicVar<T> u = autodiff::Relu(
-      autodiff::Reshape(autodiff::BatchedMatMul(w1, autodiff::Reshape(h, {batch, f, 1})),
-                        {batch, k}) +
-      b1);
-  return autodiff::Reshape(autodiff::BatchedMatMul(w2, autodiff::Reshape(u, {batch, k, 1})),
-                           {batch, f}) +
-         b2;
+      autodiff::BatchedMatMul(autodiff::Reshape(h, {groups, r, f}), w1, false,
+                              /*transpose_b=*/true) +
+      autodiff::Reshape(b1, {groups, 1, k}));
+  return autodiff::Reshape(autodiff::BatchedMatMul(u, w2, false, /*transpose_b=*/true) +
+                               autodiff::Reshape(b2, {groups, 1, f}),
+                           {batch, f});
 }
 
 template <typename T>

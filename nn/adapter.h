@@ -5,7 +5,8 @@
 //   A(h) = W2·ReLU(W1·h + b1) + b2,     h ← ReLU(h + A(h))
 // with W1 [32, 256], b1 [32], W2 [256, 32], b2 [256] generated per sample by a hypernetwork
 // (nn/hypernetwork.h). Per-sample weights are applied with one batched GEMM per matrix
-// (autodiff::BatchedMatMul), never with a loop of matrix-vector products.
+// (autodiff::BatchedMatMul), never with a loop of matrix-vector products; weights shared by a
+// block of rows are applied with one product per block.
 #ifndef CTXRL_NN_ADAPTER_H_
 #define CTXRL_NN_ADAPTER_H_
 
@@ -22,8 +23,11 @@ namespace ctxrl::nn {
 // "b1" [bottleneck], "W2" [features, bottleneck], "b2" [features]. For (256, 32): 16 672.
 std::vector<GeneratedShape> AdapterParameterShapes(int64_t features, int64_t bottleneck);
 
-// A(h) = W2·ReLU(W1·h + b1) + b2 per sample. h [batch, f]; w1 [batch, k, f]; b1 [batch, k];
-// w2 [batch, f, k]; b2 [batch, f]. Returns [batch, f]. CHECK-fails naming the shapes.
+// A(h) = W2·ReLU(W1·h + b1) + b2 per sample. h [batch, f]; w1 [g, k, f]; b1 [g, k];
+// w2 [g, f, k]; b2 [g, f], where g = batch gives every row its own weights and a divisor g of
+// batch makes the rows g consecutive blocks of batch / g rows that share their block's weights
+// (rows with one context share DA's weights: a replay batch is 20 blocks of 12, so 20 sets of
+// weights are generated, not 240). Returns [batch, f]. CHECK-fails naming the shapes.
 template <typename T>
 autodiff::BasicVar<T> AdapterForward(const autodiff::BasicVar<T>& h,
                                      const autodiff::BasicVar<T>& w1,

@@ -75,6 +75,50 @@ TEST(AdapterTest, GradientMatchesCentralDifferencesWithPerSampleWeights) {
       autodiff::testing::GradientWithin(1e-6, 1e-8));
 }
 
+TEST(AdapterTest, GradientMatchesCentralDifferencesWithWeightsSharedByBlocksOfRows) {
+  Rng rng(4);
+  const int64_t groups = 2, rows = 3, f = 4, k = 2;  // batch 6 in two blocks of 3
+  const auto fn = [](const std::vector<DVar>& v) {
+    return AdapterForward(v[0], v[1], v[2], v[3], v[4]);
+  };
+  EXPECT_THAT(
+      autodiff::testing::CheckGradient(fn, {tensor::RandomNormal<double>({groups * rows, f}, rng),
+                                            tensor::RandomNormal<double>({groups, k, f}, rng),
+                                            tensor::RandomNormal<double>({groups, k}, rng),
+                                            tensor::RandomNormal<double>({groups, f, k}, rng),
+                                            tensor::RandomNormal<double>({groups, f}, rng)}),
+      autodiff::testing::GradientWithin(1e-6, 1e-8));
+}
+
+TEST(AdapterTest, BlockSharedWeightsEqualTheSameWeightsRepeatedPerRow) {
+  Rng rng(5);
+  const int64_t groups = 4, rows = 3, batch = groups * rows, f = 16, k = 4;
+  const Tensor h = tensor::RandomNormal<float>({batch, f}, rng);
+  const std::vector<Tensor> shared = {tensor::RandomNormal<float>({groups, k, f}, rng),
+                                      tensor::RandomNormal<float>({groups, k}, rng),
+                                      tensor::RandomNormal<float>({groups, f, k}, rng),
+                                      tensor::RandomNormal<float>({groups, f}, rng)};
+  // every row's copy of its block's weights
+  std::vector<Tensor> repeated;
+  for (const Tensor& t : shared) {
+    const int64_t per = t.size() / groups;
+    std::vector<int64_t> dims(t.shape().dims().begin(), t.shape().dims().end());
+    dims[0] = batch;
+    Tensor r = Tensor::Empty(tensor::Shape(dims));
+    for (int64_t b = 0; b < batch; ++b) {
+      for (int64_t j = 0; j < per; ++j) r[b * per + j] = t[(b / rows) * per + j];
+    }
+    repeated.push_back(r);
+  }
+  const auto apply = [&](const std::vector<Tensor>& w) {
+    return AdapterForward(Var::Constant(h), Var::Constant(w[0]), Var::Constant(w[1]),
+                          Var::Constant(w[2]), Var::Constant(w[3]))
+        .value();
+  };
+  const Tensor a = apply(shared), b = apply(repeated);
+  for (int64_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-4) << i;
+}
+
 // Random factored weights for an adapter (f, k) on a hidden activation of width m.
 template <typename T>
 FactoredWeights<T> RandomFactored(int64_t batch, int64_t f, int64_t k, int64_t m, bool bias,

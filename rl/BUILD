@@ -53,10 +53,10 @@ cc_library(
     deps = [
         ":sac_config_cc_proto",
         "//base:status_macros",
+        "//base:text_proto",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
-        "@com_google_protobuf//:protobuf",
     ],
 )
 
@@ -225,23 +225,14 @@ cc_test(
     ],
 )
 
-cc_binary(
+filegroup(
+    name = "presets",
+    srcs = glob(["presets/*.pbtxt"]),
+)
+
+# The training CLI names methods, so it sits above contextual/ (docs/architecture.md); this
+# alias keeps `bazel run //rl:train` working.
+alias(
     name = "train",
-    srcs = ["train_main.cc"],
-    data = glob(["presets/*.pbtxt"]),
-    deps = [
-        ":context_method",
-        ":sac_config",
-        ":trainer",
-        "//base:file_io",
-        "//base:status_macros",
-        "//envs/mujoco:all_envs",
-        "//envs:builtin_envs",
-        "//envs:env",
-        "//results:results_io",
-        "@com_google_absl//absl/flags:flag",
-        "@com_google_absl//absl/flags:parse",
-        "@com_google_absl//absl/status",
-        "@com_google_absl//absl/strings",
-    ],
+    actual = "//contextual:train",
 )

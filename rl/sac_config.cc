@@ -4,8 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
-#include "google/protobuf/io/tokenizer.h"
-#include "google/protobuf/text_format.h"
+#include "base/text_proto.h"
 
 namespace ctxrl::rl {
 namespace {
@@ -14,20 +13,6 @@ absl::Status Bad(absl::string_view field, double value, absl::string_view expect
   return absl::InvalidArgumentError(
       absl::StrCat("SacConfig.", field, " = ", value, "; expected ", expected));
 }
-
-// Collects the text parser's complaints instead of logging them.
-class ErrorCollector : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber column,
-                const std::string& message) override {
-    if (!errors_.empty()) absl::StrAppend(&errors_, "; ");
-    absl::StrAppend(&errors_, "line ", line + 1, ", column ", column + 1, ": ", message);
-  }
-  const std::string& errors() const { return errors_; }
-
- private:
-  std::string errors_;
-};
 
 }  // namespace
 
@@ -87,13 +72,7 @@ absl::Status ValidateSacConfig(const SacConfig& c) {
 
 absl::StatusOr<SacConfig> ParseSacConfig(absl::string_view text) {
   SacConfig config;
-  ErrorCollector errors;
-  google::protobuf::TextFormat::Parser parser;
-  parser.RecordErrorsTo(&errors);
-  parser.AllowUnknownField(false);
-  if (!parser.ParseFromString(std::string(text), &config)) {
-    return absl::InvalidArgumentError(absl::StrCat("cannot parse SacConfig: ", errors.errors()));
-  }
+  CTXRL_RETURN_IF_ERROR(ParseTextProto(text, "SacConfig", &config));
   CTXRL_RETURN_IF_ERROR(ValidateSacConfig(config));
   return config;
 }
@@ -104,9 +83,7 @@ std::vector<int64_t> HiddenSizes(const SacConfig& config) {
 }
 
 std::string SacConfigToText(const SacConfig& config) {
-  std::string text;
-  google::protobuf::TextFormat::PrintToString(config, &text);
-  return text;
+  return TextProtoString(config);
 }
 
 }  // namespace ctxrl::rl

@@ -1,10 +1,14 @@
 // Trains SAC with a context method on the training contexts of an env, evaluates it zero-shot
 // on the three context sets, prints a result table and writes the RunResult atomically.
 //
-//   bazel run //rl:train -- --env=di --method=dr --steps=20000 --seed=0 --out=/tmp/runs
-//   bazel run //rl:train -- --env=cartpole --method=dr --config='critic_learning_rate: 1e-3'
+//   bazel run //rl:train -- --env=di --method=concat --steps=20000 --seed=0 --out=/tmp/runs
+//   bazel run //rl:train -- --env=cartpole --method=da --config='critic_learning_rate: 1e-3'
 //
-// --config takes SacConfig text (rl/sac_config.proto); the flags below override it when set.
+// The run's config is the method's preset (contextual/presets/<method>.pbtxt), then
+// --config_file and --config (SacConfig text, rl/sac_config.proto) over its SacConfig and
+// --method_config (MethodConfig text, contextual/method_config.proto) over its MethodConfig;
+// the flags below override those when set. A field given replaces the one below it, a list
+// replaces the whole list.
 // --out is created if missing; the learner is checkpointed at every evaluation to
 // OUT/checkpoints/<env>__<method>__seed<N>.checkpoint. On an error (e.g. a NaN loss) the run
 // stops with a message naming the loss and step, what it evaluated so far is written to OUT
@@ -24,6 +28,10 @@
 #include "absl/strings/str_join.h"
 #include "base/file_io.h"
 #include "base/status_macros.h"
+#include "base/text_proto.h"
+#include "contextual/method_config.h"
+#include "contextual/method_config.pb.h"
+#include "contextual/registry.h"
 #include "envs/env.h"
 #include "results/results_io.h"
 #include "rl/sac_config.h"
@@ -31,7 +39,7 @@
 
 ABSL_FLAG(std::string, env, "di",
           "environment: di, di_friction, ode, cartpole, ball_in_cup, walker");
-ABSL_FLAG(std::string, method, "dr", "context method: dr (domain randomisation)");
+ABSL_FLAG(std::string, method, "dr", "context method: dr, concat, da");
 ABSL_FLAG(int64_t, steps, -1, "training vector steps after learning_starts (config total_steps)");
 ABSL_FLAG(int64_t, seed, 0, "run seed, >= 0");
 ABSL_FLAG(std::string, out, "", "results directory for the RunResult (none if empty)");
@@ -47,50 +55,61 @@ ABSL_FLAG(std::string, config_file, "",
 ABSL_FLAG(std::string, config, "",
           "SacConfig in protobuf text format, applied over --config_file (a field given here "
           "replaces the file's, hidden_sizes included)");
+ABSL_FLAG(std::string, method_config, "",
+          "MethodConfig in protobuf text format, applied over the method's preset");
 ABSL_FLAG(bool, progress, true, "print a progress line on stderr");
 
-namespace ctxrl::rl {
+namespace ctxrl::contextual {
 namespace {
 
-const std::vector<std::string>& KnownMethods() {
-  static const std::vector<std::string> methods = {"dr"};
-  return methods;
+using rl::SacConfig;
+
+// Text of `what` (a flag) parsed as T and validated; errors name the flag.
+template <typename T>
+absl::StatusOr<T> ParseFlag(absl::string_view what, absl::string_view text,
+                            absl::StatusOr<T> (*parse)(absl::string_view)) {
+  absl::StatusOr<T> parsed = parse(text);
+  if (!parsed.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(what, ": ", parsed.status().message()));
+  }
+  return parsed;
 }
 
-// --config_file's SacConfig (defaults if none), then --config's fields over it.
-absl::StatusOr<SacConfig> LoadConfig(const std::string& file, const std::string& text) {
-  SacConfig config;
+// The method's preset, then --config_file and --config over its SacConfig and --method_config
+// over its MethodConfig.
+absl::StatusOr<RunConfig> LoadConfig(const std::string& method) {
+  CTXRL_ASSIGN_OR_RETURN(RunConfig config, MethodPreset(method));
+  const std::string file = absl::GetFlag(FLAGS_config_file);
   if (!file.empty()) {
     CTXRL_ASSIGN_OR_RETURN(std::string contents, ReadFile(file));
-    absl::StatusOr<SacConfig> parsed = ParseSacConfig(contents);
-    if (!parsed.ok()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--config_file=", file, ": ", parsed.status().message()));
-    }
-    config = *std::move(parsed);
+    CTXRL_ASSIGN_OR_RETURN(
+        SacConfig from_file,
+        ParseFlag<SacConfig>(absl::StrCat("--config_file=", file), contents, &rl::ParseSacConfig));
+    MergeOverrides(from_file, config.mutable_sac());
   }
-  absl::StatusOr<SacConfig> overrides = ParseSacConfig(text);
-  if (!overrides.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("--config: ", overrides.status().message()));
-  }
-  // MergeFrom replaces singular fields but appends repeated ones: a given list replaces
-  if (overrides->hidden_sizes_size() > 0) config.clear_hidden_sizes();
-  config.MergeFrom(*overrides);
+  CTXRL_ASSIGN_OR_RETURN(
+      SacConfig overrides,
+      ParseFlag<SacConfig>("--config", absl::GetFlag(FLAGS_config), &rl::ParseSacConfig));
+  MergeOverrides(overrides, config.mutable_sac());
+  CTXRL_ASSIGN_OR_RETURN(MethodConfig method_overrides,
+                         ParseFlag<MethodConfig>("--method_config",
+                                                 absl::GetFlag(FLAGS_method_config),
+                                                 &ParseMethodConfig));
+  // the method is the one --method names, whatever --method_config says
+  method_overrides.clear_name();
+  MergeOverrides(method_overrides, config.mutable_method());
   return config;
 }
 
 absl::Status Run() {
   const std::string method = absl::AsciiStrToLower(absl::GetFlag(FLAGS_method));
-  if (method != "dr") {
-    return absl::NotFoundError(absl::StrCat("unknown method '", absl::GetFlag(FLAGS_method),
-                                            "'; known: ", absl::StrJoin(KnownMethods(), ", ")));
-  }
   if (absl::GetFlag(FLAGS_seed) < 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("--seed=", absl::GetFlag(FLAGS_seed), "; expected >= 0"));
   }
-  CTXRL_ASSIGN_OR_RETURN(SacConfig config, LoadConfig(absl::GetFlag(FLAGS_config_file),
-                                                     absl::GetFlag(FLAGS_config)));
+  CTXRL_ASSIGN_OR_RETURN(const std::string paper_name, PaperName(method));
+  CTXRL_ASSIGN_OR_RETURN(RunConfig run_config, LoadConfig(method));
+  SacConfig& config = *run_config.mutable_sac();
   if (absl::GetFlag(FLAGS_steps) >= 0) config.set_total_steps(absl::GetFlag(FLAGS_steps));
   if (absl::GetFlag(FLAGS_eval_every) >= 0) config.set_eval_every(absl::GetFlag(FLAGS_eval_every));
   if (absl::GetFlag(FLAGS_eval_episodes) >= 0) {
@@ -102,11 +121,15 @@ absl::Status Run() {
   if (absl::GetFlag(FLAGS_num_train_envs) >= 0) {
     config.set_num_train_envs(absl::GetFlag(FLAGS_num_train_envs));
   }
-  CTXRL_RETURN_IF_ERROR(ValidateSacConfig(config));
+  CTXRL_RETURN_IF_ERROR(rl::ValidateSacConfig(config));
+  CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(run_config.method()));
+  CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make_method, MakeMethodFactory(run_config.method()));
 
-  TrainerOptions options;
+  rl::TrainerOptions options;
   options.env = absl::GetFlag(FLAGS_env);
   options.config = config;
+  options.make_method = make_method;
+  options.config_text = TextProtoString(run_config);
   options.seed = static_cast<uint64_t>(absl::GetFlag(FLAGS_seed));
   options.show_progress = absl::GetFlag(FLAGS_progress);
   if (!absl::GetFlag(FLAGS_train_context).empty()) {
@@ -127,12 +150,12 @@ absl::Status Run() {
     }
     options.checkpoint_path = absl::StrCat(
         checkpoints, "/",
-        results::RunFileStem(options.env, "DR", static_cast<int64_t>(options.seed)),
+        results::RunFileStem(options.env, paper_name, static_cast<int64_t>(options.seed)),
         ".checkpoint");
   }
 
   results::RunResult partial;
-  absl::StatusOr<results::RunResult> result = Train(options, &partial);
+  absl::StatusOr<results::RunResult> result = rl::Train(options, &partial);
   if (!result.ok()) {
     // keep what the run produced (complete = false: aggregation reports it as partial)
     if (!out.empty() && partial.evaluations_size() > 0) {
@@ -148,7 +171,7 @@ absl::Status Run() {
     }
     return result.status();
   }
-  std::printf("%s", ResultTable(*result).c_str());
+  std::printf("%s", rl::ResultTable(*result).c_str());
   std::printf("wall time %.1f s\n", result->wall_time_seconds());
   if (!out.empty()) {
     CTXRL_ASSIGN_OR_RETURN(std::string path, results::WriteRunResultToDir(*result, out));
@@ -158,11 +181,11 @@ absl::Status Run() {
 }
 
 }  // namespace
-}  // namespace ctxrl::rl
+}  // namespace ctxrl::contextual
 
 int main(int argc, char** argv) {
   absl::ParseCommandLine(argc, argv);
-  const absl::Status status = ctxrl::rl::Run();
+  const absl::Status status = ctxrl::contextual::Run();
   if (!status.ok()) {
     std::fprintf(stderr, "error: %s\n", status.ToString().c_str());
     return 1;

@@ -1,0 +1,132 @@
+# Context methods (docs/methods.md): how context reaches the SAC agent — the method configs,
+# the explicit context of aware methods, the registry of methods with their presets, and the
+# training CLI that names them. The methods themselves are contextual/methods/.
+package(default_visibility = ["//:__subpackages__"])
+
+proto_library(
+    name = "method_config_proto",
+    srcs = ["method_config.proto"],
+    deps = ["//rl:sac_config_proto"],
+)
+
+cc_proto_library(
+    name = "method_config_cc_proto",
+    deps = [":method_config_proto"],
+)
+
+cc_library(
+    name = "method_config",
+    srcs = ["method_config.cc"],
+    hdrs = ["method_config.h"],
+    deps = [
+        ":method_config_cc_proto",
+        "//base:status_macros",
+        "//base:text_proto",
+        "//rl:sac_config",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "method_config_test",
+    size = "small",
+    srcs = ["method_config_test.cc"],
+    deps = [
+        ":method_config",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "explicit_context",
+    srcs = ["explicit_context.cc"],
+    hdrs = ["explicit_context.h"],
+    deps = [
+        ":method_config_cc_proto",
+        "//base:check",
+        "//envs:context_sets",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "explicit_context_test",
+    size = "small",
+    srcs = ["explicit_context_test.cc"],
+    deps = [
+        ":explicit_context",
+        "//base:status_matchers",
+        "//envs:context_sets",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+# contextual/presets/*.pbtxt as C++ initialisers {"name", R"pbtxt(text)pbtxt"}, one per line
+genrule(
+    name = "embedded_presets",
+    srcs = glob(["presets/*.pbtxt"]),
+    outs = ["embedded_presets.inc"],
+    cmd = "for f in $(SRCS); do " +
+          "printf '{\"%s\", R\"pbtxt(' \"$$(basename $$f .pbtxt)\"; cat $$f; printf ')pbtxt\"},\\n'; " +
+          "done > $@",
+)
+
+cc_library(
+    name = "registry",
+    srcs = [
+        "registry.cc",
+        ":embedded_presets",
+    ],
+    hdrs = ["registry.h"],
+    deps = [
+        ":method_config",
+        ":method_config_cc_proto",
+        "//base:status_macros",
+        "//contextual/methods:concat",
+        "//contextual/methods:decision_adapter",
+        "//rl:context_method",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "registry_test",
+    size = "small",
+    srcs = ["registry_test.cc"],
+    data = glob(["presets/*.pbtxt"]),
+    deps = [
+        ":registry",
+        "//base:file_io",
+        "//base:status_matchers",
+        "//rl:sac_config",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_binary(
+    name = "train",
+    srcs = ["train_main.cc"],
+    data = ["//rl:presets"],
+    deps = [
+        ":method_config",
+        ":method_config_cc_proto",
+        ":registry",
+        "//base:file_io",
+        "//base:status_macros",
+        "//base:text_proto",
+        "//envs:builtin_envs",
+        "//envs:env",
+        "//envs/mujoco:all_envs",
+        "//results:results_io",
+        "//rl:sac_config",
+        "//rl:trainer",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/flags:parse",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)

@@ -1,0 +1,35 @@
+// File: contextual/method_config.h
+//
+// Validation and text format of MethodConfig and RunConfig (contextual/method_config.proto).
+//
+//   CTXRL_ASSIGN_OR_RETURN(RunConfig preset, ParseRunConfig(text));
+//   CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(preset.method()));
+#ifndef CTXRL_CONTEXTUAL_METHOD_CONFIG_H_
+#define CTXRL_CONTEXTUAL_METHOD_CONFIG_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "contextual/method_config.pb.h"
+
+namespace ctxrl::contextual {
+
+// OK if every field is in the range its comment states; otherwise InvalidArgument naming the
+// first offending field and its value ("MethodConfig.adapter.bottleneck = 0; expected > 0").
+// Whether the method exists and fits the env is the registry's to say (contextual/registry.h).
+absl::Status ValidateMethodConfig(const MethodConfig& config);
+
+// Text format (unknown fields rejected, with line and column), then validation: the
+// MethodConfig's, and for a RunConfig its SacConfig's too.
+absl::StatusOr<MethodConfig> ParseMethodConfig(absl::string_view text);
+absl::StatusOr<RunConfig> ParseRunConfig(absl::string_view text);
+
+// hypernetwork_hidden_sizes, or [64, 64] when empty.
+std::vector<int64_t> HypernetworkHiddenSizes(const AdapterConfig& config);
+
+}  // namespace ctxrl::contextual
+
+#endif  // CTXRL_CONTEXTUAL_METHOD_CONFIG_H_

@@ -1,0 +1,98 @@
+#include "contextual/registry.h"
+
+#include <memory>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "base/status_macros.h"
+#include "contextual/method_config.h"
+#include "contextual/methods/concat.h"
+#include "contextual/methods/decision_adapter.h"
+
+namespace ctxrl::contextual {
+namespace {
+
+struct PresetText {
+  const char* name;
+  const char* text;
+};
+
+// contextual/presets/*.pbtxt, embedded at build time (the BUILD's embedded_presets genrule)
+constexpr PresetText kPresetTexts[] = {
+#include "contextual/embedded_presets.inc"
+};
+
+using MakeFn = absl::StatusOr<std::unique_ptr<rl::ContextMethod>> (*)(
+    const MethodConfig&, const rl::MethodEnvironment&);
+
+template <typename Method>
+absl::StatusOr<std::unique_ptr<rl::ContextMethod>> Make(const MethodConfig& config,
+                                                        const rl::MethodEnvironment& environment) {
+  CTXRL_ASSIGN_OR_RETURN(std::unique_ptr<Method> method, Method::Create(config, environment));
+  return std::unique_ptr<rl::ContextMethod>(std::move(method));
+}
+
+absl::StatusOr<std::unique_ptr<rl::ContextMethod>> MakeDr(const MethodConfig&,
+                                                          const rl::MethodEnvironment&) {
+  return std::unique_ptr<rl::ContextMethod>(std::make_unique<rl::NoContextMethod>());
+}
+
+struct Registered {
+  const char* name;
+  const char* paper_name;
+  MakeFn make;
+};
+
+// Table 2's order
+constexpr Registered kMethods[] = {
+    {"dr", "DR", &MakeDr},
+    {"concat", "Concat", &Make<ConcatMethod>},
+    {"da", "DA", &Make<DecisionAdapterMethod>},
+};
+
+absl::Status Unknown(absl::string_view name) {
+  return absl::NotFoundError(
+      absl::StrCat("unknown method '", name, "'; known: ", absl::StrJoin(KnownMethods(), ", ")));
+}
+
+}  // namespace
+
+std::vector<std::string> KnownMethods() {
+  std::vector<std::string> names;
+  for (const Registered& method : kMethods) names.emplace_back(method.name);
+  return names;
+}
+
+absl::StatusOr<std::string> PaperName(absl::string_view name) {
+  for (const Registered& method : kMethods) {
+    if (name == method.name) return std::string(method.paper_name);
+  }
+  return Unknown(name);
+}
+
+absl::StatusOr<RunConfig> MethodPreset(absl::string_view name) {
+  for (const PresetText& preset : kPresetTexts) {
+    if (name != preset.name) continue;
+    absl::StatusOr<RunConfig> config = ParseRunConfig(preset.text);
+    if (!config.ok()) {
+      return absl::InternalError(absl::StrCat("preset of method '", name, "' (contextual/presets/",
+                                              name, ".pbtxt): ", config.status().message()));
+    }
+    return config;
+  }
+  return Unknown(name);
+}
+
+absl::StatusOr<rl::MethodFactory> MakeMethodFactory(const MethodConfig& config) {
+  CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(config));
+  for (const Registered& method : kMethods) {
+    if (config.name() != method.name) continue;
+    const MakeFn make = method.make;
+    return rl::MethodFactory([config, make](const rl::MethodEnvironment& environment) {
+      return make(config, environment);
+    });
+  }
+  return Unknown(config.name());
+}
+
+}  // namespace ctxrl::contextual

@@ -1,0 +1,76 @@
+#include "contextual/registry.h"
+
+#include <memory>
+#include <string>
+
+#include "base/status_matchers.h"
+#include "envs/context_sets.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "rl/sac_config.h"
+
+namespace ctxrl::contextual {
+namespace {
+
+using ::ctxrl::testing::StatusIs;
+using ::testing::HasSubstr;
+
+rl::MethodEnvironment DiEnvironment() {
+  rl::MethodEnvironment environment;
+  environment.env = "di";
+  environment.observation_dim = 4;
+  environment.action_dim = 2;
+  environment.context = *envs::ContextRanges("di");
+  environment.sac.add_hidden_sizes(256);
+  environment.sac.add_hidden_sizes(256);
+  environment.seed = 1;
+  return environment;
+}
+
+TEST(RegistryTest, EveryMethodHasAPresetNamingItThatBuildsForDi) {
+  EXPECT_EQ(KnownMethods(), (std::vector<std::string>{"dr", "concat", "da"}));
+  for (const std::string& name : KnownMethods()) {
+    ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
+    EXPECT_EQ(preset.method().name(), name);
+    ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory(preset.method()));
+    ASSERT_OK_AND_ASSIGN(std::unique_ptr<rl::ContextMethod> method, make(DiEnvironment()));
+    ASSERT_OK_AND_ASSIGN(std::string paper_name, PaperName(name));
+    EXPECT_EQ(method->name(), paper_name);
+  }
+}
+
+TEST(RegistryTest, UnknownNamesListTheKnownOnes) {
+  EXPECT_THAT(MethodPreset("dma_strar").status(),
+              StatusIs(absl::StatusCode::kNotFound,
+                       HasSubstr("unknown method 'dma_strar'; known: dr, concat, da")));
+  MethodConfig config;
+  config.set_name("conact");
+  EXPECT_THAT(MakeMethodFactory(config).status(),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("known: dr, concat, da")));
+}
+
+TEST(RegistryTest, AwareMethodsRefuseAnEnvWithoutAnExplicitContext) {
+  rl::MethodEnvironment environment = DiEnvironment();
+  environment.env = "fake";
+  environment.context.clear();
+  for (const char* name : {"concat", "da"}) {
+    ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
+    ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory(preset.method()));
+    EXPECT_THAT(make(environment).status(),
+                StatusIs(absl::StatusCode::kFailedPrecondition,
+                         HasSubstr("needs an explicit context; env 'fake' has none")));
+  }
+}
+
+TEST(RegistryTest, AnAdapterWiderThanTheTrunkIsRefusedBeforeTraining) {
+  ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset("da"));
+  preset.mutable_method()->mutable_adapter()->set_bottleneck(512);
+  ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory(preset.method()));
+  EXPECT_THAT(make(DiEnvironment()).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("MethodConfig.adapter.bottleneck = 512; expected <= the trunk "
+                                 "width 256")));
+}
+
+}  // namespace
+}  // namespace ctxrl::contextual
