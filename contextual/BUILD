@@ -130,3 +130,24 @@ cc_binary(
         "@com_google_absl//absl/strings",
     ],
 )
+
+cc_test(
+    name = "method_contract_test",
+    size = "small",
+    srcs = ["method_contract_test.cc"],
+    deps = [
+        ":method_config_cc_proto",
+        ":registry",
+        "//base:file_io",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:context_sets",
+        "//rl:context_method",
+        "//rl:replay_buffer",
+        "//rl:sac",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

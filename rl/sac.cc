@@ -336,6 +336,44 @@ Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
       .value();
 }
 
+std::map<std::string, std::vector<std::string>> SacLearner::LossReach(
+    const TransitionBatch& batch) {
+  const std::vector<Tensor> conditioning = method_->ConditioningInputs(batch, /*training=*/true);
+  Rng noise_rng(0, 0);  // the learner's own streams stay untouched
+  const Tensor noise = DrawNoise(batch.size(), noise_rng);
+  std::vector<Tensor> critic_inputs, policy_inputs;
+  CriticLossInputs::Named<Tensor>{batch.observations, batch.actions,           batch.rewards,
+                                  batch.discounts,    batch.next_observations, noise,
+                                  conditioning}
+      .Flatten(critic_inputs);
+  PolicyLossInputs::Named<Tensor>{batch.observations, noise, conditioning}.Flatten(policy_inputs);
+  const auto constants = [](const std::vector<Tensor>& tensors) {
+    std::vector<Var> vars;
+    for (const Tensor& t : tensors) vars.push_back(Var::Constant(t));
+    return vars;
+  };
+  const auto reach = [&](const Var& loss) {
+    checkpoint_parameters_.ZeroGrad();
+    loss.Backward();
+    std::vector<std::string> names;
+    for (const auto& entry : checkpoint_parameters_.entries()) {
+      const Tensor& grad = entry.var.grad();
+      bool nonzero = false;
+      for (int64_t i = 0; grad.defined() && i < grad.size() && !nonzero; ++i) nonzero = grad[i] != 0;
+      if (nonzero) names.push_back(entry.name);
+    }
+    checkpoint_parameters_.ZeroGrad();
+    return names;
+  };
+  std::map<std::string, std::vector<std::string>> reached;
+  reached["critic"] = reach(CriticLossGraph(constants(critic_inputs))[0]);
+  reached["actor"] = reach(ActorLossGraph(constants(policy_inputs))[0]);
+  temperature_input_[0] = 1.0f;
+  reached["temperature"] =
+      reach(autodiff::Sum(autodiff::Exp(log_alpha_) * Var::Constant(temperature_input_)));
+  return reached;
+}
+
 absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   const int64_t b = batch.size();
   const tensor::Shape column({b, 1});

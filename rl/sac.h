@@ -30,6 +30,7 @@
 #define CTXRL_RL_SAC_H_
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -117,6 +118,12 @@ class SacLearner {
   // The TD target y of (1) for `batch`, [B, 1], drawing a' from the learner's noise stream.
   tensor::Tensor TdTarget(const TransitionBatch& batch);
 
+  // Which parameters each of SAC's losses reaches on `batch`: for "critic", "actor" and
+  // "temperature", the checkpoint names ("critic.q1.trunk.0.weight", "actor.method.…") of
+  // every parameter with a non-zero gradient, computed eagerly. Changes no parameter (the
+  // method's own randomness advances). For tests and for checking a new method's wiring.
+  std::map<std::string, std::vector<std::string>> LossReach(const TransitionBatch& batch);
+
   // Writes every network (actor, critics, target critics, log alpha), the method's parameters
   // and the state of every optimizer (SAC's three and the method's) to `path`
   // (nn/checkpoint.h: atomic; errors name the file). The noise
@@ -133,6 +140,9 @@ class SacLearner {
   const nn::ParameterSet& actor_parameters() const { return actor_parameters_; }
   const nn::ParameterSet& critic_parameters() const { return critic_parameters_; }
   const nn::ParameterSet& target_critic_parameters() const { return target_parameters_; }
+  // Everything the checkpoint holds, by role: "actor.", "critic.", "target_critic.",
+  // "temperature.", "method." (the method's own).
+  const nn::ParameterSet& checkpoint_parameters() const { return checkpoint_parameters_; }
   const autodiff::Var& log_alpha() const { return log_alpha_; }
 
  private:

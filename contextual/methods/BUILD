@@ -14,6 +14,18 @@ cc_library(
     ],
 )
 
+cc_test(
+    name = "concat_test",
+    size = "small",
+    srcs = ["concat_test.cc"],
+    deps = [
+        ":concat",
+        "//base:status_matchers",
+        "//envs:context_sets",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 cc_library(
     name = "decision_adapter",
     srcs = ["decision_adapter.cc"],
@@ -28,5 +40,20 @@ cc_library(
         "//rl:context_method",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "decision_adapter_test",
+    size = "small",
+    srcs = ["decision_adapter_test.cc"],
+    deps = [
+        ":decision_adapter",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:context_sets",
+        "//nn:adapted_mlp",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
     ],
 )
