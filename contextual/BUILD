@@ -151,3 +151,23 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_binary(
+    name = "method_update_benchmark",
+    testonly = True,
+    srcs = ["method_update_benchmark.cc"],
+    tags = ["benchmark"],
+    deps = [
+        ":method_config_cc_proto",
+        ":registry",
+        "//base:rng",
+        "//envs:context_sets",
+        "//rl:context_method",
+        "//rl:replay_buffer",
+        "//rl:sac",
+        "//tensor:gemm",
+        "//tensor:gemm_counters",
+        "//tensor:random",
+        "@com_github_google_benchmark//:benchmark_main",
+    ],
+)

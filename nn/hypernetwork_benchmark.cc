@@ -3,7 +3,7 @@
 // h ← ReLU(h + A(h)), forward and backward into the hypernetwork and h.
 //   BM_HyperAdapterForwardBackward: one consumer (the dynamics model's trunk), on the
 //     factored weights (nn/internal/generated_adapter.h); _Materialized: on the formed weights,
-//     as the peer does. Peer: `nn/run_peer.sh hypernetwork_benchmark_peer.py` (--factored
+//     as the peer does. Peer: `bench/run_peer.sh nn/hypernetwork_benchmark_peer.py` (--factored
 //     writes the factored form in torch ops). Figures: BENCHMARKS.md.
 //   BM_HyperAdapterShared: the DMA*-SH pattern — the forward model back-propagates into the
 //     hypernetwork; three more consumers (actor, Q1, Q2) use the weights formed once without a

@@ -5,7 +5,7 @@ z 8 -> 64 -> 64 -> 16 672 generated adapter weights (W1 32x256, b1, W2 256x32, b
 z and h; --factored writes ctxrl's contraction order (nn/internal/generated_adapter.h) in torch
 ops instead. Run it with peer.sh's environment:
 
-  taskset -c 1 nn/run_peer.sh hypernetwork_benchmark_peer.py --threads 1 [--factored]
+  taskset -c 1 bench/run_peer.sh nn/hypernetwork_benchmark_peer.py --threads 1 [--factored]
 
 Prints one JSON line; "ups" is forward+backward passes per second (wall) and "ups_cpu" per
 CPU-second of this process.

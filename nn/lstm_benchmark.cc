@@ -1,7 +1,7 @@
 // LSTM context-encoder throughput.
 //   BM_LstmEncoderForwardBackward: the shape — batch 240 windows × 25 tokens, 32 wide,
 //     LSTM(32, 32), forward to the final h and back (no optimizer). Peer:
-//     `nn/run_peer.sh lstm_benchmark_peer.py`.
+//     `bench/run_peer.sh nn/lstm_benchmark_peer.py`.
 //   BM_LstmEncoderUpdate: exactly the PyTorch peer's `peer.sh lstm` update
 //     (/work/shared/bench/sac_update_bench.py, mode lstm): 256 windows × 25 tokens of
 //     [s, a, s'] → Linear 32 + ReLU → LSTM(32) → cat(h_T, c_T) → Linear 8 = z → dynamics MLP

@@ -3,7 +3,7 @@
 over batch 240 x 25 tokens x 32 features, forward to the final h, sum, backward into the
 weights and the input (no optimizer). Run it with peer.sh's environment:
 
-  taskset -c 1 nn/run_peer.sh lstm_benchmark_peer.py --threads 1
+  taskset -c 1 bench/run_peer.sh nn/lstm_benchmark_peer.py --threads 1
 
 Prints one JSON line; "ups" is forward+backward passes per second (wall) and "ups_cpu" per
 CPU-second of this process.

@@ -1,5 +1,5 @@
 // One eager training step of a critic-sized MLP (30 → 256 → 256 → 1, batch 240): forward,
-// MSE, backward, Adam. Compare with `nn/run_peer.sh mlp_step_peer.py` (PyTorch, same shapes)
+// MSE, backward, Adam. Compare with `bench/run_peer.sh nn/mlp_step_peer.py` (PyTorch, same shapes)
 // in the same run: see BENCHMARKS.md.
 #include <cstdint>
 

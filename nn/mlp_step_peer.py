@@ -2,7 +2,7 @@
 """PyTorch peer of nn/mlp_step_benchmark.cc: one MLP (in -> 256 -> 256 -> 1, batch 240)
 forward + MSE + backward + Adam step. Prints one JSON line: "ups" steps per second of wall
 time, "ups_cpu" per CPU-second (on a shared machine compare CPU-time rates). Run it with
-peer.sh's environment: taskset -c 1 nn/run_peer.sh [--same-blas-kernels] mlp_step_peer.py"""
+peer.sh's environment: taskset -c 1 bench/run_peer.sh [--same-blas-kernels] nn/mlp_step_peer.py"""
 import argparse
 
 import torch

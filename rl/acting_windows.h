@@ -2,7 +2,7 @@
 //
 // What a policy conditions on while acting: for every instance of a vector env, the last K
 // transitions of its current episode, oldest first — the window *before* the transition about
-// to be taken (docs/algorithms.md, "context windows"). At an episode start the window is K
+// to be taken (docs/protocol.md, "context windows"). At an episode start the window is K
 // padding tokens (the first observation as both s and s', zero action and reward, as the
 // replay buffer pads) or the episode's warm-up rollout. One structure serves the training env
 // and the evaluation envs; the replay buffer stores the same tokens as each episode's prefix.

@@ -455,7 +455,7 @@ Tensor SacLearner::Act(const TransitionBatch& inputs, bool deterministic) {
   CTXRL_CHECK(inputs.observations.rank() == 2 &&
               inputs.observations.dim(1) == dims_.observation_dim)
       << "SacLearner::Act observations " << inputs.observations.ShapeString();
-  // acting while collecting uses the method's training-time behaviour (docs/algorithms.md)
+  // acting while collecting uses the method's training-time behaviour (docs/protocol.md)
   const std::vector<Tensor> conditioning =
       method_->ConditioningInputs(inputs, /*training=*/!deterministic);
   autodiff::NoGradScope no_grad;

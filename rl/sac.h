@@ -1,7 +1,7 @@
 // File: rl/sac.h
 //
 // Soft Actor-Critic (Haarnoja et al. 2018) as CleanRL's sac_continuous_action.py
-// (docs/algorithms.md, "SAC"), for the contextual setting: a ContextMethod (rl/context_method.h)
+// (docs/methods.md, "SAC"), for the contextual setting: a ContextMethod (rl/context_method.h)
 // conditions every network with features f appended to its input and/or the weights of an
 // adapter after its trunk (DR: neither).
 //

@@ -18,6 +18,7 @@
 #include "envs/env.h"
 #include "gtest/gtest.h"
 #include "results/results.pb.h"
+#include "results/scoring.h"
 #include "rl/trainer.h"
 
 namespace ctxrl {
@@ -43,9 +44,9 @@ TEST(SacLearnsCartpoleTest, BalancesTheDefaultPoleWithinTheBudget) {
   options.show_progress = false;
   ASSERT_OK_AND_ASSIGN(results::RunResult result, rl::Train(options));
   ASSERT_GE(result.evaluations_size(), 2);
-  const double initial = rl::SetAverageReturn(result.evaluations(0).sets(0));
+  const double initial = results::SetAverageReturn(result.evaluations(0).sets(0));
   const double final_return =
-      rl::SetAverageReturn(result.evaluations(result.evaluations_size() - 1).sets(0));
+      results::SetAverageReturn(result.evaluations(result.evaluations_size() - 1).sets(0));
   std::printf("%s", rl::ResultTable(result).c_str());
   EXPECT_GT(final_return, kRequiredReturn) << "initial " << initial;
 }

@@ -18,6 +18,7 @@
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"
 #include "results/results.pb.h"
+#include "results/scoring.h"
 #include "rl/trainer.h"
 
 namespace ctxrl {
@@ -39,7 +40,7 @@ TEST(SacLearnsDiFrictionTest, ReachesTheGoalOnTrainingContextsWithinTheBudget) {
   ASSERT_OK_AND_ASSIGN(results::RunResult result, rl::Train(options));
   std::printf("%s", rl::ResultTable(result).c_str());
   const double final_return =
-      rl::SetAverageReturn(result.evaluations(result.evaluations_size() - 1).sets(0));
+      results::SetAverageReturn(result.evaluations(result.evaluations_size() - 1).sets(0));
   // DI-friction returns are in [0, 100]: steps spent within 0.1 of the goal; random: ~0.1
   EXPECT_GT(final_return, 40.0);
 }

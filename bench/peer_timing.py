@@ -1,4 +1,4 @@
-"""Timing shared by nn/'s PyTorch peers (run them through nn/run_peer.sh)."""
+"""Timing shared by the PyTorch peers beside the benchmarks (run them through bench/run_peer.sh)."""
 import json
 import os
 import time
