@@ -64,6 +64,60 @@ cc_test(
     ],
 )
 
+cc_library(
+    name = "context_encoder",
+    srcs = ["context_encoder.cc"],
+    hdrs = ["context_encoder.h"],
+    deps = [
+        ":method_config_cc_proto",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:check",
+        "//base:rng",
+        "//nn:linear",
+        "//nn:lstm",
+        "//nn:normalization",
+        "//nn:parameter_set",
+        "//nn:window",
+        "//rl:replay_buffer",
+        "//tensor",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "context_encoder_test",
+    size = "small",
+    srcs = ["context_encoder_test.cc"],
+    deps = [
+        ":context_encoder",
+        ":method_config_cc_proto",
+        "//autodiff/ops",
+        "//base:rng",
+        "//rl:replay_buffer",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "dynamics_model",
+    srcs = ["dynamics_model.cc"],
+    hdrs = ["dynamics_model.h"],
+    deps = [
+        ":method_config",
+        ":method_config_cc_proto",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:rng",
+        "//nn:adapted_mlp",
+        "//nn:adapter",
+        "//nn:hypernetwork",
+        "//nn:parameter_set",
+    ],
+)
+
 # contextual/presets/*.pbtxt as C++ initialisers {"name", R"pbtxt(text)pbtxt"}, one per line
 genrule(
     name = "embedded_presets",
@@ -87,6 +141,7 @@ cc_library(
         "//base:status_macros",
         "//contextual/methods:concat",
         "//contextual/methods:decision_adapter",
+        "//contextual/methods:inferred_context",
         "//rl:context_method",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",

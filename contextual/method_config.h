@@ -27,6 +27,9 @@ absl::Status ValidateMethodConfig(const MethodConfig& config);
 absl::StatusOr<MethodConfig> ParseMethodConfig(absl::string_view text);
 absl::StatusOr<RunConfig> ParseRunConfig(absl::string_view text);
 
+// dynamics.hidden_sizes, or [256, 256] when empty.
+std::vector<int64_t> DynamicsHiddenSizes(const DynamicsConfig& config);
+
 // hypernetwork_hidden_sizes, or [64, 64] when empty.
 std::vector<int64_t> HypernetworkHiddenSizes(const AdapterConfig& config);
 

@@ -31,6 +31,30 @@ TEST(MethodConfigTest, BadValuesNameTheField) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("line 1")));
 }
 
+TEST(MethodConfigTest, EncoderValuesOutOfRangeNameTheField) {
+  const struct {
+    const char* text;
+    const char* message;
+  } cases[] = {
+      {"encoder { window: -1 }", "encoder.window = -1"},
+      {"encoder { subset_fraction: 0 }", "encoder.subset_fraction = 0"},
+      {"encoder { mask_rate: 1 }", "encoder.mask_rate = 1; expected in [0, 1)"},
+      {"encoder { z_dim: 6 }", "encoder.z_dim = 6; expected a multiple of encoder.simnorm_group = 4"},
+      {"encoder { output_norm: NORM_WINDOW_NORM }", "encoder.output_norm = NORM_WINDOW_NORM"},
+      {"encoder { input_norm: NORM_UNSPECIFIED }", "encoder.input_norm"},
+      {"encoder { lstm_hidden: 0 }", "encoder.lstm_hidden = 0"},
+      {"dynamics { hidden_sizes: [256, 0] }", "dynamics.hidden_sizes[1] = 0"},
+      {"context_use: CONTEXT_USE_UNSPECIFIED", "context_use"},
+  };
+  for (const auto& c : cases) {
+    EXPECT_THAT(ParseMethodConfig(c.text).status(),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.message)))
+        << c.text;
+  }
+  // a z that SimNorm cannot group is fine without SimNorm
+  EXPECT_OK(ParseMethodConfig("encoder { z_dim: 6 output_norm: NORM_AVG_L1 }").status());
+}
+
 TEST(MethodConfigTest, RunConfigsValidateTheirSacConfigToo) {
   ASSERT_OK_AND_ASSIGN(RunConfig config,
                        ParseRunConfig("sac { critic_learning_rate: 1e-3 } method { name: 'da' }"));

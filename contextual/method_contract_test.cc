@@ -36,6 +36,9 @@ struct Fixture {
     method.mutable_adapter()->set_bottleneck(4);
     method.mutable_adapter()->clear_hypernetwork_hidden_sizes();
     method.mutable_adapter()->add_hypernetwork_hidden_sizes(8);
+    method.mutable_dynamics()->clear_hidden_sizes();
+    method.mutable_dynamics()->add_hidden_sizes(16);
+    method.mutable_dynamics()->add_hidden_sizes(16);
     config = preset.sac();
     config.add_hidden_sizes(16);
     config.add_hidden_sizes(16);
@@ -60,8 +63,9 @@ struct Fixture {
   std::unique_ptr<rl::SacLearner> learner;
 };
 
-// A stratified batch: kContexts blocks of kPerContext rows, each block one DI context.
-rl::TransitionBatch Batch(Rng& rng) {
+// A stratified batch: kContexts blocks of kPerContext rows, each block one DI context, with
+// windows of `window` random transitions before each row.
+rl::TransitionBatch Batch(Rng& rng, int window = 24) {
   const int64_t b = kContexts * kPerContext;
   rl::TransitionBatch batch;
   batch.observations = tensor::RandomNormal<float>({b, kObs}, rng);
@@ -77,6 +81,10 @@ rl::TransitionBatch Batch(Rng& rng) {
     batch.contexts.at(i, 0) = 0.5f + 0.3f * static_cast<float>(c);  // mass
     batch.contexts.at(i, 1) = c % 2 == 0 ? -1.0f : 1.0f;           // action factor
   }
+  batch.window_observations = tensor::RandomNormal<float>({b, window, kObs}, rng);
+  batch.window_actions = tensor::RandomUniform<float>({b, window, kAct}, rng, -1, 1);
+  batch.window_rewards = tensor::RandomUniform<float>({b, window, 1}, rng, 0, 1);
+  batch.window_next_observations = tensor::RandomNormal<float>({b, window, kObs}, rng);
   return batch;
 }
 
@@ -109,10 +117,16 @@ TEST_P(MethodContractTest, EachLossTrainsExactlyItsNetworkAndTheMethodsPartOfIt)
   const nn::ParameterSet& all = f.learner->checkpoint_parameters();
   // aware methods with hypernetworks: each network's own is trained by that network's loss
   const bool adapter = f.context_method->spec().adapter;
-  EXPECT_EQ(!NamesWithPrefix(all, "actor.method.").empty(), adapter);
-  EXPECT_EQ(!NamesWithPrefix(all, "critic.q1.method.").empty(), adapter);
-  EXPECT_EQ(!NamesWithPrefix(all, "critic.q2.method.").empty(), adapter);
-  EXPECT_EQ(!NamesWithPrefix(all, "target_critic.q1.method.").empty(), adapter);
+  const bool own_hypernetworks = adapter && GetParam() == "da";
+  EXPECT_EQ(!NamesWithPrefix(all, "actor.method.").empty(), own_hypernetworks);
+  EXPECT_EQ(!NamesWithPrefix(all, "critic.q1.method.").empty(), own_hypernetworks);
+  EXPECT_EQ(!NamesWithPrefix(all, "critic.q2.method.").empty(), own_hypernetworks);
+  EXPECT_EQ(!NamesWithPrefix(all, "target_critic.q1.method.").empty(), own_hypernetworks);
+  // the inferred methods own an encoder and a dynamics model (DMA*-SH: and its hypernetwork)
+  const bool inferred = f.context_method->spec().window > 0;
+  EXPECT_EQ(!NamesWithPrefix(all, "method.encoder.").empty(), inferred);
+  EXPECT_EQ(!NamesWithPrefix(all, "method.dynamics.hypernetwork.").empty(),
+            GetParam() == "dma_star_sh");
   // with each critic in turn the minimum (the actor's gradient passes through one per row)
   for (const char* lower : {"q1", "q2"}) {
     ShiftCritic(*f.learner, lower, -1000.0f);
@@ -124,6 +138,14 @@ TEST_P(MethodContractTest, EachLossTrainsExactlyItsNetworkAndTheMethodsPartOfIt)
     // the actor loss reaches the actor (and the method's actor part), never a critic
     EXPECT_EQ(reach.at("actor"), NamesWithPrefix(all, "actor.")) << lower;
     EXPECT_EQ(reach.at("temperature"), (std::vector<std::string>{"temperature.log_alpha"}));
+    // the method's own loss (the dynamics model's) reaches everything the method owns —
+    // encoder, model, hypernetwork — and nothing of SAC's
+    const std::vector<std::string> own = NamesWithPrefix(all, "method.");
+    if (own.empty()) {
+      EXPECT_EQ(reach.count("method"), 0u);
+    } else {
+      EXPECT_EQ(reach.at("method"), own) << lower;
+    }
     ShiftCritic(*f.learner, lower, 1000.0f);
   }
 }

@@ -8,6 +8,7 @@
 #include "contextual/method_config.h"
 #include "contextual/methods/concat.h"
 #include "contextual/methods/decision_adapter.h"
+#include "contextual/methods/inferred_context.h"
 
 namespace ctxrl::contextual {
 namespace {
@@ -32,6 +33,19 @@ absl::StatusOr<std::unique_ptr<rl::ContextMethod>> Make(const MethodConfig& conf
   return std::unique_ptr<rl::ContextMethod>(std::move(method));
 }
 
+// The inferred-context family: one class, named by its preset
+template <const char* kPaperName>
+absl::StatusOr<std::unique_ptr<rl::ContextMethod>> MakeInferred(
+    const MethodConfig& config, const rl::MethodEnvironment& environment) {
+  CTXRL_ASSIGN_OR_RETURN(std::unique_ptr<InferredContextMethod> method,
+                         InferredContextMethod::Create(config, environment, kPaperName));
+  return std::unique_ptr<rl::ContextMethod>(std::move(method));
+}
+constexpr char kDma[] = "DMA";
+constexpr char kDmaPearl[] = "DMA-Pearl";
+constexpr char kDmaStar[] = "DMA*";
+constexpr char kDmaStarSh[] = "DMA*-SH";
+
 absl::StatusOr<std::unique_ptr<rl::ContextMethod>> MakeDr(const MethodConfig&,
                                                           const rl::MethodEnvironment&) {
   return std::unique_ptr<rl::ContextMethod>(std::make_unique<rl::NoContextMethod>());
@@ -48,6 +62,10 @@ constexpr Registered kMethods[] = {
     {"dr", "DR", &MakeDr},
     {"concat", "Concat", &Make<ConcatMethod>},
     {"da", "DA", &Make<DecisionAdapterMethod>},
+    {"dma", kDma, &MakeInferred<kDma>},
+    {"dma_pearl", kDmaPearl, &MakeInferred<kDmaPearl>},
+    {"dma_star", kDmaStar, &MakeInferred<kDmaStar>},
+    {"dma_star_sh", kDmaStarSh, &MakeInferred<kDmaStarSh>},
 };
 
 absl::Status Unknown(absl::string_view name) {

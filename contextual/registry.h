@@ -20,10 +20,12 @@
 
 namespace ctxrl::contextual {
 
-// The registered names, in the paper's Table 2 order: dr, concat, da.
+// The registered names, in the paper's Table 2 order: dr, concat, da, dma, dma_pearl,
+// dma_star, dma_star_sh.
 std::vector<std::string> KnownMethods();
 
-// The name the paper and the RunResult use ("DR", "Concat", "DA"); NotFound as below.
+// The name the paper and the RunResult use ("DR", "Concat", "DA", "DMA*-SH"); NotFound as
+// below.
 absl::StatusOr<std::string> PaperName(absl::string_view name);
 
 // The preset of method `name`, parsed and validated. NotFound "unknown method '<name>'; known:

@@ -28,7 +28,8 @@ rl::MethodEnvironment DiEnvironment() {
 }
 
 TEST(RegistryTest, EveryMethodHasAPresetNamingItThatBuildsForDi) {
-  EXPECT_EQ(KnownMethods(), (std::vector<std::string>{"dr", "concat", "da"}));
+  EXPECT_EQ(KnownMethods(), (std::vector<std::string>{"dr", "concat", "da", "dma", "dma_pearl",
+                                                     "dma_star", "dma_star_sh"}));
   for (const std::string& name : KnownMethods()) {
     ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
     EXPECT_EQ(preset.method().name(), name);
@@ -42,7 +43,7 @@ TEST(RegistryTest, EveryMethodHasAPresetNamingItThatBuildsForDi) {
 TEST(RegistryTest, UnknownNamesListTheKnownOnes) {
   EXPECT_THAT(MethodPreset("dma_strar").status(),
               StatusIs(absl::StatusCode::kNotFound,
-                       HasSubstr("unknown method 'dma_strar'; known: dr, concat, da")));
+                       HasSubstr("unknown method 'dma_strar'; known: dr, concat, da, dma, dma_pearl")));
   MethodConfig config;
   config.set_name("conact");
   EXPECT_THAT(MakeMethodFactory(config).status(),

@@ -1,10 +1,20 @@
 #include "nn/loss_step.h"
 
+#include <limits>
 #include <utility>
 
 #include "base/check.h"
 
 namespace ctxrl::nn {
+namespace {
+
+// What Evaluate reports of output i: its element if it has one (the loss must), else NaN.
+double Value(int i, const tensor::Tensor& out) {
+  CTXRL_CHECK(i > 0 || out.size() == 1) << "LossStep loss (output 0) is " << out.ShapeString();
+  return out.size() == 1 ? static_cast<double>(out[0]) : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
 
 LossStep::LossStep(Function fn, bool compiled) : fn_(std::move(fn)), compiled_(compiled) {}
 
@@ -34,36 +44,47 @@ absl::Span<const double> LossStep::Evaluate(absl::Span<const tensor::Tensor> inp
     last_graph_ = &GraphFor(inputs);
     const absl::Status status = last_graph_->Forward(inputs);
     CTXRL_CHECK(status.ok()) << status.message();  // GraphFor matched the shapes
-    for (int i = 0; i < last_graph_->num_outputs(); ++i) {
-      const tensor::Tensor& out = last_graph_->output(i);
-      CTXRL_CHECK_EQ(out.size(), 1) << "LossStep output " << i << " is " << out.ShapeString();
-      values.push_back(out[0]);
-    }
+    for (int i = 0; i < last_graph_->num_outputs(); ++i) values.push_back(Value(i, last_graph_->output(i)));
     return values;
   }
   std::vector<autodiff::Var> vars;
   vars.reserve(inputs.size());
   for (const tensor::Tensor& input : inputs) vars.push_back(autodiff::Var::Constant(input));
   last_outputs_ = fn_(vars);
+  output_values_.clear();
   for (size_t i = 0; i < last_outputs_.size(); ++i) {
-    CTXRL_CHECK_EQ(last_outputs_[i].value().size(), 1)
-        << "LossStep output " << i << " is " << last_outputs_[i].ShapeString();
-    values.push_back(last_outputs_[i].value()[0]);
+    output_values_.push_back(last_outputs_[i].value());
+    values.push_back(Value(static_cast<int>(i), output_values_.back()));
   }
   return values;
 }
 
+const tensor::Tensor& LossStep::output(int i) const {
+  if (compiled_) {
+    CTXRL_CHECK(last_graph_ != nullptr) << "LossStep::output before Evaluate";
+    return last_graph_->output(i);
+  }
+  CTXRL_CHECK(i >= 0 && i < static_cast<int>(output_values_.size()))
+      << "LossStep::output(" << i << ") of " << output_values_.size() << " outputs";
+  return output_values_[static_cast<size_t>(i)];
+}
+
 void LossStep::Apply(Adam& optimizer) {
+  Adam* const optimizers[] = {&optimizer};
+  Apply(optimizers);
+}
+
+void LossStep::Apply(absl::Span<Adam* const> optimizers) {
   if (compiled_) {
     CTXRL_CHECK(last_graph_ != nullptr) << "LossStep::Apply before Evaluate";
     last_graph_->Backward();  // overwrites the gradients: no ZeroGrad
   } else {
     CTXRL_CHECK(!last_outputs_.empty()) << "LossStep::Apply before Evaluate";
-    optimizer.ZeroGrad();
+    for (Adam* optimizer : optimizers) optimizer->ZeroGrad();
     last_outputs_[0].Backward();
     last_outputs_.clear();
   }
-  optimizer.Step();
+  for (Adam* optimizer : optimizers) optimizer->Step();
 }
 
 }  // namespace ctxrl::nn

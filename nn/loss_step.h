@@ -33,16 +33,22 @@ class LossStep {
  public:
   using Function = autodiff::CompiledGraph::Function;
 
-  // `fn` returns scalar (one-element) outputs; output 0 is the loss.
+  // `fn` returns the loss (one element) as output 0, then any metrics: scalars, or tensors of
+  // any shape that the caller reads after Evaluate (a dynamics model's z, say).
   LossStep(Function fn, bool compiled);
 
-  // Runs `fn` on `inputs` and returns its outputs' values (valid until the next Evaluate).
-  // Compiled, a call on already-traced shapes allocates nothing. REQUIRES: every output has
-  // one element.
+  // Runs `fn` on `inputs` and returns its outputs' values (valid until the next Evaluate): a
+  // one-element output's element, NaN for a larger one (read it with output()). Compiled, a
+  // call on already-traced shapes allocates nothing. REQUIRES: output 0 has one element.
   absl::Span<const double> Evaluate(absl::Span<const tensor::Tensor> inputs);
+  // Output i of the last Evaluate, valid until the next Evaluate (Apply keeps it).
+  const tensor::Tensor& output(int i) const;
   // After Evaluate: back-propagates output 0 into `optimizer`'s parameters (their gradients
   // are replaced) and applies one optimizer step.
   void Apply(Adam& optimizer);
+  // The same for a loss that trains the parameters of several optimizers (one backward pass,
+  // then each optimizer's step; e.g. an encoder and a dynamics model with their own rates).
+  void Apply(absl::Span<Adam* const> optimizers);
 
   bool compiled() const { return compiled_; }
   // Traces made so far (compiled mode): one per distinct list of input shapes.
@@ -56,6 +62,7 @@ class LossStep {
   std::vector<std::unique_ptr<autodiff::CompiledGraph>> graphs_;
   autodiff::CompiledGraph* last_graph_ = nullptr;  // of the last Evaluate (compiled)
   std::vector<autodiff::Var> last_outputs_;        // of the last Evaluate (eager)
+  std::vector<tensor::Tensor> output_values_;      // of the last Evaluate (eager)
   std::vector<double> values_;                     // of the last Evaluate
 };
 

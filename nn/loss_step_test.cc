@@ -1,5 +1,6 @@
 #include "nn/loss_step.h"
 
+#include <cmath>
 #include <vector>
 
 #include "autodiff/ops/ops.h"
@@ -57,6 +58,30 @@ TEST(LossStepTest, CompiledStepsAreBitIdenticalToEagerAndRetraceForNewShapes) {
   }
   EXPECT_EQ(compiled.num_traces(), 2);
   EXPECT_LT(last_loss, first_loss);  // it is training
+}
+
+TEST(LossStepTest, TensorOutputsAreReadableAfterApplyInBothModes) {
+  for (const bool compiled : {false, true}) {
+    Rng init(3), data(4);
+    const Mlp net({2, 8, 1}, init);
+    Adam adam(net.parameters().vars(), AdamOptions{});
+    LossStep step(
+        [&net](const std::vector<Var>& in) {
+          const Var prediction = net.Forward(in[0]);
+          return std::vector<Var>{autodiff::Mse(prediction, in[1]), prediction};
+        },
+        compiled);
+    const Tensor x = tensor::RandomNormal<float>({6, 2}, data);
+    const Tensor y = Tensor::Zeros({6, 1});
+    const absl::Span<const double> values = step.Evaluate(std::vector<Tensor>{x, y});
+    EXPECT_TRUE(std::isnan(values[1])) << compiled;  // a [6, 1] metric has no single value
+    const std::vector<float> before = step.output(1).ToVector();
+    step.Apply(adam);
+    // the prediction of this Evaluate, not of the updated network
+    EXPECT_EQ(step.output(1).ToVector(), before) << compiled;
+    // while the network itself moved
+    EXPECT_NE(net.Forward(Var::Constant(x)).value().ToVector(), before) << compiled;
+  }
 }
 
 }  // namespace

@@ -32,6 +32,17 @@ int64_t ParameterSet::NumElements() const {
   return n;
 }
 
+std::vector<std::string> ParameterSet::NamesWithGradient() const {
+  std::vector<std::string> names;
+  for (const Entry& e : entries_) {
+    const tensor::Tensor& grad = e.var.grad();
+    bool nonzero = false;
+    for (int64_t i = 0; grad.defined() && i < grad.size() && !nonzero; ++i) nonzero = grad[i] != 0;
+    if (nonzero) names.push_back(e.name);
+  }
+  return names;
+}
+
 void ParameterSet::ZeroGrad() const {
   for (const Entry& e : entries_) e.var.ZeroGrad();
 }

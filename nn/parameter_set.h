@@ -37,6 +37,9 @@ class ParameterSet {
   int64_t NumElements() const;
   // Drops every accumulated gradient.
   void ZeroGrad() const;
+  // The names of the parameters whose accumulated gradient has a non-zero entry (which
+  // parameters a backward pass reached), in registration order.
+  std::vector<std::string> NamesWithGradient() const;
 
  private:
   std::vector<Entry> entries_;

@@ -124,6 +124,14 @@ class ContextMethod {
   virtual const nn::ParameterSet& OwnParameters() const { return empty_; }
   virtual std::vector<std::pair<std::string, nn::Adam*>> OwnOptimizers() { return {}; }
 
+  // The names (in OwnParameters) of the parameters the method's own loss reaches on `batch`
+  // with a non-zero gradient, computed eagerly, changing no parameter. Default none.
+  virtual std::vector<std::string> OwnLossReach(const TransitionBatch& batch) { return {}; }
+
+  // The inferred context of each row of `batch` as evaluation computes it (deterministic),
+  // [B, z_dim], for the representation analysis; undefined for methods without one.
+  virtual tensor::Tensor Representation(const TransitionBatch& batch) { return tensor::Tensor(); }
+
  private:
   nn::ParameterSet empty_;
 };

@@ -355,13 +355,7 @@ std::map<std::string, std::vector<std::string>> SacLearner::LossReach(
   const auto reach = [&](const Var& loss) {
     checkpoint_parameters_.ZeroGrad();
     loss.Backward();
-    std::vector<std::string> names;
-    for (const auto& entry : checkpoint_parameters_.entries()) {
-      const Tensor& grad = entry.var.grad();
-      bool nonzero = false;
-      for (int64_t i = 0; grad.defined() && i < grad.size() && !nonzero; ++i) nonzero = grad[i] != 0;
-      if (nonzero) names.push_back(entry.name);
-    }
+    const std::vector<std::string> names = checkpoint_parameters_.NamesWithGradient();
     checkpoint_parameters_.ZeroGrad();
     return names;
   };
@@ -371,6 +365,9 @@ std::map<std::string, std::vector<std::string>> SacLearner::LossReach(
   temperature_input_[0] = 1.0f;
   reached["temperature"] =
       reach(autodiff::Sum(autodiff::Exp(log_alpha_) * Var::Constant(temperature_input_)));
+  for (const std::string& name : method_->OwnLossReach(batch)) {
+    reached["method"].push_back(absl::StrCat("method.", name));
+  }
   return reached;
 }
 

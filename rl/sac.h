@@ -118,10 +118,11 @@ class SacLearner {
   // The TD target y of (1) for `batch`, [B, 1], drawing a' from the learner's noise stream.
   tensor::Tensor TdTarget(const TransitionBatch& batch);
 
-  // Which parameters each of SAC's losses reaches on `batch`: for "critic", "actor" and
-  // "temperature", the checkpoint names ("critic.q1.trunk.0.weight", "actor.method.…") of
-  // every parameter with a non-zero gradient, computed eagerly. Changes no parameter (the
-  // method's own randomness advances). For tests and for checking a new method's wiring.
+  // Which parameters each loss reaches on `batch`: for SAC's "critic", "actor" and
+  // "temperature" and the method's own loss ("method", when it has one), the checkpoint names
+  // ("critic.q1.trunk.0.weight", "actor.method.…", "method.encoder.…") of every parameter with
+  // a non-zero gradient, computed eagerly. Changes no parameter (the method's own randomness
+  // advances). For tests and for checking a new method's wiring.
   std::map<std::string, std::vector<std::string>> LossReach(const TransitionBatch& batch);
 
   // Writes every network (actor, critics, target critics, log alpha), the method's parameters

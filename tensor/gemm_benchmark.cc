@@ -97,6 +97,8 @@ void BM_BatchedGemmAdapter(benchmark::State& state) {
   ->Args({240, 256, 256, 0})   /* hidden layer, forward */            \
       ->Args({240, 256, 256, 1}) /* same, weight transposed */         \
       ->Args({240, 64, 16672, 0}) /* hypernetwork output layer */      \
+      ->Args({20, 64, 16672, 1}) /* DA: 20 contexts, output layer */  \
+      ->Args({20, 16672, 64, 0}) /* DA: its input gradient */           \
       ->Args({240, 256, 12, 0}) /* narrow output layer (OpenBLAS) */   \
       ->Args({240, 32, 128, 1}) /* LSTM step h·W_hhᵀ, batch-major */   \
       ->Args({128, 32, 240, 0}) /* the same feature-major: W_hh·hᵀ */  \

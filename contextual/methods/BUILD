@@ -57,3 +57,38 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "inferred_context",
+    srcs = ["inferred_context.cc"],
+    hdrs = ["inferred_context.h"],
+    deps = [
+        "//autodiff/ops",
+        "//base:rng",
+        "//contextual:context_encoder",
+        "//contextual:dynamics_model",
+        "//contextual:method_config",
+        "//contextual:method_config_cc_proto",
+        "//nn:adam",
+        "//nn:adapter",
+        "//nn:loss_step",
+        "//rl:context_method",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "inferred_context_test",
+    size = "small",
+    srcs = ["inferred_context_test.cc"],
+    deps = [
+        ":inferred_context",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:context_sets",
+        "//nn:adapter",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

@@ -1,0 +1,191 @@
+#include "contextual/methods/inferred_context.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "autodiff/ops/ops.h"
+#include "contextual/method_config.h"
+#include "nn/adapter.h"
+
+namespace ctxrl::contextual {
+namespace {
+
+using autodiff::Var;
+using tensor::Tensor;
+
+std::vector<Var> Constants(const std::vector<Tensor>& tensors) {
+  std::vector<Var> vars;
+  vars.reserve(tensors.size());
+  for (const Tensor& t : tensors) vars.push_back(Var::Constant(t));
+  return vars;
+}
+
+}  // namespace
+
+int DefaultWindow(absl::string_view env) {
+  return env == "cartpole" || env == "ball_in_cup" || env == "walker" ? 128 : 24;
+}
+
+absl::StatusOr<std::unique_ptr<InferredContextMethod>> InferredContextMethod::Create(
+    const MethodConfig& config, const rl::MethodEnvironment& environment,
+    std::string paper_name) {
+  const EncoderConfig& encoder = config.encoder();
+  const int64_t window = encoder.window() > 0 ? encoder.window() : DefaultWindow(environment.env);
+  const int64_t subset =
+      static_cast<int64_t>(encoder.subset_fraction() * static_cast<double>(window));
+  if (subset < 1) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "MethodConfig.encoder.subset_fraction = ", encoder.subset_fraction(), " keeps int(",
+        encoder.subset_fraction(), " · ", window, ") = 0 tokens of the window K = ", window,
+        "; expected at least 1"));
+  }
+  if (config.context_use() == CONTEXT_USE_SHARED_HYPERNETWORK) {
+    const int64_t sac_width = *environment.sac.hidden_sizes().rbegin();
+    const int64_t width = DynamicsHiddenSizes(config.dynamics()).back();
+    if (width != sac_width) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "MethodConfig.dynamics.hidden_sizes ends in ", width, "; expected SacConfig.hidden_sizes' ",
+          sac_width, ": actor and critics apply the dynamics model's adapter weights"));
+    }
+    if (config.adapter().bottleneck() > width) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("MethodConfig.adapter.bottleneck = ", config.adapter().bottleneck(),
+                       "; expected <= the trunk width ", width));
+    }
+  }
+  return std::unique_ptr<InferredContextMethod>(
+      new InferredContextMethod(config, environment, window, std::move(paper_name)));
+}
+
+InferredContextMethod::InferredContextMethod(const MethodConfig& config,
+                                             const rl::MethodEnvironment& environment,
+                                             int64_t window, std::string paper_name)
+    : config_(config), paper_name_(std::move(paper_name)), rng_(environment.seed, 17) {
+  // its own stream: SAC's networks draw the same weights as without the method
+  Rng init(environment.seed, 16);
+  encoder_ = std::make_unique<ContextEncoder>(config.encoder(), environment.observation_dim,
+                                              environment.action_dim, window, init);
+  dynamics_ = std::make_unique<DynamicsModel>(config, environment.observation_dim,
+                                              environment.action_dim, encoder_->z_dim(), init);
+  parameters_.Extend("encoder", encoder_->parameters());
+  parameters_.Extend("dynamics", dynamics_->parameters());
+  nn::AdamOptions options;
+  options.learning_rate = config.encoder().learning_rate();
+  encoder_optimizer_ = std::make_unique<nn::Adam>(encoder_->parameters().vars(), options);
+  options.learning_rate = config.dynamics().learning_rate();
+  dynamics_optimizer_ = std::make_unique<nn::Adam>(dynamics_->parameters().vars(), options);
+  dynamics_step_ = std::make_unique<nn::LossStep>(
+      [this](const std::vector<Var>& in) { return DynamicsLossGraph(in); },
+      environment.sac.compiled_updates());
+}
+
+rl::ConditioningSpec InferredContextMethod::spec() const {
+  rl::ConditioningSpec spec;
+  spec.window = static_cast<int>(encoder_->window());
+  if (dynamics_->shared()) {
+    spec.adapter = true;
+  } else {
+    spec.feature_dim = static_cast<int>(encoder_->z_dim());
+  }
+  return spec;
+}
+
+std::vector<Var> InferredContextMethod::ConditioningOf(const Var& z) const {
+  autodiff::NoGradScope no_grad;
+  if (!dynamics_->shared()) return {autodiff::Detach(z)};
+  return dynamics_->hypernetwork().Forward(z).tensors;
+}
+
+std::vector<Tensor> InferredContextMethod::DynamicsInputs(const rl::TransitionBatch& batch,
+                                                          Rng& rng) const {
+  std::vector<Tensor> inputs = encoder_->Inputs(batch, /*training=*/true, rng);
+  Tensor delta = Tensor::Empty(batch.observations.shape());
+  for (int64_t i = 0; i < delta.size(); ++i) {
+    delta[i] = batch.next_observations[i] - batch.observations[i];
+  }
+  inputs.push_back(batch.observations);
+  inputs.push_back(batch.actions);
+  inputs.push_back(delta);
+  return inputs;
+}
+
+std::vector<Var> InferredContextMethod::DynamicsLossGraph(const std::vector<Var>& in) const {
+  const size_t n = in.size() - 3;  // the encoder's inputs come first
+  const Var& s = in[n];
+  const Var& a = in[n + 1];
+  const Var& delta = in[n + 2];
+  const ContextEncoder::Encoding encoding =
+      encoder_->Forward(absl::MakeConstSpan(in).subspan(0, n), /*training=*/true);
+  const Var mse = dynamics_->Loss(s, a, encoding.z, delta);
+  Var loss = mse, kl = Var::Constant(Tensor::Zeros({1}));
+  if (encoder_->probabilistic()) {
+    // the KL enters multiplicatively, L · (1 + β·KL) (the reference's form)
+    kl = GaussianKlToStandardNormal(encoding.mean, encoding.variance);
+    loss = mse * autodiff::AddScalar(autodiff::MulScalar(kl, config_.encoder().kl_weight()), 1.0);
+  }
+  std::vector<Var> outputs = {loss, mse, kl};
+  for (const Var& c : ConditioningOf(encoding.z)) outputs.push_back(c);
+  return outputs;
+}
+
+absl::StatusOr<rl::MethodUpdate> InferredContextMethod::Update(const rl::TransitionBatch& batch) {
+  const std::vector<Tensor> inputs = DynamicsInputs(batch, rng_);
+  const absl::Span<const double> values = dynamics_step_->Evaluate(inputs);
+  if (!std::isfinite(values[0])) {
+    return absl::InternalError(
+        absl::StrCat("dynamics loss is ", values[0], " at update ", updates_));
+  }
+  rl::MethodUpdate update;
+  update.loss = values[0];
+  // the conditioning outputs stay valid until the next Evaluate, after this update's RL steps
+  for (size_t i = 3; i < values.size(); ++i) {
+    update.conditioning_inputs.push_back(dynamics_step_->output(static_cast<int>(i)));
+  }
+  nn::Adam* const optimizers[] = {encoder_optimizer_.get(), dynamics_optimizer_.get()};
+  dynamics_step_->Apply(optimizers);
+  ++updates_;
+  return update;
+}
+
+std::vector<Tensor> InferredContextMethod::ConditioningInputs(const rl::TransitionBatch& batch,
+                                                              bool training) {
+  autodiff::NoGradScope no_grad;
+  const Var z =
+      encoder_->Forward(Constants(encoder_->Inputs(batch, training, rng_)), training).z;
+  std::vector<Tensor> tensors;
+  for (const Var& c : ConditioningOf(z)) tensors.push_back(c.value());
+  return tensors;
+}
+
+rl::Conditioning InferredContextMethod::Condition(rl::SacNetwork /*network*/,
+                                                  absl::Span<const Var> inputs) const {
+  if (!dynamics_->shared()) return {inputs[0], {}};
+  nn::GeneratedWeights<float> weights;
+  for (const nn::GeneratedShape& shape : dynamics_->hypernetwork().targets()) {
+    weights.names.push_back(shape.name);
+  }
+  weights.tensors.assign(inputs.begin(), inputs.end());
+  return {Var(), weights};
+}
+
+std::vector<std::pair<std::string, nn::Adam*>> InferredContextMethod::OwnOptimizers() {
+  return {{"encoder", encoder_optimizer_.get()}, {"dynamics", dynamics_optimizer_.get()}};
+}
+
+std::vector<std::string> InferredContextMethod::OwnLossReach(const rl::TransitionBatch& batch) {
+  Rng rng(0, 0);  // the method's own stream stays untouched
+  const Var loss = DynamicsLossGraph(Constants(DynamicsInputs(batch, rng)))[0];
+  parameters_.ZeroGrad();
+  loss.Backward();
+  const std::vector<std::string> names = parameters_.NamesWithGradient();
+  parameters_.ZeroGrad();
+  return names;
+}
+
+Tensor InferredContextMethod::Representation(const rl::TransitionBatch& batch) {
+  autodiff::NoGradScope no_grad;
+  return encoder_->Forward(Constants(encoder_->Inputs(batch, /*training=*/false, rng_)), false)
+      .z.value();
+}
+
+}  // namespace ctxrl::contextual
