@@ -1,6 +1,7 @@
 // One SAC update of each registered method at the paper's shapes (DI: obs 4, act 2; batch 240
-// = 12 rows of each of the 20 training contexts; the preset's networks), through the real
-// learner and the method as the trainer runs them: items/s = updates/s. Wall-clock time, as
+// = 12 rows of each of the 20 training contexts, windows of K = 24; the preset's networks),
+// through the real learner and the method as the trainer runs them (the method's own dynamics
+// step included): items/s = updates/s. Wall-clock time, as
 // the peer's "ups". Compare with the PyTorch peer written the same way, in the same run:
 //   taskset -c 1 bazel-bin/contextual/method_update_benchmark --benchmark_filter=/1$
 //   taskset -c 1 bench/run_peer.sh contextual/method_update_benchmark_peer.py --method da
@@ -25,7 +26,7 @@
 namespace ctxrl::contextual {
 namespace {
 
-constexpr int kObs = 4, kAct = 2, kContexts = 20, kPerContext = 12;
+constexpr int kObs = 4, kAct = 2, kContexts = 20, kPerContext = 12, kWindow = 24;
 
 // A replay-shaped batch: 20 blocks of 12 rows, block c in DI's training context c.
 rl::TransitionBatch DiBatch(Rng& rng) {
@@ -47,6 +48,11 @@ rl::TransitionBatch DiBatch(Rng& rng) {
     batch.contexts.at(i, 0) = static_cast<float>(values[0]);
     batch.contexts.at(i, 1) = static_cast<float>(values[1]);
   }
+  // the windows of the inferred-context methods: DI's K = 24 previous transitions
+  batch.window_observations = tensor::RandomNormal<float>({b, kWindow, kObs}, rng);
+  batch.window_actions = tensor::RandomUniform<float>({b, kWindow, kAct}, rng, -1, 1);
+  batch.window_rewards = tensor::RandomUniform<float>({b, kWindow, 1}, rng, 0, 1);
+  batch.window_next_observations = tensor::RandomNormal<float>({b, kWindow, kObs}, rng, 0, 0.1);
   return batch;
 }
 
@@ -104,6 +110,10 @@ void BM_MethodUpdate(benchmark::State& state, const char* name) {
 CTXRL_METHOD_UPDATE(dr);
 CTXRL_METHOD_UPDATE(concat);
 CTXRL_METHOD_UPDATE(da);
+CTXRL_METHOD_UPDATE(dma);
+CTXRL_METHOD_UPDATE(dma_pearl);
+CTXRL_METHOD_UPDATE(dma_star);
+CTXRL_METHOD_UPDATE(dma_star_sh);
 #undef CTXRL_METHOD_UPDATE
 
 }  // namespace

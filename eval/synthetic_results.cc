@@ -74,7 +74,7 @@ results::RunResult MakeSyntheticRun(const std::string& env, int method_index, in
   }
   if (options.representation) {
     constexpr int kZDim = 8;
-    results::RepresentationSamples* samples = run.mutable_representation();
+    results::RepresentationSamples* samples = run.add_representations();
     samples->set_step(int64_t{5000} * options.evaluations);
     samples->set_set(results::CONTEXT_SET_TRAIN);
     samples->set_z_dim(kZDim);

@@ -633,30 +633,3 @@ cc_binary(
         "@com_github_google_benchmark//:benchmark_main",
     ],
 )
-
-# A full DMA*-SH update from nn/ pieces, mirroring the PyTorch peer (`peer.sh dmash`).
-cc_binary(
-    name = "dmash_update_benchmark",
-    testonly = True,
-    srcs = ["dmash_update_benchmark.cc"],
-    tags = ["benchmark"],
-    deps = [
-        ":adam",
-        ":adapter",
-        ":hypernetwork",
-        ":linear",
-        ":lstm",
-        ":normalization",
-        ":parameter_set",
-        ":polyak",
-        ":window",
-        "//autodiff:var",
-        "//autodiff/ops",
-        "//base:rng",
-        "//tensor",
-        "//tensor:gemm",
-        "//tensor:gemm_counters",
-        "//tensor:random",
-        "@com_github_google_benchmark//:benchmark_main",
-    ],
-)

@@ -64,6 +64,9 @@ absl::Status ValidateSacConfig(const SacConfig& c) {
   if (c.eval_every() < 1) return Bad("eval_every", static_cast<double>(c.eval_every()), ">= 1");
   if (c.eval_episodes() < 1) return Bad("eval_episodes", c.eval_episodes(), ">= 1");
   if (c.env_threads() < 1) return Bad("env_threads", c.env_threads(), ">= 1");
+  if (c.representation_stride() < 0) {
+    return Bad("representation_stride", c.representation_stride(), ">= 0");
+  }
   if (c.gemm_threads() < 1 || c.gemm_threads() > 64) {
     return Bad("gemm_threads", c.gemm_threads(), "in [1, 64]");
   }

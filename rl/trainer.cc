@@ -61,8 +61,14 @@ class Trainer {
  private:
   absl::Status Setup();
   absl::StatusOr<ActingEnv> MakeActingEnv(std::unique_ptr<envs::VectorEnv> env) const;
+  // What the policy and the method read for the current step of `acting`: observations, true
+  // contexts, windows.
+  TransitionBatch ActingInputs(const ActingEnv& acting) const;
   // Actions [num_envs * action_dim] for the current observations of `acting`.
   std::vector<double> Actions(const ActingEnv& acting, ActMode mode);
+  // Appends the method's evaluation z of every instance of `acting` (if it infers one) to
+  // `samples`, with each instance's index and true context.
+  void RecordRepresentation(const ActingEnv& acting, results::RepresentationSamples& samples);
   // The one act / step / push-window loop: a vector step of `acting` in `mode`, each
   // instance's transition pushed into its window and handed to `sink` (if any).
   absl::Status Step(ActingEnv& acting, ActMode mode, const TransitionSink& sink);
@@ -222,19 +228,37 @@ std::vector<double> Trainer::Actions(const ActingEnv& acting, ActMode mode) {
     }
     return actions;
   }
+  const tensor::Tensor a = learner_->Act(ActingInputs(acting), mode == ActMode::kDeterministic);
+  for (int64_t k = 0; k < a.size(); ++k) actions[k] = a[k];
+  return actions;
+}
+
+TransitionBatch Trainer::ActingInputs(const ActingEnv& acting) const {
   TransitionBatch inputs;
   const envs::VectorTimeStep& ts = acting.env->timestep();
   inputs.observations = tensor::Tensor::Empty({ts.num_envs, ts.observation_dim});
   for (int64_t i = 0; i < inputs.observations.size(); ++i) {
     inputs.observations[i] = static_cast<float>(ts.observations[i]);
   }
-  inputs.context_indices.resize(n);
-  for (int i = 0; i < n; ++i) inputs.context_indices[i] = i;
+  inputs.context_indices.resize(ts.num_envs);
+  for (int i = 0; i < ts.num_envs; ++i) inputs.context_indices[i] = i;
   inputs.contexts = acting.contexts;
   acting.windows->Fill(inputs);
-  const tensor::Tensor a = learner_->Act(inputs, mode == ActMode::kDeterministic);
-  for (int64_t k = 0; k < a.size(); ++k) actions[k] = a[k];
-  return actions;
+  return inputs;
+}
+
+void Trainer::RecordRepresentation(const ActingEnv& acting,
+                                   results::RepresentationSamples& samples) {
+  const tensor::Tensor z = method_->Representation(ActingInputs(acting));
+  if (!z.defined()) return;
+  samples.set_z_dim(static_cast<int32_t>(z.dim(1)));
+  samples.mutable_z()->Add(z.data(), z.data() + z.size());
+  for (int i = 0; i < acting.env->num_envs(); ++i) {
+    samples.add_context_index(i);
+    for (double v : envs::ContextVector(context_ranges_, acting.env->contexts()[i])) {
+      samples.add_context_values(v);
+    }
+  }
 }
 
 absl::Status Trainer::Step(ActingEnv& acting, ActMode mode, const TransitionSink& sink) {
@@ -328,10 +352,18 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
         v->set_value(value);
       }
     }
+    results::RepresentationSamples representation;
+    representation.set_step(step);
+    representation.set_set(set);
+    for (const envs::ContextRange& range : context_ranges_) {
+      representation.add_context_names(range.name);
+    }
+    const int stride = config_.representation_stride();
     for (int e = 0; e < config_.eval_episodes(); ++e) {
       CTXRL_RETURN_IF_ERROR(BeginEpisodes(acting, ActMode::kDeterministic));
       std::vector<double> returns(n, 0.0);
-      while (!acting.env->timestep().last()) {
+      for (int64_t t = 0; !acting.env->timestep().last(); ++t) {
+        if (e == 0 && stride > 0 && t % stride == 0) RecordRepresentation(acting, representation);
         CTXRL_RETURN_IF_ERROR(Step(acting, ActMode::kDeterministic,
                                    [&](int i, const TransitionView& transition, bool) {
                                      returns[i] += transition.reward;
@@ -339,6 +371,7 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
       }
       for (int i = 0; i < n; ++i) set_result->mutable_contexts(i)->add_episode_returns(returns[i]);
     }
+    if (representation.z_size() > 0) *result.add_representations() = std::move(representation);
     absl::StrAppendFormat(&summary, " %s %.1f", results::ContextSetName(set),
                           results::SetAverageReturn(*set_result));
   }

@@ -303,6 +303,49 @@ TEST(TrainerTest, EveryActingAndReplayedRowCarriesItsTrueContext) {
   EXPECT_EQ(replayed, seen.acting_training);
 }
 
+// A method whose "inferred context" is the true one: its representation samples must come back
+// with the contexts they were taken in.
+class TrueContextRepresentation : public ContextMethod {
+ public:
+  std::string name() const override { return "true_context"; }
+  ConditioningSpec spec() const override { return {}; }
+  std::vector<tensor::Tensor> ConditioningInputs(const TransitionBatch&, bool) override {
+    return {};
+  }
+  absl::StatusOr<MethodUpdate> Update(const TransitionBatch&) override { return MethodUpdate(); }
+  Conditioning Condition(SacNetwork, absl::Span<const autodiff::Var>) const override {
+    return {};
+  }
+  tensor::Tensor Representation(const TransitionBatch& batch) override {
+    return batch.contexts.Clone();
+  }
+};
+
+TEST(TrainerTest, RepresentationSamplesAreTakenInTheFirstEpisodeOfEverySetAndEvaluation) {
+  TrainerOptions options = TinyOptions();  // 3 evaluations of 3 sets, 1 episode of 100 steps
+  options.config.set_representation_stride(25);
+  options.make_method = [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
+    return std::make_unique<TrueContextRepresentation>();
+  };
+  ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));
+  ASSERT_EQ(result.representations_size(), 3 * 3);
+  for (const results::RepresentationSamples& samples : result.representations()) {
+    EXPECT_EQ(samples.z_dim(), 2);
+    EXPECT_EQ(samples.context_names_size(), 2);
+    ASSERT_EQ(samples.context_index_size(), 4 * 20);  // steps 0, 25, 50, 75 of 20 contexts
+    for (int i = 0; i < samples.context_index_size(); ++i) {
+      EXPECT_EQ(samples.z(2 * i), static_cast<float>(samples.context_values(2 * i)));
+      EXPECT_EQ(samples.z(2 * i + 1), static_cast<float>(samples.context_values(2 * i + 1)));
+    }
+  }
+  EXPECT_EQ(result.representations(8).step(), 20);
+  EXPECT_EQ(result.representations(8).set(), results::CONTEXT_SET_EVAL_OUT);
+  // methods without a representation record none
+  options.make_method = nullptr;
+  ASSERT_OK_AND_ASSIGN(results::RunResult dr, Train(options));
+  EXPECT_EQ(dr.representations_size(), 0);
+}
+
 TEST(TrainerTest, StoredDiscountBootstrapsTruncationUnlessThePresetSaysTerminal) {
   EXPECT_EQ(StoredDiscount(1.0, /*truncated=*/true, /*terminal_on_truncation=*/false), 1.0);
   EXPECT_EQ(StoredDiscount(1.0, true, true), 0.0);

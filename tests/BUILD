@@ -30,3 +30,45 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "di_learning",
+    testonly = True,
+    srcs = ["di_learning.cc"],
+    hdrs = ["di_learning.h"],
+    deps = [
+        "//base:status_macros",
+        "//base:text_proto",
+        "//contextual:method_config_cc_proto",
+        "//contextual:registry",
+        "//envs:builtin_envs",
+        "//results:results_cc_proto",
+        "//results:scoring",
+        "//rl:trainer",
+        "@com_google_absl//absl/status:statusor",
+    ],
+)
+
+cc_test(
+    name = "concat_learns_di_test",
+    size = "large",
+    srcs = ["concat_learns_di_test.cc"],
+    deps = [
+        ":di_learning",
+        "//base:status_matchers",
+        "//results:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "da_learns_di_test",
+    size = "large",
+    srcs = ["da_learns_di_test.cc"],
+    deps = [
+        ":di_learning",
+        "//base:status_matchers",
+        "//results:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

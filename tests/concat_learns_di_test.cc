@@ -1,0 +1,17 @@
+// Learning test: Concat on DI, within the CI budget of tests/di_learning.h, goes beyond what
+// any context-unaware memoryless policy (DR) can reach there.
+#include "base/status_matchers.h"
+#include "gtest/gtest.h"
+#include "results/results.pb.h"
+#include "tests/di_learning.h"
+
+namespace ctxrl::testing {
+namespace {
+
+TEST(ConcatLearnsDiTest, SolvesBothActuatorSignsWithinTheBudget) {
+  ASSERT_OK_AND_ASSIGN(results::RunResult run, TrainOnDi("concat"));
+  EXPECT_GT(FinalAer(run, results::CONTEXT_SET_TRAIN), kBeyondAnyUnawarePolicy);
+}
+
+}  // namespace
+}  // namespace ctxrl::testing

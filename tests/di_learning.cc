@@ -1,0 +1,44 @@
+#include "tests/di_learning.h"
+
+#include <cstdio>
+
+#include "base/status_macros.h"
+#include "base/text_proto.h"
+#include "contextual/method_config.pb.h"
+#include "contextual/registry.h"
+#include "results/scoring.h"
+#include "rl/trainer.h"
+
+namespace ctxrl::testing {
+
+absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method) {
+  CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig config, contextual::MethodPreset(method));
+  rl::SacConfig& sac = *config.mutable_sac();
+  sac.set_learning_starts(2000);
+  sac.set_total_steps(30000);
+  sac.set_eval_every(30000);
+  sac.set_eval_episodes(2);
+  sac.set_critic_learning_rate(1e-3);
+  sac.set_alpha_learning_rate(1e-3);
+  CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make, contextual::MakeMethodFactory(config.method()));
+  rl::TrainerOptions options;
+  options.env = "di";
+  options.config = sac;
+  options.make_method = make;
+  options.config_text = TextProtoString(config);
+  options.seed = 0;
+  options.show_progress = false;
+  CTXRL_ASSIGN_OR_RETURN(results::RunResult run, rl::Train(options));
+  std::printf("%s", rl::ResultTable(run).c_str());
+  return run;
+}
+
+double FinalAer(const results::RunResult& run, results::ContextSet set) {
+  const results::Evaluation& last = run.evaluations(run.evaluations_size() - 1);
+  for (const results::SetEvaluation& s : last.sets()) {
+    if (s.set() == set) return results::SetAverageReturn(s);
+  }
+  return 0.0;
+}
+
+}  // namespace ctxrl::testing

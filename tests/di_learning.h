@@ -1,0 +1,37 @@
+// File: tests/di_learning.h
+//
+// The CI-sized budget on which the learning tests compare context methods on DI, the double
+// integrator whose actuator factor ±1 makes its contexts non-overlapping (paper §5.3): the
+// paper's 20 training contexts and batch (12 per context = 240), 2 000 random vector steps
+// (paper 5 000) and 30 000 training steps (paper 100 000), one update each; the reference
+// code's learning rates (critic and temperature 1e-3, actor 3e-4), with which SAC finds DI's
+// sparse goal within this budget (Table 3's 3e-4 needs ~40 000 steps); a deterministic
+// evaluation of all three sets at the end, 2 episodes per context (paper 10); seed 0.
+//
+// What "learned" means. A policy that sees neither the context nor any history (DR) acts the
+// same in mirrored contexts, so it can reach the goal in the contexts of one action-factor
+// sign at most: 11 of DI's 20 training contexts, i.e. an AER below 11/20 · 90 ≈ 50 (a return
+// is the steps spent within 0.1 of the goal out of 100, and the fastest corner-to-goal path
+// takes ~10 of them). kBeyondAnyUnawarePolicy sits above that bound.
+#ifndef CTXRL_TESTS_DI_LEARNING_H_
+#define CTXRL_TESTS_DI_LEARNING_H_
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "results/results.pb.h"
+
+namespace ctxrl::testing {
+
+inline constexpr double kBeyondAnyUnawarePolicy = 55.0;
+
+// Trains `method` (a registry name, with its preset and the overrides above) on DI with the
+// budget above, prints the result table, and returns the run.
+absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method);
+
+// The AER of the final evaluation on `set`.
+double FinalAer(const results::RunResult& run, results::ContextSet set);
+
+}  // namespace ctxrl::testing
+
+#endif  // CTXRL_TESTS_DI_LEARNING_H_
