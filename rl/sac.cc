@@ -45,19 +45,18 @@ Var ConcatDefined(std::vector<Var> parts) {
 }  // namespace
 
 // The critic loss's inputs by name. Flatten() gives the order the traced function receives
-// them in and Unflatten() reads them back: the fixed inputs, then the method's conditioning.
+// them in and Unflatten() reads them back. (The method's conditioning is not among them: the
+// losses read it from the learner's conditioning buffers, shared by all three.)
 struct SacLearner::CriticLossInputs {
   template <typename T>
   struct Named {
     T observations, actions, rewards, discounts, next_observations, next_noise;
-    absl::Span<const T> conditioning;
 
     void Flatten(std::vector<T>& out) const {
       out.assign({observations, actions, rewards, discounts, next_observations, next_noise});
-      out.insert(out.end(), conditioning.begin(), conditioning.end());
     }
     static Named Unflatten(const std::vector<T>& in) {
-      return {in[0], in[1], in[2], in[3], in[4], in[5], absl::MakeConstSpan(in).subspan(6)};
+      return {in[0], in[1], in[2], in[3], in[4], in[5]};
     }
   };
 };
@@ -67,15 +66,9 @@ struct SacLearner::PolicyLossInputs {
   template <typename T>
   struct Named {
     T observations, noise;
-    absl::Span<const T> conditioning;
 
-    void Flatten(std::vector<T>& out) const {
-      out.assign({observations, noise});
-      out.insert(out.end(), conditioning.begin(), conditioning.end());
-    }
-    static Named Unflatten(const std::vector<T>& in) {
-      return {in[0], in[1], absl::MakeConstSpan(in).subspan(2)};
-    }
+    void Flatten(std::vector<T>& out) const { out.assign({observations, noise}); }
+    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1]}; }
   };
 };
 
@@ -194,20 +187,44 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   options.learning_rate = config.alpha_learning_rate();
   alpha_optimizer_ = std::make_unique<nn::Adam>(std::vector<Var>{log_alpha_}, options);
 
-  const bool compiled = config.compiled_updates();
-  critic_step_ = std::make_unique<nn::LossStep>(
-      [this](const std::vector<Var>& in) { return CriticLossGraph(in); }, compiled);
-  actor_step_ = std::make_unique<nn::LossStep>(
-      [this](const std::vector<Var>& in) { return ActorLossGraph(in); }, compiled);
-  log_prob_step_ = std::make_unique<nn::LossStep>(
-      [this](const std::vector<Var>& in) { return LogProbGraph(in); }, compiled);
+  MakeLossSteps();
   // alpha loss = exp(log alpha) * c, c = -(mean log pi + target entropy) an input
   temperature_input_ = Tensor::Zeros({1});
   temperature_step_ = std::make_unique<nn::LossStep>(
       [this](const std::vector<Var>& in) {
         return std::vector<Var>{autodiff::Sum(autodiff::Exp(log_alpha_) * in[0])};
       },
-      compiled);
+      config.compiled_updates());
+}
+
+void SacLearner::MakeLossSteps() {
+  const bool compiled = config_.compiled_updates();
+  critic_step_ = std::make_unique<nn::LossStep>(
+      [this](const std::vector<Var>& in) { return CriticLossGraph(in); }, compiled);
+  actor_step_ = std::make_unique<nn::LossStep>(
+      [this](const std::vector<Var>& in) { return ActorLossGraph(in); }, compiled);
+  log_prob_step_ = std::make_unique<nn::LossStep>(
+      [this](const std::vector<Var>& in) { return LogProbGraph(in); }, compiled);
+}
+
+void SacLearner::SetConditioning(const std::vector<Tensor>& inputs) {
+  bool same_shapes = inputs.size() == conditioning_.size();
+  for (size_t i = 0; same_shapes && i < inputs.size(); ++i) {
+    same_shapes = inputs[i].shape() == conditioning_[i].shape();
+  }
+  if (same_shapes) {
+    // in place: the losses' traced graphs read these buffers
+    for (size_t i = 0; i < inputs.size(); ++i) conditioning_[i].CopyFrom(inputs[i]);
+    return;
+  }
+  // new shapes: own buffers for them, and losses traced anew around them
+  conditioning_.clear();
+  conditioning_vars_.clear();
+  for (const Tensor& t : inputs) {
+    conditioning_.push_back(t.Clone());
+    conditioning_vars_.push_back(Var::Constant(conditioning_.back()));
+  }
+  MakeLossSteps();
 }
 
 std::vector<std::pair<std::string, nn::Adam*>> SacLearner::Optimizers() const {
@@ -294,24 +311,24 @@ Var SacLearner::TdTargetGraph(const Var& rewards, const Var& discounts,
 std::vector<Var> SacLearner::CriticLossGraph(const std::vector<Var>& flat) const {
   const auto in = CriticLossInputs::Named<Var>::Unflatten(flat);
   const Var y = TdTargetGraph(in.rewards, in.discounts, in.next_observations, in.next_noise,
-                              in.conditioning);
+                              conditioning_vars_);
   const Var q1 = CriticForward(*q1_, in.observations, in.actions,
-                               Condition(SacNetwork::kCritic1, in.conditioning, false), false);
+                               Condition(SacNetwork::kCritic1, conditioning_vars_, false), false);
   const Var q2 = CriticForward(*q2_, in.observations, in.actions,
-                               Condition(SacNetwork::kCritic2, in.conditioning, false), false);
+                               Condition(SacNetwork::kCritic2, conditioning_vars_, false), false);
   return {autodiff::Mse(q1, y) + autodiff::Mse(q2, y), autodiff::Mean(q1), autodiff::Mean(y)};
 }
 
 std::vector<Var> SacLearner::ActorLossGraph(const std::vector<Var>& flat) const {
   const auto in = PolicyLossInputs::Named<Var>::Unflatten(flat);
   const SquashedGaussianSample pi = SamplePolicy(
-      in.observations, Condition(SacNetwork::kActor, in.conditioning, false), in.noise);
+      in.observations, Condition(SacNetwork::kActor, conditioning_vars_, false), in.noise);
   // the critics as constants: the actor loss trains the actor (and the method's actor part)
   const Var q = MinimumColumns(
       CriticForward(*q1_, in.observations, pi.action,
-                    Condition(SacNetwork::kCritic1, in.conditioning, true), true),
+                    Condition(SacNetwork::kCritic1, conditioning_vars_, true), true),
       CriticForward(*q2_, in.observations, pi.action,
-                    Condition(SacNetwork::kCritic2, in.conditioning, true), true));
+                    Condition(SacNetwork::kCritic2, conditioning_vars_, true), true));
   return {autodiff::Mean(pi.log_prob * AlphaVar() - q), autodiff::Mean(pi.log_prob)};
 }
 
@@ -319,7 +336,7 @@ std::vector<Var> SacLearner::LogProbGraph(const std::vector<Var>& flat) const {
   autodiff::NoGradScope no_grad;
   const auto in = PolicyLossInputs::Named<Var>::Unflatten(flat);
   return {autodiff::Mean(
-      SamplePolicy(in.observations, Condition(SacNetwork::kActor, in.conditioning, true),
+      SamplePolicy(in.observations, Condition(SacNetwork::kActor, conditioning_vars_, true),
                    in.noise)
           .log_prob)};
 }
@@ -338,15 +355,14 @@ Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
 
 std::map<std::string, std::vector<std::string>> SacLearner::LossReach(
     const TransitionBatch& batch) {
-  const std::vector<Tensor> conditioning = method_->ConditioningInputs(batch, /*training=*/true);
+  SetConditioning(method_->ConditioningInputs(batch, /*training=*/true));
   Rng noise_rng(0, 0);  // the learner's own streams stay untouched
   const Tensor noise = DrawNoise(batch.size(), noise_rng);
   std::vector<Tensor> critic_inputs, policy_inputs;
   CriticLossInputs::Named<Tensor>{batch.observations, batch.actions,           batch.rewards,
-                                  batch.discounts,    batch.next_observations, noise,
-                                  conditioning}
+                                  batch.discounts,    batch.next_observations, noise}
       .Flatten(critic_inputs);
-  PolicyLossInputs::Named<Tensor>{batch.observations, noise, conditioning}.Flatten(policy_inputs);
+  PolicyLossInputs::Named<Tensor>{batch.observations, noise}.Flatten(policy_inputs);
   const auto constants = [](const std::vector<Tensor>& tensors) {
     std::vector<Var> vars;
     for (const Tensor& t : tensors) vars.push_back(Var::Constant(t));
@@ -390,7 +406,7 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   CTXRL_ASSIGN_OR_RETURN(const MethodUpdate method, method_->Update(batch));
   metrics.context_loss = method.loss;
   CTXRL_RETURN_IF_ERROR(CheckFinite("context", metrics.context_loss, updates_));
-  const absl::Span<const Tensor> conditioning = method.conditioning_inputs;
+  SetConditioning(method.conditioning_inputs);
 
   // the losses' inputs live in persistent buffers (a compiled update allocates nothing)
   if (!next_noise_.defined() || next_noise_.dim(0) != b) {
@@ -403,9 +419,8 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
 
   // (1) + (2) critic step on both critics, towards the soft TD target of a' ~ pi(s')
   fill_noise(next_noise_);
-  CriticLossInputs::Named<Tensor>{batch.observations,      batch.actions, batch.rewards,
-                                  batch.discounts,         batch.next_observations,
-                                  next_noise_,             conditioning}
+  CriticLossInputs::Named<Tensor>{batch.observations, batch.actions,           batch.rewards,
+                                  batch.discounts,    batch.next_observations, next_noise_}
       .Flatten(critic_inputs_);
   const absl::Span<const double> critic = critic_step_->Evaluate(critic_inputs_);
   metrics.critic_loss = critic[0];
@@ -417,8 +432,7 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   // (3) delayed policy update, compensated by policy_frequency actor steps (CleanRL)
   if (updates_ % config_.policy_frequency() == 0) {
     metrics.actor_updated = true;
-    PolicyLossInputs::Named<Tensor>{batch.observations, policy_noise_, conditioning}.Flatten(
-        policy_inputs_);
+    PolicyLossInputs::Named<Tensor>{batch.observations, policy_noise_}.Flatten(policy_inputs_);
     for (int i = 0; i < config_.policy_frequency(); ++i) {
       fill_noise(policy_noise_);
       const absl::Span<const double> actor = actor_step_->Evaluate(policy_inputs_);

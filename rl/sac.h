@@ -182,6 +182,12 @@ class SacLearner {
   std::vector<autodiff::Var> CriticLossGraph(const std::vector<autodiff::Var>& in) const;
   std::vector<autodiff::Var> ActorLossGraph(const std::vector<autodiff::Var>& in) const;
   std::vector<autodiff::Var> LogProbGraph(const std::vector<autodiff::Var>& in) const;
+  // (Re)creates the critic, actor and log-probability LossSteps (their traces capture the
+  // conditioning buffers).
+  void MakeLossSteps();
+  // Copies the method's conditioning inputs into conditioning_ (new buffers and new loss steps
+  // when their shapes change).
+  void SetConditioning(const std::vector<tensor::Tensor>& inputs);
   // Every optimizer with its checkpoint name.
   std::vector<std::pair<std::string, nn::Adam*>> Optimizers() const;
 
@@ -212,6 +218,10 @@ class SacLearner {
   std::unique_ptr<nn::LossStep> temperature_step_;
   // the losses' inputs (CriticLossInputs, PolicyLossInputs flattened), reused across updates
   std::vector<tensor::Tensor> critic_inputs_, policy_inputs_;
+  // This update's conditioning inputs, one copy that the three losses read in place (a compiled
+  // loss captures conditioning_vars_, which alias these buffers), and the Vars.
+  std::vector<tensor::Tensor> conditioning_;
+  std::vector<autodiff::Var> conditioning_vars_;
   tensor::Tensor next_noise_, policy_noise_;  // [B, A]
   tensor::Tensor temperature_input_;         // [1]
   Rng update_rng_;  // noise for the updates

@@ -340,7 +340,8 @@ class OneHotContext : public ContextMethod {
 
 TEST(SacTest, ContextFeaturesReachActorAndCritics) {
   // a bandit whose best action is +0.5 in context 0 and -0.5 in context 1: only a policy that
-  // sees the features can get both right
+  // sees the features can get both right. Each batch draws its rows' contexts anew, so a
+  // learner that read an earlier batch's features would learn nothing.
   OneHotContext context;
   SacConfig config = SmallConfig();
   config.set_critic_learning_rate(1e-3);
@@ -353,7 +354,8 @@ TEST(SacTest, ContextFeaturesReachActorAndCritics) {
   for (int step = 0; step < 1500; ++step) {
     batch.actions = tensor::RandomUniform<float>({b, 1}, rng, -1, 1);
     for (int64_t i = 0; i < b; ++i) {
-      const float best = i % 2 == 0 ? 0.5f : -0.5f;
+      batch.context_indices[i] = static_cast<int>(rng.UniformInt(2));
+      const float best = batch.context_indices[i] == 0 ? 0.5f : -0.5f;
       batch.rewards[i] = -std::pow(batch.actions[i] - best, 2.0f);
     }
     ASSERT_OK(learner.Update(batch).status());
