@@ -506,6 +506,7 @@ cc_library(
         ":parameter_set",
         "//autodiff:var",
         "//autodiff/ops:activation",
+        "//autodiff/ops:shape",
         "//base:check",
         "//base:rng",
     ],

@@ -54,6 +54,16 @@ class AdaptedMlp {
   std::vector<autodiff::Var> Forward(const autodiff::Var& x, const AdapterWeights& adapter = {},
                                      bool frozen = false) const;
 
+  // Several networks whose adapters apply the same weights to the same rows (one set per row,
+  // as DMA*-SH's shared weights): their trunks, then one adapter application for all of them —
+  // the per-row weights are read once, not once per network — then their heads. The same
+  // numbers as Forward on each, up to float rounding (the adapter's products are grouped
+  // differently). xs[i]: [B, input of networks[i]]; frozen[i] as Forward's `frozen`.
+  // REQUIRES: every network has a slot and the same width; weights for B rows.
+  static std::vector<std::vector<autodiff::Var>> ForwardSharingAdapter(
+      const std::vector<const AdaptedMlp*>& networks, const std::vector<autodiff::Var>& xs,
+      const GeneratedWeights<float>& weights, const std::vector<bool>& frozen);
+
   int64_t input_size() const { return trunk_.in_features(); }
   // The trunk's output width (the adapter's feature count).
   int64_t width() const { return trunk_.out_features(); }
@@ -63,6 +73,9 @@ class AdaptedMlp {
   const ParameterSet& parameters() const { return parameters_; }
 
  private:
+  autodiff::Var Trunk(const autodiff::Var& x, bool frozen) const;
+  std::vector<autodiff::Var> Heads(const autodiff::Var& h, bool frozen) const;
+
   bool adapter_slot_;
   Mlp trunk_;
   std::vector<Linear> heads_;

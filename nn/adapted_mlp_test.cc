@@ -74,6 +74,42 @@ TEST(AdaptedMlpTest, FrozenNetworksPassGradientsToTheirInputsButNotToTheirParame
   }
 }
 
+TEST(AdaptedMlpTest, NetworksSharingAdapterWeightsGetWhatEachGetsAloneGradientsIncluded) {
+  Rng rng(8);
+  const AdaptedMlp a(3, {8, 8}, {{"q", 1}}, /*adapter_slot=*/true, rng);
+  const AdaptedMlp b(5, {8, 8}, {{"q", 1}}, /*adapter_slot=*/true, rng);
+  const HyperNetwork hnet(2, AdapterParameterShapes(8, 4), rng, {6});
+  const Var xa = Var::Parameter(tensor::RandomNormal<float>({6, 3}, rng));
+  const Var xb = Var::Parameter(tensor::RandomNormal<float>({6, 5}, rng));
+  // constant weights: each backward pass below frees its graph, so nothing may be shared
+  const GeneratedWeights<float> w =
+      hnet.Forward(Var::Constant(tensor::RandomNormal<float>({6, 2}, rng))).Detached();
+  for (const bool frozen : {false, true}) {
+    const std::vector<std::vector<Var>> together =
+        AdaptedMlp::ForwardSharingAdapter({&a, &b}, {xa, xb}, w, {frozen, frozen});
+    const Var alone_a = a.Forward(xa, w, frozen)[0], alone_b = b.Forward(xb, w, frozen)[0];
+    for (int64_t i = 0; i < 6; ++i) {
+      EXPECT_NEAR(together[0][0].value()[i], alone_a.value()[i], 1e-5);
+      EXPECT_NEAR(together[1][0].value()[i], alone_b.value()[i], 1e-5);
+    }
+    // the inputs' gradients (and the parameters', when not frozen) agree too
+    xa.ZeroGrad();
+    xb.ZeroGrad();
+    a.parameters().ZeroGrad();
+    autodiff::Sum(together[0][0] * 2.0 + together[1][0]).Backward();
+    const Tensor ga = xa.grad().Clone(), gb = xb.grad().Clone();
+    const std::vector<std::string> reached = a.parameters().NamesWithGradient();
+    xa.ZeroGrad();
+    xb.ZeroGrad();
+    a.parameters().ZeroGrad();
+    autodiff::Sum(a.Forward(xa, w, frozen)[0] * 2.0 + b.Forward(xb, w, frozen)[0]).Backward();
+    for (int64_t i = 0; i < ga.size(); ++i) EXPECT_NEAR(ga[i], xa.grad()[i], 1e-5);
+    for (int64_t i = 0; i < gb.size(); ++i) EXPECT_NEAR(gb[i], xb.grad()[i], 1e-5);
+    EXPECT_EQ(reached, a.parameters().NamesWithGradient()) << frozen;
+    EXPECT_EQ(reached.empty(), frozen);
+  }
+}
+
 TEST(AdaptedMlpDeathTest, AdapterWeightsMustMatchTheSlot) {
   Rng rng(7);
   const AdaptedMlp plain(3, {8}, {{"q", 1}}, /*adapter_slot=*/false, rng);

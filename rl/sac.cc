@@ -271,6 +271,29 @@ Var SacLearner::CriticForward(const nn::AdaptedMlp& critic, const Var& observati
   return critic.Forward(ConcatDefined({observations, actions, c.features}), c.adapter, frozen)[0];
 }
 
+std::pair<Var, Var> SacLearner::CriticPair(const nn::AdaptedMlp& a, const nn::AdaptedMlp& b,
+                                           const Var& observations, const Var& actions,
+                                           const Conditioning& ca, const Conditioning& cb,
+                                           bool frozen) {
+  // one set of adapter weights for both (DMA*-SH's shared ones): read it once for the pair
+  const auto* wa = std::get_if<nn::GeneratedWeights<float>>(&ca.adapter);
+  const auto* wb = std::get_if<nn::GeneratedWeights<float>>(&cb.adapter);
+  bool shared = wa != nullptr && wb != nullptr && wa->tensors.size() == wb->tensors.size();
+  for (size_t i = 0; shared && i < wa->tensors.size(); ++i) {
+    shared = wa->tensors[i].node() == wb->tensors[i].node();
+  }
+  if (!shared) {
+    return {CriticForward(a, observations, actions, ca, frozen),
+            CriticForward(b, observations, actions, cb, frozen)};
+  }
+  const std::vector<std::vector<Var>> q = nn::AdaptedMlp::ForwardSharingAdapter(
+      {&a, &b},
+      {ConcatDefined({observations, actions, ca.features}),
+       ConcatDefined({observations, actions, cb.features})},
+      *wa, {frozen, frozen});
+  return {q[0][0], q[1][0]};
+}
+
 Tensor SacLearner::DrawNoise(int64_t rows, Rng& rng) const {
   Tensor noise = Tensor::Empty({rows, dims_.action_dim});
   rng.FillNormal(absl::MakeSpan(noise.data(), noise.size()), 0.0f, 1.0f);
@@ -298,11 +321,11 @@ Var SacLearner::TdTargetGraph(const Var& rewards, const Var& discounts,
   // s' is that of s (one episode, one context)
   const SquashedGaussianSample next = SamplePolicy(
       next_observations, Condition(SacNetwork::kActor, conditioning, true), next_noise);
-  const Var q = MinimumColumns(
-      CriticForward(*q1_target_, next_observations, next.action,
-                    Condition(SacNetwork::kTargetCritic1, conditioning, true), false),
-      CriticForward(*q2_target_, next_observations, next.action,
-                    Condition(SacNetwork::kTargetCritic2, conditioning, true), false));
+  const auto [q1, q2] = CriticPair(
+      *q1_target_, *q2_target_, next_observations, next.action,
+      Condition(SacNetwork::kTargetCritic1, conditioning, true),
+      Condition(SacNetwork::kTargetCritic2, conditioning, true), false);
+  const Var q = MinimumColumns(q1, q2);
   const Var soft_value = q - next.log_prob * AlphaVar();
   // the env discount: 0 ends the target at a terminal state, 1 bootstraps a truncation
   return rewards + autodiff::MulScalar(discounts * soft_value, config_.discount());
@@ -312,10 +335,9 @@ std::vector<Var> SacLearner::CriticLossGraph(const std::vector<Var>& flat) const
   const auto in = CriticLossInputs::Named<Var>::Unflatten(flat);
   const Var y = TdTargetGraph(in.rewards, in.discounts, in.next_observations, in.next_noise,
                               conditioning_vars_);
-  const Var q1 = CriticForward(*q1_, in.observations, in.actions,
-                               Condition(SacNetwork::kCritic1, conditioning_vars_, false), false);
-  const Var q2 = CriticForward(*q2_, in.observations, in.actions,
-                               Condition(SacNetwork::kCritic2, conditioning_vars_, false), false);
+  const auto [q1, q2] = CriticPair(*q1_, *q2_, in.observations, in.actions,
+                                   Condition(SacNetwork::kCritic1, conditioning_vars_, false),
+                                   Condition(SacNetwork::kCritic2, conditioning_vars_, false), false);
   return {autodiff::Mse(q1, y) + autodiff::Mse(q2, y), autodiff::Mean(q1), autodiff::Mean(y)};
 }
 
@@ -324,11 +346,10 @@ std::vector<Var> SacLearner::ActorLossGraph(const std::vector<Var>& flat) const 
   const SquashedGaussianSample pi = SamplePolicy(
       in.observations, Condition(SacNetwork::kActor, conditioning_vars_, false), in.noise);
   // the critics as constants: the actor loss trains the actor (and the method's actor part)
-  const Var q = MinimumColumns(
-      CriticForward(*q1_, in.observations, pi.action,
-                    Condition(SacNetwork::kCritic1, conditioning_vars_, true), true),
-      CriticForward(*q2_, in.observations, pi.action,
-                    Condition(SacNetwork::kCritic2, conditioning_vars_, true), true));
+  const auto [q1, q2] = CriticPair(*q1_, *q2_, in.observations, pi.action,
+                                   Condition(SacNetwork::kCritic1, conditioning_vars_, true),
+                                   Condition(SacNetwork::kCritic2, conditioning_vars_, true), true);
+  const Var q = MinimumColumns(q1, q2);
   return {autodiff::Mean(pi.log_prob * AlphaVar() - q), autodiff::Mean(pi.log_prob)};
 }
 

@@ -33,6 +33,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -164,6 +165,12 @@ class SacLearner {
                                      const autodiff::Var& observations,
                                      const autodiff::Var& actions, const Conditioning& c,
                                      bool frozen);
+  // {Q_a(s, a), Q_b(s, a)}: CriticForward of each, or, when their conditionings hold the same
+  // adapter weights, both through one adapter application (nn::AdaptedMlp::
+  // ForwardSharingAdapter: the weights are read once for the pair).
+  static std::pair<autodiff::Var, autodiff::Var> CriticPair(
+      const nn::AdaptedMlp& a, const nn::AdaptedMlp& b, const autodiff::Var& observations,
+      const autodiff::Var& actions, const Conditioning& ca, const Conditioning& cb, bool frozen);
   // [rows, action_dim] standard-normal draws from `rng`.
   tensor::Tensor DrawNoise(int64_t rows, Rng& rng) const;
   SquashedGaussianSample SamplePolicy(const autodiff::Var& observations, const Conditioning& c,
