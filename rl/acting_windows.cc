@@ -15,8 +15,11 @@ ActingWindows::ActingWindows(int num_envs, int window, int observation_dim, int 
 void ActingWindows::Pad(int i, absl::Span<const double> first) {
   tokens_[i].clear();
   for (int k = 0; k < k_; ++k) {
-    tokens_[i].push_back(
-        {{first.begin(), first.end()}, std::vector<double>(a_, 0.0), {first.begin(), first.end()}, 0.0});
+    tokens_[i].push_back({{first.begin(), first.end()},
+                          std::vector<double>(a_, 0.0),
+                          {first.begin(), first.end()},
+                          0.0,
+                          /*first=*/k == 0});
   }
 }
 
@@ -25,14 +28,15 @@ void ActingWindows::Push(int i, const TransitionView& t) {
   tokens_[i].push_back({{t.observation.begin(), t.observation.end()},
                         {t.action.begin(), t.action.end()},
                         {t.next_observation.begin(), t.next_observation.end()},
-                        t.reward});
+                        t.reward,
+                        t.first});
   while (static_cast<int>(tokens_[i].size()) > k_) tokens_[i].pop_front();
 }
 
 std::vector<TransitionView> ActingWindows::Views(int i) const {
   std::vector<TransitionView> views;
   for (const Token& t : tokens_[i]) {
-    views.push_back({t.observation, t.action, t.reward, t.next_observation, 1.0});
+    views.push_back({t.observation, t.action, t.reward, t.next_observation, 1.0, t.first});
   }
   return views;
 }
@@ -44,6 +48,7 @@ void ActingWindows::Fill(TransitionBatch& batch) const {
   batch.window_actions = tensor::Tensor::Empty({n, k_, a_});
   batch.window_rewards = tensor::Tensor::Empty({n, k_, 1});
   batch.window_next_observations = tensor::Tensor::Empty({n, k_, o_});
+  batch.window_firsts = tensor::Tensor::Empty({n, k_, 1});
   for (int64_t i = 0; i < n; ++i) {
     CTXRL_CHECK_EQ(static_cast<int>(tokens_[i].size()), k_) << "window of instance " << i;
     for (int k = 0; k < k_; ++k) {
@@ -55,6 +60,7 @@ void ActingWindows::Fill(TransitionBatch& batch) const {
       }
       for (int j = 0; j < a_; ++j) batch.window_actions[w * a_ + j] = static_cast<float>(t.action[j]);
       batch.window_rewards[w] = static_cast<float>(t.reward);
+      batch.window_firsts[w] = t.first ? 1.0f : 0.0f;
     }
   }
 }

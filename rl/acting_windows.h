@@ -35,7 +35,8 @@ class ActingWindows {
   // Instance i's tokens as replay prefix views, oldest first (valid while this object is
   // unchanged): an episode's warm-up, for MultiContextReplayBuffer::StartEpisode.
   std::vector<TransitionView> Views(int i) const;
-  // Writes batch.window_* as [num_envs, K, dim] tensors (nothing when K = 0).
+  // Writes batch.window_* as [num_envs, K, dim] tensors (window_firsts included; nothing when
+  // K = 0).
   // REQUIRES: every instance was padded (each holds K tokens).
   void Fill(TransitionBatch& batch) const;
 
@@ -43,6 +44,7 @@ class ActingWindows {
   struct Token {
     std::vector<double> observation, action, next_observation;
     double reward = 0.0;
+    bool first = false;
   };
   int k_, o_, a_;
   std::vector<std::deque<Token>> tokens_;  // [num_envs]

@@ -37,6 +37,7 @@ MultiContextReplayBuffer::MultiContextReplayBuffer(const ReplayBufferOptions& op
     ring.rewards.resize(n);
     ring.next_observations.resize(n * options.observation_dim);
     ring.discounts.resize(n);
+    ring.firsts.resize(n);
   }
 }
 
@@ -53,6 +54,7 @@ void MultiContextReplayBuffer::Write(Ring& ring, const TransitionView& slot, boo
               "next_observation size");
   ring.rewards[position] = static_cast<float>(slot.reward);
   ring.discounts[position] = static_cast<float>(slot.discount);
+  ring.firsts[position] = slot.first ? 1.0f : 0.0f;
   if (is_transition) ring.transitions.push_back(ring.written);
   ++ring.written;
   // forget transitions whose own slot was just overwritten
@@ -71,7 +73,7 @@ void MultiContextReplayBuffer::StartEpisode(int context,
   // padding tokens: s = s' = first observation, a = 0, r = 0 (DMASH's deque initialisation)
   const std::vector<double> zeros(options_.action_dim, 0.0);
   for (int k = 0; k < options_.window; ++k) {
-    Write(ring, {first_observation, zeros, 0.0, first_observation, 1.0}, false);
+    Write(ring, {first_observation, zeros, 0.0, first_observation, 1.0, /*first=*/k == 0}, false);
   }
 }
 
@@ -108,13 +110,15 @@ bool MultiContextReplayBuffer::CanSample() const {
 }
 
 void MultiContextReplayBuffer::CopySlot(const Ring& ring, int64_t absolute, float* obs, float* act,
-                                        float* rew, float* next_obs, float* disc) const {
+                                        float* rew, float* next_obs, float* first,
+                                        float* disc) const {
   const int64_t position = absolute % options_.capacity_per_context;
   const int o = options_.observation_dim, a = options_.action_dim;
   std::memcpy(obs, &ring.observations[position * o], sizeof(float) * o);
   std::memcpy(act, &ring.actions[position * a], sizeof(float) * a);
   std::memcpy(next_obs, &ring.next_observations[position * o], sizeof(float) * o);
   *rew = ring.rewards[position];
+  *first = ring.firsts[position];
   if (disc != nullptr) *disc = ring.discounts[position];
 }
 
@@ -129,6 +133,7 @@ TransitionBatch MultiContextReplayBuffer::Sample(int batch_per_context, Rng& rng
   batch.rewards = tensor::Tensor::Empty({b, 1});
   batch.next_observations = tensor::Tensor::Empty({b, o});
   batch.discounts = tensor::Tensor::Empty({b, 1});
+  batch.firsts = tensor::Tensor::Empty({b, 1});
   batch.context_indices.resize(b);
   const int64_t context_dim =
       options_.contexts.empty() ? 0 : static_cast<int64_t>(options_.contexts[0].size());
@@ -138,6 +143,7 @@ TransitionBatch MultiContextReplayBuffer::Sample(int batch_per_context, Rng& rng
     batch.window_actions = tensor::Tensor::Empty({b, k, a});
     batch.window_rewards = tensor::Tensor::Empty({b, k, 1});
     batch.window_next_observations = tensor::Tensor::Empty({b, k, o});
+    batch.window_firsts = tensor::Tensor::Empty({b, k, 1});
   }
   int64_t row = 0;
   for (int c = 0; c < options_.num_contexts; ++c) {
@@ -152,13 +158,14 @@ TransitionBatch MultiContextReplayBuffer::Sample(int batch_per_context, Rng& rng
       }
       CopySlot(ring, t, batch.observations.data() + row * o, batch.actions.data() + row * a,
                batch.rewards.data() + row, batch.next_observations.data() + row * o,
-               batch.discounts.data() + row);
+               batch.firsts.data() + row, batch.discounts.data() + row);
       // the window: slots t-K .. t-1, all inside t's episode record by construction
       for (int i = 0; i < k; ++i) {
         const int64_t w = row * k + i;
         CopySlot(ring, t - k + i, batch.window_observations.data() + w * o,
                  batch.window_actions.data() + w * a, batch.window_rewards.data() + w,
-                 batch.window_next_observations.data() + w * o, nullptr);
+                 batch.window_next_observations.data() + w * o, batch.window_firsts.data() + w,
+                 nullptr);
       }
     }
   }

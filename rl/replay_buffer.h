@@ -67,6 +67,9 @@ struct TransitionView {
   double reward = 0.0;
   absl::Span<const double> next_observation;  // [observation_dim]
   double discount = 1.0;
+  // The first transition of an episode: its observation is an env reset's (recurrent agents
+  // reset their state there). The first padding token of a window counts as one too.
+  bool first = false;
 };
 
 // B transitions and (if window > 0) their windows, as float32 tensors.
@@ -76,6 +79,7 @@ struct TransitionBatch {
   tensor::Tensor rewards;            // [B, 1]
   tensor::Tensor next_observations;  // [B, observation_dim]
   tensor::Tensor discounts;          // [B, 1]; 0 terminal, 1 otherwise
+  tensor::Tensor firsts;             // [B, 1]; 1 for an episode's first transition, else 0
   std::vector<int> context_indices;  // [B], the ring (training context instance) of each row
   // The true context of each row, [B, context_dim] (raw values, Table 1's parameter order);
   // undefined when there is none. When acting or evaluating, the context of each env instance.
@@ -85,6 +89,7 @@ struct TransitionBatch {
   tensor::Tensor window_actions;            // [B, K, action_dim]
   tensor::Tensor window_rewards;            // [B, K, 1]
   tensor::Tensor window_next_observations;  // [B, K, observation_dim]
+  tensor::Tensor window_firsts;             // [B, K, 1]; TransitionView::first of each token
   int64_t size() const { return observations.defined() ? observations.dim(0) : 0; }
 };
 
@@ -125,6 +130,7 @@ class MultiContextReplayBuffer {
     std::vector<float> rewards;            // [capacity]
     std::vector<float> next_observations;  // [capacity, observation_dim]
     std::vector<float> discounts;          // [capacity]
+    std::vector<float> firsts;             // [capacity]: 1 for TransitionView::first
     int64_t written = 0;                   // slots ever written (absolute index of the next)
     std::deque<int64_t> transitions;       // absolute indices of live non-prefix slots, sorted
     bool started = false;
@@ -134,9 +140,9 @@ class MultiContextReplayBuffer {
   // Oldest absolute index still stored.
   int64_t Oldest(const Ring& ring) const;
   // Copies slot `absolute` of `ring` to the given rows (obs/next_obs [observation_dim],
-  // act [action_dim], rew and disc one value; disc may be null).
+  // act [action_dim], rew, first and disc one value; disc may be null).
   void CopySlot(const Ring& ring, int64_t absolute, float* obs, float* act, float* rew,
-                float* next_obs, float* disc) const;
+                float* next_obs, float* first, float* disc) const;
 
   ReplayBufferOptions options_;
   std::vector<Ring> rings_;  // [num_contexts]

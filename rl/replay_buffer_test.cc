@@ -100,6 +100,33 @@ TEST(ReplayBufferTest, WarmUpRolloutIsTheFirstTransitionsWindow) {
   EXPECT_EQ(b.window_next_observations.ToVector(), (std::vector<float>{0, -2, 0, -3}));
 }
 
+TEST(ReplayBufferTest, EpisodeStartsAreFlaggedInTheTransitionAndItsWindow) {
+  const int k = 2;
+  MultiContextReplayBuffer buffer(Options(1, 100, k));
+  const std::vector<double> w0 = {0, -1}, w1 = {0, -2}, s0 = {0, 0}, s1 = {0, 1}, act = {1};
+  // a warm-up rollout (itself starting after a reset), then the episode's first transition
+  buffer.StartEpisode(0, std::vector<TransitionView>{{w0, act, 0.0, w1, 1.0, /*first=*/true},
+                                                      {w1, act, 0.0, s0, 1.0, false}});
+  buffer.Add(0, {s0, act, 0.0, s1, 1.0, /*first=*/true});
+  Rng rng(4);
+  const TransitionBatch b = buffer.Sample(1, rng);
+  EXPECT_EQ(b.firsts.ToVector(), (std::vector<float>{1}));
+  EXPECT_EQ(b.window_firsts.ToVector(), (std::vector<float>{1, 0}));
+  // padding: its first token stands for the reset
+  MultiContextReplayBuffer padded(Options(1, 100, k));
+  padded.StartEpisode(0, s0);
+  padded.Add(0, {s0, act, 0.0, s1, 1.0, true});
+  padded.Add(0, {s1, act, 0.0, s1, 1.0, false});
+  const TransitionBatch p = padded.Sample(4, rng);
+  for (int64_t i = 0; i < p.size(); ++i) {
+    const bool first_step = p.observations.at(i, 1) == 0.0f;
+    EXPECT_EQ(p.firsts[i], first_step ? 1.0f : 0.0f);
+    // the window of step 1 is [padding token 1, step 0]; of step 0, the two padding tokens
+    EXPECT_EQ(p.window_firsts[i * 2], first_step ? 1.0f : 0.0f);
+    EXPECT_EQ(p.window_firsts[i * 2 + 1], first_step ? 0.0f : 1.0f);
+  }
+}
+
 TEST(ReplayBufferTest, SamplesAreStratifiedOverContexts) {
   const int contexts = 5, per_context = 12;
   MultiContextReplayBuffer buffer(Options(contexts, 1000, 0));

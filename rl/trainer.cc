@@ -43,6 +43,7 @@ struct ActingEnv {
   std::unique_ptr<envs::VectorEnv> env;
   std::unique_ptr<ActingWindows> windows;
   tensor::Tensor contexts;  // [num_envs, context_dim]; undefined without an explicit context
+  std::vector<char> at_start;  // [num_envs]: the next step is the first after a reset
 };
 
 // How actions are chosen.
@@ -274,6 +275,8 @@ absl::Status Trainer::Step(ActingEnv& acting, ActMode mode, const TransitionSink
     transition.reward = ts.rewards[i];
     transition.next_observation = ts.observation(i);
     transition.discount = ts.discounts[i];
+    transition.first = acting.at_start[static_cast<size_t>(i)] != 0;
+    acting.at_start[static_cast<size_t>(i)] = 0;
     acting.windows->Push(i, transition);
     if (sink) sink(i, transition, ts.truncated[i] != 0);
   }
@@ -282,6 +285,7 @@ absl::Status Trainer::Step(ActingEnv& acting, ActMode mode, const TransitionSink
 
 absl::Status Trainer::BeginEpisodes(ActingEnv& acting, ActMode mode) {
   CTXRL_RETURN_IF_ERROR(acting.env->Reset());
+  acting.at_start.assign(static_cast<size_t>(acting.env->num_envs()), 1);
   if (acting.windows->window() == 0) return absl::OkStatus();
   for (int i = 0; i < acting.env->num_envs(); ++i) {
     acting.windows->Pad(i, acting.env->timestep().observation(i));
@@ -291,7 +295,9 @@ absl::Status Trainer::BeginEpisodes(ActingEnv& acting, ActMode mode) {
   for (int k = 0; k < acting.windows->window() && !acting.env->timestep().last(); ++k) {
     CTXRL_RETURN_IF_ERROR(Step(acting, mode, nullptr));
   }
-  return acting.env->Reset();
+  CTXRL_RETURN_IF_ERROR(acting.env->Reset());
+  acting.at_start.assign(static_cast<size_t>(acting.env->num_envs()), 1);
+  return absl::OkStatus();
 }
 
 absl::Status Trainer::BeginTrainingEpisodes(ActMode mode) {

@@ -192,6 +192,8 @@ class WindowCheckingMethod : public ContextMethod {
       if (!chained) {
         ++counts_->first_steps;
         counts_->warm_up_windows += !padding;
+        // the window's oldest token began with a reset (the warm-up's, or padding)
+        EXPECT_EQ(batch.window_firsts[i * k], 1.0f);
       }
     }
     return {};

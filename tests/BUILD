@@ -72,3 +72,27 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_test(
+    name = "dma_star_learns_di_test",
+    size = "large",
+    srcs = ["dma_star_learns_di_test.cc"],
+    deps = [
+        ":di_learning",
+        "//base:status_matchers",
+        "//results:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "dma_star_sh_learns_di_test",
+    size = "large",
+    srcs = ["dma_star_sh_learns_di_test.cc"],
+    deps = [
+        ":di_learning",
+        "//base:status_matchers",
+        "//results:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

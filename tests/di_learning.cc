@@ -11,8 +11,12 @@
 
 namespace ctxrl::testing {
 
-absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method) {
+absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
+                                             const std::string& method_overrides) {
   CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig config, contextual::MethodPreset(method));
+  contextual::MethodConfig overrides;
+  CTXRL_RETURN_IF_ERROR(ParseTextProto(method_overrides, "MethodConfig", &overrides));
+  MergeOverrides(overrides, config.mutable_method());
   rl::SacConfig& sac = *config.mutable_sac();
   sac.set_learning_starts(2000);
   sac.set_total_steps(30000);

@@ -25,9 +25,11 @@ namespace ctxrl::testing {
 
 inline constexpr double kBeyondAnyUnawarePolicy = 55.0;
 
-// Trains `method` (a registry name, with its preset and the overrides above) on DI with the
-// budget above, prints the result table, and returns the run.
-absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method);
+// Trains `method` (a registry name, with its preset and the overrides above, then
+// `method_overrides`, MethodConfig text) on DI with the budget above, prints the result table,
+// and returns the run.
+absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
+                                             const std::string& method_overrides = "");
 
 // The AER of the final evaluation on `set`.
 double FinalAer(const results::RunResult& run, results::ContextSet set);
