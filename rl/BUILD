@@ -180,14 +180,39 @@ cc_binary(
 )
 
 cc_library(
+    name = "agent",
+    hdrs = ["agent.h"],
+    deps = [
+        ":context_method",
+        ":replay_buffer",
+        "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+    ],
+)
+
+cc_library(
+    name = "sac_agent",
+    srcs = ["sac_agent.cc"],
+    hdrs = ["sac_agent.h"],
+    deps = [
+        ":agent",
+        ":context_method",
+        ":sac",
+        "//base:status_macros",
+    ],
+)
+
+cc_library(
     name = "trainer",
     srcs = ["trainer.cc"],
     hdrs = ["trainer.h"],
     deps = [
         ":acting_windows",
+        ":agent",
         ":context_method",
         ":replay_buffer",
-        ":sac",
+        ":sac_agent",
         ":sac_config",
         ":sac_config_cc_proto",
         "//base:progress",

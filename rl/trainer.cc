@@ -16,7 +16,7 @@
 #include "results/scoring.h"
 #include "rl/acting_windows.h"
 #include "rl/replay_buffer.h"
-#include "rl/sac.h"
+#include "rl/sac_agent.h"
 #include "rl/sac_config.h"
 #include "tensor/gemm.h"
 #include "tensor/tensor.h"
@@ -87,13 +87,12 @@ class Trainer {
   TrainerOptions options_;
   SacConfig config_;
   ProgressBar progress_;
-  std::unique_ptr<ContextMethod> method_;
+  std::unique_ptr<Agent> agent_;
   std::vector<envs::ContextRange> context_ranges_;
   ActingEnv train_;
   std::vector<std::pair<results::ContextSet, ActingEnv>> eval_;
   Rng random_actions_{0};
   std::unique_ptr<MultiContextReplayBuffer> buffer_;
-  std::unique_ptr<SacLearner> learner_;
   int obs_dim_ = 0, act_dim_ = 0;
   std::vector<double> episode_returns_;  // [num_envs], running
   double curve_sum_ = 0.0;
@@ -104,7 +103,7 @@ class Trainer {
 absl::StatusOr<ActingEnv> Trainer::MakeActingEnv(std::unique_ptr<envs::VectorEnv> env) const {
   ActingEnv acting;
   const int n = env->num_envs();
-  acting.windows = std::make_unique<ActingWindows>(n, method_->spec().window, obs_dim_, act_dim_);
+  acting.windows = std::make_unique<ActingWindows>(n, agent_->window(), obs_dim_, act_dim_);
   if (!context_ranges_.empty()) {
     const int64_t c = static_cast<int64_t>(context_ranges_.size());
     acting.contexts = tensor::Tensor::Empty({n, c});
@@ -142,8 +141,8 @@ absl::Status Trainer::Setup() {
   absl::StatusOr<std::vector<envs::ContextRange>> ranges = envs::ContextRanges(options_.env);
   if (ranges.ok()) context_ranges_ = *std::move(ranges);
 
-  // the method, built for this env and these networks
-  MethodEnvironment environment;
+  // the agent (SAC and its method, or another agent), built for this env and these networks
+  AgentEnvironment environment;
   environment.env = options_.env;
   environment.observation_dim = obs_dim_;
   environment.action_dim = act_dim_;
@@ -154,11 +153,11 @@ absl::Status Trainer::Setup() {
     environment.sac.add_hidden_sizes(static_cast<int32_t>(width));
   }
   environment.seed = options_.seed;
-  if (options_.make_method) {
-    CTXRL_ASSIGN_OR_RETURN(method_, options_.make_method(environment));
-  } else {
-    method_ = std::make_unique<NoContextMethod>();
-  }
+  environment.action_minimum = spec.action.minimum;
+  environment.action_maximum = spec.action.maximum;
+  const AgentFactory make_agent =
+      options_.make_agent ? options_.make_agent : SacAgentFactory(options_.make_method);
+  CTXRL_ASSIGN_OR_RETURN(agent_, make_agent(environment));
   CTXRL_ASSIGN_OR_RETURN(train_, MakeActingEnv(std::move(train_env)));
 
   // evaluation envs: a derived seed, so that no evaluation episode replays a training one
@@ -186,7 +185,7 @@ absl::Status Trainer::Setup() {
   }
 
   const int n = train_.env->num_envs();
-  const int window = method_->spec().window;
+  const int window = agent_->window();
   ReplayBufferOptions buffer_options;
   buffer_options.num_contexts = n;
   buffer_options.capacity_per_context = config_.buffer_capacity() / n;
@@ -206,12 +205,6 @@ absl::Status Trainer::Setup() {
   }
   buffer_ = std::make_unique<MultiContextReplayBuffer>(buffer_options);
 
-  SacDimensions dims;
-  dims.observation_dim = obs_dim_;
-  dims.action_dim = act_dim_;
-  dims.action_minimum = spec.action.minimum;
-  dims.action_maximum = spec.action.maximum;
-  learner_ = std::make_unique<SacLearner>(config_, dims, method_.get(), options_.seed);
   random_actions_ = Rng(options_.seed, 3);
   episode_returns_.assign(n, 0.0);
   return absl::OkStatus();
@@ -229,7 +222,7 @@ std::vector<double> Trainer::Actions(const ActingEnv& acting, ActMode mode) {
     }
     return actions;
   }
-  const tensor::Tensor a = learner_->Act(ActingInputs(acting), mode == ActMode::kDeterministic);
+  const tensor::Tensor a = agent_->Act(ActingInputs(acting), mode == ActMode::kDeterministic);
   for (int64_t k = 0; k < a.size(); ++k) actions[k] = a[k];
   return actions;
 }
@@ -250,7 +243,7 @@ TransitionBatch Trainer::ActingInputs(const ActingEnv& acting) const {
 
 void Trainer::RecordRepresentation(const ActingEnv& acting,
                                    results::RepresentationSamples& samples) {
-  const tensor::Tensor z = method_->Representation(ActingInputs(acting));
+  const tensor::Tensor z = agent_->Representation(ActingInputs(acting));
   if (!z.defined()) return;
   samples.set_z_dim(static_cast<int32_t>(z.dim(1)));
   samples.mutable_z()->Add(z.data(), z.data() + z.size());
@@ -393,7 +386,7 @@ absl::Status Trainer::Run(results::RunResult& result) {
   result.set_config_text(options_.config_text.empty() ? SacConfigToText(config_)
                                                       : options_.config_text);
   CTXRL_RETURN_IF_ERROR(Setup());
-  result.set_method(method_->name());
+  result.set_method(agent_->name());
   const int64_t total = config_.learning_starts() + config_.total_steps();
   progress_ = ProgressBar(options_.show_progress, total);
   auto wall = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -414,16 +407,16 @@ absl::Status Trainer::Run(results::RunResult& result) {
       CTXRL_RETURN_IF_ERROR(Evaluate(step, result));
       result.set_wall_time_seconds(wall());
       if (!options_.checkpoint_path.empty()) {
-        CTXRL_RETURN_IF_ERROR(learner_->SaveCheckpoint(options_.checkpoint_path));
+        CTXRL_RETURN_IF_ERROR(agent_->SaveCheckpoint(options_.checkpoint_path));
       }
     }
     if (step == config_.total_steps()) break;
     CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kStochastic));
-    const absl::StatusOr<SacMetrics> metrics =
-        learner_->Update(buffer_->Sample(config_.batch_per_context(), sampler));
-    if (!metrics.ok()) {
-      return absl::Status(metrics.status().code(),
-                          absl::StrCat("training step ", step, ": ", metrics.status().message()));
+    const absl::Status updated =
+        agent_->Update(buffer_->Sample(config_.batch_per_context(), sampler));
+    if (!updated.ok()) {
+      return absl::Status(updated.code(),
+                          absl::StrCat("training step ", step, ": ", updated.message()));
     }
     progress_.Update(config_.learning_starts() + step + 1, "train", last_eval_);
   }

@@ -37,6 +37,7 @@
 #include "absl/status/statusor.h"
 #include "envs/env.h"
 #include "results/results.pb.h"
+#include "rl/agent.h"
 #include "rl/context_method.h"
 #include "rl/sac_config.pb.h"
 
@@ -49,8 +50,11 @@ struct TrainerOptions {
   // Learner and schedule; must pass ValidateSacConfig.
   SacConfig config;
   uint64_t seed = 0;
-  // Builds the method once the env is known (null: DR). The RunResult's method is its name().
+  // Builds SAC's context method once the env is known (null: DR)...
   MethodFactory make_method;
+  // ... or, when set, the whole agent instead (e.g. the recurrent Amago agent). The RunResult's
+  // method is the agent's name().
+  AgentFactory make_agent;
   // RunResult.config_text: the run's whole config as text; empty: the SacConfig's.
   std::string config_text;
   // Training contexts. Empty: num_train_envs instances of the env's training set, evenly
@@ -61,7 +65,7 @@ struct TrainerOptions {
   bool evaluate_eval_sets = true;
   // A progress line on stderr (steps/s, ETA, last evaluation) and log lines per evaluation.
   bool show_progress = true;
-  // Where the learner is checkpointed (SacLearner::SaveCheckpoint) after every evaluation;
+  // Where the agent is checkpointed (Agent::SaveCheckpoint) after every evaluation;
   // empty: never. A run that stops on an error keeps the checkpoint of its last evaluation.
   std::string checkpoint_path;
 };

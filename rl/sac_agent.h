@@ -1,0 +1,44 @@
+// File: rl/sac_agent.h
+//
+// SAC conditioned by a context method (rl/context_method.h) as an Agent for the training loop:
+// the method and the learner it drives, built together for a run.
+#ifndef CTXRL_RL_SAC_AGENT_H_
+#define CTXRL_RL_SAC_AGENT_H_
+
+#include <memory>
+#include <string>
+
+#include "rl/agent.h"
+#include "rl/context_method.h"
+#include "rl/sac.h"
+
+namespace ctxrl::rl {
+
+class SacAgent final : public Agent {
+ public:
+  // The learner is built for `environment` with the method's conditioning and the run seed.
+  // REQUIRES: environment.sac passed ValidateSacConfig.
+  SacAgent(std::unique_ptr<ContextMethod> method, const AgentEnvironment& environment);
+
+  std::string name() const override { return method_->name(); }
+  int window() const override { return method_->spec().window; }
+  absl::Status Update(const TransitionBatch& batch) override;
+  tensor::Tensor Act(const TransitionBatch& inputs, bool deterministic) override;
+  tensor::Tensor Representation(const TransitionBatch& inputs) override;
+  absl::Status SaveCheckpoint(const std::string& path) const override;
+  absl::Status LoadCheckpoint(const std::string& path) override;
+
+  ContextMethod& method() { return *method_; }
+  SacLearner& learner() { return *learner_; }
+
+ private:
+  std::unique_ptr<ContextMethod> method_;
+  std::unique_ptr<SacLearner> learner_;
+};
+
+// An AgentFactory building `make_method`'s method (null: DR) and SAC around it.
+AgentFactory SacAgentFactory(MethodFactory make_method);
+
+}  // namespace ctxrl::rl
+
+#endif  // CTXRL_RL_SAC_AGENT_H_
