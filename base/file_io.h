@@ -23,6 +23,14 @@ absl::Status WriteFileAtomically(const std::string& path, absl::string_view cont
 // The whole contents of `path`. Errors from errno, naming the path.
 absl::StatusOr<std::string> ReadFile(const std::string& path);
 
+// A path given on a command line: absolute paths unchanged, relative ones taken from the
+// directory `bazel run` was started in (BUILD_WORKING_DIRECTORY), else from the current one.
+std::string CommandLinePath(const std::string& path);
+
+// mkdir -p: `dir` and every missing parent. Errors from errno, naming the directory that could
+// not be created.
+absl::Status MakeDirectories(const std::string& dir);
+
 // write(2) on `fd` until all of `contents` is written (short writes and EINTR retried);
 // `path` names the file in errors.
 absl::Status WriteAll(int fd, absl::string_view contents, const std::string& path);

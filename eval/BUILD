@@ -178,15 +178,27 @@ cc_binary(
 # (here a pyenv interpreter without matplotlib); see aggregate.cc.
 exports_files(["plot_results.py"])
 
+cc_library(
+    name = "figures",
+    srcs = ["figures.cc"],
+    hdrs = ["figures.h"],
+    data = ["plot_results.py"],
+    deps = [
+        "@bazel_tools//tools/cpp/runfiles",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
 cc_binary(
     name = "aggregate",
     srcs = ["aggregate.cc"],
-    data = ["plot_results.py"],
     deps = [
+        ":figures",
         ":report",
+        "//base:file_io",
         "//base:status_macros",
         "//results:results_io",
-        "@bazel_tools//tools/cpp/runfiles",
         "@com_google_absl//absl/flags:flag",
         "@com_google_absl//absl/flags:parse",
         "@com_google_absl//absl/status",
@@ -205,5 +217,29 @@ sh_test(
     data = [
         ":aggregate",
         ":make_synthetic_results",
+    ],
+)
+
+# The paper's §5.5 context-representation experiment as one command (docs/experiments.md).
+cc_binary(
+    name = "representation_experiment",
+    srcs = ["representation_experiment_main.cc"],
+    deps = [
+        ":figures",
+        ":report",
+        "//base:file_io",
+        "//base:status_macros",
+        "//base:text_proto",
+        "//contextual:method_config_cc_proto",
+        "//contextual:registry",
+        "//envs:env",
+        "//envs/mujoco:all_envs",
+        "//results:results_io",
+        "//rl:trainer",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/flags:parse",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
     ],
 )

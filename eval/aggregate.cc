@@ -9,13 +9,7 @@
 // eval/plot_results.py (matplotlib). Relative paths are taken from the directory
 // `bazel run` was started in. Exit status 0 on success, 1 on any error.
 //
-// The plots are drawn by running the script with --python rather than through a
-// py_binary: Bazel 4.2's autodetected Python toolchain takes the first `python3` on
-// PATH, which need not be the Debian interpreter that has python3-matplotlib, and
-// pinning a py_runtime would need a toolchain registered outside eval/.
-#include <spawn.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
+// The figures are drawn by eval/figures.h with --python.
 
 #include <cerrno>
 #include <cstdint>
@@ -29,11 +23,11 @@
 #include "absl/flags/parse.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
+#include "base/file_io.h"
 #include "base/status_macros.h"
+#include "eval/figures.h"
 #include "eval/report.h"
 #include "results/results_io.h"
-#include "tools/cpp/runfiles/runfiles.h"
 
 ABSL_FLAG(std::string, results, "", "Results directory to read (required).");
 ABSL_FLAG(std::string, out, "", "Directory for tables and figures; created if missing (required).");
@@ -43,64 +37,12 @@ ABSL_FLAG(int, tsne_max_points, 3000, "z samples per t-SNE embedding (evenly str
 ABSL_FLAG(bool, plots, true, "Draw the figures (needs python3-matplotlib).");
 ABSL_FLAG(std::string, python, "/usr/bin/python3", "Interpreter for eval/plot_results.py.");
 
-extern char** environ;
-
 namespace ctxrl::eval {
 namespace {
 
-// A path given on the command line, relative to where `bazel run` was invoked.
-std::string UserPath(const std::string& path) {
-  const char* cwd = std::getenv("BUILD_WORKING_DIRECTORY");
-  if (path.empty() || path[0] == '/' || cwd == nullptr) return path;
-  return absl::StrCat(cwd, "/", path);
-}
-
-// mkdir -p
-absl::Status MakeDirs(const std::string& dir) {
-  for (size_t slash = dir.find('/', 1);; slash = dir.find('/', slash + 1)) {
-    const std::string prefix = dir.substr(0, slash);
-    if (::mkdir(prefix.c_str(), 0755) != 0 && errno != EEXIST) {
-      return absl::ErrnoToStatus(errno, absl::StrCat("cannot create directory '", prefix, "'"));
-    }
-    if (slash == std::string::npos) break;
-  }
-  return absl::OkStatus();
-}
-
-absl::Status RunPlotScript(const char* argv0, const std::string& out) {
-  std::string error;
-  std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles(
-      bazel::tools::cpp::runfiles::Runfiles::Create(argv0, &error));
-  if (runfiles == nullptr) {
-    return absl::NotFoundError(absl::StrCat("cannot find runfiles for the plot script: ", error));
-  }
-  const std::string script = runfiles->Rlocation("ctxrl/eval/plot_results.py");
-  const std::string python = absl::GetFlag(FLAGS_python);
-  std::vector<std::string> args = {python, script, absl::StrCat("--tables=", out),
-                                   absl::StrCat("--out=", out)};
-  std::vector<char*> argv;
-  for (std::string& arg : args) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  pid_t pid;
-  const int spawn_error =
-      ::posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ);
-  if (spawn_error != 0) {
-    return absl::ErrnoToStatus(spawn_error, absl::StrCat("cannot run '", python, "'"));
-  }
-  int wait_status = 0;
-  if (::waitpid(pid, &wait_status, 0) < 0) {
-    return absl::ErrnoToStatus(errno, "waiting for the plot script");
-  }
-  if (!WIFEXITED(wait_status) || WEXITSTATUS(wait_status) != 0) {
-    return absl::InternalError(absl::StrCat("'", absl::StrJoin(args, " "), "' failed (status ",
-                                            wait_status, "); is python3-matplotlib installed?"));
-  }
-  return absl::OkStatus();
-}
-
 absl::Status Aggregate(const char* argv0) {
-  const std::string results_dir = UserPath(absl::GetFlag(FLAGS_results));
-  const std::string out = UserPath(absl::GetFlag(FLAGS_out));
+  const std::string results_dir = CommandLinePath(absl::GetFlag(FLAGS_results));
+  const std::string out = CommandLinePath(absl::GetFlag(FLAGS_out));
   if (results_dir.empty() || out.empty()) {
     return absl::InvalidArgumentError("--results and --out are required");
   }
@@ -121,12 +63,14 @@ absl::Status Aggregate(const char* argv0) {
   CTXRL_ASSIGN_OR_RETURN(Report report, BuildReport(dir.runs(), options));
   for (const std::string& warning : report.warnings) std::cerr << "warning: " << warning << "\n";
 
-  CTXRL_RETURN_IF_ERROR(MakeDirs(out));
+  CTXRL_RETURN_IF_ERROR(MakeDirectories(out));
   CTXRL_RETURN_IF_ERROR(WriteReport(report, out));
   CTXRL_RETURN_IF_ERROR(
       WriteFileAtomically(absl::StrCat(out, "/skipped.txt"), dir.SkippedReport()));
   std::cerr << "wrote tables to " << out << "\n";
-  if (absl::GetFlag(FLAGS_plots)) CTXRL_RETURN_IF_ERROR(RunPlotScript(argv0, out));
+  if (absl::GetFlag(FLAGS_plots)) {
+    CTXRL_RETURN_IF_ERROR(DrawFigures(argv0, out, absl::GetFlag(FLAGS_python)));
+  }
   return absl::OkStatus();
 }
 

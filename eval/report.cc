@@ -115,34 +115,23 @@ std::pair<double, double> MeanStd(const std::vector<double>& values) {
   return {mean, std::sqrt(var / static_cast<double>(values.size()))};
 }
 
-// The samples of a run's last evaluation that has any, all its sets pooled (step -1: none).
-results::RepresentationSamples LastRepresentation(const results::RunResult& run) {
-  results::RepresentationSamples pooled;
-  pooled.set_step(-1);
+// The samples of a run's last evaluation that has any: its training set's (the contexts the
+// encoder was trained on, as the paper's §5.5 analyses), or the first set taken otherwise.
+const results::RepresentationSamples& LastRepresentation(const results::RunResult& run) {
+  const results::RepresentationSamples* chosen = &run.representations(0);
   for (const results::RepresentationSamples& s : run.representations()) {
-    if (s.step() > pooled.step()) {
-      pooled.Clear();
-      pooled.set_step(s.step());
-      pooled.set_z_dim(s.z_dim());
-      *pooled.mutable_context_names() = s.context_names();
-    }
-    if (s.step() != pooled.step()) continue;
-    if (pooled.set() == results::CONTEXT_SET_UNSPECIFIED) pooled.set_set(s.set());
-    // context indices stay distinct across sets: each set's instances follow the previous ones
-    const int offset = pooled.context_index_size() == 0
-                           ? 0
-                           : *std::max_element(pooled.context_index().begin(),
-                                               pooled.context_index().end()) + 1;
-    for (int i : s.context_index()) pooled.add_context_index(i + offset);
-    pooled.mutable_z()->Add(s.z().begin(), s.z().end());
-    pooled.mutable_context_values()->Add(s.context_values().begin(), s.context_values().end());
+    const bool later = s.step() > chosen->step();
+    const bool train_of_same_step = s.step() == chosen->step() &&
+                                    s.set() == results::CONTEXT_SET_TRAIN &&
+                                    chosen->set() != results::CONTEXT_SET_TRAIN;
+    if (later || train_of_same_step) chosen = &s;
   }
-  return pooled;
+  return *chosen;
 }
 
 absl::Status AddRepresentation(const results::RunResult& run, const ReportOptions& options, bool want_tsne,
                                std::vector<double>& r2_out, std::vector<TsnePoint>& tsne_out) {
-  const results::RepresentationSamples samples = LastRepresentation(run);
+  const results::RepresentationSamples& samples = LastRepresentation(run);
   const int z_dim = samples.z_dim();
   const int n = samples.context_index_size();
   if (z_dim <= 0 || n == 0 || static_cast<int64_t>(samples.z_size()) != int64_t{n} * z_dim) {

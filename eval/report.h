@@ -11,7 +11,8 @@
 //     mean and optimality gap, over the [seeds, envs] matrix of normalised run scores;
 //   * probability of improvement of every method over every other, per set, with CIs;
 //   * learning curves: AER mean / std over seeds at every evaluation step;
-//   * representation: linear-probe R^2 of z per run (mean / std per env x method) and
+//   * representation: linear-probe R^2 of z per run (mean / std per env x method; the
+//     training set's samples of the run's last evaluation that has any) and
 //     a t-SNE embedding of one run's z per env x method (Fig. 3).
 //
 //   CTXRL_ASSIGN_OR_RETURN(Report report, BuildReport(dir.runs(), ReportOptions{}));
