@@ -1,4 +1,4 @@
-# Reverse-mode autodiff (DESIGN.md §2): the eager engine, op definitions in ops/, and the
+# Reverse-mode autodiff (docs/architecture.md): the eager engine, op definitions in ops/, and the
 # finite-difference gradient check every op is tested with.
 package(default_visibility = ["//:__subpackages__"])
 

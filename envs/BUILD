@@ -1,4 +1,4 @@
-# Contextual environments (DESIGN.md §3). Depends on nothing of ctxrl but base/.
+# Contextual environments (docs/environments.md). Depends on nothing of ctxrl but base/.
 #
 # Env libraries register themselves by name (registry.h) and are `alwayslink = 1`: link one
 # into a binary and MakeEnv / RegisteredNames see its envs.

@@ -3,7 +3,7 @@
 // The paper's context sets (Table 1): for each of the six envs, a training set and the two
 // evaluation sets (interpolation "eval_in", extrapolation "eval_out"), 20 instances each,
 // built by DMASH's deterministic rule (`dmash/contexts/context.py`,
-// notes/mission-anchors.md §1.4). Pure data: defined here by env name, so the MuJoCo envs'
+// docs/protocol.md). Pure data: defined here by env name, so the MuJoCo envs'
 // sets need no MuJoCo.
 //
 // Per continuous parameter with training range [lo, hi], extrapolation range [out_lo, out_hi]

@@ -45,7 +45,7 @@ void ExpectPairsEq(const Pairs& actual, const Pairs& expected) {
   }
 }
 
-// The instances listed in notes/mission-anchors.md §1.4.
+// The instances listed in docs/protocol.md.
 TEST(ContextSetsTest, DiTrainMatchesTheListedInstances) {
   ExpectPairsEq(SetOf("di", ContextSetKind::kTrain),
                 {{0.5, -1},    {0.5408, 1}, {0.602, -1},  {0.6429, 1}, {0.7041, -1},

@@ -1,7 +1,7 @@
 // File: envs/double_integrator.h
 //
 // The 2-D double integrator of the DMA*-SH paper (DMASH `dmash/envs/double_integrator.py`,
-// notes/mission-anchors.md §1.1), registered as "di" (frictionless; contexts mass and
+// docs/environments.md), registered as "di" (frictionless; contexts mass and
 // action_factor = ±1) and "di_friction" (friction; contexts mass and friction).
 //
 // A point mass in the square [-1, 1]^2 is pushed by a force and must reach the origin. With

@@ -1,4 +1,4 @@
-// The dm_control-style contract every registered environment satisfies (STYLE.md, "Tests"):
+// The dm_control-style contract every registered environment satisfies:
 // spec conformance, determinism under a seed, randomised initial states, no constant
 // observation elements, every context parameter changes the dynamics, fixed-length episodes
 // that end truncated, clipping of finite out-of-bounds actions, and the errors for bad input.

@@ -1,7 +1,7 @@
 // File: envs/ode.h
 //
 // The contextual ODE of Beukman et al. (2023) in the DMA*-SH variant (DMASH
-// `dmash/envs/ode.py`, notes/mission-anchors.md §1.2), registered as "ode".
+// `dmash/envs/ode.py`, docs/environments.md), registered as "ode".
 //
 // A scalar state x is driven by an action read as the complex number a = a0 + i*a1:
 //   xdot = Re(c0 * a + c1 * a^2) = c0 * a0 + c1 * (a0^2 - a1^2)

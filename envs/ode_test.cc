@@ -18,7 +18,7 @@ using ::testing::HasSubstr;
 
 constexpr double kDt = 0.01;
 
-// The reward buckets of notes/mission-anchors.md §1.2 (Beukman's bounded reward).
+// The reward buckets of docs/environments.md (Beukman's bounded reward).
 double ExpectedReward(double x) {
   const double s = std::abs(x);
   if (s < 0.05) return 1.0;

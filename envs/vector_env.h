@@ -1,15 +1,15 @@
 // File: envs/vector_env.h
 //
 // VectorEnv steps N instances of one environment together, instance i under context i (one
-// per context of a set; DMASH's SyncVectorEnv with autoreset disabled, notes §3). All six envs
-// have fixed episode lengths, so the episodes of all instances start and end together: Reset
+// per context of a set; DMASH's SyncVectorEnv with autoreset disabled, docs/protocol.md). All
+// six envs have fixed episode lengths, so the episodes of all instances start and end together: Reset
 // resets all of them and Step advances all of them; a vector step whose instances disagree on
 // the step type is an error.
 //
 // Seeding: instance i's e-th episode (e counts Resets of this VectorEnv, from 0) uses
 // EpisodeSeed(run_seed, set_stream, i, e), so every instance of every set of every run gets
-// its own, reproducible initial-state sequence (DESIGN.md §5; the reference seeds all envs
-// alike, notes §11.17). Results do not depend on the number of threads.
+// its own, reproducible initial-state sequence (docs/decisions.md; the reference seeds all envs
+// alike). Results do not depend on the number of threads.
 //
 //   CTXRL_ASSIGN_OR_RETURN(std::unique_ptr<VectorEnv> envs,
 //                          VectorEnv::CreateForContextSet("di", ContextSetKind::kTrain, seed));

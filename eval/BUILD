@@ -1,4 +1,4 @@
-# Evaluation (DESIGN.md §1, §6): zero-shot statistics, context-representation analysis,
+# Evaluation (docs/architecture.md): zero-shot statistics, context-representation analysis,
 # the `aggregate` report tool (the results format is //results).
 package(default_visibility = ["//:__subpackages__"])
 

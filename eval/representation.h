@@ -1,7 +1,7 @@
 // File: eval/representation.h
 //
 // Analysis of an inferred context representation z (paper §5.5, Fig. 3;
-// notes/mission-anchors.md §9b):
+// docs/experiments.md):
 //
 //   * LinearProbeR2: how much of the true context a linear map of z explains —
 //     ordinary least squares with an intercept, fitted and scored on the same samples,

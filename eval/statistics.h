@@ -1,7 +1,7 @@
 // File: eval/statistics.h
 //
 // Zero-shot statistics of the paper's §5.1, computed as the reference does
-// (notes/mission-anchors.md §4):
+// (docs/protocol.md):
 //
 //   * min-max normalisation with per-environment return bounds (the AER of a set and a
 //     run's score are results/scoring.h);

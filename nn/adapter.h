@@ -1,6 +1,6 @@
 // File: nn/adapter.h
 //
-// The Decision-Adapter block that DA and DMA*-SH insert into a 256-wide trunk (notes §2.2;
+// The Decision-Adapter block that DA and DMA*-SH insert into a 256-wide trunk (docs/methods.md;
 // hypnettorch's mnets.MLP(256 → 32 → 256), no weights of its own):
 //   A(h) = W2·ReLU(W1·h + b1) + b2,     h ← ReLU(h + A(h))
 // with W1 [32, 256], b1 [32], W2 [256, 32], b2 [256] generated per sample by a hypernetwork

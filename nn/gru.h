@@ -1,8 +1,8 @@
 // File: nn/gru.h
 //
 // A multi-layer GRU, as torch.nn.GRU(batch_first=True), for the Amago-style trajectory
-// encoder (notes §7: GRU 2 layers, hidden 256, state zeroed on episode boundaries). Per layer
-// and step, gates in PyTorch's order r, z, n stacked in the rows of the weights:
+// encoder (docs/decisions.md: GRU 2 layers, hidden 256, state zeroed on episode boundaries).
+// Per layer and step, gates in PyTorch's order r, z, n stacked in the rows of the weights:
 //   r = σ(x·W_irᵀ + b_ir + h·W_hrᵀ + b_hr)
 //   z = σ(x·W_izᵀ + b_iz + h·W_hzᵀ + b_hz)
 //   n = tanh(x·W_inᵀ + b_in + r ⊙ (h·W_hnᵀ + b_hn))

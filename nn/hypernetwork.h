@@ -1,7 +1,7 @@
 // File: nn/hypernetwork.h
 //
 // Hypernetworks (Ha et al. 2017; hypnettorch's HMLP): an MLP that maps a condition z to the
-// weights of another network, one set per sample. DMA*-SH (paper §4.2, notes §2.2) uses
+// weights of another network, one set per sample. DMA*-SH (paper §4.2, docs/methods.md) uses
 // z ∈ R⁸ → Linear 64 → ReLU → Linear 64 → ReLU → Linear N, one flat output split, in order,
 // into the named tensors of an adapter (nn/adapter.h): W1 [32, 256] row-major (out × in),
 // b1 [32], W2 [256, 32], b2 [256]: N = 16 672 numbers per sample. Not chunked, PyTorch init.

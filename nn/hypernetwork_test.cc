@@ -24,7 +24,7 @@ TEST(HyperNetworkTest, DmaShSizesMatchTheReference) {
   ASSERT_EQ(hnet.mlp().layers().size(), 3u);
   EXPECT_EQ(hnet.mlp().layers()[0].weight().shape(), tensor::Shape({64, 8}));
   EXPECT_EQ(hnet.mlp().layers()[2].weight().shape(), tensor::Shape({16672, 64}));
-  // output layer 64·16 672 + 16 672 ≈ 1.08 M parameters (notes §2.2)
+  // output layer 64·16 672 + 16 672 ≈ 1.08 M parameters (docs/methods.md)
   EXPECT_EQ(hnet.parameters().NumElements(), 8 * 64 + 64 + 64 * 64 + 64 + 64 * 16672 + 16672);
   const GeneratedWeights<float> w =
       hnet.Forward(Var::Constant(tensor::RandomNormal<float>({5, 8}, rng)));

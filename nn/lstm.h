@@ -1,7 +1,7 @@
 // File: nn/lstm.h
 //
 // A multi-layer LSTM, as torch.nn.LSTM(batch_first=True): the context encoder's core (paper
-// §4.1; notes §2.4: LSTM(32, 32), one layer, final h). For each layer and step t, with gates
+// §4.1; docs/methods.md: LSTM(32, 32), one layer, final h). For each layer and step t, with gates
 // in PyTorch's order i, f, g, o stacked in the rows of the weights:
 //   [i f g o] = x_t·W_ihᵀ + b_ih + h_{t−1}·W_hhᵀ + b_hh
 //   c_t = σ(f)⊙c_{t−1} + σ(i)⊙tanh(g);   h_t = σ(o)⊙tanh(c_t)

@@ -1,7 +1,7 @@
 // File: nn/window.h
 //
 // The context encoder's input pipeline over a window of K transition tokens
-// x [batch, K, features], each token = concat(s, a, Δs) (notes §2.4, DESIGN.md §5):
+// x [batch, K, features], each token = concat(s, a, Δs) (docs/methods.md):
 //   training:   ShuffleTokens → RandomInputMask → embedding → RandomTokenSubset(k)
 //   evaluation: (no shuffle, no mask)  embedding → EvenlySpacedTokens(k)
 // with k = SubsetSize(K, 0.2) (K = 24 → 4, K = 128 → 25). The order of the steps is the
@@ -27,7 +27,7 @@ tensor::BasicTensor<T> InputMaskTensor(int64_t batch, int64_t tokens,
 
 // Random input masking (paper §4.1): zeroes the s, a and Δs of every token independently with
 // probability p, on the raw inputs, without rescaling (unlike dropout). The rate is a config
-// value: DESIGN.md §5 defaults to 0.15; the reference code's presets are 0.2 (DMA*) and
+// value: docs/decisions.md defaults to 0.15; the reference code's presets are 0.2 (DMA*) and
 // 0.4 (DMA*-SH).
 class RandomInputMask {
  public:

@@ -1,7 +1,7 @@
 // File: results/results_io.h
 //
 // Reading and writing RunResult files (results/results.proto) and listing a results
-// directory (DESIGN.md §6). Writes are atomic: the bytes go to a temporary file in the
+// directory (docs/experiments.md). Writes are atomic: the bytes go to a temporary file in the
 // target's directory, are fsync'ed, and the file is renamed over the target, so a
 // reader sees either the old file or the whole new one, and a failed write (full disk,
 // unwritable directory) leaves nothing behind.

@@ -1,6 +1,6 @@
 // File: rl/replay_buffer.h
 //
-// The multi-context replay buffer (notes/mission-anchors.md §3, DESIGN.md §5): one ring per
+// The multi-context replay buffer (docs/protocol.md): one ring per
 // training context, each holding whole episodes, so that every stored transition can be
 // returned together with its context window, the K transitions *before* it in its episode.
 //
@@ -9,7 +9,7 @@
 //
 //   [ p_0 … p_{K-1} | t_0 t_1 … t_{T-1} ] [ p_0 … | t_0 … ] …
 //
-// The prefix is the episode's warm-up rollout (DESIGN.md §5: a K-step rollout in the same
+// The prefix is the episode's warm-up rollout (docs/decisions.md: a K-step rollout in the same
 // context before the episode) or, without one, K padding tokens (the first observation as
 // both obs and next_obs, zero action, zero reward: DMASH's deque initialisation). The window
 // of t_i is then the K slots before it, which always lie inside its own episode's record: it
@@ -60,7 +60,7 @@ struct ReplayBufferOptions {
 };
 
 // One transition s --a--> s' with reward r. `discount` is the env's: 0 at a true terminal
-// state, 1 otherwise (time-limit truncation bootstraps, STYLE.md "Envs and RL").
+// state, 1 otherwise (time-limit truncation bootstraps, docs/decisions.md).
 struct TransitionView {
   absl::Span<const double> observation;  // [observation_dim]
   absl::Span<const double> action;       // [action_dim]

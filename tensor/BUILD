@@ -1,4 +1,4 @@
-# The CPU tensor core (DESIGN.md §2): float32 tensors (double for gradient checks), Eigen
+# The CPU tensor core (docs/architecture.md): float32 tensors (double for gradient checks), Eigen
 # kernels, a caching allocator and a thread pool.
 package(default_visibility = ["//:__subpackages__"])
 

@@ -18,7 +18,8 @@ namespace {
 template <typename T>
 using MatrixMap = Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
-// OpenBLAS runs on the calling thread only: ctxrl parallelises coarsely itself (DESIGN.md §2)
+// OpenBLAS runs on the calling thread only: ctxrl parallelises coarsely itself
+// (docs/architecture.md)
 void UseOneBlasThread() {
   static const bool once = [] {
     openblas_set_num_threads(1);

@@ -1,5 +1,5 @@
 # Cross-package and learning tests. Learning tests are size = "large", with a fixed seed and a
-# bounded step budget (STYLE.md "Tests and benchmarks").
+# bounded step budget.
 package(default_visibility = ["//:__subpackages__"])
 
 cc_test(
@@ -42,6 +42,7 @@ cc_library(
         "//contextual:method_config_cc_proto",
         "//contextual:registry",
         "//envs:builtin_envs",
+        "//envs:env",
         "//results:results_cc_proto",
         "//results:scoring",
         "//rl:trainer",
@@ -89,6 +90,18 @@ cc_test(
     name = "dma_star_sh_learns_di_test",
     size = "large",
     srcs = ["dma_star_sh_learns_di_test.cc"],
+    deps = [
+        ":di_learning",
+        "//base:status_matchers",
+        "//results:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "dr_cannot_solve_di_test",
+    size = "large",
+    srcs = ["dr_cannot_solve_di_test.cc"],
     deps = [
         ":di_learning",
         "//base:status_matchers",

@@ -1,4 +1,4 @@
-// Learning test: DecisionAdapter on DI, within the CI budget of tests/di_learning.h, goes beyond what
+// Learning test: DecisionAdapter on DI, on the small task of tests/di_learning.h (four contexts), goes beyond what
 // any context-unaware memoryless policy (DR) can reach there.
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"
@@ -9,7 +9,7 @@ namespace ctxrl::testing {
 namespace {
 
 TEST(DecisionAdapterLearnsDiTest, SolvesBothActuatorSignsWithinTheBudget) {
-  ASSERT_OK_AND_ASSIGN(results::RunResult run, TrainOnDi("da"));
+  ASSERT_OK_AND_ASSIGN(results::RunResult run, TrainOnDi("da", DiTask::kFourContexts));
   EXPECT_GT(FinalAer(run, results::CONTEXT_SET_TRAIN), kBeyondAnyUnawarePolicy);
 }
 

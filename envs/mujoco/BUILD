@@ -1,5 +1,5 @@
-# MuJoCo 2.2.2 contextual environments (DESIGN.md §3): cartpole, ball_in_cup, walker, with our
-# own MJCF files beside the code (Bazel `data`, read through runfiles). Each env library
+# MuJoCo 2.2.2 contextual environments (docs/environments.md): cartpole, ball_in_cup, walker,
+# with our own MJCF files beside the code (Bazel `data`, read through runfiles). Each env library
 # registers itself (envs/registry.h), hence `alwayslink = 1`; :all_envs links all three.
 package(default_visibility = ["//:__subpackages__"])
 

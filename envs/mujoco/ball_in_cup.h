@@ -1,7 +1,7 @@
 // File: envs/mujoco/ball_in_cup.h
 //
 // Ball in cup, catch task (dm_control suite `ball_in_cup.catch`, DMASH
-// `dmash/envs/dmc/ball_in_cup.py`; notes/mission-anchors.md §1.3), registered as "ball_in_cup".
+// `dmash/envs/dmc/ball_in_cup.py`; docs/environments.md), registered as "ball_in_cup".
 // Model: ball_in_cup.xml.
 //
 // Physics: MuJoCo's default Euler at 0.002 s, 10 MuJoCo steps per 0.02 s control step, 1000

@@ -1,5 +1,5 @@
 <!-- Ball in cup (catch), written for ctxrl from the published facts of dm_control's suite
-     ball_in_cup (notes/mission-anchors.md §1.3). A cup (five capsules of radius 0.008 m forming
+     ball_in_cup (docs/environments.md). A cup (five capsules of radius 0.008 m forming
      a 0.1 m wide, 0.1 m deep cup in the x-z plane) hangs at z = 0.6 m on two slide joints
      (x, z; damping 3, stiffness 20) driven by motors of gear 5. A ball (sphere, radius
      0.025 m) on two slide joints (x, z) is tied to the cup's bottom by a string: a spatial

@@ -1,7 +1,7 @@
 // File: envs/mujoco/cartpole.h
 //
 // Cart-pole balance (dm_control suite `cartpole.balance`, DMASH `dmash/envs/dmc/cartpole.py`;
-// notes/mission-anchors.md §1.3), registered as "cartpole". Model: cartpole.xml.
+// docs/environments.md), registered as "cartpole". Model: cartpole.xml.
 //
 // Physics: RK4 at 0.01 s, one MuJoCo step per control step, 1000 steps (10 s), never
 // terminates (truncated). The motor pushes the cart with 10 N per unit of control.

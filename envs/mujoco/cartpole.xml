@@ -1,5 +1,5 @@
 <!-- Cart-pole (balance), written for ctxrl from the published facts of dm_control's suite
-     cartpole (notes/mission-anchors.md §1.3). A cart (box, 1 kg) slides along x on a limited
+     cartpole (docs/environments.md). A cart (box, 1 kg) slides along x on a limited
      rail; a pole (capsule from the cart's origin straight up, radius 0.045 m, 0.1 kg) hinges
      on the cart about y; a motor with gear 10 pushes the cart. RK4 at 0.01 s, no contacts.
      The pole-length context rewrites the pole geom's `fromto` to "0 0 0 0 0 2*length" and

@@ -1,7 +1,7 @@
 // File: envs/mujoco/tolerance.h
 //
-// dm_control's shaped-reward helper `rewards.tolerance` (dm_control/utils/rewards.py; notes/
-// mission-anchors.md §1.3), used by the cartpole and walker rewards.
+// dm_control's shaped-reward helper `rewards.tolerance` (dm_control/utils/rewards.py;
+// docs/environments.md), used by the cartpole and walker rewards.
 //
 // Tolerance(x) is 1 when x lies in [lower, upper]. Outside, with margin 0 it is 0; with
 // margin > 0 it decays with the distance to the nearest bound in units of `margin`,

@@ -1,7 +1,7 @@
 // File: envs/mujoco/walker.h
 //
 // Planar walker, walk task (dm_control suite `walker.walk`, DMASH `dmash/envs/dmc/walker.py`;
-// notes/mission-anchors.md §1.3), registered as "walker". Model: walker.xml.
+// docs/environments.md), registered as "walker". Model: walker.xml.
 //
 // Physics: Euler at 0.0025 s, 10 MuJoCo steps per 0.025 s control step, 1000 steps (25 s),
 // never terminates (truncated).

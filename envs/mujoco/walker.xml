@@ -1,5 +1,5 @@
 <!-- Planar walker (walk), written for ctxrl from the published facts of dm_control's suite
-     walker (notes/mission-anchors.md §1.3): a capsule torso (standing at 1.3 m) with two legs of
+     walker (docs/environments.md): a capsule torso (standing at 1.3 m) with two legs of
      thigh, leg (shin) and foot, moving in the x-z plane through root joints rootz, rootx
      (slides) and rooty (hinge); six motors, hips gear 100, knees 50, ankles 20; joint damping
      0.1 and armature 0.01 (none on the root joints). Masses come from the geoms at MuJoCo's
