@@ -42,7 +42,6 @@ cc_library(
         "//contextual:method_config_cc_proto",
         "//contextual:registry",
         "//envs:builtin_envs",
-        "//envs:env",
         "//results:results_cc_proto",
         "//results:scoring",
         "//rl:trainer",

@@ -1,5 +1,6 @@
 // Learning test: Concat on DI, within the CI budget of tests/di_learning.h, goes beyond what
-// any context-unaware memoryless policy (DR) can reach there.
+// any context-unaware memoryless policy (DR) can reach there. Measured (AMD EPYC, seed 0):
+// 77.5 / 77.7 / 64.5 (train / eval-in / eval-out; DR at this budget: 0.0 / 0.1 / 0.0), 268 s.
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"
 #include "results/results.pb.h"

@@ -6,13 +6,12 @@
 #include "base/text_proto.h"
 #include "contextual/method_config.pb.h"
 #include "contextual/registry.h"
-#include "envs/env.h"
 #include "results/scoring.h"
 #include "rl/trainer.h"
 
 namespace ctxrl::testing {
 
-absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method, DiTask task,
+absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
                                              const std::string& method_overrides) {
   CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig config, contextual::MethodPreset(method));
   contextual::MethodConfig overrides;
@@ -20,9 +19,8 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method, DiTask t
   MergeOverrides(overrides, config.mutable_method());
   rl::SacConfig& sac = *config.mutable_sac();
   sac.set_learning_starts(2000);
-  const int64_t steps = task == DiTask::kTwentyContexts ? 30000 : 20000;
-  sac.set_total_steps(steps);
-  sac.set_eval_every(steps);
+  sac.set_total_steps(30000);
+  sac.set_eval_every(30000);
   sac.set_eval_episodes(2);
   sac.set_critic_learning_rate(1e-3);
   sac.set_alpha_learning_rate(1e-3);
@@ -32,15 +30,6 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method, DiTask t
   options.config = sac;
   options.make_method = make;
   options.config_text = TextProtoString(config);
-  if (task == DiTask::kFourContexts) {
-    for (double mass : {0.75, 1.25}) {
-      for (double factor : {-1.0, 1.0}) {
-        envs::Context context;
-        context.values = {{"mass", mass}, {"action_factor", factor}};
-        options.train_contexts.push_back(context);
-      }
-    }
-  }
   options.seed = 0;
   options.show_progress = false;
   CTXRL_ASSIGN_OR_RETURN(results::RunResult run, rl::Train(options));

@@ -8,13 +8,9 @@
 // sparse goal within this budget (Table 3's 3e-4 needs ~40 000 steps); a deterministic
 // evaluation of all three sets at the end, 2 episodes per context (paper 10); seed 0.
 //
-// Methods whose update costs several SAC updates (DA's and DMA*-SH's hypernetworks) get the
-// same question on a smaller task that fits CI's time: four training contexts (mass 0.75 and
-// 1.25, each with actuator factor −1 and +1; batch 12 of each, 48 rows) and 20 000 steps.
-//
 // What "learned" means. A policy that sees neither the context nor any history (DR) acts the
 // same in mirrored contexts, so it can reach the goal in the contexts of one action-factor
-// sign at most: 11 of DI's 20 training contexts (2 of the 4 of the small task), i.e. an AER
+// sign at most: 11 of DI's 20 training contexts, i.e. an AER
 // below 11/20 · 90 ≈ 50 (a return is the steps spent within 0.1 of the goal out of 100, and
 // the fastest corner-to-goal path takes ~10 of them). kBeyondAnyUnawarePolicy sits above that
 // bound.
@@ -22,7 +18,6 @@
 #define CTXRL_TESTS_DI_LEARNING_H_
 
 #include <string>
-#include <vector>
 
 #include "absl/status/statusor.h"
 #include "results/results.pb.h"
@@ -31,16 +26,10 @@ namespace ctxrl::testing {
 
 inline constexpr double kBeyondAnyUnawarePolicy = 55.0;
 
-enum class DiTask {
-  kTwentyContexts,  // the paper's 20 training contexts, 30 000 steps
-  kFourContexts,    // four training contexts, 20 000 steps
-};
-
 // Trains `method` (a registry name, with its preset and the overrides above, then
 // `method_overrides`, MethodConfig text) on DI with the budget above, prints the result table,
 // and returns the run.
 absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
-                                             DiTask task = DiTask::kTwentyContexts,
                                              const std::string& method_overrides = "");
 
 // The AER of the final evaluation on `set`.
