@@ -28,10 +28,17 @@ class ErrorCollector : public google::protobuf::io::ErrorCollector {
 
 absl::Status ParseTextProto(absl::string_view text, absl::string_view what,
                             google::protobuf::Message* message) {
+  return ParseTextProto(text, what, message, nullptr);
+}
+
+absl::Status ParseTextProto(absl::string_view text, absl::string_view what,
+                            google::protobuf::Message* message,
+                            google::protobuf::TextFormat::ParseInfoTree* locations) {
   message->Clear();
   ErrorCollector errors;
   google::protobuf::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
+  if (locations != nullptr) parser.WriteLocationsTo(locations);
   parser.AllowUnknownField(false);
   if (!parser.ParseFromString(std::string(text), message)) {
     return absl::InvalidArgumentError(absl::StrCat("cannot parse ", what, ": ", errors.errors()));

@@ -13,6 +13,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
 #include "google/protobuf/message.h"
+#include "google/protobuf/text_format.h"
 
 namespace ctxrl {
 
@@ -20,6 +21,11 @@ namespace ctxrl {
 // column C: <the parser's message>" for malformed text or an unknown field name.
 absl::Status ParseTextProto(absl::string_view text, absl::string_view what,
                             google::protobuf::Message* message);
+// The same, recording where each field was read in `locations` (for messages about values:
+// TextFormat::ParseInfoTree::GetLocation gives a field's line and column, from 0).
+absl::Status ParseTextProto(absl::string_view text, absl::string_view what,
+                            google::protobuf::Message* message,
+                            google::protobuf::TextFormat::ParseInfoTree* locations);
 
 // Merges `overrides` into `config` as a user expects of an override: a set singular field
 // replaces the config's, a non-empty list replaces the config's whole list (protobuf's

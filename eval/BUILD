@@ -243,3 +243,44 @@ cc_binary(
         "@com_google_absl//absl/strings",
     ],
 )
+
+proto_library(
+    name = "sweep_proto",
+    srcs = ["sweep.proto"],
+    deps = ["//contextual:method_config_proto"],
+)
+
+cc_proto_library(
+    name = "sweep_cc_proto",
+    deps = [":sweep_proto"],
+)
+
+cc_library(
+    name = "sweep",
+    srcs = ["sweep.cc"],
+    hdrs = ["sweep.h"],
+    deps = [
+        ":sweep_cc_proto",
+        "//base:status_macros",
+        "//base:text_proto",
+        "//contextual:method_config",
+        "//contextual:method_config_cc_proto",
+        "//contextual:registry",
+        "//envs:context_sets",
+        "//rl:sac_config",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "sweep_test",
+    size = "small",
+    srcs = ["sweep_test.cc"],
+    deps = [
+        ":sweep",
+        "//base:status_matchers",
+        "//base:text_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)

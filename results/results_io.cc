@@ -108,7 +108,8 @@ absl::StatusOr<ResultsDir> ResultsDir::Open(const std::string& dir) {
           {path, absl::StrCat("corrupt: ", ErrnoError(errno, "cannot stat", path).message())});
       continue;
     }
-    if (S_ISDIR(info.st_mode)) continue;
+    // subdirectories, and hidden files (a sweep's lock), are not the directory's runs
+    if (S_ISDIR(info.st_mode) || absl::StartsWith(name, ".")) continue;
     if (absl::StrContains(name, absl::StrCat(kRunResultSuffix, ".tmp."))) {
       results.skipped_.push_back(
           {path, "partial: temporary file of an interrupted or ongoing write"});

@@ -58,7 +58,8 @@ struct SkippedFile {
 
 // The complete runs of a results directory. Every regular file is accounted for:
 // either it is a complete, parseable, unique run (runs()) or it is in skipped() with a
-// reason. Subdirectories are not entered.
+// reason. Subdirectories are not entered, and hidden files (names starting with '.', such
+// as a sweep's lock) are not listed.
 class ResultsDir {
  public:
   // Lists and reads `dir`. NotFound / PermissionDenied (via absl::ErrnoToStatus) when

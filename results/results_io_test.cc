@@ -178,6 +178,8 @@ TEST(ResultsDirTest, ListsCompleteRunsAndReportsEverythingElse) {
   ASSERT_OK(WriteRunResult(SmallRun("di", "DR", 0), dir + "/copy.runresult.pb"));
   ASSERT_OK(WriteFileAtomically(dir + "/notes.txt", "hello"));
   ::mkdir((dir + "/subdir").c_str(), 0755);
+  // a hidden file (a sweep's lock) is neither a run nor reported
+  ASSERT_OK(WriteFileAtomically(dir + "/.sweep.lock", ""));
 
   ASSERT_OK_AND_ASSIGN(ResultsDir results, ResultsDir::Open(dir));
   ASSERT_EQ(results.runs().size(), 3u);

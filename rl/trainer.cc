@@ -386,7 +386,7 @@ absl::Status Trainer::Run(results::RunResult& result) {
   result.set_config_text(options_.config_text.empty() ? SacConfigToText(config_)
                                                       : options_.config_text);
   CTXRL_RETURN_IF_ERROR(Setup());
-  result.set_method(agent_->name());
+  result.set_method(options_.method_label.empty() ? agent_->name() : options_.method_label);
   const int64_t total = config_.learning_starts() + config_.total_steps();
   progress_ = ProgressBar(options_.show_progress, total);
   auto wall = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };

@@ -57,6 +57,8 @@ struct TrainerOptions {
   AgentFactory make_agent;
   // RunResult.config_text: the run's whole config as text; empty: the SacConfig's.
   std::string config_text;
+  // RunResult.method; empty: the agent's name() (a sweep labels variants "DMA*-SH [mask 0.4]").
+  std::string method_label;
   // Training contexts. Empty: num_train_envs instances of the env's training set, evenly
   // spaced over its 20 (all 20 by default). Non-empty (e.g. one fixed context): exactly these,
   // num_train_envs is then ignored, and the "train" evaluation uses these contexts.

@@ -1,0 +1,72 @@
+#include "eval/sweep.h"
+
+#include "base/status_matchers.h"
+#include "base/text_proto.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace ctxrl::eval {
+namespace {
+
+using ::ctxrl::testing::StatusIs;
+using ::testing::HasSubstr;
+
+constexpr char kSweep[] = R"pb(
+  envs: "di"
+  envs: "walker"
+  methods: "dr"
+  methods: "dma_star_sh"
+  seeds: [0, 1]
+  common { sac { eval_episodes: 5 } }
+  variants { name: "" }
+  variants {
+    name: "mask 0.4"
+    config { method { encoder { mask_rate: 0.4 } } }
+  }
+)pb";
+
+TEST(SweepTest, PlansEveryEnvMethodSeedAndVariantWithItsLabelAndConfig) {
+  ASSERT_OK_AND_ASSIGN(Sweep sweep, ParseSweep(kSweep));
+  ASSERT_OK_AND_ASSIGN(std::vector<PlannedRun> runs, PlanSweep(sweep));
+  ASSERT_EQ(runs.size(), 2u * 2 * 2 * 2);
+  const PlannedRun& masked = runs[7];  // di, dma_star_sh, seed 1, "mask 0.4"
+  EXPECT_EQ(masked.env, "di");
+  EXPECT_EQ(masked.method, "dma_star_sh");
+  EXPECT_EQ(masked.label, "DMA*-SH [mask 0.4]");
+  EXPECT_EQ(masked.seed, 1);
+  EXPECT_EQ(masked.config.method().name(), "dma_star_sh");
+  EXPECT_EQ(masked.config.method().encoder().mask_rate(), 0.4);
+  // the rest of the preset is kept, and the common part applies
+  EXPECT_EQ(masked.config.method().context_use(), contextual::CONTEXT_USE_SHARED_HYPERNETWORK);
+  EXPECT_EQ(masked.config.sac().eval_episodes(), 5);
+  EXPECT_FALSE(masked.overrides.method().has_name());
+  EXPECT_EQ(runs[6].label, "DMA*-SH");
+  // the reference's longer budget for walker, the paper's for DI
+  EXPECT_EQ(runs[8].env, "walker");
+  EXPECT_EQ(runs[8].config.sac().total_steps(), 200000);
+  EXPECT_EQ(runs[0].config.sac().total_steps(), 100000);
+}
+
+TEST(SweepTest, BadEntriesNameTheirLine) {
+  EXPECT_THAT(ParseSweep("envs: 'di'\nenvs: 'cartpol'\nmethods: 'dr'\nseeds: 0").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("line 2: unknown env 'cartpol'; known:")));
+  EXPECT_THAT(ParseSweep("envs: 'di'\nmethods: 'dr'\nmethods: 'dma_strar'\nseeds: 0").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("line 3: unknown method 'dma_strar'")));
+  EXPECT_THAT(ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: 0\nvariants { nmae: 'x' }").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("line 4")));
+  EXPECT_THAT(ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: [0, 0]").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("seed 0 is negative or repeated")));
+  EXPECT_THAT(
+      ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: 0\n"
+                 "variants { name: 'bad' config { method { encoder { mask_rate: 2 } } } }")
+          .status(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("line 4: variant 'bad': MethodConfig.encoder.mask_rate = 2")));
+  EXPECT_THAT(ParseSweep("methods: 'dr'\nseeds: 0").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("at least one env")));
+}
+
+}  // namespace
+}  // namespace ctxrl::eval
