@@ -6,7 +6,10 @@ package(default_visibility = ["//:__subpackages__"])
 proto_library(
     name = "method_config_proto",
     srcs = ["method_config.proto"],
-    deps = ["//rl:sac_config_proto"],
+    deps = [
+        "//rl:sac_config_proto",
+        "//rl/amago:amago_config_proto",
+    ],
 )
 
 cc_proto_library(
@@ -142,7 +145,11 @@ cc_library(
         "//contextual/methods:concat",
         "//contextual/methods:decision_adapter",
         "//contextual/methods:inferred_context",
+        "//rl:agent",
         "//rl:context_method",
+        "//rl:sac_agent",
+        "//rl/amago:amago_agent",
+        "//rl/amago:amago_config",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
     ],
@@ -157,6 +164,8 @@ cc_test(
         ":registry",
         "//base:file_io",
         "//base:status_matchers",
+        "//envs:context_sets",
+        "//rl:agent",
         "//rl:sac_config",
         "@com_google_googletest//:gtest_main",
     ],

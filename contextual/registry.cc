@@ -1,6 +1,7 @@
 #include "contextual/registry.h"
 
 #include <memory>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -9,6 +10,9 @@
 #include "contextual/methods/concat.h"
 #include "contextual/methods/decision_adapter.h"
 #include "contextual/methods/inferred_context.h"
+#include "rl/amago/amago_agent.h"
+#include "rl/amago/amago_config.h"
+#include "rl/sac_agent.h"
 
 namespace ctxrl::contextual {
 namespace {
@@ -68,9 +72,13 @@ constexpr Registered kMethods[] = {
     {"dma_star_sh", kDmaStarSh, &MakeInferred<kDmaStarSh>},
 };
 
+// The methods that are agents of their own rather than context methods of SAC
+constexpr char kAmago[] = "amago";
+constexpr char kAmagoPaperName[] = "Amago";
+
 absl::Status Unknown(absl::string_view name) {
   return absl::NotFoundError(
-      absl::StrCat("unknown method '", name, "'; known: ", absl::StrJoin(KnownMethods(), ", ")));
+      absl::StrCat("unknown method '", name, "'; known: ", absl::StrJoin(KnownAgents(), ", ")));
 }
 
 }  // namespace
@@ -81,10 +89,17 @@ std::vector<std::string> KnownMethods() {
   return names;
 }
 
+std::vector<std::string> KnownAgents() {
+  std::vector<std::string> names = KnownMethods();
+  names.emplace_back(kAmago);
+  return names;
+}
+
 absl::StatusOr<std::string> PaperName(absl::string_view name) {
   for (const Registered& method : kMethods) {
     if (name == method.name) return std::string(method.paper_name);
   }
+  if (name == kAmago) return std::string(kAmagoPaperName);
   return Unknown(name);
 }
 
@@ -103,6 +118,11 @@ absl::StatusOr<RunConfig> MethodPreset(absl::string_view name) {
 
 absl::StatusOr<rl::MethodFactory> MakeMethodFactory(const MethodConfig& config) {
   CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(config));
+  if (config.name() == kAmago) {
+    return absl::InvalidArgumentError(
+        "method 'amago' is an agent of its own, not a context method of SAC; build it with "
+        "MakeAgentFactory");
+  }
   for (const Registered& method : kMethods) {
     if (config.name() != method.name) continue;
     const MakeFn make = method.make;
@@ -111,6 +131,16 @@ absl::StatusOr<rl::MethodFactory> MakeMethodFactory(const MethodConfig& config) 
     });
   }
   return Unknown(config.name());
+}
+
+absl::StatusOr<rl::AgentFactory> MakeAgentFactory(const MethodConfig& config) {
+  if (config.name() == kAmago) {
+    CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(config));
+    CTXRL_RETURN_IF_ERROR(rl::amago::ValidateAmagoConfig(config.amago()));
+    return rl::amago::AmagoAgentFactory(config.amago());
+  }
+  CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make_method, MakeMethodFactory(config));
+  return rl::SacAgentFactory(std::move(make_method));
 }
 
 }  // namespace ctxrl::contextual

@@ -1,12 +1,13 @@
 // File: contextual/registry.h
 //
-// The context methods by name (docs/methods.md). Each has a preset,
-// contextual/presets/<name>.pbtxt (a RunConfig: its MethodConfig and every SacConfig value it
-// changes), built into the binary; and a factory that builds it for a run's env.
+// The methods by name (docs/methods.md): SAC with each context method, and the recurrent Amago
+// baseline, an agent of its own (rl/amago/). Each has a preset, contextual/presets/<name>.pbtxt
+// (a RunConfig: its MethodConfig and every SacConfig value it changes), built into the binary;
+// and a factory that builds its agent for a run's env.
 //
-//   CTXRL_ASSIGN_OR_RETURN(RunConfig preset, MethodPreset("da"));
-//   CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make, MakeMethodFactory(preset.method()));
-//   options.make_method = make;   // rl::TrainerOptions
+//   CTXRL_ASSIGN_OR_RETURN(RunConfig preset, MethodPreset("amago"));
+//   CTXRL_ASSIGN_OR_RETURN(rl::AgentFactory make, MakeAgentFactory(preset.method()));
+//   options.make_agent = make;   // rl::TrainerOptions
 #ifndef CTXRL_CONTEXTUAL_REGISTRY_H_
 #define CTXRL_CONTEXTUAL_REGISTRY_H_
 
@@ -16,27 +17,38 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "contextual/method_config.pb.h"
+#include "rl/agent.h"
 #include "rl/context_method.h"
 
 namespace ctxrl::contextual {
 
-// The registered names, in the paper's Table 2 order: dr, concat, da, dma, dma_pearl,
-// dma_star, dma_star_sh.
+// The context methods of SAC, in the paper's Table 2 order: dr, concat, da, dma, dma_pearl,
+// dma_star, dma_star_sh (what the method contract covers).
 std::vector<std::string> KnownMethods();
 
-// The name the paper and the RunResult use ("DR", "Concat", "DA", "DMA*-SH"); NotFound as
-// below.
+// Every name --method accepts: KnownMethods(), then amago.
+std::vector<std::string> KnownAgents();
+
+// The name the paper and the RunResult use ("DR", "Concat", "DA", "DMA*-SH", "Amago"); NotFound
+// as below.
 absl::StatusOr<std::string> PaperName(absl::string_view name);
 
-// The preset of method `name`, parsed and validated. NotFound "unknown method '<name>'; known:
-// dr, concat, …" for an unregistered name.
+// The preset of method `name` (any of KnownAgents()), parsed and validated. NotFound "unknown
+// method '<name>'; known: dr, concat, …, amago" for an unregistered name.
 absl::StatusOr<RunConfig> MethodPreset(absl::string_view name);
 
-// A factory for method `config.name()`, built with `config` once the run's env is known (its
-// errors: the method's, e.g. FailedPrecondition for an aware method on an env without an
-// explicit context). NotFound as MethodPreset for an unregistered name; ValidateMethodConfig's
+// A factory for context method `config.name()`, built with `config` once the run's env is known
+// (its errors: the method's, e.g. FailedPrecondition for an aware method on an env without an
+// explicit context). NotFound as MethodPreset for an unregistered name; InvalidArgument for
+// amago (an agent, not a context method: MakeAgentFactory builds it); ValidateMethodConfig's
 // errors.
 absl::StatusOr<rl::MethodFactory> MakeMethodFactory(const MethodConfig& config);
+
+// A factory for the whole agent of method `config.name()`: SAC around MakeMethodFactory's
+// method for the context methods, the Amago agent (rl/amago/amago_agent.h) with
+// `config.amago()` for amago. Errors: MakeMethodFactory's for the context methods; for amago,
+// ValidateAmagoConfig's InvalidArgument naming the field.
+absl::StatusOr<rl::AgentFactory> MakeAgentFactory(const MethodConfig& config);
 
 }  // namespace ctxrl::contextual
 

@@ -7,6 +7,7 @@
 #include "envs/context_sets.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "rl/agent.h"
 #include "rl/sac_config.h"
 
 namespace ctxrl::contextual {
@@ -40,10 +41,46 @@ TEST(RegistryTest, EveryMethodHasAPresetNamingItThatBuildsForDi) {
   }
 }
 
+rl::AgentEnvironment DiAgentEnvironment() {
+  rl::AgentEnvironment environment;
+  static_cast<rl::MethodEnvironment&>(environment) = DiEnvironment();
+  environment.action_minimum.assign(2, -1.0);
+  environment.action_maximum.assign(2, 1.0);
+  return environment;
+}
+
+TEST(RegistryTest, EveryNameBuildsItsAgentForDiUnderItsPaperName) {
+  EXPECT_EQ(KnownAgents(), (std::vector<std::string>{"dr", "concat", "da", "dma", "dma_pearl",
+                                                    "dma_star", "dma_star_sh", "amago"}));
+  for (const std::string& name : KnownAgents()) {
+    ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
+    EXPECT_EQ(preset.method().name(), name);
+    ASSERT_OK_AND_ASSIGN(rl::AgentFactory make, MakeAgentFactory(preset.method()));
+    ASSERT_OK_AND_ASSIGN(std::unique_ptr<rl::Agent> agent, make(DiAgentEnvironment()));
+    ASSERT_OK_AND_ASSIGN(std::string paper_name, PaperName(name));
+    EXPECT_EQ(agent->name(), paper_name);
+  }
+  ASSERT_OK_AND_ASSIGN(std::string amago, PaperName("amago"));
+  EXPECT_EQ(amago, "Amago");
+}
+
+TEST(RegistryTest, AmagoIsAnAgentNotAContextMethodAndItsConfigIsValidated) {
+  ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset("amago"));
+  EXPECT_EQ(preset.sac().batch_per_context(), 1);
+  EXPECT_THAT(MakeMethodFactory(preset.method()).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("MakeAgentFactory")));
+  preset.mutable_method()->mutable_amago()->set_num_critics(2);
+  preset.mutable_method()->mutable_amago()->set_num_critics_td(3);
+  EXPECT_THAT(MakeAgentFactory(preset.method()).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("AmagoConfig.num_critics_td = 3; expected in [1, num_critics = 2]")));
+}
+
 TEST(RegistryTest, UnknownNamesListTheKnownOnes) {
   EXPECT_THAT(MethodPreset("dma_strar").status(),
               StatusIs(absl::StatusCode::kNotFound,
-                       HasSubstr("unknown method 'dma_strar'; known: dr, concat, da, dma, dma_pearl")));
+                       HasSubstr("unknown method 'dma_strar'; known: dr, concat, da, dma, dma_pearl, "
+                                 "dma_star, dma_star_sh, amago")));
   MethodConfig config;
   config.set_name("conact");
   EXPECT_THAT(MakeMethodFactory(config).status(),

@@ -1,8 +1,10 @@
-// Trains SAC with a context method on the training contexts of an env, evaluates it zero-shot
-// on the three context sets, prints a result table and writes the RunResult atomically.
+// Trains a method (SAC with a context method, or the recurrent Amago agent) on the training
+// contexts of an env, evaluates it zero-shot on the three context sets, prints a result table
+// and writes the RunResult atomically.
 //
 //   bazel run //rl:train -- --env=di --method=concat --steps=20000 --seed=0 --out=/tmp/runs
 //   bazel run //rl:train -- --env=cartpole --method=da --config='critic_learning_rate: 1e-3'
+//   bazel run //rl:train -- --env=di --method=amago --method_config='amago { window: 16 }'
 //
 // The run's config is the method's preset (contextual/presets/<method>.pbtxt), then
 // --config_file and --config (SacConfig text, rl/sac_config.proto) over its SacConfig and
@@ -39,7 +41,8 @@
 
 ABSL_FLAG(std::string, env, "di",
           "environment: di, di_friction, ode, cartpole, ball_in_cup, walker");
-ABSL_FLAG(std::string, method, "dr", "context method: dr, concat, da");
+ABSL_FLAG(std::string, method, "dr",
+          "method: dr, concat, da, dma, dma_pearl, dma_star, dma_star_sh, amago");
 ABSL_FLAG(int64_t, steps, -1, "training vector steps after learning_starts (config total_steps)");
 ABSL_FLAG(int64_t, seed, 0, "run seed, >= 0");
 ABSL_FLAG(std::string, out, "", "results directory for the RunResult (none if empty)");
@@ -58,6 +61,9 @@ ABSL_FLAG(std::string, config, "",
 ABSL_FLAG(std::string, method_config, "",
           "MethodConfig in protobuf text format, applied over the method's preset");
 ABSL_FLAG(bool, progress, true, "print a progress line on stderr");
+ABSL_FLAG(std::string, label, "",
+          "the result's method name, e.g. 'DMA*-SH [mask 0.4]' for a variant (default: the "
+          "method's paper name)");
 
 namespace ctxrl::contextual {
 namespace {
@@ -107,7 +113,8 @@ absl::Status Run() {
     return absl::InvalidArgumentError(
         absl::StrCat("--seed=", absl::GetFlag(FLAGS_seed), "; expected >= 0"));
   }
-  CTXRL_ASSIGN_OR_RETURN(const std::string paper_name, PaperName(method));
+  CTXRL_ASSIGN_OR_RETURN(std::string paper_name, PaperName(method));
+  if (!absl::GetFlag(FLAGS_label).empty()) paper_name = absl::GetFlag(FLAGS_label);
   CTXRL_ASSIGN_OR_RETURN(RunConfig run_config, LoadConfig(method));
   SacConfig& config = *run_config.mutable_sac();
   if (absl::GetFlag(FLAGS_steps) >= 0) config.set_total_steps(absl::GetFlag(FLAGS_steps));
@@ -123,13 +130,14 @@ absl::Status Run() {
   }
   CTXRL_RETURN_IF_ERROR(rl::ValidateSacConfig(config));
   CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(run_config.method()));
-  CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make_method, MakeMethodFactory(run_config.method()));
+  CTXRL_ASSIGN_OR_RETURN(rl::AgentFactory make_agent, MakeAgentFactory(run_config.method()));
 
   rl::TrainerOptions options;
   options.env = absl::GetFlag(FLAGS_env);
   options.config = config;
-  options.make_method = make_method;
+  options.make_agent = make_agent;
   options.config_text = TextProtoString(run_config);
+  options.method_label = absl::GetFlag(FLAGS_label);
   options.seed = static_cast<uint64_t>(absl::GetFlag(FLAGS_seed));
   options.show_progress = absl::GetFlag(FLAGS_progress);
   if (!absl::GetFlag(FLAGS_train_context).empty()) {
