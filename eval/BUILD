@@ -284,3 +284,57 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "run_launcher",
+    srcs = ["run_launcher.cc"],
+    hdrs = ["run_launcher.h"],
+    deps = [
+        ":sweep",
+        "//base:text_proto",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+# An experiment grid as one command (docs/experiments.md, "sweeps").
+cc_binary(
+    name = "experiment",
+    srcs = ["experiment_main.cc"],
+    data = [
+        "//contextual:train",
+    ] + glob(["sweeps/*.pbtxt"]),
+    deps = [
+        ":figures",
+        ":report",
+        ":run_launcher",
+        ":sweep",
+        "//base:file_io",
+        "//base:progress",
+        "//base:status_macros",
+        "//base:text_proto",
+        "//results:results_io",
+        "@bazel_tools//tools/cpp/runfiles",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/flags:parse",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+sh_test(
+    name = "experiment_test",
+    size = "medium",
+    srcs = ["experiment_test.sh"],
+    args = [
+        "$(location :experiment)",
+        "$(location :aggregate)",
+    ],
+    data = [
+        ":aggregate",
+        ":experiment",
+        "//results:results.proto",
+    ],
+)

@@ -1,0 +1,218 @@
+// experiment: an experiment grid as one command (docs/experiments.md, "sweeps").
+//
+//   bazel run //eval:experiment -- --sweep=eval/sweeps/smoke.pbtxt --out=$PWD/smoke [--jobs=2]
+//
+// Plans the runs of --sweep (eval/sweep.proto; presets in eval/sweeps/), skips those already
+// complete in --out, runs the others as //rl:train processes, up to --jobs at a time (each
+// pinned to its own core while there are enough), shows one progress line for the whole sweep,
+// and ends with the report (//eval:aggregate's tables and figures) in OUT/report. Each run's
+// output goes to OUT/logs/<env>__<method>__seed<N>.log. Killed and started again, a sweep
+// re-runs only what is not complete (a run in progress starts over). One sweep at a time may
+// write a directory (a lock), and a directory holding a run of the same env, method and seed
+// under another config is refused unless --allow_mixed.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "base/file_io.h"
+#include "base/progress.h"
+#include "base/status_macros.h"
+#include "base/text_proto.h"
+#include "eval/figures.h"
+#include "eval/report.h"
+#include "eval/run_launcher.h"
+#include "eval/sweep.h"
+#include "results/results_io.h"
+#include "tools/cpp/runfiles/runfiles.h"
+
+ABSL_FLAG(std::string, sweep, "", "the sweep (eval/sweep.proto text), e.g. eval/sweeps/smoke.pbtxt");
+ABSL_FLAG(std::string, out, "", "results directory; created if missing");
+ABSL_FLAG(int, jobs, 1, "runs at a time (one core each while there are enough cores)");
+ABSL_FLAG(bool, allow_mixed, false,
+          "keep runs in --out whose config differs from the sweep's (otherwise an error)");
+ABSL_FLAG(bool, plots, true, "draw the report's figures (needs python3-matplotlib)");
+ABSL_FLAG(std::string, python, "/usr/bin/python3", "interpreter for the figures");
+
+namespace ctxrl::eval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using RunKey = std::tuple<std::string, std::string, int64_t>;  // env, label, seed
+
+// Holds an exclusive lock on DIR/.sweep.lock while alive.
+class DirectoryLock {
+ public:
+  static absl::StatusOr<std::unique_ptr<DirectoryLock>> Acquire(const std::string& dir) {
+    const std::string path = absl::StrCat(dir, "/.sweep.lock");
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) return absl::ErrnoToStatus(errno, absl::StrCat("cannot open '", path, "'"));
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd);
+      return absl::FailedPreconditionError(
+          absl::StrCat("another sweep is writing '", dir, "' (it holds ", path, ")"));
+    }
+    return std::unique_ptr<DirectoryLock>(new DirectoryLock(fd));
+  }
+  ~DirectoryLock() { ::close(fd_); }
+
+ private:
+  explicit DirectoryLock(int fd) : fd_(fd) {}
+  int fd_;
+};
+
+absl::StatusOr<std::string> TrainBinary(const char* argv0) {
+  std::string error;
+  std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles(
+      bazel::tools::cpp::runfiles::Runfiles::Create(argv0, &error));
+  if (runfiles == nullptr) {
+    return absl::NotFoundError(absl::StrCat("cannot find runfiles for //rl:train: ", error));
+  }
+  return runfiles->Rlocation("ctxrl/contextual/train");
+}
+
+// The runs still to do: those without a complete result; an existing result of another config
+// is an error unless mixing is allowed.
+absl::StatusOr<std::vector<PlannedRun>> Remaining(const std::vector<PlannedRun>& planned,
+                                                  const std::string& out, int* complete) {
+  CTXRL_ASSIGN_OR_RETURN(results::ResultsDir dir, results::ResultsDir::Open(out));
+  std::map<RunKey, const results::RunResult*> done;
+  for (const results::RunResult& run : dir.runs()) {
+    done[{run.env(), run.method(), run.seed()}] = &run;
+  }
+  std::vector<PlannedRun> remaining;
+  *complete = 0;
+  for (const PlannedRun& run : planned) {
+    auto it = done.find({run.env, run.label, run.seed});
+    if (it == done.end()) {
+      remaining.push_back(run);
+      continue;
+    }
+    if (it->second->config_text() != TextProtoString(run.config) &&
+        !absl::GetFlag(FLAGS_allow_mixed)) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "'", out, "' holds ", run.env, " / ", run.label, " / seed ", run.seed,
+          " run under another config than the sweep's; use another --out, or --allow_mixed to "
+          "keep it"));
+    }
+    ++*complete;
+  }
+  return remaining;
+}
+
+absl::Status Run(const char* argv0) {
+  const std::string sweep_path = CommandLinePath(absl::GetFlag(FLAGS_sweep));
+  const std::string out = CommandLinePath(absl::GetFlag(FLAGS_out));
+  const int jobs = absl::GetFlag(FLAGS_jobs);
+  if (sweep_path.empty() || out.empty()) {
+    return absl::InvalidArgumentError("--sweep and --out are required");
+  }
+  if (jobs < 1) return absl::InvalidArgumentError(absl::StrCat("--jobs=", jobs, "; expected >= 1"));
+  CTXRL_ASSIGN_OR_RETURN(const std::string text, ReadFile(sweep_path));
+  absl::StatusOr<Sweep> sweep = ParseSweep(text);
+  if (!sweep.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(sweep_path, ": ", sweep.status().message()));
+  }
+  CTXRL_ASSIGN_OR_RETURN(const std::vector<PlannedRun> planned, PlanSweep(*sweep));
+  CTXRL_RETURN_IF_ERROR(MakeDirectories(absl::StrCat(out, "/logs")));
+  CTXRL_ASSIGN_OR_RETURN(const std::unique_ptr<DirectoryLock> lock, DirectoryLock::Acquire(out));
+  int complete = 0;
+  CTXRL_ASSIGN_OR_RETURN(const std::vector<PlannedRun> todo, Remaining(planned, out, &complete));
+  CTXRL_ASSIGN_OR_RETURN(const std::string train, TrainBinary(argv0));
+  std::fprintf(stderr, "%zu runs planned, %d complete in %s, %zu to run, %d at a time\n",
+               planned.size(), complete, out.c_str(), todo.size(), jobs);
+
+  // up to `jobs` runs at once, each on its own core while there are enough of them
+  const int cores = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
+  std::map<pid_t, std::pair<const PlannedRun*, int>> running;  // pid -> run, core
+  std::set<int> free_cores;
+  for (int c = 0; c < cores; ++c) free_cores.insert(c);
+  size_t next = 0;
+  int finished = 0, failed = 0;
+  double run_seconds = 0;
+  std::map<pid_t, Clock::time_point> started;
+  const auto status_line = [&](const std::string& last) {
+    const int left = static_cast<int>(todo.size()) - finished;
+    const double mean = finished > 0 ? run_seconds / finished : 0;
+    std::fprintf(stderr, "[sweep] %d/%zu complete, %zu running, %d failed, ETA %s  %s\n",
+                 complete + finished - failed, planned.size(), running.size(), failed,
+                 mean > 0 ? FormatDuration(mean * left / jobs).c_str() : "?", last.c_str());
+  };
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
+      const PlannedRun& run = todo[next++];
+      int core = -1;
+      if (jobs <= cores && !free_cores.empty()) {
+        core = *free_cores.begin();
+        free_cores.erase(free_cores.begin());
+      }
+      const std::string log = absl::StrCat(
+          out, "/logs/", results::RunFileStem(run.env, run.label, run.seed), ".log");
+      CTXRL_ASSIGN_OR_RETURN(const pid_t pid,
+                             StartProcess(TrainCommand(train, run, out), log, core));
+      running[pid] = {&run, core};
+      started[pid] = Clock::now();
+      status_line(absl::StrCat("started ", run.env, " / ", run.label, " / seed ", run.seed));
+    }
+    CTXRL_ASSIGN_OR_RETURN(const Finished done, WaitForAny());
+    auto it = running.find(done.pid);
+    if (it == running.end()) continue;  // not one of ours
+    const PlannedRun& run = *it->second.first;
+    if (it->second.second >= 0) free_cores.insert(it->second.second);
+    running.erase(it);
+    const double seconds =
+        std::chrono::duration<double>(Clock::now() - started[done.pid]).count();
+    ++finished;
+    run_seconds += seconds;
+    if (!done.success) ++failed;
+    status_line(absl::StrCat(done.success ? "finished " : "FAILED (", done.success ? "" : done.how,
+                             done.success ? "" : ") ", run.env, " / ", run.label, " / seed ",
+                             run.seed, " in ", FormatDuration(seconds)));
+  }
+
+  // the report over everything complete in the directory
+  CTXRL_ASSIGN_OR_RETURN(results::ResultsDir dir, results::ResultsDir::Open(out));
+  const std::string report_dir = absl::StrCat(out, "/report");
+  CTXRL_RETURN_IF_ERROR(MakeDirectories(report_dir));
+  absl::StatusOr<Report> report = BuildReport(dir.runs(), ReportOptions());
+  if (!report.ok()) {
+    return absl::Status(report.status().code(),
+                        absl::StrCat("the report: ", report.status().message()));
+  }
+  CTXRL_RETURN_IF_ERROR(WriteReport(*report, report_dir));
+  if (absl::GetFlag(FLAGS_plots)) {
+    CTXRL_RETURN_IF_ERROR(DrawFigures(argv0, report_dir, absl::GetFlag(FLAGS_python)));
+  }
+  std::fprintf(stderr, "report in %s\n", report_dir.c_str());
+  if (failed > 0) {
+    return absl::InternalError(absl::StrCat(failed, " of ", todo.size(),
+                                            " runs failed; their logs are in ", out, "/logs"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace ctxrl::eval
+
+int main(int argc, char** argv) {
+  absl::ParseCommandLine(argc, argv);
+  const absl::Status status = ctxrl::eval::Run(argv[0]);
+  if (!status.ok()) {
+    std::fprintf(stderr, "error: %s\n", status.ToString().c_str());
+    return 1;
+  }
+  return 0;
+}
