@@ -23,11 +23,11 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/command_line.h"
 #include "base/file_io.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
@@ -148,14 +148,9 @@ absl::Status Run() {
   }
   const std::string out = absl::GetFlag(FLAGS_out);
   if (!out.empty()) {
-    // checkpoints go one level down: the results directory holds run results only
+    // checkpoints go one level down: the results directory holds run results only (the
+    // trainer makes the directory once the run is under way)
     const std::string checkpoints = absl::StrCat(out, "/checkpoints");
-    std::error_code error;
-    std::filesystem::create_directories(checkpoints, error);
-    if (error) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--out=", out, ": cannot create directory: ", error.message()));
-    }
     options.checkpoint_path = absl::StrCat(
         checkpoints, "/",
         results::RunFileStem(options.env, paper_name, static_cast<int64_t>(options.seed)),
@@ -192,11 +187,5 @@ absl::Status Run() {
 }  // namespace ctxrl::contextual
 
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
-  const absl::Status status = ctxrl::contextual::Run();
-  if (!status.ok()) {
-    std::fprintf(stderr, "error: %s\n", status.ToString().c_str());
-    return 1;
-  }
-  return 0;
+  return ctxrl::RunMain(argc, argv, "train", ctxrl::contextual::Run);
 }

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_join.h"
+#include "base/command_line.h"
 #include "base/status_macros.h"
 #include "envs/context_sets.h"
 #include "envs/env.h"
@@ -59,11 +59,5 @@ absl::Status Run() {
 }  // namespace ctxrl::envs
 
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
-  const absl::Status status = ctxrl::envs::Run();
-  if (!status.ok()) {
-    std::fprintf(stderr, "print_context_sets: %s\n", status.ToString().c_str());
-    return 1;
-  }
-  return 0;
+  return ctxrl::RunMain(argc, argv, "print_context_sets", ctxrl::envs::Run);
 }

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_format.h"
+#include "base/command_line.h"
 #include "base/rng.h"
 #include "base/status_macros.h"
 #include "envs/env.h"
@@ -84,11 +84,5 @@ absl::Status Run() {
 }  // namespace ctxrl::envs
 
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
-  const absl::Status status = ctxrl::envs::Run();
-  if (!status.ok()) {
-    std::fprintf(stderr, "rollout: %s\n", status.ToString().c_str());
-    return 1;
-  }
-  return 0;
+  return ctxrl::RunMain(argc, argv, "rollout", ctxrl::envs::Run);
 }

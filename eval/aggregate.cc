@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "base/command_line.h"
 #include "base/file_io.h"
 #include "base/status_macros.h"
 #include "eval/figures.h"
@@ -78,11 +78,5 @@ absl::Status Aggregate(const char* argv0) {
 }  // namespace ctxrl::eval
 
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
-  const absl::Status status = ctxrl::eval::Aggregate(argv[0]);
-  if (!status.ok()) {
-    std::cerr << "aggregate: " << status << "\n";
-    return 1;
-  }
-  return 0;
+  return ctxrl::RunMain(argc, argv, "aggregate", [argv] { return ctxrl::eval::Aggregate(argv[0]); });
 }

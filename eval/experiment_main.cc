@@ -24,10 +24,10 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/command_line.h"
 #include "base/file_io.h"
 #include "base/progress.h"
 #include "base/status_macros.h"
@@ -208,11 +208,5 @@ absl::Status Run(const char* argv0) {
 }  // namespace ctxrl::eval
 
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
-  const absl::Status status = ctxrl::eval::Run(argv[0]);
-  if (!status.ok()) {
-    std::fprintf(stderr, "error: %s\n", status.ToString().c_str());
-    return 1;
-  }
-  return 0;
+  return ctxrl::RunMain(argc, argv, "experiment", [argv] { return ctxrl::eval::Run(argv[0]); });
 }

@@ -17,12 +17,12 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "base/command_line.h"
 #include "base/file_io.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
@@ -145,11 +145,5 @@ absl::Status Run(const char* argv0) {
 }  // namespace ctxrl::eval
 
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
-  const absl::Status status = ctxrl::eval::Run(argv[0]);
-  if (!status.ok()) {
-    std::fprintf(stderr, "error: %s\n", status.ToString().c_str());
-    return 1;
-  }
-  return 0;
+  return ctxrl::RunMain(argc, argv, "representation_experiment", [argv] { return ctxrl::eval::Run(argv[0]); });
 }

@@ -1,12 +1,14 @@
 #include "rl/trainer.h"
 
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/file_io.h"
 #include "base/progress.h"
 #include "base/rng.h"
 #include "base/status_macros.h"
@@ -407,6 +409,9 @@ absl::Status Trainer::Run(results::RunResult& result) {
       CTXRL_RETURN_IF_ERROR(Evaluate(step, result));
       result.set_wall_time_seconds(wall());
       if (!options_.checkpoint_path.empty()) {
+        // made here, not by the caller, so that a run refused at setup leaves no directory
+        CTXRL_RETURN_IF_ERROR(MakeDirectories(
+            std::filesystem::path(options_.checkpoint_path).parent_path().string()));
         CTXRL_RETURN_IF_ERROR(agent_->SaveCheckpoint(options_.checkpoint_path));
       }
     }

@@ -67,8 +67,8 @@ struct TrainerOptions {
   bool evaluate_eval_sets = true;
   // A progress line on stderr (steps/s, ETA, last evaluation) and log lines per evaluation.
   bool show_progress = true;
-  // Where the agent is checkpointed (Agent::SaveCheckpoint) after every evaluation;
-  // empty: never. A run that stops on an error keeps the checkpoint of its last evaluation.
+  // Where the agent is checkpointed (Agent::SaveCheckpoint) after every evaluation, its
+  // directory created if missing; empty: never. A run that stops on an error keeps the checkpoint of its last evaluation.
   std::string checkpoint_path;
 };
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -156,11 +157,15 @@ TEST(TrainerTest, NanLossKeepsTheCheckpointOfTheLastEvaluation) {
   EXPECT_TRUE(trained);
 }
 
-TEST(TrainerTest, UnwritableCheckpointStopsTheRunNamingTheFile) {
+TEST(TrainerTest, UnwritableCheckpointStopsTheRunNamingThePath) {
+  // the checkpoint's directory would have to be made where a file stands
+  const std::string blocker = ::testing::TempDir() + "/checkpoint_blocker";
+  { std::ofstream(blocker) << "a file"; }
   TrainerOptions options = TinyOptions();
-  options.checkpoint_path = "/nonexistent-dir/run.checkpoint";
-  EXPECT_THAT(Train(options).status(), StatusIs(absl::StatusCode::kNotFound,
-                                                HasSubstr("/nonexistent-dir/run.checkpoint")));
+  options.checkpoint_path = blocker + "/run.checkpoint";
+  const absl::Status status = Train(options).status();
+  EXPECT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), HasSubstr(blocker));
 }
 
 // Window 3, no features: checks what the policy would see when acting. Mid-episode, the last

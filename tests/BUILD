@@ -108,3 +108,23 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+sh_test(
+    name = "bad_input_test",
+    size = "small",
+    srcs = ["bad_input_test.sh"],
+    args = [
+        "$(location //rl:train)",
+        "$(location //envs:rollout)",
+        "$(location //envs:print_context_sets)",
+        "$(location //eval:aggregate)",
+        "$(location //eval:experiment)",
+    ],
+    data = [
+        "//envs:print_context_sets",
+        "//envs:rollout",
+        "//eval:aggregate",
+        "//eval:experiment",
+        "//rl:train",
+    ],
+)

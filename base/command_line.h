@@ -1,0 +1,40 @@
+// File: base/command_line.h
+//
+// The one way every ctxrl binary starts and ends, so that users and scripts can tell bad input
+// from a failed run by the exit code alone:
+//   0  done
+//   2  bad input: an unknown flag, a flag value that does not parse, or an error status that
+//      names bad input (InvalidArgument, NotFound, FailedPrecondition, OutOfRange); nothing
+//      was written
+//   1  the run itself failed (a non-finite loss, a full disk, an internal error)
+// The error is one line on stderr, "<program>: <message>".
+//
+//   int main(int argc, char** argv) { return ctxrl::RunMain(argc, argv, "train", Run); }
+#ifndef CTXRL_BASE_COMMAND_LINE_H_
+#define CTXRL_BASE_COMMAND_LINE_H_
+
+#include <functional>
+
+#include "absl/status/status.h"
+
+namespace ctxrl {
+
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitFailed = 1;
+
+// OK if every "--name[=value]" argument (before a bare "--") names a defined flag and its value
+// parses; else InvalidArgument naming the argument. Absl's own parser would print its errors
+// and exit with 1, which reads as a failed run.
+absl::Status CheckCommandLine(int argc, char** argv);
+
+// kExitBadInput for the codes that name bad input, else kExitFailed. REQUIRES: !status.ok().
+int ExitCodeFor(const absl::Status& status);
+
+// CheckCommandLine, absl::ParseCommandLine (--help and friends exit as absl decides), then
+// run(); the exit code as above.
+int RunMain(int argc, char** argv, const char* program,
+            const std::function<absl::Status()>& run);
+
+}  // namespace ctxrl
+
+#endif  // CTXRL_BASE_COMMAND_LINE_H_
