@@ -388,4 +388,22 @@ std::vector<BasicVar<T>> BasicCompiledGraph<T>::parameters() const {
 template class BasicCompiledGraph<float>;
 template class BasicCompiledGraph<double>;
 
+CompiledGraph& CompiledGraphCache::For(absl::Span<const tensor::Tensor> inputs) {
+  auto matches = [&](const CompiledGraph& graph) {
+    if (graph.num_inputs() != static_cast<int>(inputs.size())) return false;
+    for (int i = 0; i < graph.num_inputs(); ++i) {
+      if (graph.input(i).shape() != inputs[static_cast<size_t>(i)].shape()) return false;
+    }
+    return true;
+  };
+  if (last_ != nullptr && matches(*last_)) return *last_;
+  for (const auto& graph : graphs_) {
+    if (matches(*graph)) return *(last_ = graph.get());
+  }
+  std::vector<tensor::Shape> shapes;
+  for (const tensor::Tensor& input : inputs) shapes.push_back(input.shape());
+  graphs_.push_back(std::make_unique<CompiledGraph>(CompiledGraph::Trace(fn_, shapes)));
+  return *(last_ = graphs_.back().get());
+}
+
 }  // namespace ctxrl::autodiff

@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -144,6 +145,21 @@ using DCompiledGraph = BasicCompiledGraph<double>;
 
 extern template class BasicCompiledGraph<float>;
 extern template class BasicCompiledGraph<double>;
+
+// The traces of one function, one per list of input shapes: For(inputs) traces on the first
+// call with new shapes and returns that graph afterwards (the last one used is tried first).
+// Graphs live as long as the cache; references to them stay valid.
+class CompiledGraphCache {
+ public:
+  explicit CompiledGraphCache(CompiledGraph::Function fn) : fn_(std::move(fn)) {}
+  CompiledGraph& For(absl::Span<const tensor::Tensor> inputs);
+  int size() const { return static_cast<int>(graphs_.size()); }
+
+ private:
+  CompiledGraph::Function fn_;
+  std::vector<std::unique_ptr<CompiledGraph>> graphs_;
+  CompiledGraph* last_ = nullptr;
+};
 
 }  // namespace ctxrl::autodiff
 

@@ -164,6 +164,27 @@ TEST(CompiledGraphTest, ParametersReadOnlyWithoutGradientAreNotTheGraphsAndAreRe
   EXPECT_EQ(actor.grad().ToVector(), std::vector<float>(3, 7.0f));  // untouched
 }
 
+TEST(CompiledGraphCacheTest, TracesOncePerListOfInputShapes) {
+  Rng rng(6);
+  const Var w = Var::Parameter(tensor::RandomNormal<float>({3, 2}, rng));
+  int traces = 0;
+  CompiledGraphCache cache([&](const std::vector<Var>& in) {
+    ++traces;
+    return std::vector<Var>{Sum(MatMul(in[0], w))};
+  });
+  const Tensor a = tensor::RandomNormal<float>({4, 3}, rng);
+  const Tensor b = tensor::RandomNormal<float>({5, 3}, rng);
+  CompiledGraph& for_a = cache.For({a});
+  CompiledGraph& for_b = cache.For({b});
+  EXPECT_NE(&for_a, &for_b);
+  EXPECT_EQ(&cache.For({a}), &for_a);  // not the last one used: found among the others
+  EXPECT_EQ(&cache.For({Tensor::Zeros({4, 3})}), &for_a);
+  EXPECT_EQ(cache.size(), 2);
+  EXPECT_EQ(traces, 2);
+  ASSERT_OK(for_b.Forward({b}));
+  EXPECT_EQ(for_b.output(0).item(), Sum(MatMul(Var::Constant(b), w)).value().item());
+}
+
 TEST(CompiledGraphTest, BuffersWhoseLifetimesDoNotOverlapShareTheArena) {
   // a deep MLP trained through a no-grad target network of the same depth: the target's
   // activations die one layer later, and each gradient once its own rule has run

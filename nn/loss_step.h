@@ -52,14 +52,13 @@ class LossStep {
 
   bool compiled() const { return compiled_; }
   // Traces made so far (compiled mode): one per distinct list of input shapes.
-  int num_traces() const { return static_cast<int>(graphs_.size()); }
+  int num_traces() const { return graphs_.size(); }
 
  private:
-  autodiff::CompiledGraph& GraphFor(absl::Span<const tensor::Tensor> inputs);
 
   Function fn_;
   bool compiled_;
-  std::vector<std::unique_ptr<autodiff::CompiledGraph>> graphs_;
+  autodiff::CompiledGraphCache graphs_;
   autodiff::CompiledGraph* last_graph_ = nullptr;  // of the last Evaluate (compiled)
   std::vector<autodiff::Var> last_outputs_;        // of the last Evaluate (eager)
   std::vector<tensor::Tensor> output_values_;      // of the last Evaluate (eager)

@@ -7,33 +7,15 @@
 
 namespace ctxrl::rl::amago {
 
-GraphStep::GraphStep(Function fn, bool compiled) : fn_(std::move(fn)), compiled_(compiled) {}
-
-autodiff::CompiledGraph& GraphStep::GraphFor(absl::Span<const tensor::Tensor> inputs) {
-  auto matches = [&](const autodiff::CompiledGraph& graph) {
-    if (graph.num_inputs() != static_cast<int>(inputs.size())) return false;
-    for (int i = 0; i < graph.num_inputs(); ++i) {
-      if (graph.input(i).shape() != inputs[static_cast<size_t>(i)].shape()) return false;
-    }
-    return true;
-  };
-  if (last_graph_ != nullptr && matches(*last_graph_)) return *last_graph_;
-  for (const auto& graph : graphs_) {
-    if (matches(*graph)) return *graph;
-  }
-  std::vector<tensor::Shape> shapes;
-  for (const tensor::Tensor& input : inputs) shapes.push_back(input.shape());
-  graphs_.push_back(
-      std::make_unique<autodiff::CompiledGraph>(autodiff::CompiledGraph::Trace(fn_, shapes)));
-  return *graphs_.back();
-}
+GraphStep::GraphStep(Function fn, bool compiled)
+    : fn_(fn), compiled_(compiled), graphs_(std::move(fn)) {}
 
 const std::vector<tensor::Tensor>& GraphStep::Run(absl::Span<const tensor::Tensor> inputs) {
   outputs_.clear();
   if (compiled_) {
-    last_graph_ = &GraphFor(inputs);
+    last_graph_ = &graphs_.For(inputs);
     const absl::Status status = last_graph_->Forward(inputs);
-    CTXRL_CHECK(status.ok()) << status.message();  // GraphFor matched the shapes
+    CTXRL_CHECK(status.ok()) << status.message();  // For() matched the shapes
     for (int i = 0; i < last_graph_->num_outputs(); ++i) {
       outputs_.push_back(last_graph_->output(i));
     }

@@ -42,14 +42,13 @@ class GraphStep {
   void Backward(const std::vector<autodiff::Var>& parameters);
 
   bool compiled() const { return compiled_; }
-  int num_traces() const { return static_cast<int>(graphs_.size()); }
+  int num_traces() const { return graphs_.size(); }
 
  private:
-  autodiff::CompiledGraph& GraphFor(absl::Span<const tensor::Tensor> inputs);
 
   Function fn_;
   bool compiled_;
-  std::vector<std::unique_ptr<autodiff::CompiledGraph>> graphs_;
+  autodiff::CompiledGraphCache graphs_;
   autodiff::CompiledGraph* last_graph_ = nullptr;  // of the last Run (compiled)
   std::vector<autodiff::Var> last_outputs_;        // of the last Run (eager)
   std::vector<tensor::Tensor> outputs_;            // of the last Run
