@@ -277,8 +277,10 @@ cc_test(
     name = "sweep_test",
     size = "small",
     srcs = ["sweep_test.cc"],
+    data = glob(["sweeps/*.pbtxt"]),
     deps = [
         ":sweep",
+        "//base:file_io",
         "//base:status_matchers",
         "//base:text_proto",
         "@com_google_googletest//:gtest_main",

@@ -1,5 +1,10 @@
 #include "eval/sweep.h"
 
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "base/file_io.h"
 #include "base/status_matchers.h"
 #include "base/text_proto.h"
 #include "gmock/gmock.h"
@@ -66,6 +71,21 @@ TEST(SweepTest, BadEntriesNameTheirLine) {
                HasSubstr("line 4: variant 'bad': MethodConfig.encoder.mask_rate = 2")));
   EXPECT_THAT(ParseSweep("methods: 'dr'\nseeds: 0").status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("at least one env")));
+}
+
+TEST(SweepTest, EveryCommittedPresetPlansItsRuns) {
+  const std::pair<const char*, size_t> presets[] = {
+      {"smoke", 2 * 3 * 2},          {"main", 6 * 7 * 10},          {"amago", 6 * 10},
+      {"mask_ratios", 0},            {"dma_star_norms", 0},         {"dma_star_sh_norms", 0}};
+  for (const auto& [name, runs] : presets) {
+    SCOPED_TRACE(name);
+    ASSERT_OK_AND_ASSIGN(const std::string text,
+                         ReadFile(std::string("eval/sweeps/") + name + ".pbtxt"));
+    ASSERT_OK_AND_ASSIGN(const Sweep sweep, ParseSweep(text));
+    ASSERT_OK_AND_ASSIGN(const std::vector<PlannedRun> planned, PlanSweep(sweep));
+    if (runs > 0) EXPECT_EQ(planned.size(), runs);
+    EXPECT_FALSE(planned.empty());
+  }
 }
 
 }  // namespace
