@@ -215,6 +215,7 @@ cc_library(
         ":sac_agent",
         ":sac_config",
         ":sac_config_cc_proto",
+        "//base:file_io",
         "//base:progress",
         "//base:rng",
         "//base:status_macros",
