@@ -1,5 +1,7 @@
 # Reverse-mode autodiff (docs/architecture.md): the eager engine, op definitions in ops/, and the
 # finite-difference gradient check every op is tested with.
+# Targets marked public are the API other workspaces depend on (docs/autodiff.md).
+
 package(default_visibility = ["//:__subpackages__"])
 
 # Var/Node, Backward, NoGradScope (var.h) and the op-definition API (op.h): one engine.
@@ -13,6 +15,7 @@ cc_library(
         "op.h",
         "var.h",
     ],
+    visibility = ["//visibility:public"],
     deps = [
         "//base:check",
         "//tensor",
@@ -56,6 +59,7 @@ cc_library(
     name = "compiled_graph",
     srcs = ["compiled_graph.cc"],
     hdrs = ["compiled_graph.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":var",
         "//base:check",

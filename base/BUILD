@@ -11,6 +11,7 @@ cc_library(
 cc_library(
     name = "status_macros",
     hdrs = ["status_macros.h"],
+    visibility = ["//visibility:public"],  # part of the public API (docs/autodiff.md)
     deps = [
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
@@ -44,6 +45,7 @@ cc_library(
     name = "rng",
     srcs = ["rng.cc"],
     hdrs = ["rng.h"],
+    visibility = ["//visibility:public"],  # part of the public API (docs/autodiff.md)
     deps = [
         ":check",
         "@com_google_absl//absl/types:span",

@@ -1,10 +1,13 @@
 # Neural-network building blocks: parameters, initialisation, layers, optimizers.
+# Targets marked public are the API other workspaces depend on (docs/autodiff.md).
+
 package(default_visibility = ["//:__subpackages__"])
 
 cc_library(
     name = "parameter_set",
     srcs = ["parameter_set.cc"],
     hdrs = ["parameter_set.h"],
+    visibility = ["//visibility:public"],
     deps = [
         "//autodiff:var",
         "//base:check",
@@ -16,6 +19,7 @@ cc_library(
     name = "init",
     srcs = ["init.cc"],
     hdrs = ["init.h"],
+    visibility = ["//visibility:public"],
     deps = [
         "//base:check",
         "//base:rng",
@@ -28,6 +32,7 @@ cc_library(
     name = "adam",
     srcs = ["adam.cc"],
     hdrs = ["adam.h"],
+    visibility = ["//visibility:public"],
     deps = [
         "//autodiff:var",
         "//base:check",
@@ -39,6 +44,7 @@ cc_library(
     name = "loss_step",
     srcs = ["loss_step.cc"],
     hdrs = ["loss_step.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":adam",
         "//autodiff:compiled_graph",
@@ -98,6 +104,7 @@ cc_library(
     name = "linear",
     srcs = ["linear.cc"],
     hdrs = ["linear.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":init",
         ":parameter_set",
@@ -131,6 +138,7 @@ cc_library(
     name = "mlp",
     srcs = ["mlp.cc"],
     hdrs = ["mlp.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":linear",
         ":parameter_set",
@@ -160,6 +168,7 @@ cc_library(
     name = "polyak",
     srcs = ["polyak.cc"],
     hdrs = ["polyak.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":parameter_set",
         "//base:check",
@@ -181,6 +190,7 @@ cc_library(
     name = "grad_clip",
     srcs = ["grad_clip.cc"],
     hdrs = ["grad_clip.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":parameter_set",
         "//autodiff:var",
@@ -223,6 +233,7 @@ cc_library(
     name = "normalization",
     srcs = ["normalization.cc"],
     hdrs = ["normalization.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":parameter_set",
         "//autodiff:var",
@@ -255,6 +266,7 @@ cc_library(
     name = "dropout",
     srcs = ["dropout.cc"],
     hdrs = ["dropout.h"],
+    visibility = ["//visibility:public"],
     deps = [
         "//autodiff:var",
         "//autodiff/ops:arithmetic",
@@ -284,6 +296,7 @@ cc_library(
     name = "window",
     srcs = ["window.cc"],
     hdrs = ["window.h"],
+    visibility = ["//visibility:public"],
     deps = [
         "//autodiff:var",
         "//autodiff/ops:arithmetic",
@@ -327,6 +340,7 @@ cc_library(
     name = "lstm",
     srcs = ["lstm.cc"],
     hdrs = ["lstm.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":init",
         ":linear",
@@ -366,6 +380,7 @@ cc_library(
     name = "gru",
     srcs = ["gru.cc"],
     hdrs = ["gru.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":init",
         ":linear",
@@ -414,6 +429,7 @@ cc_library(
     name = "hypernetwork",
     srcs = ["hypernetwork.cc"],
     hdrs = ["hypernetwork.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":linear",
         ":mlp",
@@ -462,6 +478,7 @@ cc_library(
     name = "adapter",
     srcs = ["adapter.cc"],
     hdrs = ["adapter.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":generated_adapter",
         ":hypernetwork",
@@ -499,6 +516,7 @@ cc_library(
     name = "adapted_mlp",
     srcs = ["adapted_mlp.cc"],
     hdrs = ["adapted_mlp.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":adapter",
         ":linear",
@@ -542,6 +560,7 @@ cc_library(
     name = "checkpoint",
     srcs = ["checkpoint.cc"],
     hdrs = ["checkpoint.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":adam",
         ":checkpoint_cc_proto",

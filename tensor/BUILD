@@ -1,5 +1,7 @@
 # The CPU tensor core (docs/architecture.md): float32 tensors (double for gradient checks), Eigen
 # kernels, a caching allocator and a thread pool.
+# Targets marked public are the API other workspaces depend on (docs/autodiff.md).
+
 package(default_visibility = ["//:__subpackages__"])
 
 cc_library(
@@ -24,6 +26,7 @@ cc_library(
     name = "tensor",
     srcs = ["tensor.cc"],
     hdrs = ["tensor.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":allocator",
         ":shape",
@@ -49,6 +52,7 @@ cc_library(
     name = "gemm",
     srcs = ["gemm.cc"],
     hdrs = ["gemm.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":spin_team",
         ":tensor",
@@ -156,6 +160,7 @@ cc_library(
     name = "random",
     srcs = ["random.cc"],
     hdrs = ["random.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":tensor",
         "//base:rng",

@@ -1,5 +1,7 @@
 # Autodiff ops: each a free function with its forward and (accumulating) backward rule.
 # Op libraries are alwayslink so that every registered op is visible to the coverage test.
+# Targets marked public are the API other workspaces depend on (docs/autodiff.md).
+
 package(default_visibility = ["//:__subpackages__"])
 
 OP_DEPS = [
@@ -98,6 +100,7 @@ cc_library(
 cc_library(
     name = "ops",
     hdrs = ["ops.h"],
+    visibility = ["//visibility:public"],
     deps = [
         ":activation",
         ":arithmetic",

@@ -1,0 +1,15 @@
+# A consumer of ctxrl's public API: only //visibility:public targets of @ctxrl are direct deps.
+
+cc_test(
+    name = "fit_line_test",
+    size = "small",
+    srcs = ["fit_line_test.cc"],
+    deps = [
+        "@ctxrl//autodiff:compiled_graph",
+        "@ctxrl//autodiff:var",
+        "@ctxrl//autodiff/ops",
+        "@ctxrl//nn:adam",
+        "@ctxrl//tensor",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
