@@ -128,3 +128,21 @@ sh_test(
         "//rl:train",
     ],
 )
+
+cc_test(
+    name = "amago_learns_di_friction_test",
+    size = "large",
+    srcs = ["amago_learns_di_friction_test.cc"],
+    deps = [
+        "//base:status_matchers",
+        "//base:text_proto",
+        "//contextual:method_config_cc_proto",
+        "//contextual:registry",
+        "//envs:builtin_envs",
+        "//results:results_cc_proto",
+        "//results:scoring",
+        "//rl:agent",
+        "//rl:trainer",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
