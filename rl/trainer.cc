@@ -403,15 +403,17 @@ absl::Status Trainer::Run(results::RunResult& result) {
 
   // then one update per vector step, evaluating every eval_every steps and at the end
   Rng sampler(options_.seed, 4);
+  if (!options_.checkpoint_path.empty()) {
+    // made once setup has succeeded, not by the caller: a run refused at setup leaves nothing
+    CTXRL_RETURN_IF_ERROR(MakeDirectories(
+        std::filesystem::path(options_.checkpoint_path).parent_path().string()));
+  }
   for (int64_t step = 0;; ++step) {
     if (step % config_.eval_every() == 0 || step == config_.total_steps()) {
       RecordCurve(step, result);
       CTXRL_RETURN_IF_ERROR(Evaluate(step, result));
       result.set_wall_time_seconds(wall());
       if (!options_.checkpoint_path.empty()) {
-        // made here, not by the caller, so that a run refused at setup leaves no directory
-        CTXRL_RETURN_IF_ERROR(MakeDirectories(
-            std::filesystem::path(options_.checkpoint_path).parent_path().string()));
         CTXRL_RETURN_IF_ERROR(agent_->SaveCheckpoint(options_.checkpoint_path));
       }
     }
