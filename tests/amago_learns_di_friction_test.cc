@@ -23,9 +23,9 @@
 #include "contextual/registry.h"
 #include "gtest/gtest.h"
 #include "results/results.pb.h"
-#include "results/scoring.h"
 #include "rl/agent.h"
 #include "rl/trainer.h"
+#include "tests/di_learning.h"
 
 namespace ctxrl {
 namespace {
@@ -71,10 +71,8 @@ TEST(AmagoLearnsDiFrictionTest, ReachesTheGoalOnTrainingContextsWithinTheBudget)
   options.show_progress = false;
   ASSERT_OK_AND_ASSIGN(results::RunResult result, rl::Train(options));
   std::printf("%s", rl::ResultTable(result).c_str());
-  const double final_return =
-      results::SetAverageReturn(result.evaluations(result.evaluations_size() - 1).sets(0));
   // DI-friction returns are in [0, 100]: steps spent within 0.1 of the goal; random: ~0.3
-  EXPECT_GT(final_return, 50.0);
+  EXPECT_GT(ctxrl::testing::FinalAer(result, results::CONTEXT_SET_TRAIN), 50.0);
 }
 
 }  // namespace
