@@ -112,6 +112,6 @@ def ctxrl_dependencies(ctxrl_path = "."):
     # MuJoCo 2.2.2 (libmujoco-dev).
     _shim_repository("mujoco", ctxrl_path, "third_party/system_mujoco")
 
-    # OpenBLAS (libopenblas-dev): tensor/gemm.cc's matrix-vector and narrow products, and the
-    # Eigen-vs-BLAS GEMM benchmark.
+    # OpenBLAS (libopenblas-dev): only the peer in //tensor:gemm_benchmark. No library links it:
+    # its kernels are chosen per CPU at load time, so results would depend on the machine.
     _shim_repository("openblas", ctxrl_path, "third_party/system_openblas")

@@ -4,6 +4,7 @@ set -euo pipefail
 packages=(
   bazel-bootstrap bazel-rules-java bazel-rules-proto  # Bazel 4.2, offline rule sets
   g++ python3                                         # toolchain; Bazel's py rules
+  clang libclang-rt-14-dev                            # fuzz targets: libFuzzer, ASan, UBSan
   libeigen3-dev libopenblas-dev libopenblas-pthread-dev  # tensor core: Eigen + OpenBLAS GEMM
   libabsl-dev libprotobuf-dev protobuf-compiler       # status, flags, strings; configs, results
   libgtest-dev libgmock-dev googletest libbenchmark-dev
@@ -20,3 +21,15 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo_cmd apt-get update -q
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
+
+# The default build targets x86-64 CPUs with AVX-512 (x86-64-v4), which gives the same numbers
+# on every such CPU. On one without it, select the AVX2 build (.bazelrc), whose numbers differ.
+user_rc="$(dirname "$0")/user.bazelrc"
+for flag in avx512f avx512bw avx512cd avx512dq avx512vl; do
+  if ! grep -qw "$flag" /proc/cpuinfo; then
+    grep -qs -- "--config=avx2" "$user_rc" ||
+      echo "build --config=avx2  # setup.sh: this CPU lacks $flag" >>"$user_rc"
+    echo "setup.sh: this CPU lacks $flag; building for AVX2 (results differ from AVX-512 machines)"
+    break
+  fi
+done

@@ -83,7 +83,9 @@ TEST(SweepTest, EveryCommittedPresetPlansItsRuns) {
                          ReadFile(std::string("eval/sweeps/") + name + ".pbtxt"));
     ASSERT_OK_AND_ASSIGN(const Sweep sweep, ParseSweep(text));
     ASSERT_OK_AND_ASSIGN(const std::vector<PlannedRun> planned, PlanSweep(sweep));
-    if (runs > 0) EXPECT_EQ(planned.size(), runs);
+    if (runs > 0) {
+      EXPECT_EQ(planned.size(), runs);
+    }
     EXPECT_FALSE(planned.empty());
   }
 }

@@ -59,7 +59,6 @@ cc_library(
         "//base:check",
         "@com_google_absl//absl/functional:function_ref",
         "@eigen",
-        "@openblas",
     ],
 )
 

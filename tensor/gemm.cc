@@ -1,7 +1,5 @@
 #include "tensor/gemm.h"
 
-#include <openblas-pthread/cblas.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
@@ -18,48 +16,44 @@ namespace {
 template <typename T>
 using MatrixMap = Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
-// OpenBLAS runs on the calling thread only: ctxrl parallelises coarsely itself
-// (docs/architecture.md)
-void UseOneBlasThread() {
-  static const bool once = [] {
-    openblas_set_num_threads(1);
-    return true;
-  }();
-  (void)once;
-}
+template <typename T>
+using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+template <typename T>
+using StridedRowMajor =
+    Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>, 0,
+               Eigen::OuterStride<>>;
 
-// CBLAS by element type (row-major), so that each call site is written once
-void BlasGemm(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, float alpha,
-              const float* a, int lda, const float* b, int ldb, float beta, float* c, int ldc) {
-  cblas_sgemm(CblasRowMajor, ta, tb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
-}
-void BlasGemm(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, double alpha,
-              const double* a, int lda, const double* b, int ldb, double beta, double* c,
-              int ldc) {
-  cblas_dgemm(CblasRowMajor, ta, tb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
-}
-// y += alpha·op(A)·x (beta 1: the caller has applied its beta)
-void BlasGemvAdd(CBLAS_TRANSPOSE ta, int rows, int cols, float alpha, const float* a, int lda,
-                 const float* x, float* y) {
-  cblas_sgemv(CblasRowMajor, ta, rows, cols, alpha, a, lda, x, 1, 1.0f, y, 1);
-}
-void BlasGemvAdd(CBLAS_TRANSPOSE ta, int rows, int cols, double alpha, const double* a, int lda,
-                 const double* x, double* y) {
-  cblas_dgemv(CblasRowMajor, ta, rows, cols, alpha, a, lda, x, 1, 1.0, y, 1);
-}
-// C += alpha·x·yᵀ
-void BlasGer(int m, int n, float alpha, const float* x, const float* y, float* c, int ldc) {
-  cblas_sger(CblasRowMajor, m, n, alpha, x, 1, y, 1, c, ldc);
-}
-void BlasGer(int m, int n, double alpha, const double* x, const double* y, double* c, int ldc) {
-  cblas_dger(CblasRowMajor, m, n, alpha, x, 1, y, 1, c, ldc);
+// Eigen sizes the depth kc of one pass over the operands from the L1 size it queries from the
+// CPU, and a different kc sums each result element in a different order: the same product then
+// rounds differently on a CPU with another L1 (docs/architecture.md, "Numerics"). The depth is
+// therefore sized here for a fixed L1 of 32 KiB, the smallest of the x86-64 CPUs with AVX-512;
+// the row and column blocks still follow the real caches, since they change only the speed.
+template <typename T>
+Eigen::Index DepthBlock(Eigen::Index k) {
+  using Traits = Eigen::internal::gebp_traits<T, T>;
+  constexpr Eigen::Index kL1Bytes = 32 * 1024;
+#ifdef EIGEN_VECTORIZE_AVX512
+  constexpr Eigen::Index kL1Budget = 4 * kL1Bytes;  // Eigen's own allowance for AVX-512 panels
+#else
+  constexpr Eigen::Index kL1Budget = kL1Bytes;
+#endif
+  constexpr Eigen::Index kPeel = 8;  // Eigen's kernel unrolls the depth by 8
+  // an mr × kc panel of A, a kc × nr panel of B and the mr × nr result tile fit the budget
+  constexpr Eigen::Index kTile = Traits::mr * Traits::nr * sizeof(T);
+  constexpr Eigen::Index kPerDepth = (Traits::mr + Traits::nr) * sizeof(T);
+  constexpr Eigen::Index kMaxDepth = std::max<Eigen::Index>(
+      ((kL1Budget - kTile) / kPerDepth) & ~(kPeel - 1), kPeel);
+  if (k <= kMaxDepth) return k;
+  // as many passes as kMaxDepth needs, their depths as even as the peeling allows
+  const Eigen::Index passes = (k + kMaxDepth - 1) / kMaxDepth;
+  return ((k + passes - 1) / passes + kPeel - 1) / kPeel * kPeel;
 }
 
 // Eigen's GEMM packs both operands into scratch blocks that it allocates and frees on every
 // call. At the update's shapes (240×256×256: ~0.5 MB) glibc serves those from fresh pages
 // (mmap, or sbrk after a trim), so the product ran page-fault bound at ~35 GFLOP/s instead of
 // ~150. Handing Eigen a per-thread packing arena that only ever grows removes that: the same
-// kernels then beat this machine's OpenBLAS (AVX2 kernels) by 1.3-1.45× (BENCHMARKS.md).
+// kernels then beat OpenBLAS's sgemm by 1.3-1.45× (BENCHMARKS.md).
 template <typename T>
 class PackingBlocking : public Eigen::internal::level3_blocking<T, T> {
  public:
@@ -71,6 +65,7 @@ class PackingBlocking : public Eigen::internal::level3_blocking<T, T> {
     this->m_kc = k;
     Eigen::internal::computeProductBlockingSizes<T, T, 1>(this->m_kc, this->m_mc, this->m_nc,
                                                          Eigen::Index(1));
+    this->m_kc = DepthBlock<T>(k);
     const size_t size_a = RoundUp(static_cast<size_t>(this->m_kc * this->m_mc));
     const size_t size_b = RoundUp(static_cast<size_t>(this->m_kc * this->m_nc));
     T* arena = Arena(size_a + size_b);
@@ -130,22 +125,31 @@ void EigenGemm(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, bool t
   if (ta && tb) EigenGemmAccumulate<T, kCol, kCol>(a, lda, b, ldb, alpha, out, ldc, m, n, k);
 }
 
-// C = alpha·op(A)·op(B) + beta·C for matrix shapes (m, n, k > 1), C row-major with rows ldc
-// apart.
-// Eigen's kernel vectorises along n (a row of the result): below one vector register of
-// columns OpenBLAS's narrow kernels are faster (240×256×12: 66 vs 56 GFLOP/s).
+// C = alpha·op(A)·op(B) + beta·C when one of m, n, k is 1, C row-major and contiguous
 template <typename T>
-void MatrixKernel(const T* a, int64_t lda, bool ta, const T* b, int64_t ldb, bool tb, T alpha,
-                  T beta, T* out, int64_t ldc, int64_t m, int64_t n, int64_t k) {
-  if (n * static_cast<int64_t>(sizeof(T)) >= 64) {
-    EigenGemm(a, lda, ta, b, ldb, tb, alpha, beta, out, ldc, m, n, k);
-    return;
+void VectorProduct(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b,
+                   int64_t b_rows, int64_t b_cols, bool tb, T alpha, T beta, T* out, int64_t m,
+                   int64_t n, int64_t k) {
+  MatrixMap<T> C(out, m, n);
+  if (beta == T(0)) {  // beta = 0 ignores out's old values (NaNs included), as for GEMM
+    C.setZero();
+  } else if (beta != T(1)) {
+    C *= beta;
   }
-  UseOneBlasThread();
-  const auto op_a = ta ? CblasTrans : CblasNoTrans, op_b = tb ? CblasTrans : CblasNoTrans;
-  const int im = static_cast<int>(m), in = static_cast<int>(n), ik = static_cast<int>(k);
-  const int ilda = static_cast<int>(lda), ildb = static_cast<int>(ldb);
-  BlasGemm(op_a, op_b, im, in, ik, alpha, a, ilda, b, ildb, beta, out, static_cast<int>(ldc));
+  const StridedRowMajor<T> A(a, a_rows, a_cols, Eigen::OuterStride<>(a_cols));
+  const StridedRowMajor<T> B(b, b_rows, b_cols, Eigen::OuterStride<>(b_cols));
+  if (n == 1) {  // out = op(A)·x
+    const Eigen::Map<const Vector<T>> x(b, k);
+    Eigen::Map<Vector<T>> y(out, m);
+    if (ta) y.noalias() += alpha * A.transpose() * x; else y.noalias() += alpha * A * x;
+  } else if (m == 1) {  // outᵀ = op(B)ᵀ·x
+    const Eigen::Map<const Vector<T>> x(a, k);
+    Eigen::Map<Vector<T>> y(out, n);
+    if (tb) y.noalias() += alpha * B * x; else y.noalias() += alpha * B.transpose() * x;
+  } else {  // k = 1: out = x·yᵀ
+    const Eigen::Map<const Vector<T>> x(a, m), y(b, n);
+    C.noalias() += (alpha * x) * y.transpose();
+  }
 }
 
 // Row blocks of a split product are multiples of this (Eigen's register tile along our m);
@@ -201,26 +205,10 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
   }
   const int64_t lda = a_cols, ldb = b_cols;
   // vector shapes (per-sample adapter products in a batched GEMM: n = 1 forward, k = 1 for
-  // the weight gradient) go to GEMV / GER: sgemm would pack both operands for every entry.
-  // Every vector operand here is contiguous (stride 1) whatever the transpose flags.
+  // the weight gradient) go to Eigen's GEMV / outer product: GEMM would pack both operands for
+  // every entry. Every vector operand here is contiguous whatever the transpose flags.
   if (n == 1 || m == 1 || k == 1) {
-    UseOneBlasThread();
-    const auto op_a = ta ? CblasTrans : CblasNoTrans;
-    const int im = static_cast<int>(m), in = static_cast<int>(n), ldc = in;
-    const int ilda = static_cast<int>(lda), ildb = static_cast<int>(ldb);
-    if (beta == T(0)) {  // beta = 0 ignores out's old values (NaNs included), as for GEMM
-      MatrixMap<T>(out, m, n).setZero();
-    } else if (beta != T(1)) {
-      MatrixMap<T>(out, m, n) *= beta;
-    }
-    const int ia_rows = static_cast<int>(a_rows), ib_rows = static_cast<int>(b_rows);
-    if (n == 1) {
-      BlasGemvAdd(op_a, ia_rows, ilda, alpha, a, ilda, b, out);
-    } else if (m == 1) {
-      BlasGemvAdd(tb ? CblasNoTrans : CblasTrans, ib_rows, ildb, alpha, b, ildb, a, out);
-    } else {
-      BlasGer(im, in, alpha, a, b, out, ldc);
-    }
+    VectorProduct(a, a_rows, a_cols, ta, b, b_rows, b_cols, tb, alpha, beta, out, m, n, k);
     return;
   }
   // each thread packs its part of the split operand and all of the other: a result much
@@ -241,17 +229,17 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
       const int64_t u0 = std::min(units, part * block), u1 = std::min(units, u0 + block);
       if (u1 <= u0) return;
       if (by_columns) {
-        MatrixKernel(a, lda, ta, tb ? b + u0 * ldb : b + u0, ldb, tb, alpha, beta, out + u0, n,
+        EigenGemm(a, lda, ta, tb ? b + u0 * ldb : b + u0, ldb, tb, alpha, beta, out + u0, n,
                      m, u1 - u0, k);
       } else {
-        MatrixKernel(ta ? a + u0 : a + u0 * lda, lda, ta, b, ldb, tb, alpha, beta, out + u0 * n,
+        EigenGemm(ta ? a + u0 : a + u0 * lda, lda, ta, b, ldb, tb, alpha, beta, out + u0 * n,
                      n, u1 - u0, n, k);
       }
     });
     team->busy.unlock();
     return;
   }
-  MatrixKernel(a, lda, ta, b, ldb, tb, alpha, beta, out, n, m, n, k);
+  EigenGemm(a, lda, ta, b, ldb, tb, alpha, beta, out, n, m, n, k);
 }
 }  // namespace
 

@@ -2,10 +2,12 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <thread>
 #include <vector>
 
+#include "Eigen/Core"
 #include "base/rng.h"
 #include "gtest/gtest.h"
 #include "tensor/random.h"
@@ -57,7 +59,7 @@ TEST(GemmTest, MatchesDefinitionForAllTransposes) {
 
 TEST(GemmTest, BlockedShapesMatchDefinitionForAllTransposes) {
   // wide enough for Eigen's kernels (n >= 16 floats / 8 doubles), k beyond one packing block,
-  // m and n not multiples of the register tiles; and one narrow result (OpenBLAS)
+  // m and n not multiples of the register tiles; and one narrow result
   Rng rng(2);
   for (const std::array<int64_t, 3>& mkn : {std::array<int64_t, 3>{37, 700, 33},
                                             std::array<int64_t, 3>{250, 40, 70},
@@ -225,6 +227,69 @@ TEST(GemmTest, BatchedMatchesPerEntryProductsAndSharedOperand) {
   EXPECT_EQ(o.shape(), Shape({2, 3, 4}));
   DTensor e1 = NaiveProduct(at.Rows(1, 1).Reshape({5, 3}), true, bt.Rows(1, 1).Reshape({4, 5}), true);
   for (int64_t j = 0; j < 12; ++j) EXPECT_NEAR(o.data()[12 + j], e1[j], 1e-12);
+}
+
+// The caches of x86-64 CPUs with AVX-512 (L1, L2, L3 bytes as Eigen queries them): a Skylake-SP
+// Xeon, a Zen 5 EPYC, a Sapphire Rapids Xeon, and a small made-up one.
+constexpr std::array<std::array<std::ptrdiff_t, 3>, 4> kCacheConfigs = {{
+    {32 << 10, 1 << 20, 32 << 20},
+    {48 << 10, 1 << 20, 512 << 20},
+    {48 << 10, 2 << 20, 105 << 20},
+    {16 << 10, 256 << 10, 4 << 20},
+}};
+
+// The product of every configuration, as bytes; `product` computes one.
+template <typename Product>
+std::vector<std::vector<char>> UnderEachCacheConfig(Product product) {
+  std::ptrdiff_t l1, l2, l3;
+  Eigen::internal::manage_caching_sizes(Eigen::GetAction, &l1, &l2, &l3);
+  std::vector<std::vector<char>> results;
+  for (const auto& [c1, c2, c3] : kCacheConfigs) {
+    Eigen::setCpuCacheSizes(c1, c2, c3);
+    const Tensor out = product();
+    const char* bytes = reinterpret_cast<const char*>(out.data());
+    results.emplace_back(bytes, bytes + out.size() * sizeof(float));
+  }
+  Eigen::setCpuCacheSizes(l1, l2, l3);
+  return results;
+}
+
+TEST(GemmTest, SameBitsWhateverCachesTheCpuReports) {
+  Rng rng(5);
+  // depths below and beyond one pass, products big enough to be blocked in m and n, and the
+  // narrow and vector shapes
+  for (const auto& [m, k, n] : {std::array<int64_t, 3>{240, 2000, 256}, {1000, 700, 64},
+                                 {240, 5760, 32}, {64, 1500, 12}, {300, 900, 1}, {1, 900, 300},
+                                 {240, 1, 256}}) {
+    for (bool ta : {false, true}) {
+      for (bool tb : {false, true}) {
+        const Tensor a = RandomNormal<float>(ta ? Shape({k, m}) : Shape({m, k}), rng);
+        const Tensor b = RandomNormal<float>(tb ? Shape({n, k}) : Shape({k, n}), rng);
+        const auto results = UnderEachCacheConfig([&] { return MatMul(a, b, ta, tb); });
+        for (size_t i = 1; i < results.size(); ++i) {
+          EXPECT_TRUE(results[i] == results[0])
+              << m << "x" << k << "x" << n << " ta " << ta << " tb " << tb << ": cache config "
+              << i << " gives other bits than config 0";
+        }
+      }
+    }
+  }
+}
+
+TEST(GemmTest, CacheConfigsDoChangeEigensOwnProduct) {
+  // the test above could not fail if the configurations did not change Eigen's blocking: its
+  // own product rounds differently under them
+  Rng rng(6);
+  const Tensor a = RandomNormal<float>({240, 2000}, rng), b = RandomNormal<float>({2000, 256}, rng);
+  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const auto results = UnderEachCacheConfig([&] {
+    Tensor out = Tensor::Empty({240, 256});
+    Eigen::Map<RowMajor>(out.data(), 240, 256).noalias() =
+        Eigen::Map<const RowMajor>(a.data(), 240, 2000) *
+        Eigen::Map<const RowMajor>(b.data(), 2000, 256);
+    return out;
+  });
+  EXPECT_FALSE(results[0] == results[1]);
 }
 
 TEST(GemmDeathTest, MismatchNamesBothShapes) {

@@ -146,3 +146,18 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+# Trains short DMA* and DMA*-SH runs while Eigen is told the caches of different CPUs; the
+# RunResults must be identical (docs/architecture.md, "Numerics").
+cc_test(
+    name = "same_numbers_whatever_caches_test",
+    size = "medium",
+    srcs = ["same_numbers_whatever_caches_test.cc"],
+    deps = [
+        ":di_learning",
+        "//base:status_matchers",
+        "//results:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+        "@eigen",
+    ],
+)

@@ -12,16 +12,17 @@
 namespace ctxrl::testing {
 
 absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
-                                             const std::string& method_overrides) {
+                                             const std::string& method_overrides,
+                                             const DiBudget& budget) {
   CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig config, contextual::MethodPreset(method));
   contextual::MethodConfig overrides;
   CTXRL_RETURN_IF_ERROR(ParseTextProto(method_overrides, "MethodConfig", &overrides));
   MergeOverrides(overrides, config.mutable_method());
   rl::SacConfig& sac = *config.mutable_sac();
-  sac.set_learning_starts(2000);
-  sac.set_total_steps(30000);
-  sac.set_eval_every(30000);
-  sac.set_eval_episodes(2);
+  sac.set_learning_starts(budget.learning_starts);
+  sac.set_total_steps(budget.total_steps);
+  sac.set_eval_every(budget.total_steps);
+  sac.set_eval_episodes(budget.eval_episodes);
   sac.set_critic_learning_rate(1e-3);
   sac.set_alpha_learning_rate(1e-3);
   CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make, contextual::MakeMethodFactory(config.method()));

@@ -26,11 +26,19 @@ namespace ctxrl::testing {
 
 inline constexpr double kBeyondAnyUnawarePolicy = 55.0;
 
+// The budget above; tests that check something other than learning shorten it.
+struct DiBudget {
+  int learning_starts = 2000;
+  int total_steps = 30000;
+  int eval_episodes = 2;
+};
+
 // Trains `method` (a registry name, with its preset and the overrides above, then
-// `method_overrides`, MethodConfig text) on DI with the budget above, prints the result table,
-// and returns the run.
+// `method_overrides`, MethodConfig text) on DI with `budget` (one evaluation, at the end),
+// prints the result table, and returns the run.
 absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
-                                             const std::string& method_overrides = "");
+                                             const std::string& method_overrides = "",
+                                             const DiBudget& budget = DiBudget());
 
 // The AER of the final evaluation on `set`.
 double FinalAer(const results::RunResult& run, results::ContextSet set);

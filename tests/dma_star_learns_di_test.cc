@@ -1,9 +1,9 @@
-// Learning test: DMA* on DI, within the CI budget of tests/di_learning.h, clearly beats DR at the
-// same budget — with a context it infers from the transitions before each step and is never
-// told. Measured (AMD EPYC, seed 0): 71.2 / 71.7 / 68.0 (train / eval-in / eval-out) at commit
-// 8d442e7, but 42.8 / 42.1 / 40.0 in a clean-clone CI run of main at commit 30e91bf (DR at this
-// budget: 0.0 / 0.1 / 0.0). The difference is not yet explained (the run is deterministic on one
-// build; something since changed DMA*'s numbers), so the threshold is a margin over DR (20), not the unaware-policy bound of 55 the earlier figure cleared.
+// Learning test: DMA* on DI, within the CI budget of tests/di_learning.h, goes beyond what any
+// context-unaware memoryless policy (DR) can reach there — with a context it infers from the
+// transitions before each step and is never told. Measured (seed 0; the same on any x86-64 CPU with
+// AVX-512, docs/architecture.md): 71.0 / 70.5 / 65.3 (train / eval-in / eval-out; DR at this
+// budget: 17.3 / 18.5 / 19.1, tests/dr_cannot_solve_di_test), 222 s with another learning test on
+// the second core.
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"
 #include "results/results.pb.h"
@@ -14,7 +14,7 @@ namespace {
 
 TEST(DmaStarLearnsDiTest, InfersTheActuatorSignWithinTheBudget) {
   ASSERT_OK_AND_ASSIGN(results::RunResult run, TrainOnDi("dma_star"));
-  EXPECT_GT(FinalAer(run, results::CONTEXT_SET_TRAIN), 20.0);
+  EXPECT_GT(FinalAer(run, results::CONTEXT_SET_TRAIN), kBeyondAnyUnawarePolicy);
 }
 
 }  // namespace
