@@ -147,3 +147,15 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+# --config=fuzz (.bazelrc): fuzz targets link libFuzzer instead of fuzz_corpus_main
+config_setting(
+    name = "fuzzing",
+    define_values = {"ctxrl_fuzz": "1"},
+)
+
+cc_library(
+    name = "fuzz_corpus_main",
+    testonly = True,
+    srcs = ["fuzz_corpus_main.cc"],
+)

@@ -1,6 +1,8 @@
 # Context methods (docs/methods.md): how context reaches the SAC agent — the method configs,
 # the explicit context of aware methods, the registry of methods with their presets, and the
 # training CLI that names them. The methods themselves are contextual/methods/.
+load("//base:fuzzing.bzl", "ctxrl_fuzz_test")
+
 package(default_visibility = ["//:__subpackages__"])
 
 proto_library(
@@ -233,5 +235,19 @@ cc_binary(
         "//tensor:gemm_counters",
         "//tensor:random",
         "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
+
+# The training CLI's config text: parse, validate, print back, build (base/fuzzing.bzl)
+ctxrl_fuzz_test(
+    name = "run_config_fuzz_test",
+    srcs = ["run_config_fuzz_test.cc"],
+    corpus = "fuzz/run_config",
+    deps = [
+        ":method_config",
+        ":registry",
+        "//base:check",
+        "//base:text_proto",
+        "@com_google_absl//absl/status",
     ],
 )

@@ -2,6 +2,8 @@
 #
 # Env libraries register themselves by name (registry.h) and are `alwayslink = 1`: link one
 # into a binary and MakeEnv / RegisteredNames see its envs.
+load("//base:fuzzing.bzl", "ctxrl_fuzz_test")
+
 package(default_visibility = ["//:__subpackages__"])
 
 cc_library(
@@ -308,5 +310,18 @@ cc_binary(
         "@com_google_absl//absl/flags:flag",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/strings",
+    ],
+)
+
+# The CLIs' context strings: parse, print back, validate (base/fuzzing.bzl)
+ctxrl_fuzz_test(
+    name = "context_string_fuzz_test",
+    srcs = ["context_string_fuzz_test.cc"],
+    corpus = "fuzz/context_string",
+    deps = [
+        ":builtin_envs",
+        ":env",
+        ":registry",
+        "//base:check",
     ],
 )

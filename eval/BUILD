@@ -1,5 +1,7 @@
 # Evaluation (docs/architecture.md): zero-shot statistics, context-representation analysis,
 # the `aggregate` report tool (the results format is //results).
+load("//base:fuzzing.bzl", "ctxrl_fuzz_test")
+
 package(default_visibility = ["//:__subpackages__"])
 
 # gcc 12 reports false -W(maybe-)uninitialized inside its own AVX-512 intrinsics when they
@@ -338,5 +340,31 @@ sh_test(
         ":aggregate",
         ":experiment",
         "//results:results.proto",
+    ],
+)
+
+# The sweep spec of //eval:experiment: parse and plan (base/fuzzing.bzl)
+ctxrl_fuzz_test(
+    name = "sweep_fuzz_test",
+    srcs = ["sweep_fuzz_test.cc"],
+    corpus = "fuzz/sweep",
+    deps = [
+        ":sweep",
+        "//base:check",
+        "//contextual:method_config",
+        "//rl:sac_config",
+    ],
+)
+
+# Result files as //eval:aggregate reads them: parse, then report (base/fuzzing.bzl)
+ctxrl_fuzz_test(
+    name = "run_result_fuzz_test",
+    srcs = ["run_result_fuzz_test.cc"],
+    corpus = "fuzz/run_result",
+    deps = [
+        ":report",
+        "//base:check",
+        "//base:file_io",
+        "//results:results_io",
     ],
 )

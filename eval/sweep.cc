@@ -53,21 +53,59 @@ absl::Status Validate(const Sweep& sweep,
   }
   std::set<std::string> names;
   for (int i = 0; i < sweep.variants_size(); ++i) {
-    const Variant& variant = sweep.variants(i);
-    const std::string where = Where(locations, sweep, "variants", i);
-    if (!names.insert(variant.name()).second) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(where, "two variants named '", variant.name(), "'"));
+    const std::string& name = sweep.variants(i).name();
+    if (!names.insert(name).second) {
+      return absl::InvalidArgumentError(absl::StrCat(Where(locations, sweep, "variants", i),
+                                                     "two variants named '", name, "'"));
     }
-    // a variant's values must be valid over any preset: check them over the defaults
-    contextual::RunConfig merged;
-    MergeOverrides(sweep.common(), &merged);
-    MergeOverrides(variant.config(), &merged);
-    for (const absl::Status& status : {rl::ValidateSacConfig(merged.sac()),
-                                       contextual::ValidateMethodConfig(merged.method())}) {
-      if (!status.ok()) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(where, "variant '", variant.name(), "': ", status.message()));
+  }
+  return absl::OkStatus();
+}
+
+// What a run of `env` with `variant` changes of its method's preset: the reference budget, the
+// sweep's common part, the variant.
+contextual::RunConfig RunOverrides(const Sweep& sweep, const std::string& env,
+                                   const Variant& variant) {
+  contextual::RunConfig overrides;
+  if (sweep.reference_budgets() && (env == "ball_in_cup" || env == "walker")) {
+    overrides.mutable_sac()->set_total_steps(200000);
+  }
+  MergeOverrides(sweep.common(), &overrides);
+  MergeOverrides(variant.config(), &overrides);
+  overrides.mutable_method()->clear_name();  // the method is the sweep's
+  return overrides;
+}
+
+// The variants of `sweep`, or one unnamed variant that changes nothing.
+std::vector<Variant> Variants(const Sweep& sweep) {
+  std::vector<Variant> variants(sweep.variants().begin(), sweep.variants().end());
+  if (variants.empty()) variants.emplace_back();
+  return variants;
+}
+
+// Every run's config (preset + overrides) must validate: the error names the variant's line,
+// or the common part's when the sweep has no variants.
+absl::Status ValidateRunConfigs(const Sweep& sweep,
+                                const google::protobuf::TextFormat::ParseInfoTree* locations) {
+  const std::vector<Variant> variants = Variants(sweep);
+  for (const std::string& env : sweep.envs()) {
+    for (const std::string& method : sweep.methods()) {
+      CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig preset, contextual::MethodPreset(method));
+      for (int i = 0; i < static_cast<int>(variants.size()); ++i) {
+        contextual::RunConfig config = preset;
+        MergeOverrides(RunOverrides(sweep, env, variants[i]), &config);
+        for (const absl::Status& status : {rl::ValidateSacConfig(config.sac()),
+                                           contextual::ValidateMethodConfig(config.method())}) {
+          if (status.ok()) continue;
+          const std::string where =
+              sweep.variants().empty()
+                  ? absl::StrCat(Where(locations, sweep, "common", -1), "common config")
+                  : absl::StrCat(Where(locations, sweep, "variants", i), "variant '",
+                                 variants[i].name(), "'");
+          return absl::InvalidArgumentError(absl::StrCat(where, " over the ", method,
+                                                         " preset on ", env, ": ",
+                                                         status.message()));
+        }
       }
     }
   }
@@ -81,13 +119,14 @@ absl::StatusOr<Sweep> ParseSweep(absl::string_view text) {
   google::protobuf::TextFormat::ParseInfoTree locations;
   CTXRL_RETURN_IF_ERROR(ParseTextProto(text, "sweep", &sweep, &locations));
   CTXRL_RETURN_IF_ERROR(Validate(sweep, &locations));
+  CTXRL_RETURN_IF_ERROR(ValidateRunConfigs(sweep, &locations));
   return sweep;
 }
 
 absl::StatusOr<std::vector<PlannedRun>> PlanSweep(const Sweep& sweep) {
   CTXRL_RETURN_IF_ERROR(Validate(sweep, nullptr));
-  std::vector<Variant> variants(sweep.variants().begin(), sweep.variants().end());
-  if (variants.empty()) variants.emplace_back();
+  CTXRL_RETURN_IF_ERROR(ValidateRunConfigs(sweep, nullptr));
+  const std::vector<Variant> variants = Variants(sweep);
   std::vector<PlannedRun> runs;
   for (const std::string& env : sweep.envs()) {
     for (const std::string& method : sweep.methods()) {
@@ -101,12 +140,7 @@ absl::StatusOr<std::vector<PlannedRun>> PlanSweep(const Sweep& sweep) {
           run.label = variant.name().empty() ? paper_name
                                              : absl::StrCat(paper_name, " [", variant.name(), "]");
           run.seed = seed;
-          if (sweep.reference_budgets() && (env == "ball_in_cup" || env == "walker")) {
-            run.overrides.mutable_sac()->set_total_steps(200000);
-          }
-          MergeOverrides(sweep.common(), &run.overrides);
-          MergeOverrides(variant.config(), &run.overrides);
-          run.overrides.mutable_method()->clear_name();  // the method is the sweep's
+          run.overrides = RunOverrides(sweep, env, variant);
           run.config = preset;
           MergeOverrides(run.overrides, &run.config);
           runs.push_back(std::move(run));

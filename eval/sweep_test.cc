@@ -68,7 +68,14 @@ TEST(SweepTest, BadEntriesNameTheirLine) {
                  "variants { name: 'bad' config { method { encoder { mask_rate: 2 } } } }")
           .status(),
       StatusIs(absl::StatusCode::kInvalidArgument,
-               HasSubstr("line 4: variant 'bad': MethodConfig.encoder.mask_rate = 2")));
+               HasSubstr("line 4: variant 'bad' over the dr preset on di: "
+                         "MethodConfig.encoder.mask_rate = 2")));
+  // found by //eval:sweep_fuzz_test: a common part that no run can use, without variants
+  EXPECT_THAT(ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: 0\n"
+                         "common { sac { eval_episodes: 0 } }")
+                  .status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("line 4: common config over the dr preset on di: ")));
   EXPECT_THAT(ParseSweep("methods: 'dr'\nseeds: 0").status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("at least one env")));
 }

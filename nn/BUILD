@@ -1,6 +1,8 @@
 # Neural-network building blocks: parameters, initialisation, layers, optimizers.
 # Targets marked public are the API other workspaces depend on (docs/autodiff.md).
 
+load("//base:fuzzing.bzl", "ctxrl_fuzz_test")
+
 package(default_visibility = ["//:__subpackages__"])
 
 cc_library(
@@ -651,5 +653,21 @@ cc_binary(
         "//tensor:gemm_counters",
         "//tensor:random",
         "@com_github_google_benchmark//:benchmark_main",
+    ],
+)
+
+# LoadCheckpoint on arbitrary files: a failed load changes nothing (base/fuzzing.bzl)
+ctxrl_fuzz_test(
+    name = "checkpoint_fuzz_test",
+    srcs = ["checkpoint_fuzz_test.cc"],
+    corpus = "fuzz/checkpoint",
+    deps = [
+        ":adam",
+        ":checkpoint",
+        ":checkpoint_cc_proto",
+        ":parameter_set",
+        "//base:check",
+        "//base:file_io",
+        "//tensor",
     ],
 )
