@@ -1,8 +1,11 @@
 #include "nn/checkpoint.h"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cstdlib>
 #include <cstring>
@@ -169,6 +172,33 @@ TEST(CheckpointTest, IoFailuresAreErrnoStatuses) {
   ASSERT_EQ(::mkdir(dir.c_str(), 0755), 0);
   const std::string path = dir + "/x.ckpt/";  // a trailing slash: creating the temp fails
   EXPECT_FALSE(SaveCheckpoint(path, a.mlp.parameters()).ok());
+}
+
+TEST(CheckpointTest, DiskThatFillsDuringASaveKeepsThePreviousCheckpoint) {
+  // RLIMIT_FSIZE makes write(2) fail part-way (EFBIG), the path a full disk (ENOSPC) takes;
+  // SIGXFSZ is ignored so that the failure is an errno, not a signal
+  Model a(1, {3, 256, 256, 2});  // ~270 KB of parameters and moments
+  Train(a.mlp, a.adam, 2, 7);
+  const std::string path = TempPath("filled.ckpt");
+  ASSERT_OK(SaveCheckpoint(path, a.mlp.parameters(), {{"adam", &a.adam}}));
+  const std::vector<std::vector<uint32_t>> saved = AllBits(a.mlp.parameters(), a.adam);
+  Train(a.mlp, a.adam, 2, 8);  // the state the failed save would have written
+
+  struct rlimit limit;
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &limit), 0);
+  const struct rlimit unlimited = limit;
+  limit.rlim_cur = 64 * 1024;
+  auto old_handler = ::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+  const absl::Status status = SaveCheckpoint(path, a.mlp.parameters(), {{"adam", &a.adam}});
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &unlimited), 0);
+  ::signal(SIGXFSZ, old_handler);
+
+  EXPECT_FALSE(status.ok());
+  EXPECT_THAT(std::string(status.message()), HasSubstr("filled.ckpt"));
+  Model b(2, {3, 256, 256, 2});
+  ASSERT_OK(LoadCheckpoint(path, b.mlp.parameters(), {{"adam", &b.adam}}));
+  EXPECT_EQ(AllBits(b.mlp.parameters(), b.adam), saved);
 }
 
 TEST(CheckpointTest, DuplicateOptimizerNamesAreRejected) {

@@ -9,6 +9,9 @@ cc_library(
         "//base:check",
         "//base:rng",
         "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
         "@com_google_absl//absl/types:span",
     ],
 )

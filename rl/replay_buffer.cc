@@ -1,8 +1,11 @@
 #include "rl/replay_buffer.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
 #include "base/check.h"
 
 namespace ctxrl::rl {
@@ -39,6 +42,37 @@ MultiContextReplayBuffer::MultiContextReplayBuffer(const ReplayBufferOptions& op
     ring.discounts.resize(n);
     ring.firsts.resize(n);
   }
+}
+
+int64_t MultiContextReplayBuffer::StorageBytes(const ReplayBufferOptions& options) {
+  // per slot: observation and next observation, action, reward, discount, first flag
+  const int64_t floats_per_slot = 2 * options.observation_dim + options.action_dim + 3;
+  return options.num_contexts * options.capacity_per_context * floats_per_slot *
+         static_cast<int64_t>(sizeof(float));
+}
+
+absl::StatusOr<std::unique_ptr<MultiContextReplayBuffer>> MultiContextReplayBuffer::Create(
+    const ReplayBufferOptions& options) {
+  // Probe for the whole storage at once: a failed allocation inside the constructor would end
+  // the process with no word of what was asked for. (Memory the kernel overcommits can still
+  // run out later; this catches what the address space or a limit refuses.)
+  const double approximate_bytes = static_cast<double>(options.num_contexts) *
+                                  static_cast<double>(options.capacity_per_context) *
+                                  (2 * options.observation_dim + options.action_dim + 3) * 4;
+  if (approximate_bytes > 1e18) {  // beyond any address space, and near int64's range
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "the replay buffer needs ", approximate_bytes, " bytes, which cannot be allocated"));
+  }
+  const int64_t bytes = StorageBytes(options);
+  void* probe = bytes > 0 ? std::malloc(static_cast<size_t>(bytes)) : nullptr;
+  if (bytes > 0 && probe == nullptr) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "the replay buffer needs ", bytes, " bytes (", options.num_contexts, " contexts x ",
+        options.capacity_per_context, " transitions x ", bytes / options.num_contexts /
+        options.capacity_per_context, " bytes), which cannot be allocated"));
+  }
+  std::free(probe);
+  return std::make_unique<MultiContextReplayBuffer>(options);
 }
 
 int64_t MultiContextReplayBuffer::Oldest(const Ring& ring) const {

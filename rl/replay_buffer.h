@@ -38,8 +38,10 @@
 
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <vector>
 
+#include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "base/rng.h"
 #include "tensor/tensor.h"
@@ -98,6 +100,12 @@ class MultiContextReplayBuffer {
   // REQUIRES: num_contexts >= 1, observation_dim >= 1, action_dim >= 1, window >= 0,
   // capacity_per_context > window; contexts empty or num_contexts rows of one width.
   explicit MultiContextReplayBuffer(const ReplayBufferOptions& options);
+  // The same, for a buffer sized by the user: ResourceExhausted naming the bytes needed (and
+  // the options that set them) if its storage cannot be allocated.
+  static absl::StatusOr<std::unique_ptr<MultiContextReplayBuffer>> Create(
+      const ReplayBufferOptions& options);
+  // The bytes of storage a buffer with `options` allocates.
+  static int64_t StorageBytes(const ReplayBufferOptions& options);
 
   const ReplayBufferOptions& options() const { return options_; }
 

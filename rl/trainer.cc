@@ -205,7 +205,14 @@ absl::Status Trainer::Setup() {
         buffer_options.capacity_per_context, " slots per context; expected >= ", 2 * episode_slots,
         " (two episodes of ", options_.env, ")"));
   }
-  buffer_ = std::make_unique<MultiContextReplayBuffer>(buffer_options);
+  absl::StatusOr<std::unique_ptr<MultiContextReplayBuffer>> buffer =
+      MultiContextReplayBuffer::Create(buffer_options);
+  if (!buffer.ok()) {
+    return absl::Status(buffer.status().code(),
+                        absl::StrCat("SacConfig.buffer_capacity = ", config_.buffer_capacity(),
+                                     ": ", buffer.status().message()));
+  }
+  buffer_ = std::move(*buffer);
 
   random_actions_ = Rng(options_.seed, 3);
   episode_returns_.assign(n, 0.0);

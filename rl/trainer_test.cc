@@ -81,6 +81,15 @@ TEST(TrainerTest, UnknownEnvironmentIsNotFoundListingKnownNames) {
   EXPECT_THAT(Train(options).status(), StatusIs(absl::StatusCode::kNotFound, HasSubstr("cartpol")));
 }
 
+TEST(TrainerTest, ReplayBufferThatCannotBeAllocatedIsResourceExhaustedNamingTheField) {
+  TrainerOptions options = TinyOptions();
+  options.config.set_buffer_capacity(100'000'000'000'000);  // ~4 PB: beyond the address space
+  EXPECT_THAT(Train(options).status(),
+              StatusIs(absl::StatusCode::kResourceExhausted,
+                       HasSubstr("SacConfig.buffer_capacity = 100000000000000: the replay "
+                                 "buffer needs")));
+}
+
 TEST(TrainerTest, InvalidConfigNamesTheField) {
   TrainerOptions options = TinyOptions();
   options.config.set_tau(2.0);
