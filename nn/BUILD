@@ -39,6 +39,7 @@ cc_library(
         "//autodiff:var",
         "//base:check",
         "//tensor",
+        "//tensor:exact_math",
     ],
 )
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "base/check.h"
+#include "tensor/exact_math.h"
 
 namespace ctxrl::nn {
 
@@ -34,7 +35,7 @@ void Adam::Step() {
     v = b2 * v + (1.0f - b2) * g.array().square();
     if (options_.weight_decay != 0.0) p *= decay;
     // torch: p -= lr/c1 · m / (sqrt(v)/sqrt(c2) + eps)
-    p -= (lr / c1) * m / (v.sqrt() / std::sqrt(c2) + eps);
+    p -= (lr / c1) * m / (v.unaryExpr(tensor::ExactSqrt()) / std::sqrt(c2) + eps);
   }
 }
 

@@ -200,3 +200,21 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "exact_math",
+    hdrs = ["exact_math.h"],
+    visibility = ["//visibility:public"],
+)
+
+cc_test(
+    name = "exact_math_test",
+    size = "small",
+    srcs = ["exact_math_test.cc"],
+    deps = [
+        ":exact_math",
+        "//base:rng",
+        "@com_google_googletest//:gtest_main",
+        "@eigen",
+    ],
+)

@@ -1,8 +1,8 @@
 // Learning test: DMA* on DI, within the CI budget of tests/di_learning.h, goes beyond what any
 // context-unaware memoryless policy (DR) can reach there — with a context it infers from the
 // transitions before each step and is never told. Measured (seed 0; the same on any x86-64 CPU with
-// AVX-512, docs/architecture.md): 71.0 / 70.5 / 65.3 (train / eval-in / eval-out; DR at this
-// budget: 17.3 / 18.5 / 19.1, tests/dr_cannot_solve_di_test), 222 s with another learning test on
+// AVX-512, docs/architecture.md): 73.9 / 73.4 / 65.0 (train / eval-in / eval-out; DR at this
+// budget: 5.2 / 5.1 / 10.1, tests/dr_cannot_solve_di_test), 234 s with another learning test on
 // the second core.
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"

@@ -5,8 +5,8 @@
 // To fit CI, the shared hypernetwork is narrowed to z → 32 → 32 → the 4 360 weights of a 256 → 8 →
 // 256 adapter (the paper's: 64, 64 and 16 672 weights of 256 → 32 → 256), which makes an update ~3×
 // cheaper; the full-size method is run at the full budget (BENCHMARKS.md). Measured (seed 0; the
-// same on any x86-64 CPU with AVX-512, docs/architecture.md): 76.8 / 77.4 / 77.8 (train / eval-in /
-// eval-out; DR at this budget: 17.3 / 18.5 / 19.1, tests/dr_cannot_solve_di_test), 491 s with
+// same on any x86-64 CPU with AVX-512, docs/architecture.md): 78.8 / 79.0 / 74.0 (train / eval-in /
+// eval-out; DR at this budget: 5.2 / 5.1 / 10.1, tests/dr_cannot_solve_di_test), 438 s with
 // another learning test on the second core: beyond what any context-unaware memoryless policy can
 // reach.
 #include "base/status_matchers.h"

@@ -31,7 +31,10 @@ cc_library(
     srcs = ["activation.cc"],
     hdrs = ["activation.h"],
     alwayslink = 1,
-    deps = OP_DEPS + [":unary"],
+    deps = OP_DEPS + [
+        ":unary",
+        "//tensor:exact_math",
+    ],
 )
 
 cc_library(
@@ -42,7 +45,10 @@ cc_library(
     # (`_mm512_undefined_ps()`) when Eigen's vectorised pow (the Pow op) inlines here
     copts = ["-Wno-uninitialized"],
     alwayslink = 1,
-    deps = OP_DEPS + [":unary"],
+    deps = OP_DEPS + [
+        ":unary",
+        "//tensor:exact_math",
+    ],
 )
 
 cc_library(

@@ -2,6 +2,7 @@
 
 #include "autodiff/ops/internal/unary.h"
 #include "base/check.h"
+#include "tensor/exact_math.h"
 
 namespace ctxrl::autodiff {
 namespace {
@@ -40,7 +41,7 @@ BasicVar<T> Square(const BasicVar<T>& x) {
 template <typename T>
 BasicVar<T> Sqrt(const BasicVar<T>& x) {
   return internal::UnaryOp<T>(
-      kSqrt, x, [](const auto& u) { return u.sqrt(); },
+      kSqrt, x, [](const auto& u) { return u.unaryExpr(tensor::ExactSqrt()); },
       [](const auto&, const auto& y, const auto& g) { return g * T(0.5) / y; });
 }
 
