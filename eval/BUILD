@@ -341,6 +341,7 @@ sh_test(
         ":experiment",
         "//results:results.proto",
     ],
+    tags = ["no_sanitizers"],  # trains a grid of runs: ~10x slower under ASan
 )
 
 # The sweep spec of //eval:experiment: parse and plan (base/fuzzing.bzl)

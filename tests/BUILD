@@ -153,6 +153,7 @@ cc_test(
     name = "same_numbers_whatever_caches_test",
     size = "medium",
     srcs = ["same_numbers_whatever_caches_test.cc"],
+    tags = ["no_sanitizers"],  # whole training runs: ~10x slower under ASan
     deps = [
         ":di_learning",
         "//base:status_matchers",
