@@ -88,9 +88,9 @@ std::vector<Variant> Variants(const Sweep& sweep) {
 absl::Status ValidateRunConfigs(const Sweep& sweep,
                                 const google::protobuf::TextFormat::ParseInfoTree* locations) {
   const std::vector<Variant> variants = Variants(sweep);
-  for (const std::string& env : sweep.envs()) {
-    for (const std::string& method : sweep.methods()) {
-      CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig preset, contextual::MethodPreset(method));
+  for (const std::string& method : sweep.methods()) {
+    CTXRL_ASSIGN_OR_RETURN(const contextual::RunConfig preset, contextual::MethodPreset(method));
+    for (const std::string& env : sweep.envs()) {
       for (int i = 0; i < static_cast<int>(variants.size()); ++i) {
         contextual::RunConfig config = preset;
         MergeOverrides(RunOverrides(sweep, env, variants[i]), &config);

@@ -665,7 +665,6 @@ ctxrl_fuzz_test(
     deps = [
         ":adam",
         ":checkpoint",
-        ":checkpoint_cc_proto",
         ":parameter_set",
         "//base:check",
         "//base:file_io",

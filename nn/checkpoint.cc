@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <cstring>
 #include <set>
+#include <string>
+#include <utility>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
@@ -101,17 +103,19 @@ absl::Status SaveCheckpoint(const std::string& path, const ParameterSet& paramet
       p->set_step(s.step);
     }
   }
+  std::string contents;
+  if (!checkpoint.SerializeToString(&contents)) {
+    return absl::InternalError(absl::StrCat("cannot serialise the checkpoint for '", path, "'"));
+  }
+  return WriteFileAtomically(path, CheckpointFileBytes(std::move(contents)));
+}
+
+std::string CheckpointFileBytes(std::string contents) {
   CheckpointFile file;
   file.set_format(kFormat);
-  if (!checkpoint.SerializeToString(file.mutable_contents())) {
-    return absl::InternalError(absl::StrCat("cannot serialise the checkpoint for '", path, "'"));
-  }
-  file.set_checksum(Fnv1a64(file.contents()));
-  std::string bytes;
-  if (!file.SerializeToString(&bytes)) {
-    return absl::InternalError(absl::StrCat("cannot serialise the checkpoint for '", path, "'"));
-  }
-  return WriteFileAtomically(path, bytes);
+  file.set_checksum(Fnv1a64(contents));
+  file.set_contents(std::move(contents));
+  return file.SerializeAsString();
 }
 
 absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& parameters,

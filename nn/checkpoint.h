@@ -42,6 +42,11 @@ absl::Status SaveCheckpoint(
 absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& parameters,
                             const std::vector<std::pair<std::string, Adam*>>& optimizers = {});
 
+// The bytes of a checkpoint file around `contents` (a serialised nn.Checkpoint, or any bytes):
+// the format header and the checksum SaveCheckpoint writes and LoadCheckpoint checks. For
+// building files by hand, as the checkpoint fuzzer does.
+std::string CheckpointFileBytes(std::string contents);
+
 
 }  // namespace ctxrl::nn
 

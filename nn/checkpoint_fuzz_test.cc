@@ -10,17 +10,15 @@
 #include <unistd.h>
 
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "base/check.h"
 #include "base/file_io.h"
 #include "nn/adam.h"
 #include "nn/checkpoint.h"
-#include "nn/checkpoint.pb.h"
 #include "nn/parameter_set.h"
 #include "tensor/tensor.h"
 
@@ -28,14 +26,6 @@ namespace {
 
 using ::ctxrl::nn::Adam;
 using ::ctxrl::nn::ParameterSet;
-
-constexpr char kFormat[] = "ctxrl.nn.Checkpoint/1";
-
-uint64_t Fnv1a64(const std::string& bytes) {
-  uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : bytes) hash = (hash ^ c) * 1099511628211ull;
-  return hash;
-}
 
 // The destination the inputs are loaded into: two parameters and an Adam over them.
 struct Destination {
@@ -68,13 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static Destination& destination = *new Destination();
   static const std::string input_path = TempPath("input"), state_path = TempPath("state");
   std::string file(reinterpret_cast<const char*>(data) + 1, size - 1);
-  if (data[0] & 1) {
-    ctxrl::nn::CheckpointFile wrapped;
-    wrapped.set_format(kFormat);
-    wrapped.set_checksum(Fnv1a64(file));
-    wrapped.set_contents(file);
-    file = wrapped.SerializeAsString();
-  }
+  if (data[0] & 1) file = ctxrl::nn::CheckpointFileBytes(std::move(file));
   CTXRL_CHECK(ctxrl::WriteFileAtomically(input_path, file).ok());
   const std::string before = Saved(destination, state_path);
   const absl::Status status = ctxrl::nn::LoadCheckpoint(

@@ -44,32 +44,23 @@ MultiContextReplayBuffer::MultiContextReplayBuffer(const ReplayBufferOptions& op
   }
 }
 
-int64_t MultiContextReplayBuffer::StorageBytes(const ReplayBufferOptions& options) {
-  // per slot: observation and next observation, action, reward, discount, first flag
-  const int64_t floats_per_slot = 2 * options.observation_dim + options.action_dim + 3;
-  return options.num_contexts * options.capacity_per_context * floats_per_slot *
-         static_cast<int64_t>(sizeof(float));
-}
-
 absl::StatusOr<std::unique_ptr<MultiContextReplayBuffer>> MultiContextReplayBuffer::Create(
     const ReplayBufferOptions& options) {
   // Probe for the whole storage at once: a failed allocation inside the constructor would end
   // the process with no word of what was asked for. (Memory the kernel overcommits can still
-  // run out later; this catches what the address space or a limit refuses.)
-  const double approximate_bytes = static_cast<double>(options.num_contexts) *
-                                  static_cast<double>(options.capacity_per_context) *
-                                  (2 * options.observation_dim + options.action_dim + 3) * 4;
-  if (approximate_bytes > 1e18) {  // beyond any address space, and near int64's range
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "the replay buffer needs ", approximate_bytes, " bytes, which cannot be allocated"));
-  }
-  const int64_t bytes = StorageBytes(options);
-  void* probe = bytes > 0 ? std::malloc(static_cast<size_t>(bytes)) : nullptr;
-  if (bytes > 0 && probe == nullptr) {
+  // run out later; this catches what the address space or a limit refuses.) Per slot: the
+  // observation and next observation, the action, reward, discount and first flag. Counted
+  // in double: a mistyped capacity must not overflow into a small number.
+  const double floats_per_slot = 2.0 * options.observation_dim + options.action_dim + 3;
+  const double bytes = static_cast<double>(options.num_contexts) *
+                       static_cast<double>(options.capacity_per_context) * floats_per_slot *
+                       sizeof(float);
+  void* probe = bytes < 1e18 ? std::malloc(static_cast<size_t>(bytes)) : nullptr;
+  if (probe == nullptr) {
     return absl::ResourceExhaustedError(absl::StrCat(
         "the replay buffer needs ", bytes, " bytes (", options.num_contexts, " contexts x ",
-        options.capacity_per_context, " transitions x ", bytes / options.num_contexts /
-        options.capacity_per_context, " bytes), which cannot be allocated"));
+        options.capacity_per_context, " transitions x ", floats_per_slot * sizeof(float),
+        " bytes), which cannot be allocated"));
   }
   std::free(probe);
   return std::make_unique<MultiContextReplayBuffer>(options);

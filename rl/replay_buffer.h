@@ -104,8 +104,6 @@ class MultiContextReplayBuffer {
   // the options that set them) if its storage cannot be allocated.
   static absl::StatusOr<std::unique_ptr<MultiContextReplayBuffer>> Create(
       const ReplayBufferOptions& options);
-  // The bytes of storage a buffer with `options` allocates.
-  static int64_t StorageBytes(const ReplayBufferOptions& options);
 
   const ReplayBufferOptions& options() const { return options_; }
 
