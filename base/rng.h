@@ -61,8 +61,11 @@ class Rng {
   void FillNormal(absl::Span<float> out, float mean, float stddev);
   void FillBernoulli(absl::Span<float> out, double p);
 
+  // The generator's whole state: a generator rebuilt by FromState(key(), counter()) continues
+  // exactly where this one is (checkpoints save streams this way).
   uint64_t key() const { return key_; }
   uint64_t counter() const { return counter_; }
+  static Rng FromState(uint64_t key, uint64_t counter) { return Rng(key, counter, true); }
 
  private:
   Rng(uint64_t key, uint64_t counter, bool /*raw*/) : key_(key), counter_(counter) {}

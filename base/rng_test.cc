@@ -48,6 +48,14 @@ TEST(RngTest, ForkDoesNotAdvanceParent) {
   EXPECT_EQ(a.NextU64(), b.NextU64());
 }
 
+TEST(RngTest, FromStateContinuesTheSameSequence) {
+  Rng a(11, 3);
+  for (int i = 0; i < 17; ++i) (void)a.Normal();
+  Rng b = Rng::FromState(a.key(), a.counter());
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(a.NextU64(), b.NextU64()) << "draw " << i;
+  EXPECT_NE(Rng::FromState(a.key(), 0).NextU64(), b.NextU64());
+}
+
 TEST(RngTest, UniformHasRightMomentsAndRange) {
   Rng rng(1);
   const int n = 200000;

@@ -9,6 +9,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/check.h"
 #include "base/file_io.h"
 #include "base/status_macros.h"
 #include "nn/checkpoint.pb.h"
@@ -60,38 +61,63 @@ void CopyInto(const TensorProto& t, const tensor::Tensor& destination) {
   std::memcpy(destination.data(), t.data().data(), t.data().size());
 }
 
-absl::StatusOr<Checkpoint> ReadCheckpoint(const std::string& path) {
-  CTXRL_ASSIGN_OR_RETURN(const std::string bytes, ReadFile(path));
+absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes, absl::string_view where) {
   CheckpointFile file;
-  if (!file.ParseFromString(bytes) || file.format() != kFormat) {
-    return absl::DataLossError(absl::StrCat("'", path, "' is not a checkpoint (", bytes.size(),
+  if (!file.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) ||
+      file.format() != kFormat) {
+    return absl::DataLossError(absl::StrCat(where, " holds no checkpoint (", bytes.size(),
                                             " bytes, no '", kFormat, "' header)"));
   }
   if (Fnv1a64(file.contents()) != file.checksum()) {
-    return absl::DataLossError(
-        absl::StrCat("checkpoint '", path, "' is corrupted (checksum mismatch)"));
+    return absl::DataLossError(absl::StrCat(where, " is corrupted (checksum mismatch)"));
   }
   Checkpoint checkpoint;
   if (!checkpoint.ParseFromString(file.contents())) {
-    return absl::DataLossError(absl::StrCat("checkpoint '", path, "' does not parse"));
+    return absl::DataLossError(absl::StrCat(where, " does not parse"));
   }
   return checkpoint;
 }
 
+// InvalidArgument if two entries of `list` share a name.
+template <typename T>
+absl::Status CheckUniqueNames(const std::vector<std::pair<std::string, T>>& list,
+                              absl::string_view kind) {
+  std::set<std::string> names;
+  for (const auto& entry : list) {
+    if (!names.insert(entry.first).second) {
+      return absl::InvalidArgumentError(absl::StrCat("two ", kind, " named '", entry.first, "'"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// The entry of `entries` (a repeated proto field of messages with a name) called `name`, or
+// FailedPrecondition naming what is missing.
+template <typename Repeated>
+absl::StatusOr<const typename Repeated::value_type*> Find(const Repeated& entries,
+                                                          const std::string& name,
+                                                          absl::string_view kind,
+                                                          absl::string_view where) {
+  for (const auto& entry : entries) {
+    if (entry.name() == name) return &entry;
+  }
+  return absl::FailedPreconditionError(
+      absl::StrCat(kind, " '", name, "' is not in the checkpoint (", where, ")"));
+}
+
 }  // namespace
 
-
-absl::Status SaveCheckpoint(const std::string& path, const ParameterSet& parameters,
-                            const std::vector<std::pair<std::string, const Adam*>>& optimizers) {
+absl::StatusOr<std::string> SerializeCheckpoint(const CheckpointContents& contents) {
+  CTXRL_CHECK(contents.parameters != nullptr) << "CheckpointContents.parameters is null";
+  CTXRL_RETURN_IF_ERROR(CheckUniqueNames(contents.optimizers, "optimizers"));
+  CTXRL_RETURN_IF_ERROR(CheckUniqueNames(contents.streams, "streams"));
+  CTXRL_RETURN_IF_ERROR(CheckUniqueNames(contents.counters, "counters"));
+  CTXRL_RETURN_IF_ERROR(CheckUniqueNames(contents.values, "values entries"));
   Checkpoint checkpoint;
-  for (const ParameterSet::Entry& e : parameters.entries()) {
+  for (const ParameterSet::Entry& e : contents.parameters->entries()) {
     ToProto(e.name, e.var.value(), checkpoint.add_parameters());
   }
-  std::set<std::string> names;
-  for (const auto& [name, adam] : optimizers) {
-    if (!names.insert(name).second) {
-      return absl::InvalidArgumentError(absl::StrCat("two optimizers named '", name, "'"));
-    }
+  for (const auto& [name, adam] : contents.optimizers) {
     OptimizerState* state = checkpoint.add_optimizers();
     state->set_name(name);
     for (size_t i = 0; i < adam->state().size(); ++i) {
@@ -103,11 +129,27 @@ absl::Status SaveCheckpoint(const std::string& path, const ParameterSet& paramet
       p->set_step(s.step);
     }
   }
-  std::string contents;
-  if (!checkpoint.SerializeToString(&contents)) {
-    return absl::InternalError(absl::StrCat("cannot serialise the checkpoint for '", path, "'"));
+  for (const auto& [name, rng] : contents.streams) {
+    StreamState* state = checkpoint.add_streams();
+    state->set_name(name);
+    state->set_key(rng->key());
+    state->set_counter(rng->counter());
   }
-  return WriteFileAtomically(path, CheckpointFileBytes(std::move(contents)));
+  for (const auto& [name, value] : contents.counters) {
+    CounterState* state = checkpoint.add_counters();
+    state->set_name(name);
+    state->set_value(*value);
+  }
+  for (const auto& [name, values] : contents.values) {
+    ValuesState* state = checkpoint.add_values();
+    state->set_name(name);
+    state->mutable_values()->Add(values->begin(), values->end());
+  }
+  std::string serialized;
+  if (!checkpoint.SerializeToString(&serialized)) {
+    return absl::InternalError("cannot serialise the checkpoint");
+  }
+  return CheckpointFileBytes(std::move(serialized));
 }
 
 std::string CheckpointFileBytes(std::string contents) {
@@ -118,12 +160,13 @@ std::string CheckpointFileBytes(std::string contents) {
   return file.SerializeAsString();
 }
 
-absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& parameters,
-                            const std::vector<std::pair<std::string, Adam*>>& optimizers) {
-  CTXRL_ASSIGN_OR_RETURN(const Checkpoint checkpoint, ReadCheckpoint(path));
-  const std::string where = absl::StrCat(" (checkpoint '", path, "')");
+absl::Status RestoreCheckpoint(absl::string_view bytes, absl::string_view where_name,
+                               const CheckpointContents& contents) {
+  CTXRL_CHECK(contents.parameters != nullptr) << "CheckpointContents.parameters is null";
+  CTXRL_ASSIGN_OR_RETURN(const Checkpoint checkpoint, ParseCheckpoint(bytes, where_name));
+  const std::string where = absl::StrCat(" (", where_name, ")");
   // validate everything first: nothing is written unless all of it fits
-  const auto& entries = parameters.entries();
+  const auto& entries = contents.parameters->entries();
   for (size_t i = 0; i < entries.size(); ++i) {
     if (i >= static_cast<size_t>(checkpoint.parameters_size())) {
       return absl::FailedPreconditionError(
@@ -145,15 +188,9 @@ absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& paramet
                      entries.size(), ")", where));
   }
   std::vector<const OptimizerState*> states;
-  for (const auto& [name, adam] : optimizers) {
-    const OptimizerState* found = nullptr;
-    for (const OptimizerState& s : checkpoint.optimizers()) {
-      if (s.name() == name) found = &s;
-    }
-    if (found == nullptr) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("optimizer '", name, "' is not in the checkpoint", where));
-    }
+  for (const auto& [name, adam] : contents.optimizers) {
+    CTXRL_ASSIGN_OR_RETURN(const OptimizerState* found,
+                           Find(checkpoint.optimizers(), name, "optimizer", where_name));
     if (static_cast<size_t>(found->parameters_size()) != adam->parameters().size()) {
       return absl::FailedPreconditionError(absl::StrCat(
           "optimizer '", name, "' has state for ", found->parameters_size(),
@@ -171,12 +208,33 @@ absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& paramet
     }
     states.push_back(found);
   }
+  std::vector<const StreamState*> streams;
+  for (const auto& [name, rng] : contents.streams) {
+    CTXRL_ASSIGN_OR_RETURN(streams.emplace_back(),
+                           Find(checkpoint.streams(), name, "stream", where_name));
+  }
+  std::vector<const CounterState*> counters;
+  for (const auto& [name, value] : contents.counters) {
+    CTXRL_ASSIGN_OR_RETURN(counters.emplace_back(),
+                           Find(checkpoint.counters(), name, "counter", where_name));
+  }
+  std::vector<const ValuesState*> values;
+  for (const auto& [name, destination] : contents.values) {
+    CTXRL_ASSIGN_OR_RETURN(const ValuesState* found,
+                           Find(checkpoint.values(), name, "values entry", where_name));
+    if (static_cast<size_t>(found->values_size()) != destination->size()) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("values entry '", name, "' has ", found->values_size(),
+                       " values in the checkpoint but ", destination->size(), " here", where));
+    }
+    values.push_back(found);
+  }
   // then copy
   for (size_t i = 0; i < entries.size(); ++i) {
     CopyInto(checkpoint.parameters(static_cast<int>(i)), entries[i].var.value());
   }
-  for (size_t o = 0; o < optimizers.size(); ++o) {
-    std::vector<Adam::State>& state = optimizers[o].second->mutable_state();
+  for (size_t o = 0; o < contents.optimizers.size(); ++o) {
+    std::vector<Adam::State>& state = contents.optimizers[o].second->mutable_state();
     for (size_t i = 0; i < state.size(); ++i) {
       const AdamParameterState& p = states[o]->parameters(static_cast<int>(i));
       CopyInto(p.m(), state[i].m);
@@ -184,7 +242,47 @@ absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& paramet
       state[i].step = p.step();
     }
   }
+  for (size_t i = 0; i < streams.size(); ++i) {
+    *contents.streams[i].second = Rng::FromState(streams[i]->key(), streams[i]->counter());
+  }
+  for (size_t i = 0; i < counters.size(); ++i) *contents.counters[i].second = counters[i]->value();
+  for (size_t i = 0; i < values.size(); ++i) {
+    contents.values[i].second->assign(values[i]->values().begin(), values[i]->values().end());
+  }
   return absl::OkStatus();
+}
+
+absl::Status SaveCheckpoint(const std::string& path, const CheckpointContents& contents) {
+  absl::StatusOr<std::string> bytes = SerializeCheckpoint(contents);
+  if (!bytes.ok()) {
+    return absl::Status(bytes.status().code(),
+                        absl::StrCat(bytes.status().message(), " (checkpoint '", path, "')"));
+  }
+  return WriteFileAtomically(path, *bytes);
+}
+
+absl::Status LoadCheckpoint(const std::string& path, const CheckpointContents& contents) {
+  CTXRL_ASSIGN_OR_RETURN(const std::string bytes, ReadFile(path));
+  return RestoreCheckpoint(bytes, absl::StrCat("checkpoint '", path, "'"), contents);
+}
+
+absl::Status SaveCheckpoint(const std::string& path, const ParameterSet& parameters,
+                            const std::vector<std::pair<std::string, const Adam*>>& optimizers) {
+  CheckpointContents contents;
+  contents.parameters = &parameters;
+  // Serialisation only reads through these pointers.
+  for (const auto& [name, adam] : optimizers) {
+    contents.optimizers.emplace_back(name, const_cast<Adam*>(adam));
+  }
+  return SaveCheckpoint(path, contents);
+}
+
+absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& parameters,
+                            const std::vector<std::pair<std::string, Adam*>>& optimizers) {
+  CheckpointContents contents;
+  contents.parameters = &parameters;
+  contents.optimizers = optimizers;
+  return LoadCheckpoint(path, contents);
 }
 
 }  // namespace ctxrl::nn

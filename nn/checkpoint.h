@@ -13,32 +13,59 @@
 #ifndef CTXRL_NN_CHECKPOINT_H_
 #define CTXRL_NN_CHECKPOINT_H_
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "base/rng.h"
 #include "nn/adam.h"
 #include "nn/parameter_set.h"
 
 namespace ctxrl::nn {
 
-// Writes every parameter of `parameters` and the state of each named optimizer to `path`.
-// Errors (nothing at `path` changes): the errno of the failing call through
-// absl::ErrnoToStatus (e.g. NotFound for a missing directory, ResourceExhausted for a full
-// disk, PermissionDenied), naming the file; InvalidArgument for two optimizers with one name.
+// Everything a model checkpoint holds, by pointer: SaveCheckpoint reads through them,
+// LoadCheckpoint writes through them. Besides parameters and optimizers, a model whose future
+// depends on random streams, counters or other values (SAC's noise streams and update count,
+// an exploration schedule) names them here, so that a restored model continues bit for bit.
+// Names must be unique within each list.
+struct CheckpointContents {
+  const ParameterSet* parameters = nullptr;  // required
+  std::vector<std::pair<std::string, Adam*>> optimizers;
+  std::vector<std::pair<std::string, Rng*>> streams;
+  std::vector<std::pair<std::string, int64_t*>> counters;
+  std::vector<std::pair<std::string, std::vector<double>*>> values;
+};
+
+// The checkpoint file's bytes for `contents` (header, checksum, serialised nn.Checkpoint).
+// InvalidArgument for two entries of one list with one name.
+absl::StatusOr<std::string> SerializeCheckpoint(const CheckpointContents& contents);
+
+// Restores what SerializeCheckpoint produced into `contents`, all or nothing. `where` names the
+// source in errors ("checkpoint 'x.ckpt'"). Errors, with nothing modified:
+//   DataLoss when the bytes are not a checkpoint, are truncated or fail their checksum;
+//   FailedPrecondition when they do not fit the destination — the message names the first
+//     mismatch (a parameter name, a shape, a missing or extra parameter, a missing optimizer,
+//     stream, counter or values entry, or values of another length).
+// Entries in the bytes that are not asked for are ignored, except parameters (all must match).
+absl::Status RestoreCheckpoint(absl::string_view bytes, absl::string_view where,
+                               const CheckpointContents& contents);
+
+// SerializeCheckpoint written atomically to `path`. Errors (nothing at `path` changes): the
+// errno of the failing call through absl::ErrnoToStatus (e.g. NotFound for a missing
+// directory, ResourceExhausted for a full disk, PermissionDenied), naming the file;
+// SerializeCheckpoint's.
+absl::Status SaveCheckpoint(const std::string& path, const CheckpointContents& contents);
+// RestoreCheckpoint from the file at `path`; errno-based codes when it cannot be read.
+absl::Status LoadCheckpoint(const std::string& path, const CheckpointContents& contents);
+
+// The same for parameters and optimizers only.
 absl::Status SaveCheckpoint(
     const std::string& path, const ParameterSet& parameters,
     const std::vector<std::pair<std::string, const Adam*>>& optimizers = {});
-
-// Restores what SaveCheckpoint wrote into `parameters` and the named optimizers. Errors, with
-// nothing modified:
-//   errno-based codes when the file cannot be read;
-//   DataLoss when it is not a checkpoint, is truncated or fails its checksum;
-//   FailedPrecondition when it does not fit the destination — the message names the first
-//     mismatch (a parameter name, a shape, a missing or extra parameter or optimizer).
-// Optimizers in the file that are not asked for are ignored; asked-for ones must be present.
 absl::Status LoadCheckpoint(const std::string& path, const ParameterSet& parameters,
                             const std::vector<std::pair<std::string, Adam*>>& optimizers = {});
 

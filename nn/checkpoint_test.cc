@@ -151,7 +151,7 @@ TEST(CheckpointTest, CorruptedOrTruncatedFilesAreDataLoss) {
               StatusIs(absl::StatusCode::kDataLoss, HasSubstr(path)));
   write("not a checkpoint at all");
   EXPECT_THAT(LoadCheckpoint(path, b.mlp.parameters()),
-              StatusIs(absl::StatusCode::kDataLoss, HasSubstr("not a checkpoint")));
+              StatusIs(absl::StatusCode::kDataLoss, HasSubstr("holds no checkpoint")));
   EXPECT_EQ(AllBits(b.mlp.parameters(), b.adam), before);
 }
 
@@ -206,6 +206,62 @@ TEST(CheckpointTest, DuplicateOptimizerNamesAreRejected) {
   EXPECT_THAT(
       SaveCheckpoint(TempPath("dup.ckpt"), a.mlp.parameters(), {{"q", &a.adam}, {"q", &a.adam}}),
       StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("'q'")));
+}
+
+TEST(CheckpointTest, StreamsCountersAndValuesRoundTripInMemory) {
+  Model a(1), b(2);
+  Rng stream(7, 1);
+  for (int i = 0; i < 5; ++i) (void)stream.NextU64();
+  int64_t updates = 42;
+  std::vector<double> scales = {0.25, -1.5, 3.0};
+  CheckpointContents saved;
+  saved.parameters = &a.mlp.parameters();
+  saved.optimizers = {{"adam", &a.adam}};
+  saved.streams = {{"noise", &stream}};
+  saved.counters = {{"updates", &updates}};
+  saved.values = {{"scales", &scales}};
+  ASSERT_OK_AND_ASSIGN(const std::string bytes, SerializeCheckpoint(saved));
+
+  Rng restored_stream(0);
+  int64_t restored_updates = 0;
+  std::vector<double> restored_scales(3, 0.0);
+  CheckpointContents into;
+  into.parameters = &b.mlp.parameters();
+  into.optimizers = {{"adam", &b.adam}};
+  into.streams = {{"noise", &restored_stream}};
+  into.counters = {{"updates", &restored_updates}};
+  into.values = {{"scales", &restored_scales}};
+  ASSERT_OK(RestoreCheckpoint(bytes, "memory", into));
+  EXPECT_EQ(AllBits(b.mlp.parameters(), b.adam), AllBits(a.mlp.parameters(), a.adam));
+  EXPECT_EQ(restored_stream.NextU64(), stream.NextU64());
+  EXPECT_EQ(restored_updates, 42);
+  EXPECT_EQ(restored_scales, scales);
+}
+
+TEST(CheckpointTest, MissingStreamOrWrongLengthValuesChangeNothing) {
+  Model a(1), b(2);
+  std::vector<double> scales = {1.0, 2.0};
+  CheckpointContents saved;
+  saved.parameters = &a.mlp.parameters();
+  saved.values = {{"scales", &scales}};
+  ASSERT_OK_AND_ASSIGN(const std::string bytes, SerializeCheckpoint(saved));
+  const auto before = AllBits(b.mlp.parameters(), b.adam);
+
+  Rng stream(3);
+  CheckpointContents wants_stream;
+  wants_stream.parameters = &b.mlp.parameters();
+  wants_stream.streams = {{"noise", &stream}};
+  EXPECT_THAT(RestoreCheckpoint(bytes, "memory", wants_stream),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("stream 'noise'")));
+
+  std::vector<double> three(3, 0.0);
+  CheckpointContents wrong_length;
+  wrong_length.parameters = &b.mlp.parameters();
+  wrong_length.values = {{"scales", &three}};
+  EXPECT_THAT(RestoreCheckpoint(bytes, "memory", wrong_length),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("2 values")));
+  EXPECT_EQ(AllBits(b.mlp.parameters(), b.adam), before);
+  EXPECT_EQ(three, std::vector<double>(3, 0.0));
 }
 
 }  // namespace
