@@ -183,9 +183,15 @@ TEST_P(MethodContractTest, CheckpointsRoundTripEveryParameterAndOptimizerBitExac
   ASSERT_OK(restored.learner->LoadCheckpoint(path));
   EXPECT_EQ(Values(restored.learner->checkpoint_parameters()),
             Values(trained.learner->checkpoint_parameters()));
-  // the optimizer moments too: the restored learner writes the same bytes
+  // the optimizer moments and random streams too: the restored learner writes the same
+  // bytes, and continues with the same update
   ASSERT_OK(restored.learner->SaveCheckpoint(path + ".again"));
   EXPECT_EQ(*ReadFile(path), *ReadFile(path + ".again"));
+  const rl::TransitionBatch next = Batch(rng);
+  ASSERT_OK(trained.learner->Update(next).status());
+  ASSERT_OK(restored.learner->Update(next).status());
+  EXPECT_EQ(Values(restored.learner->checkpoint_parameters()),
+            Values(trained.learner->checkpoint_parameters()));
 }
 
 TEST_P(MethodContractTest, CompiledUpdatesAreBitIdenticalToEagerOnes) {

@@ -219,15 +219,9 @@ absl::Status RestoreCheckpoint(absl::string_view bytes, absl::string_view where_
                            Find(checkpoint.counters(), name, "counter", where_name));
   }
   std::vector<const ValuesState*> values;
-  for (const auto& [name, destination] : contents.values) {
-    CTXRL_ASSIGN_OR_RETURN(const ValuesState* found,
+  for (const auto& [name, destination] : contents.values) {  // resized to the saved length
+    CTXRL_ASSIGN_OR_RETURN(values.emplace_back(),
                            Find(checkpoint.values(), name, "values entry", where_name));
-    if (static_cast<size_t>(found->values_size()) != destination->size()) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("values entry '", name, "' has ", found->values_size(),
-                       " values in the checkpoint but ", destination->size(), " here", where));
-    }
-    values.push_back(found);
   }
   // then copy
   for (size_t i = 0; i < entries.size(); ++i) {

@@ -49,7 +49,8 @@ absl::StatusOr<std::string> SerializeCheckpoint(const CheckpointContents& conten
 //   DataLoss when the bytes are not a checkpoint, are truncated or fail their checksum;
 //   FailedPrecondition when they do not fit the destination — the message names the first
 //     mismatch (a parameter name, a shape, a missing or extra parameter, a missing optimizer,
-//     stream, counter or values entry, or values of another length).
+//     stream, counter or values entry).
+// A values entry takes the saved length (it is data, like a per-instance schedule, not a shape).
 // Entries in the bytes that are not asked for are ignored, except parameters (all must match).
 absl::Status RestoreCheckpoint(absl::string_view bytes, absl::string_view where,
                                const CheckpointContents& contents);

@@ -238,7 +238,7 @@ TEST(CheckpointTest, StreamsCountersAndValuesRoundTripInMemory) {
   EXPECT_EQ(restored_scales, scales);
 }
 
-TEST(CheckpointTest, MissingStreamOrWrongLengthValuesChangeNothing) {
+TEST(CheckpointTest, AMissingStreamChangesNothingAndValuesTakeTheSavedLength) {
   Model a(1), b(2);
   std::vector<double> scales = {1.0, 2.0};
   CheckpointContents saved;
@@ -248,20 +248,21 @@ TEST(CheckpointTest, MissingStreamOrWrongLengthValuesChangeNothing) {
   const auto before = AllBits(b.mlp.parameters(), b.adam);
 
   Rng stream(3);
+  const uint64_t draw = Rng(3).NextU64();
+  std::vector<double> none;
   CheckpointContents wants_stream;
   wants_stream.parameters = &b.mlp.parameters();
+  wants_stream.values = {{"scales", &none}};
   wants_stream.streams = {{"noise", &stream}};
   EXPECT_THAT(RestoreCheckpoint(bytes, "memory", wants_stream),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("stream 'noise'")));
-
-  std::vector<double> three(3, 0.0);
-  CheckpointContents wrong_length;
-  wrong_length.parameters = &b.mlp.parameters();
-  wrong_length.values = {{"scales", &three}};
-  EXPECT_THAT(RestoreCheckpoint(bytes, "memory", wrong_length),
-              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("2 values")));
   EXPECT_EQ(AllBits(b.mlp.parameters(), b.adam), before);
-  EXPECT_EQ(three, std::vector<double>(3, 0.0));
+  EXPECT_TRUE(none.empty());
+  EXPECT_EQ(stream.NextU64(), draw);
+
+  wants_stream.streams.clear();
+  ASSERT_OK(RestoreCheckpoint(bytes, "memory", wants_stream));
+  EXPECT_EQ(none, scales);
 }
 
 }  // namespace

@@ -83,6 +83,7 @@ cc_library(
         ":replay_buffer",
         ":sac_config_cc_proto",
         "//autodiff:var",
+        "//base:rng",
         "//envs:context_sets",
         "//nn:adam",
         "//nn:adapter",
@@ -184,13 +185,17 @@ cc_binary(
 
 cc_library(
     name = "agent",
+    srcs = ["agent.cc"],
     hdrs = ["agent.h"],
     deps = [
         ":context_method",
         ":replay_buffer",
+        "//base:file_io",
+        "//base:status_macros",
         "//tensor",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
     ],
 )
 

@@ -15,6 +15,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "rl/context_method.h"
 #include "rl/replay_buffer.h"
 #include "tensor/tensor.h"
@@ -47,10 +48,17 @@ class Agent {
   // representation analysis; undefined when the agent infers none.
   virtual tensor::Tensor Representation(const TransitionBatch& inputs) { return tensor::Tensor(); }
 
-  // Everything learned (networks, optimizers) to and from `path`, atomically; errors name the
-  // file (nn/checkpoint.h).
-  virtual absl::Status SaveCheckpoint(const std::string& path) const = 0;
-  virtual absl::Status LoadCheckpoint(const std::string& path) = 0;
+  // Everything the agent's future depends on (networks, optimizers, random streams, counters,
+  // statistics) as bytes, and back, all or nothing: an agent restored from them acts and
+  // learns bit for bit as this one would. `where` names the bytes' source in errors
+  // (nn::RestoreCheckpoint's: DataLoss for damaged bytes, FailedPrecondition for another
+  // agent's).
+  virtual absl::StatusOr<std::string> SaveState() const = 0;
+  virtual absl::Status LoadState(absl::string_view state, absl::string_view where) = 0;
+
+  // SaveState written atomically to `path`, and LoadState from it; errors name the file.
+  absl::Status SaveCheckpoint(const std::string& path) const;
+  absl::Status LoadCheckpoint(const std::string& path);
 };
 
 // Builds an agent for a run; errors (InvalidArgument naming the config field) when its config

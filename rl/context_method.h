@@ -38,6 +38,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "autodiff/var.h"
+#include "base/rng.h"
 #include "envs/context_sets.h"
 #include "nn/adam.h"
 #include "nn/adapter.h"
@@ -123,6 +124,9 @@ class ContextMethod {
   // (by name): saved and restored with SAC's checkpoint. Default none.
   virtual const nn::ParameterSet& OwnParameters() const { return empty_; }
   virtual std::vector<std::pair<std::string, nn::Adam*>> OwnOptimizers() { return {}; }
+  // The method's random streams (masks, subsets, sampled z), by name: saved and restored with
+  // SAC's state so that a resumed run draws what an uninterrupted one would. Default none.
+  virtual std::vector<std::pair<std::string, Rng*>> OwnStreams() { return {}; }
 
   // The names (in OwnParameters) of the parameters the method's own loss reaches on `batch`
   // with a non-zero gradient, computed eagerly, changing no parameter. Default none.

@@ -238,14 +238,33 @@ std::vector<std::pair<std::string, nn::Adam*>> SacLearner::Optimizers() const {
   return optimizers;
 }
 
+nn::CheckpointContents SacLearner::Contents() {
+  nn::CheckpointContents contents;
+  contents.parameters = &checkpoint_parameters_;
+  contents.optimizers = Optimizers();
+  contents.streams = {{"update_noise", &update_rng_}, {"act_noise", &act_rng_}};
+  for (const auto& [name, stream] : method_->OwnStreams()) {
+    contents.streams.emplace_back(absl::StrCat("method.", name), stream);
+  }
+  contents.counters = {{"updates", &updates_}};
+  return contents;
+}
+
+absl::StatusOr<std::string> SacLearner::SaveState() const {
+  // serialising only reads through the pointers
+  return nn::SerializeCheckpoint(const_cast<SacLearner*>(this)->Contents());
+}
+
+absl::Status SacLearner::LoadState(absl::string_view state, absl::string_view where) {
+  return nn::RestoreCheckpoint(state, where, Contents());
+}
+
 absl::Status SacLearner::SaveCheckpoint(const std::string& path) const {
-  std::vector<std::pair<std::string, const nn::Adam*>> optimizers;
-  for (const auto& [name, optimizer] : Optimizers()) optimizers.emplace_back(name, optimizer);
-  return nn::SaveCheckpoint(path, checkpoint_parameters_, optimizers);
+  return nn::SaveCheckpoint(path, const_cast<SacLearner*>(this)->Contents());
 }
 
 absl::Status SacLearner::LoadCheckpoint(const std::string& path) {
-  return nn::LoadCheckpoint(path, checkpoint_parameters_, Optimizers());
+  return nn::LoadCheckpoint(path, Contents());
 }
 
 double SacLearner::alpha() const {

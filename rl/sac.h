@@ -37,9 +37,11 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "autodiff/var.h"
 #include "base/rng.h"
 #include "nn/adam.h"
+#include "nn/checkpoint.h"
 #include "nn/linear.h"
 #include "nn/loss_step.h"
 #include "nn/mlp.h"
@@ -126,14 +128,17 @@ class SacLearner {
   // advances). For tests and for checking a new method's wiring.
   std::map<std::string, std::vector<std::string>> LossReach(const TransitionBatch& batch);
 
-  // Writes every network (actor, critics, target critics, log alpha), the method's parameters
-  // and the state of every optimizer (SAC's three and the method's) to `path`
-  // (nn/checkpoint.h: atomic; errors name the file). The noise
-  // streams and the update count are not saved: a restored learner continues with the same
-  // weights and optimizer moments, not with the same random draws.
+  // Everything the learner's future depends on, as nn/checkpoint.h bytes: every network
+  // (actor, critics, target critics, log alpha), the method's parameters, the state of every
+  // optimizer (SAC's three and the method's), the noise streams (SAC's and the method's) and
+  // the update count. A learner restored from them continues bit for bit as this one would.
+  absl::StatusOr<std::string> SaveState() const;
+  // Restores SaveState's bytes, all or nothing; `where` names them in errors (errors as
+  // nn::RestoreCheckpoint, e.g. FailedPrecondition naming the first parameter whose shape
+  // differs).
+  absl::Status LoadState(absl::string_view state, absl::string_view where);
+  // SaveState written atomically to `path`, and back (errors name the file).
   absl::Status SaveCheckpoint(const std::string& path) const;
-  // Restores what SaveCheckpoint wrote, all or nothing (errors as nn::LoadCheckpoint, e.g.
-  // FailedPrecondition naming the first parameter whose shape differs).
   absl::Status LoadCheckpoint(const std::string& path);
 
   double alpha() const;
@@ -171,6 +176,8 @@ class SacLearner {
   static std::pair<autodiff::Var, autodiff::Var> CriticPair(
       const nn::AdaptedMlp& a, const nn::AdaptedMlp& b, const autodiff::Var& observations,
       const autodiff::Var& actions, const Conditioning& ca, const Conditioning& cb, bool frozen);
+  // What SaveState saves, by pointer (the const overload only reads through them).
+  nn::CheckpointContents Contents();
   // [rows, action_dim] standard-normal draws from `rng`.
   tensor::Tensor DrawNoise(int64_t rows, Rng& rng) const;
   SquashedGaussianSample SamplePolicy(const autodiff::Var& observations, const Conditioning& c,

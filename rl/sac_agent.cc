@@ -28,13 +28,6 @@ tensor::Tensor SacAgent::Representation(const TransitionBatch& inputs) {
   return method_->Representation(inputs);
 }
 
-absl::Status SacAgent::SaveCheckpoint(const std::string& path) const {
-  return learner_->SaveCheckpoint(path);
-}
-
-absl::Status SacAgent::LoadCheckpoint(const std::string& path) {
-  return learner_->LoadCheckpoint(path);
-}
 
 AgentFactory SacAgentFactory(MethodFactory make_method) {
   return [make_method](const AgentEnvironment& environment)

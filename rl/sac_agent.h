@@ -25,8 +25,10 @@ class SacAgent final : public Agent {
   absl::Status Update(const TransitionBatch& batch) override;
   tensor::Tensor Act(const TransitionBatch& inputs, bool deterministic) override;
   tensor::Tensor Representation(const TransitionBatch& inputs) override;
-  absl::Status SaveCheckpoint(const std::string& path) const override;
-  absl::Status LoadCheckpoint(const std::string& path) override;
+  absl::StatusOr<std::string> SaveState() const override { return learner_->SaveState(); }
+  absl::Status LoadState(absl::string_view state, absl::string_view where) override {
+    return learner_->LoadState(state, where);
+  }
 
   ContextMethod& method() { return *method_; }
   SacLearner& learner() { return *learner_; }

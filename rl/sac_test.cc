@@ -277,6 +277,13 @@ TEST(SacTest, CheckpointRestoresEveryNetworkAndRejectsOtherShapes) {
   ASSERT_OK(restored.LoadCheckpoint(path));
   EXPECT_EQ(AllParameters(restored), AllParameters(trained));
   EXPECT_EQ(restored.alpha(), trained.alpha());
+  EXPECT_EQ(restored.updates(), trained.updates());
+  // the noise streams too: both continue with the same draws
+  const TransitionBatch next = RandomBatch(32, 4, 2, rng);
+  ASSERT_OK(trained.Update(next).status());
+  ASSERT_OK(restored.Update(next).status());
+  EXPECT_EQ(AllParameters(restored), AllParameters(trained));
+  EXPECT_EQ(restored.Act(next, false).ToVector(), trained.Act(next, false).ToVector());
 
   // another observation size: refused, nothing changed
   SacLearner other(SmallConfig(), Dims(5, 2), nullptr, 7);

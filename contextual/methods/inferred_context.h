@@ -65,6 +65,7 @@ class InferredContextMethod final : public rl::ContextMethod {
                              absl::Span<const autodiff::Var> inputs) const override;
   const nn::ParameterSet& OwnParameters() const override { return parameters_; }
   std::vector<std::pair<std::string, nn::Adam*>> OwnOptimizers() override;
+  std::vector<std::pair<std::string, Rng*>> OwnStreams() override { return {{"rng", &rng_}}; }
   std::vector<std::string> OwnLossReach(const rl::TransitionBatch& batch) override;
   tensor::Tensor Representation(const rl::TransitionBatch& batch) override;
 

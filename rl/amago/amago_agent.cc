@@ -290,12 +290,25 @@ Tensor AmagoAgent::Act(const TransitionBatch& inputs, bool deterministic) {
   return actions;
 }
 
-absl::Status AmagoAgent::SaveCheckpoint(const std::string& path) const {
-  return nn::SaveCheckpoint(path, checkpoint_, {{"adamw", optimizer_.get()}});
+nn::CheckpointContents AmagoAgent::Contents() {
+  nn::CheckpointContents contents;
+  contents.parameters = &checkpoint_;
+  contents.optimizers = {{"adamw", optimizer_.get()}};
+  contents.streams = {{"update_noise", &update_rng_},
+                      {"subsets", &subset_rng_},
+                      {"act_noise", &act_rng_},
+                      {"exploration", exploration_->mutable_rng()}};
+  contents.counters = {{"updates", &updates_}, {"exploration.step", exploration_->mutable_step()}};
+  contents.values = {{"exploration.multipliers", exploration_->mutable_multipliers()}};
+  return contents;
 }
 
-absl::Status AmagoAgent::LoadCheckpoint(const std::string& path) {
-  return nn::LoadCheckpoint(path, checkpoint_, {{"adamw", optimizer_.get()}});
+absl::StatusOr<std::string> AmagoAgent::SaveState() const {
+  return nn::SerializeCheckpoint(const_cast<AmagoAgent*>(this)->Contents());
+}
+
+absl::Status AmagoAgent::LoadState(absl::string_view state, absl::string_view where) {
+  return nn::RestoreCheckpoint(state, where, Contents());
 }
 
 AgentFactory AmagoAgentFactory(const AmagoConfig& config) {

@@ -38,6 +38,7 @@
 #include "absl/status/statusor.h"
 #include "base/rng.h"
 #include "nn/adam.h"
+#include "nn/checkpoint.h"
 #include "nn/parameter_set.h"
 #include "rl/agent.h"
 #include "rl/amago/actor.h"
@@ -93,11 +94,11 @@ class AmagoAgent final : public Agent {
   // Actions [N, action_dim] within the env's bounds. REQUIRES: inputs with windows of window()
   // tokens (rl/acting_windows.h).
   tensor::Tensor Act(const TransitionBatch& inputs, bool deterministic) override;
-  // Every network (targets included), the input norm's and PopArt's statistics and AdamW's
-  // state (nn/checkpoint.h: atomic, errors name the file). Noise streams, the update count
-  // (hence the learning-rate warm-up) and the exploration schedule are not saved.
-  absl::Status SaveCheckpoint(const std::string& path) const override;
-  absl::Status LoadCheckpoint(const std::string& path) override;
+  // Every network (targets included), the input norm's and PopArt's statistics, AdamW's
+  // state, the noise streams, the update count (hence the learning-rate warm-up) and the
+  // exploration schedule.
+  absl::StatusOr<std::string> SaveState() const override;
+  absl::Status LoadState(absl::string_view state, absl::string_view where) override;
 
   const AmagoConfig& config() const { return config_; }
   int num_gammas() const { return static_cast<int>(gammas_.size()); }
@@ -140,6 +141,9 @@ class AmagoAgent final : public Agent {
   std::unique_ptr<nn::Adam> optimizer_;
   std::unique_ptr<GraphStep> value_step_, loss_step_, acting_step_;
   std::unique_ptr<EpsilonGreedy> exploration_;
+  // What SaveState saves, by pointer (SaveState only reads through them).
+  nn::CheckpointContents Contents();
+
   Rng update_rng_;  // value, target and DPG noise
   Rng subset_rng_;  // the ensemble subsets of the TD targets
   Rng act_rng_;     // acting samples

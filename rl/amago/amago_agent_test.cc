@@ -212,6 +212,13 @@ TEST(AmagoAgentTest, CheckpointsRoundTripEveryNetworkAndStatistic) {
   const TransitionBatch inputs = Batch(rng);
   const Tensor a = restored.Act(inputs, true), b = trained.Act(inputs, true);
   for (int64_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]);
+  // streams, counters and the exploration schedule too: both continue identically
+  EXPECT_EQ(restored.updates(), trained.updates());
+  const Tensor c = restored.Act(inputs, false), d = trained.Act(inputs, false);
+  EXPECT_EQ(c.ToVector(), d.ToVector());
+  ASSERT_OK(trained.Update(inputs));
+  ASSERT_OK(restored.Update(inputs));
+  EXPECT_EQ(Values(restored.checkpoint_parameters()), Values(trained.checkpoint_parameters()));
 }
 
 }  // namespace

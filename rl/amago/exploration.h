@@ -33,6 +33,10 @@ class EpsilonGreedy {
 
   int64_t step() const { return step_; }
   const std::vector<double>& multipliers() const { return multipliers_; }
+  // The whole state, for checkpoints: the stream, the step and the current multipliers.
+  Rng* mutable_rng() { return &rng_; }
+  int64_t* mutable_step() { return &step_; }
+  std::vector<double>* mutable_multipliers() { return &multipliers_; }
 
  private:
   double start_, end_;
