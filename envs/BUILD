@@ -242,6 +242,7 @@ cc_library(
         ":registry",
         "//base:check",
         "//base:rng",
+        "//base:status_macros",
         "//envs/internal:thread_pool",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
@@ -255,7 +256,7 @@ cc_test(
     size = "small",
     srcs = ["vector_env_test.cc"],
     deps = [
-        ":builtin_envs",
+        ":all_envs",
         ":context_sets",
         ":env",
         ":fake_env",

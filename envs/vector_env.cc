@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/check.h"
 #include "base/rng.h"
+#include "base/status_macros.h"
 #include "envs/registry.h"
 
 namespace ctxrl::envs {
@@ -144,9 +145,11 @@ absl::Status VectorEnv::RunAll(const std::function<absl::StatusOr<TimeStep>(int)
 
 absl::Status VectorEnv::Reset() {
   const int64_t episode = episode_++;
-  return RunAll([&](int i) {
-    return envs_[static_cast<size_t>(i)]->Reset(EpisodeSeed(run_seed_, set_stream_, i, episode));
-  });
+  std::vector<uint64_t> seeds(envs_.size());
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    seeds[i] = EpisodeSeed(run_seed_, set_stream_, static_cast<int>(i), episode);
+  }
+  return ResetWithSeeds(seeds);
 }
 
 absl::Status VectorEnv::ResetWithSeeds(absl::Span<const uint64_t> seeds) {
@@ -154,6 +157,9 @@ absl::Status VectorEnv::ResetWithSeeds(absl::Span<const uint64_t> seeds) {
     return absl::InvalidArgumentError(absl::StrCat("ResetWithSeeds got ", seeds.size(),
                                                    " seeds for ", envs_.size(), " instances"));
   }
+  replay_.reset = true;
+  replay_.reset_seeds.assign(seeds.begin(), seeds.end());
+  replay_.actions.clear();
   return RunAll(
       [&](int i) { return envs_[static_cast<size_t>(i)]->Reset(seeds[static_cast<size_t>(i)]); });
 }
@@ -170,9 +176,38 @@ absl::Status VectorEnv::Step(absl::Span<const double> actions) {
         absl::StrCat("VectorEnv Step for ", spec().name,
                      " before Reset, after the last step or after an error; call Reset first"));
   }
+  replay_.actions.insert(replay_.actions.end(), actions.begin(), actions.end());
   return RunAll([&](int i) {
     return envs_[static_cast<size_t>(i)]->Step(actions.subspan(static_cast<size_t>(i) * dim, dim));
   });
+}
+
+VectorEnvState VectorEnv::State() const {
+  VectorEnvState state = replay_;
+  state.episodes_started = episode_;
+  return state;
+}
+
+absl::Status VectorEnv::Restore(const VectorEnvState& state) {
+  const size_t step_size = envs_.size() * static_cast<size_t>(spec().action.dim);
+  if (state.episodes_started < 0 ||
+      (state.reset && state.reset_seeds.size() != envs_.size()) ||
+      state.actions.size() % step_size != 0 || (!state.reset && !state.actions.empty())) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "VectorEnv state for ", spec().name, " does not fit ", envs_.size(), " instances: ",
+        state.reset_seeds.size(), " reset seeds, ", state.actions.size(),
+        " action values (steps of ", step_size, ")"));
+  }
+  running_ = false;
+  replay_ = VectorEnvState();
+  if (state.reset) {
+    CTXRL_RETURN_IF_ERROR(ResetWithSeeds(state.reset_seeds));
+    for (size_t k = 0; k < state.actions.size(); k += step_size) {
+      CTXRL_RETURN_IF_ERROR(Step(absl::MakeConstSpan(&state.actions[k], step_size)));
+    }
+  }
+  episode_ = state.episodes_started;
+  return absl::OkStatus();
 }
 
 }  // namespace ctxrl::envs

@@ -66,6 +66,16 @@ struct VectorTimeStep {
 // Rng(run_seed, set_stream).Fork(index).Fork(episode).NextU64().
 uint64_t EpisodeSeed(uint64_t run_seed, uint64_t set_stream, int index, int64_t episode);
 
+// What a VectorEnv's future depends on beyond its construction arguments. Environments are
+// deterministic in their reset seed and actions (env.h), so the seeds of the latest reset and
+// the actions stepped since restore every instance bit for bit, whatever its simulator keeps.
+struct VectorEnvState {
+  int64_t episodes_started = 0;
+  bool reset = false;                // a Reset or ResetWithSeeds happened
+  std::vector<uint64_t> reset_seeds;  // [num_envs], of the latest one
+  std::vector<double> actions;        // [steps since then, num_envs, action_dim], row-major
+};
+
 class VectorEnv {
  public:
   // One `env_name` instance per context (MakeEnv, then SetContext(contexts[i])); the env's
@@ -112,6 +122,13 @@ class VectorEnv {
   // be Reset; Internal if the instances' episodes did not end at the same step.
   absl::Status Step(absl::Span<const double> actions);
 
+  // This env's state, and back: Restore, on a VectorEnv created with the same arguments,
+  // replays the latest reset and the actions since, leaving every instance, the timestep and
+  // the episode counter as they were. InvalidArgument for a state of another shape; the
+  // errors of Reset and Step.
+  VectorEnvState State() const;
+  absl::Status Restore(const VectorEnvState& state);
+
  private:
   VectorEnv(std::vector<std::unique_ptr<Env>> envs, std::vector<Context> contexts,
             uint64_t run_seed, uint64_t set_stream, int num_threads);
@@ -130,6 +147,7 @@ class VectorEnv {
   std::vector<StepType> types_;         // [num_envs]
   int64_t episode_ = 0;
   bool running_ = false;
+  VectorEnvState replay_;  // what State returns but the counter, kept up to date
 };
 
 }  // namespace ctxrl::envs

@@ -247,5 +247,61 @@ TEST(VectorEnvTest, CreateReportsBadArguments) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("num_instances")));
 }
 
+// Steps `env` `steps` times with uniformly random actions from `rng` (resetting after a last
+// step); returns every observation and reward seen, for bitwise comparison.
+std::vector<double> RandomSteps(VectorEnv& env, int steps, Rng& rng) {
+  std::vector<double> seen;
+  const BoundedSpec& bounds = env.spec().action;
+  std::vector<double> actions(static_cast<size_t>(env.num_envs() * bounds.dim));
+  for (int t = 0; t < steps; ++t) {
+    if (env.timestep().last()) EXPECT_OK(env.Reset());
+    for (size_t k = 0; k < actions.size(); ++k) {
+      const size_t j = k % static_cast<size_t>(bounds.dim);
+      actions[k] = rng.Uniform(bounds.minimum[j], bounds.maximum[j]);
+    }
+    EXPECT_OK(env.Step(actions));
+    const VectorTimeStep& ts = env.timestep();
+    seen.insert(seen.end(), ts.observations.begin(), ts.observations.end());
+    seen.insert(seen.end(), ts.rewards.begin(), ts.rewards.end());
+  }
+  return seen;
+}
+
+class VectorEnvRestoreTest : public ::testing::TestWithParam<std::string> {};
+
+// Mid-episode, in the second episode: a restored env continues bit for bit, for every env
+// (the MuJoCo ones included, whose simulators keep more state than the observation shows).
+TEST_P(VectorEnvRestoreTest, ARestoredEnvContinuesBitForBit) {
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> original,
+                       VectorEnv::CreateForContextSet(GetParam(), ContextSetKind::kTrain, 7, {}, 3));
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> restored,
+                       VectorEnv::CreateForContextSet(GetParam(), ContextSetKind::kTrain, 7, {}, 3));
+  ASSERT_OK(original->Reset());
+  Rng rng(3);
+  RandomSteps(*original, original->spec().max_episode_steps + 13, rng);
+  ASSERT_OK(restored->Restore(original->State()));
+  EXPECT_EQ(restored->episodes_started(), original->episodes_started());
+  EXPECT_EQ(restored->timestep().observations, original->timestep().observations);
+  Rng rng_a(4), rng_b(4);
+  EXPECT_EQ(RandomSteps(*restored, 40, rng_b), RandomSteps(*original, 40, rng_a));
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEnvs, VectorEnvRestoreTest,
+                         ::testing::Values("di", "di_friction", "ode", "cartpole", "ball_in_cup",
+                                           "walker"));
+
+TEST(VectorEnvTest, RestoreRefusesAStateOfAnotherShape) {
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> env,
+                       VectorEnv::CreateForContextSet("di", ContextSetKind::kTrain, 7, {}, 3));
+  VectorEnvState state;
+  state.reset = true;
+  state.reset_seeds = {1, 2};
+  EXPECT_THAT(env->Restore(state),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("3 instances")));
+  // a fresh env's state restores to a fresh env
+  ASSERT_OK(env->Restore(VectorEnvState()));
+  EXPECT_EQ(env->episodes_started(), 0);
+}
+
 }  // namespace
 }  // namespace ctxrl::envs
