@@ -1,13 +1,25 @@
 # Reinforcement learning: the multi-context replay buffer, SAC, the training loop.
 package(default_visibility = ["//:__subpackages__"])
 
+proto_library(
+    name = "replay_state_proto",
+    srcs = ["replay_state.proto"],
+)
+
+cc_proto_library(
+    name = "replay_state_cc_proto",
+    deps = [":replay_state_proto"],
+)
+
 cc_library(
     name = "replay_buffer",
     srcs = ["replay_buffer.cc"],
     hdrs = ["replay_buffer.h"],
     deps = [
+        ":replay_state_cc_proto",
         "//base:check",
         "//base:rng",
+        "//base:status_macros",
         "//tensor",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
@@ -100,8 +112,11 @@ cc_library(
     hdrs = ["acting_windows.h"],
     deps = [
         ":replay_buffer",
+        ":replay_state_cc_proto",
         "//base:check",
         "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
         "@com_google_absl//absl/types:span",
     ],
 )

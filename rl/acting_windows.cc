@@ -1,5 +1,6 @@
 #include "rl/acting_windows.h"
 
+#include "absl/strings/str_cat.h"
 #include "base/check.h"
 #include "tensor/tensor.h"
 
@@ -63,6 +64,54 @@ void ActingWindows::Fill(TransitionBatch& batch) const {
       batch.window_firsts[w] = t.first ? 1.0f : 0.0f;
     }
   }
+}
+
+void ActingWindows::SaveState(ActingWindowsState* state) const {
+  state->Clear();
+  for (const std::deque<Token>& tokens : tokens_) {
+    ActingWindowsState::Instance* instance = state->add_instances();
+    for (const Token& t : tokens) {
+      WindowToken* token = instance->add_tokens();
+      token->mutable_observation()->Add(t.observation.begin(), t.observation.end());
+      token->mutable_action()->Add(t.action.begin(), t.action.end());
+      token->mutable_next_observation()->Add(t.next_observation.begin(), t.next_observation.end());
+      token->set_reward(t.reward);
+      token->set_first(t.first);
+    }
+  }
+}
+
+absl::Status ActingWindows::RestoreState(const ActingWindowsState& state) {
+  if (state.instances_size() != static_cast<int>(tokens_.size())) {
+    return absl::InvalidArgumentError(absl::StrCat("acting window state has ",
+                                                   state.instances_size(), " instances; expected ",
+                                                   tokens_.size()));
+  }
+  for (int i = 0; i < state.instances_size(); ++i) {
+    const auto& tokens = state.instances(i).tokens();
+    bool fits = tokens.size() <= k_;
+    for (const WindowToken& t : tokens) {
+      fits = fits && t.observation_size() == o_ && t.next_observation_size() == o_ &&
+             t.action_size() == a_;
+    }
+    if (!fits) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "acting window state of instance ", i, " does not fit windows of ", k_,
+          " tokens of observation size ", o_, " and action size ", a_));
+    }
+  }
+  for (int i = 0; i < state.instances_size(); ++i) {
+    std::deque<Token>& tokens = tokens_[static_cast<size_t>(i)];
+    tokens.clear();
+    for (const WindowToken& t : state.instances(i).tokens()) {
+      tokens.push_back({{t.observation().begin(), t.observation().end()},
+                        {t.action().begin(), t.action().end()},
+                        {t.next_observation().begin(), t.next_observation().end()},
+                        t.reward(),
+                        t.first()});
+    }
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace ctxrl::rl

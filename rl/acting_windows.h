@@ -19,6 +19,7 @@
 
 #include "absl/types/span.h"
 #include "rl/replay_buffer.h"
+#include "rl/replay_state.pb.h"
 
 namespace ctxrl::rl {
 
@@ -39,6 +40,11 @@ class ActingWindows {
   // K = 0).
   // REQUIRES: every instance was padded (each holds K tokens).
   void Fill(TransitionBatch& batch) const;
+
+  // Every instance's tokens, and back (on windows made with the same sizes). InvalidArgument
+  // naming the instance for a state of other sizes (nothing is changed then).
+  void SaveState(ActingWindowsState* state) const;
+  absl::Status RestoreState(const ActingWindowsState& state);
 
  private:
   struct Token {

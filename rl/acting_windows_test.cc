@@ -38,6 +38,26 @@ TEST(ActingWindowsTest, PaddingThenTheLastKTransitionsOldestFirst) {
   EXPECT_EQ(views[1].action[0], 3);
 }
 
+TEST(ActingWindowsTest, StateRestoresEveryTokenAndRefusesOtherSizes) {
+  ActingWindows windows(2, 3, 1, 1), restored(2, 3, 1, 1);
+  windows.Pad(0, std::vector<double>{1});
+  windows.Pad(1, std::vector<double>{2});
+  const std::vector<double> obs = {4}, act = {0.5}, next = {5};
+  windows.Push(1, {obs, act, 7.0, next, 1.0, /*first=*/true});
+  ActingWindowsState state;
+  windows.SaveState(&state);
+  ASSERT_TRUE(restored.RestoreState(state).ok());
+  TransitionBatch a, b;
+  windows.Fill(a);
+  restored.Fill(b);
+  EXPECT_EQ(a.window_observations.ToVector(), b.window_observations.ToVector());
+  EXPECT_EQ(a.window_actions.ToVector(), b.window_actions.ToVector());
+  EXPECT_EQ(a.window_rewards.ToVector(), b.window_rewards.ToVector());
+  EXPECT_EQ(a.window_firsts.ToVector(), b.window_firsts.ToVector());
+  ActingWindows wider(2, 3, 2, 1);
+  EXPECT_EQ(wider.RestoreState(state).code(), absl::StatusCode::kInvalidArgument);
+}
+
 TEST(ActingWindowsTest, WindowZeroFillsNothing) {
   ActingWindows windows(3, 0, 2, 1);
   const std::vector<double> obs = {1, 2}, act = {0};

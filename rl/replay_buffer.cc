@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -195,6 +196,87 @@ TransitionBatch MultiContextReplayBuffer::Sample(int batch_per_context, Rng& rng
     }
   }
   return batch;
+}
+
+namespace {
+
+// The first `count` floats of `values` as bytes.
+void ToBytes(const std::vector<float>& values, int64_t count, std::string* out) {
+  out->assign(reinterpret_cast<const char*>(values.data()),
+              static_cast<size_t>(count) * sizeof(float));
+}
+
+}  // namespace
+
+void MultiContextReplayBuffer::SaveState(ReplayBufferState* state) const {
+  state->Clear();
+  const int o = options_.observation_dim, a = options_.action_dim;
+  for (const Ring& ring : rings_) {
+    ReplayRingState* r = state->add_rings();
+    const int64_t slots = std::min(ring.written, options_.capacity_per_context);
+    r->set_written(ring.written);
+    r->set_started(ring.started);
+    ToBytes(ring.observations, slots * o, r->mutable_observations());
+    ToBytes(ring.actions, slots * a, r->mutable_actions());
+    ToBytes(ring.rewards, slots, r->mutable_rewards());
+    ToBytes(ring.next_observations, slots * o, r->mutable_next_observations());
+    ToBytes(ring.discounts, slots, r->mutable_discounts());
+    ToBytes(ring.firsts, slots, r->mutable_firsts());
+    r->mutable_transitions()->Add(ring.transitions.begin(), ring.transitions.end());
+  }
+}
+
+absl::Status MultiContextReplayBuffer::RestoreState(const ReplayBufferState& state) {
+  if (state.rings_size() != options_.num_contexts) {
+    return absl::InvalidArgumentError(absl::StrCat("replay state has ", state.rings_size(),
+                                                   " rings; this buffer has ",
+                                                   options_.num_contexts));
+  }
+  const int64_t o = options_.observation_dim, a = options_.action_dim;
+  // check every ring first: nothing changes unless all of them fit
+  for (int c = 0; c < state.rings_size(); ++c) {
+    const ReplayRingState& r = state.rings(c);
+    if (r.written() < 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("replay state ring ", c, " has written = ", r.written()));
+    }
+    const int64_t slots = std::min(r.written(), options_.capacity_per_context);
+    const std::pair<const std::string*, int64_t> fields[] = {
+        {&r.observations(), slots * o}, {&r.actions(), slots * a},
+        {&r.rewards(), slots},          {&r.next_observations(), slots * o},
+        {&r.discounts(), slots},        {&r.firsts(), slots}};
+    for (const auto& [bytes, count] : fields) {
+      if (bytes->size() != static_cast<size_t>(count) * sizeof(float)) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "replay state ring ", c, " has an array of ", bytes->size(), " bytes; expected ",
+            count * static_cast<int64_t>(sizeof(float)), " for ", slots, " slots"));
+      }
+    }
+    int64_t previous = std::max<int64_t>(0, r.written() - options_.capacity_per_context) - 1;
+    for (int64_t t : r.transitions()) {
+      if (t <= previous || t >= r.written()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "replay state ring ", c, " lists transition ", t,
+            " out of order or outside its live slots (written ", r.written(), ")"));
+      }
+      previous = t;
+    }
+  }
+  for (int c = 0; c < state.rings_size(); ++c) {
+    const ReplayRingState& r = state.rings(c);
+    Ring& ring = rings_[static_cast<size_t>(c)];
+    ring.written = r.written();
+    ring.started = r.started();
+    const std::pair<const std::string*, std::vector<float>*> fields[] = {
+        {&r.observations(), &ring.observations}, {&r.actions(), &ring.actions},
+        {&r.rewards(), &ring.rewards},           {&r.next_observations(), &ring.next_observations},
+        {&r.discounts(), &ring.discounts},       {&r.firsts(), &ring.firsts}};
+    for (const auto& [bytes, values] : fields) {
+      if (!bytes->empty()) std::memcpy(values->data(), bytes->data(), bytes->size());
+    }
+    ring.transitions.assign(r.transitions().begin(), r.transitions().end());
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace ctxrl::rl

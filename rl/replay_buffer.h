@@ -44,6 +44,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "base/rng.h"
+#include "rl/replay_state.pb.h"
 #include "tensor/tensor.h"
 
 namespace ctxrl::rl {
@@ -127,6 +128,13 @@ class MultiContextReplayBuffer {
   // uniformly with replacement, drawn from `rng` alone: the same buffer contents and rng state
   // give the same batch. REQUIRES: CanSample(), batch_per_context >= 1.
   TransitionBatch Sample(int batch_per_context, Rng& rng) const;
+
+  // The buffer's contents (every ring's written slots, counters and live transitions), and
+  // back: Restore, on a buffer made with the same options, leaves it as it was, so that it
+  // samples the same batches. InvalidArgument, naming the ring and the field, for a state that
+  // does not fit these options (nothing is changed then).
+  void SaveState(ReplayBufferState* state) const;
+  absl::Status RestoreState(const ReplayBufferState& state);
 
 
  private:

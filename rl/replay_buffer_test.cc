@@ -235,6 +235,57 @@ TEST(ReplayBufferTest, SameSeedGivesSameBatches) {
             buffer.Sample(12, other).observations.ToVector());
 }
 
+// The whole batch as one vector, for exact comparison.
+std::vector<float> Flatten(const TransitionBatch& b) {
+  std::vector<float> out;
+  for (const tensor::Tensor* t : {&b.observations, &b.actions, &b.rewards, &b.next_observations,
+                                  &b.discounts, &b.window_observations, &b.window_actions,
+                                  &b.window_firsts}) {
+    const std::vector<float> v = t->ToVector();
+    out.insert(out.end(), v.begin(), v.end());
+  }
+  return out;
+}
+
+TEST(ReplayBufferTest, ARestoredBufferSamplesAndGrowsAsTheOriginal) {
+  // wrapped rings (capacity 30 < 5 episodes of 8 slots) and one ring mid-episode
+  MultiContextReplayBuffer original(Options(3, 30, 2)), restored(Options(3, 30, 2));
+  Filler fill{original};
+  for (int c = 0; c < 3; ++c) {
+    for (int e = 0; e < 5; ++e) fill.Episode(c, e, 6);
+  }
+  original.StartEpisode(1, std::vector<double>{1.0, 500.0});
+  original.Add(1, {std::vector<double>{1.0, 500.0}, std::vector<double>{1.0}, 0.0,
+                   std::vector<double>{1.0, 501.0}, 1.0});
+  ReplayBufferState state;
+  original.SaveState(&state);
+  ASSERT_TRUE(restored.RestoreState(state).ok());
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(restored.NumSampleable(c), original.NumSampleable(c));
+  Rng a(5), b(5);
+  EXPECT_EQ(Flatten(restored.Sample(9, b)), Flatten(original.Sample(9, a)));
+  // and both go on alike
+  Filler fill_restored{restored};
+  fill.Episode(2, 9, 6);
+  fill_restored.Episode(2, 9, 6);
+  EXPECT_EQ(Flatten(restored.Sample(9, b)), Flatten(original.Sample(9, a)));
+}
+
+TEST(ReplayBufferTest, RestoreRefusesAStateOfOtherOptionsAndChangesNothing) {
+  MultiContextReplayBuffer small(Options(2, 30, 0)), other(Options(2, 30, 0));
+  Filler fill{small};
+  fill.Episode(0, 0, 5);
+  fill.Episode(1, 0, 5);
+  ReplayBufferState state;
+  small.SaveState(&state);
+  MultiContextReplayBuffer three(Options(3, 30, 0));
+  EXPECT_NE(three.RestoreState(state).message().find("2 rings"), std::string::npos);
+  state.mutable_rings(1)->mutable_rewards()->resize(3);
+  const absl::Status status = other.RestoreState(state);
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("ring 1"), std::string::npos) << status;
+  EXPECT_FALSE(other.CanSample());
+}
+
 TEST(ReplayBufferTest, CannotSampleUntilEveryContextHasData) {
   MultiContextReplayBuffer buffer(Options(2, 100, 0));
   Filler fill{buffer};
