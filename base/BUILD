@@ -113,6 +113,56 @@ cc_library(
 )
 
 cc_library(
+    name = "checksummed_file",
+    srcs = ["checksummed_file.cc"],
+    hdrs = ["checksummed_file.h"],
+    deps = [
+        ":file_io",
+        ":status_macros",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+cc_test(
+    name = "checksummed_file_test",
+    size = "small",
+    srcs = ["checksummed_file_test.cc"],
+    deps = [
+        ":checksummed_file",
+        ":file_io",
+        ":status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "file_lock",
+    srcs = ["file_lock.cc"],
+    hdrs = ["file_lock.h"],
+    deps = [
+        ":file_io",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "file_lock_test",
+    size = "small",
+    srcs = ["file_lock_test.cc"],
+    deps = [
+        ":file_lock",
+        ":status_matchers",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "heap_counter",
     testonly = True,
     srcs = ["heap_counter.cc"],

@@ -569,6 +569,7 @@ cc_library(
         ":checkpoint_cc_proto",
         ":parameter_set",
         "//base:check",
+        "//base:checksummed_file",
         "//base:file_io",
         "//base:rng",
         "//base:status_macros",

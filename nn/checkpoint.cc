@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "base/check.h"
+#include "base/checksummed_file.h"
 #include "base/file_io.h"
 #include "base/status_macros.h"
 #include "nn/checkpoint.pb.h"
@@ -19,15 +20,6 @@ namespace ctxrl::nn {
 namespace {
 
 constexpr char kFormat[] = "ctxrl.nn.Checkpoint/1";
-
-uint64_t Fnv1a64(absl::string_view bytes) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 void ToProto(const std::string& name, const tensor::Tensor& t, TensorProto* out) {
   out->set_name(name);
