@@ -11,10 +11,14 @@
 // --method_config (MethodConfig text, contextual/method_config.proto) over its MethodConfig;
 // the flags below override those when set. A field given replaces the one below it, a list
 // replaces the whole list.
-// --out is created if missing; the learner is checkpointed at every evaluation to
-// OUT/checkpoints/<env>__<method>__seed<N>.checkpoint. On an error (e.g. a NaN loss) the run
-// stops with a message naming the loss and step, what it evaluated so far is written to OUT
-// marked incomplete, and the checkpoint of its last evaluation stays.
+// --out is created if missing. At every evaluation the learner is checkpointed to
+// OUT/checkpoints/<env>__<method>__seed<N>.checkpoint and the run's whole state written beside
+// it (.state). A run started again on the same OUT — after a crash, kill -9 or a node
+// failure — continues from that state (--resume, the default) and writes the RunResult an
+// uninterrupted run would, bit for bit; the state is removed once the result is written. On
+// an error (e.g. a NaN loss) the run stops with a message naming the loss and step, what it
+// evaluated so far is written to OUT marked incomplete, and the checkpoint of its last
+// evaluation stays.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -46,6 +50,11 @@ ABSL_FLAG(std::string, method, "dr",
 ABSL_FLAG(int64_t, steps, -1, "training vector steps after learning_starts (config total_steps)");
 ABSL_FLAG(int64_t, seed, 0, "run seed, >= 0");
 ABSL_FLAG(std::string, out, "", "results directory for the RunResult (none if empty)");
+ABSL_FLAG(bool, resume, true,
+          "continue from the run's state in --out when there is one (false: start afresh)");
+ABSL_FLAG(int64_t, pause_at_step, -1,
+          "stop after the state is written at the evaluation of this training step, to be "
+          "resumed later (-1: never)");
 ABSL_FLAG(int64_t, eval_every, -1, "evaluate every N training steps (config eval_every)");
 ABSL_FLAG(int, eval_episodes, -1, "evaluation episodes per context (config eval_episodes)");
 ABSL_FLAG(int64_t, learning_starts, -1, "random-action vector steps (config learning_starts)");
@@ -151,10 +160,13 @@ absl::Status Run() {
     // checkpoints go one level down: the results directory holds run results only (the
     // trainer makes the directory once the run is under way)
     const std::string checkpoints = absl::StrCat(out, "/checkpoints");
-    options.checkpoint_path = absl::StrCat(
+    const std::string stem = absl::StrCat(
         checkpoints, "/",
-        results::RunFileStem(options.env, paper_name, static_cast<int64_t>(options.seed)),
-        ".checkpoint");
+        results::RunFileStem(options.env, paper_name, static_cast<int64_t>(options.seed)));
+    options.checkpoint_path = absl::StrCat(stem, ".checkpoint");
+    options.state_path = absl::StrCat(stem, ".state");
+    options.resume = absl::GetFlag(FLAGS_resume);
+    options.pause_at_step = absl::GetFlag(FLAGS_pause_at_step);
   }
 
   results::RunResult partial;
@@ -179,6 +191,8 @@ absl::Status Run() {
   if (!out.empty()) {
     CTXRL_ASSIGN_OR_RETURN(std::string path, results::WriteRunResultToDir(*result, out));
     std::printf("wrote %s\n", path.c_str());
+    // the result is on disk: the resumable state has served its purpose
+    CTXRL_RETURN_IF_ERROR(rl::RemoveRunState(options.state_path));
   }
   return absl::OkStatus();
 }

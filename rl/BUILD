@@ -226,6 +226,20 @@ cc_library(
     ],
 )
 
+proto_library(
+    name = "run_state_proto",
+    srcs = ["run_state.proto"],
+    deps = [
+        ":replay_state_proto",
+        "//results:results_proto",
+    ],
+)
+
+cc_proto_library(
+    name = "run_state_cc_proto",
+    deps = [":run_state_proto"],
+)
+
 cc_library(
     name = "trainer",
     srcs = ["trainer.cc"],
@@ -238,7 +252,10 @@ cc_library(
         ":sac_agent",
         ":sac_config",
         ":sac_config_cc_proto",
+        ":run_state_cc_proto",
+        "//base:checksummed_file",
         "//base:file_io",
+        "//base:file_lock",
         "//base:progress",
         "//base:rng",
         "//base:status_macros",
@@ -266,6 +283,8 @@ cc_test(
         ":sac_config",
         ":trainer",
         "//autodiff:var",
+        "//base:file_io",
+        "//base:file_lock",
         "//base:status_matchers",
         "//envs:builtin_envs",
         "//envs:env",

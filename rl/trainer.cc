@@ -4,11 +4,15 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <utility>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/checksummed_file.h"
 #include "base/file_io.h"
+#include "base/file_lock.h"
 #include "base/progress.h"
 #include "base/rng.h"
 #include "base/status_macros.h"
@@ -18,6 +22,7 @@
 #include "results/scoring.h"
 #include "rl/acting_windows.h"
 #include "rl/replay_buffer.h"
+#include "rl/run_state.pb.h"
 #include "rl/sac_agent.h"
 #include "rl/sac_config.h"
 #include "tensor/gemm.h"
@@ -27,6 +32,8 @@ namespace ctxrl::rl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+constexpr char kRunStateFormat[] = "ctxrl.rl.RunState/1";
 
 results::ContextSet ToProtoSet(envs::ContextSetKind kind) {
   switch (kind) {
@@ -85,6 +92,15 @@ class Trainer {
   absl::Status TrainingStep(ActMode mode);
   absl::Status Evaluate(int64_t step, results::RunResult& result);
   void RecordCurve(int64_t step, results::RunResult& result);
+  // Identifies the run whose state a file holds: env, method, seed and the whole config.
+  std::string RunKey(const results::RunResult& result) const;
+  // Writes the run's state (the next training step is `next_step`) to options_.state_path,
+  // keeping the previous one at ".prev".
+  absl::Status SaveRunState(int64_t next_step, const results::RunResult& result);
+  // Continues from the newest undamaged state file, if any: sets `result` and `*next_step`
+  // and returns true; false when there is none.
+  absl::StatusOr<bool> Resume(results::RunResult& result, int64_t* next_step);
+  absl::Status RestoreRunState(const RunState& state);
 
   TrainerOptions options_;
   SacConfig config_;
@@ -94,6 +110,8 @@ class Trainer {
   ActingEnv train_;
   std::vector<std::pair<results::ContextSet, ActingEnv>> eval_;
   Rng random_actions_{0};
+  Rng sampler_{0};
+  double wall_offset_ = 0.0;  // seconds the run had taken before it was resumed
   std::unique_ptr<MultiContextReplayBuffer> buffer_;
   int obs_dim_ = 0, act_dim_ = 0;
   std::vector<double> episode_returns_;  // [num_envs], running
@@ -215,6 +233,7 @@ absl::Status Trainer::Setup() {
   buffer_ = std::move(*buffer);
 
   random_actions_ = Rng(options_.seed, 3);
+  sampler_ = Rng(options_.seed, 4);
   episode_returns_.assign(n, 0.0);
   return absl::OkStatus();
 }
@@ -388,6 +407,145 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
   return absl::OkStatus();
 }
 
+std::string Trainer::RunKey(const results::RunResult& result) const {
+  return absl::StrCat(result.env(), " / ", result.method(), " / seed ", result.seed(), "\n",
+                      result.config_text());
+}
+
+StreamState ToProto(const Rng& rng) {
+  StreamState state;
+  state.set_key(rng.key());
+  state.set_counter(rng.counter());
+  return state;
+}
+
+absl::Status Trainer::SaveRunState(int64_t next_step, const results::RunResult& result) {
+  RunState state;
+  state.set_run_key(RunKey(result));
+  state.set_next_step(next_step);
+  CTXRL_ASSIGN_OR_RETURN(*state.mutable_agent(), agent_->SaveState());
+  buffer_->SaveState(state.mutable_replay());
+  const envs::VectorEnvState env = train_.env->State();
+  VectorEnvStateProto* env_state = state.mutable_train()->mutable_env();
+  env_state->set_episodes_started(env.episodes_started);
+  env_state->set_reset(env.reset);
+  env_state->mutable_reset_seeds()->Add(env.reset_seeds.begin(), env.reset_seeds.end());
+  env_state->mutable_actions()->Add(env.actions.begin(), env.actions.end());
+  train_.windows->SaveState(state.mutable_train()->mutable_windows());
+  state.mutable_train()->set_at_start(train_.at_start.data(), train_.at_start.size());
+  for (const auto& [set, acting] : eval_) {
+    state.add_evaluation_episodes_started(acting.env->episodes_started());
+  }
+  *state.mutable_sampler() = ToProto(sampler_);
+  *state.mutable_random_actions() = ToProto(random_actions_);
+  state.mutable_episode_returns()->Add(episode_returns_.begin(), episode_returns_.end());
+  state.set_curve_sum(curve_sum_);
+  state.set_curve_count(curve_count_);
+  *state.mutable_result() = result;
+  std::string bytes;
+  if (!state.SerializeToString(&bytes)) {
+    return absl::InternalError(absl::StrCat("cannot serialise the run state for '",
+                                            options_.state_path, "'"));
+  }
+  // keep the previous state until the new one is on disk: a kill between the two renames
+  // leaves only ".prev", which Resume falls back to
+  const std::string& path = options_.state_path;
+  if (std::filesystem::exists(path)) {
+    std::error_code error;
+    std::filesystem::rename(path, path + ".prev", error);
+    if (error) {
+      return absl::InternalError(absl::StrCat("cannot move '", path, "' to '", path,
+                                              ".prev': ", error.message()));
+    }
+  }
+  return WriteChecksummedFile(path, kRunStateFormat, bytes);
+}
+
+absl::Status Trainer::RestoreRunState(const RunState& state) {
+  CTXRL_RETURN_IF_ERROR(agent_->LoadState(state.agent(), "the run state's agent"));
+  CTXRL_RETURN_IF_ERROR(buffer_->RestoreState(state.replay()));
+  const VectorEnvStateProto& env_state = state.train().env();
+  envs::VectorEnvState env;
+  env.episodes_started = env_state.episodes_started();
+  env.reset = env_state.reset();
+  env.reset_seeds.assign(env_state.reset_seeds().begin(), env_state.reset_seeds().end());
+  env.actions.assign(env_state.actions().begin(), env_state.actions().end());
+  CTXRL_RETURN_IF_ERROR(train_.env->Restore(env));
+  CTXRL_RETURN_IF_ERROR(train_.windows->RestoreState(state.train().windows()));
+  const int n = train_.env->num_envs();
+  if (state.train().at_start().size() != static_cast<size_t>(n) ||
+      state.episode_returns_size() != n ||
+      state.evaluation_episodes_started_size() != static_cast<int>(eval_.size())) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "the run state has ", state.train().at_start().size(), " episode flags, ",
+        state.episode_returns_size(), " running returns and ",
+        state.evaluation_episodes_started_size(), " evaluation envs; this run has ", n, ", ", n,
+        " and ", eval_.size()));
+  }
+  train_.at_start.assign(state.train().at_start().begin(), state.train().at_start().end());
+  for (size_t i = 0; i < eval_.size(); ++i) {
+    envs::VectorEnvState counter;
+    counter.episodes_started = state.evaluation_episodes_started(static_cast<int>(i));
+    CTXRL_RETURN_IF_ERROR(eval_[i].second.env->Restore(counter));
+  }
+  sampler_ = Rng::FromState(state.sampler().key(), state.sampler().counter());
+  random_actions_ = Rng::FromState(state.random_actions().key(), state.random_actions().counter());
+  episode_returns_.assign(state.episode_returns().begin(), state.episode_returns().end());
+  curve_sum_ = state.curve_sum();
+  curve_count_ = state.curve_count();
+  return absl::OkStatus();
+}
+
+absl::StatusOr<bool> Trainer::Resume(results::RunResult& result, int64_t* next_step) {
+  const std::string& newest = options_.state_path;
+  for (const std::string& path : {newest, newest + ".prev"}) {
+    if (!std::filesystem::exists(path)) continue;
+    absl::StatusOr<std::string> bytes = ReadChecksummedFile(path, kRunStateFormat);
+    RunState state;
+    if (bytes.ok() && !state.ParseFromString(*bytes)) {
+      bytes = absl::DataLossError(absl::StrCat("'", path, "' does not parse as a run state"));
+    }
+    if (!bytes.ok()) {
+      if (bytes.status().code() != absl::StatusCode::kDataLoss) return bytes.status();
+      progress_.Log(absl::StrCat("passing over a damaged run state: ", bytes.status().message()));
+      continue;
+    }
+    if (state.run_key() != RunKey(result)) {
+      const std::string theirs = state.run_key().substr(0, state.run_key().find('\n'));
+      return absl::FailedPreconditionError(absl::StrCat(
+          "'", path, "' holds the state of another run (", theirs,
+          theirs == RunKey(result).substr(0, RunKey(result).find('\n')) ? ", another config"
+                                                                         : "",
+          "); remove it, or write this run elsewhere"));
+    }
+    const absl::Status restored = RestoreRunState(state);
+    if (!restored.ok()) {
+      return absl::Status(restored.code(), absl::StrCat("cannot resume from '", path,
+                                                        "': ", restored.message()));
+    }
+    result = state.result();
+    *next_step = state.next_step();
+    wall_offset_ = result.wall_time_seconds();
+    progress_.Log(absl::StrCat("resumed from '", path, "' at training step ", *next_step));
+    return true;
+  }
+  return false;
+}
+
+// Removes the temporaries a write of `path` killed midway left (base/file_io.h names them
+// path + ".tmp.<pid>.<n>").
+void RemoveStaleTemporaries(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string prefix = p.filename().string() + ".tmp.";
+  std::error_code error;
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : ".";
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+    if (absl::StartsWith(entry.path().filename().string(), prefix)) {
+      std::filesystem::remove(entry.path(), error);
+    }
+  }
+}
+
 absl::Status Trainer::Run(results::RunResult& result) {
   const Clock::time_point start = Clock::now();
   result.set_env(options_.env);
@@ -398,36 +556,60 @@ absl::Status Trainer::Run(results::RunResult& result) {
   result.set_method(options_.method_label.empty() ? agent_->name() : options_.method_label);
   const int64_t total = config_.learning_starts() + config_.total_steps();
   progress_ = ProgressBar(options_.show_progress, total);
-  auto wall = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  auto wall = [&] {
+    return wall_offset_ + std::chrono::duration<double>(Clock::now() - start).count();
+  };
 
-  // learning_starts vector steps of uniformly random actions
-  CTXRL_RETURN_IF_ERROR(BeginTrainingEpisodes(ActMode::kRandom));
-  for (int64_t step = 0; step < config_.learning_starts(); ++step) {
-    CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kRandom));
-    progress_.Update(step + 1, "random", last_eval_);
+  // made once setup has succeeded, not by the caller: a run refused at setup leaves nothing
+  for (const std::string* path : {&options_.checkpoint_path, &options_.state_path}) {
+    if (path->empty()) continue;
+    CTXRL_RETURN_IF_ERROR(
+        MakeDirectories(std::filesystem::path(*path).parent_path().string()));
   }
-  RecordCurve(0, result);
+  std::optional<FileLock> lock;
+  int64_t first_step = 0;
+  bool resumed = false;
+  if (!options_.state_path.empty()) {
+    CTXRL_ASSIGN_OR_RETURN(
+        lock, FileLock::Acquire(options_.state_path + ".lock",
+                                absl::StrCat("the run state '", options_.state_path, "'")));
+    RemoveStaleTemporaries(options_.state_path);
+    if (options_.resume) {
+      CTXRL_ASSIGN_OR_RETURN(resumed, Resume(result, &first_step));
+    }
+  }
 
-  // then one update per vector step, evaluating every eval_every steps and at the end
-  Rng sampler(options_.seed, 4);
-  if (!options_.checkpoint_path.empty()) {
-    // made once setup has succeeded, not by the caller: a run refused at setup leaves nothing
-    CTXRL_RETURN_IF_ERROR(MakeDirectories(
-        std::filesystem::path(options_.checkpoint_path).parent_path().string()));
+  if (!resumed) {
+    // learning_starts vector steps of uniformly random actions
+    CTXRL_RETURN_IF_ERROR(BeginTrainingEpisodes(ActMode::kRandom));
+    for (int64_t step = 0; step < config_.learning_starts(); ++step) {
+      CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kRandom));
+      progress_.Update(step + 1, "random", last_eval_);
+    }
+    RecordCurve(0, result);
   }
-  for (int64_t step = 0;; ++step) {
-    if (step % config_.eval_every() == 0 || step == config_.total_steps()) {
+
+  // then one update per vector step, evaluating every eval_every steps and at the end (a
+  // resumed run has done the evaluation of its first step)
+  for (int64_t step = first_step;; ++step) {
+    const bool due = step % config_.eval_every() == 0 || step == config_.total_steps();
+    if (due && !(resumed && step == first_step)) {
       RecordCurve(step, result);
       CTXRL_RETURN_IF_ERROR(Evaluate(step, result));
       result.set_wall_time_seconds(wall());
       if (!options_.checkpoint_path.empty()) {
         CTXRL_RETURN_IF_ERROR(agent_->SaveCheckpoint(options_.checkpoint_path));
       }
+      if (!options_.state_path.empty()) CTXRL_RETURN_IF_ERROR(SaveRunState(step, result));
+      if (step == options_.pause_at_step) {
+        return absl::CancelledError(absl::StrCat("paused at training step ", step,
+                                                 "; resume from '", options_.state_path, "'"));
+      }
     }
     if (step == config_.total_steps()) break;
     CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kStochastic));
     const absl::Status updated =
-        agent_->Update(buffer_->Sample(config_.batch_per_context(), sampler));
+        agent_->Update(buffer_->Sample(config_.batch_per_context(), sampler_));
     if (!updated.ok()) {
       return absl::Status(updated.code(),
                           absl::StrCat("training step ", step, ": ", updated.message()));
@@ -471,6 +653,19 @@ std::string ResultTable(const results::RunResult& result) {
     absl::StrAppendFormat(&out, " %10.2f", results::RunScore(per_evaluation));
   }
   return out + "\n";
+}
+
+absl::Status RemoveRunState(const std::string& state_path) {
+  RemoveStaleTemporaries(state_path);
+  for (const std::string& path :
+       {state_path, state_path + ".prev", state_path + ".lock"}) {
+    std::error_code error;
+    std::filesystem::remove(path, error);
+    if (error) {
+      return absl::InternalError(absl::StrCat("cannot remove '", path, "': ", error.message()));
+    }
+  }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<results::RunResult> Train(const TrainerOptions& options,

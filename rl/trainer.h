@@ -68,19 +68,41 @@ struct TrainerOptions {
   // A progress line on stderr (steps/s, ETA, last evaluation) and log lines per evaluation.
   bool show_progress = true;
   // Where the agent is checkpointed (Agent::SaveCheckpoint) after every evaluation, its
-  // directory created if missing; empty: never. A run that stops on an error keeps the checkpoint of its last evaluation.
+  // directory created if missing; empty: never. A run that stops on an error keeps the
+  // checkpoint of its last evaluation.
   std::string checkpoint_path;
+  // Where the run's whole state (rl/run_state.proto: the agent, the replay buffer, the envs
+  // and their windows, every random stream, the result so far) is written after every
+  // evaluation, atomically, the previous one kept at state_path + ".prev"; empty: never. The
+  // run holds state_path + ".lock" meanwhile: a second process on the same run is refused.
+  std::string state_path;
+  // With a state at state_path, continue from it: the RunResult is then the one an
+  // uninterrupted run gives, bit for bit (wall_time_seconds aside). A damaged state (torn,
+  // corrupted, not a state) is passed over for the previous one, and with neither the run
+  // starts afresh; a state of another run (env, seed, method or config) is an error.
+  bool resume = true;
+  // >= 0: stop with Cancelled right after the state is written at the evaluation of this
+  // training step, to be resumed later (schedulers that run jobs in slices; tests).
+  int64_t pause_at_step = -1;
 };
 
-// Runs the whole schedule and returns the RunResult (complete = true). Errors:
+// Runs the whole schedule (or, with options.resume, the rest of it) and returns the RunResult
+// (complete = true). Errors:
 // InvalidArgument for a config that fails validation or a replay ring that cannot hold two
 // episodes; NotFound for an unknown env (listing the known ones); the method factory's errors;
 // env errors; InternalError naming the loss and the
 // step when a loss becomes NaN or infinite; the checkpoint's I/O error naming the file. On error,
 // `*partial` (if non-null) receives what the run produced so far (complete = false), and the
 // checkpoint at options.checkpoint_path (if any) is the one of the last evaluation.
+// FailedPrecondition when another process holds the run's state lock or the state belongs to
+// another run; Cancelled at options.pause_at_step.
 absl::StatusOr<results::RunResult> Train(const TrainerOptions& options,
-                                      results::RunResult* partial = nullptr);
+                                         results::RunResult* partial = nullptr);
+
+// Removes a finished run's state files (state_path, its ".prev", ".lock" and temporaries
+// that a killed write left). Call it once the RunResult is safely stored. Errors from errno,
+// naming the file.
+absl::Status RemoveRunState(const std::string& state_path);
 
 // The discount stored for a transition: the env's, or 0 on truncation when
 // terminal_on_truncation.

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "base/file_io.h"
+#include "base/file_lock.h"
 #include "base/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -20,6 +22,7 @@ namespace ctxrl::rl {
 namespace {
 
 using ::ctxrl::testing::StatusIs;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 // A tiny schedule: 2 training contexts of DI, 10 random steps, 20 training steps.
@@ -379,6 +382,108 @@ TEST(TrainerTest, FixedTrainingContextsAreUsedForTrainingAndTheTrainEvaluation) 
   ASSERT_EQ(result.evaluations(0).sets_size(), 1);
   ASSERT_EQ(result.evaluations(0).sets(0).contexts_size(), 1);
   EXPECT_EQ(result.evaluations(0).sets(0).contexts(0).values(0).value(), 1.0);
+}
+
+// Resuming. ODE (dense rewards: every return tells of the policy), with evaluations every 60
+// steps after 30 random ones, so that they fall in the middle of its 200-step episodes, some
+// after an episode boundary. A run is compared by its result and by the agent it ends with
+// (the checkpoint of its last evaluation, which any difference in any update would change).
+TrainerOptions ResumableOptions(const std::string& name) {
+  TrainerOptions options = TinyOptions();
+  options.env = "ode";
+  options.config.set_learning_starts(30);
+  options.config.set_total_steps(250);
+  options.config.set_eval_every(60);
+  const std::string dir = ::testing::TempDir() + "/" + name;
+  options.state_path = dir + "/run.state";
+  options.checkpoint_path = dir + "/run.checkpoint";
+  return options;
+}
+
+// The result without wall time, and the final agent's bytes.
+std::string Outcome(const results::RunResult& result, const std::string& checkpoint_path) {
+  results::RunResult copy = result;
+  copy.clear_wall_time_seconds();
+  absl::StatusOr<std::string> agent = ReadFile(checkpoint_path);
+  EXPECT_OK(agent.status());
+  return copy.SerializeAsString() + agent.value_or("");
+}
+
+std::string Uninterrupted(TrainerOptions options) {
+  options.state_path.clear();
+  options.checkpoint_path += ".uninterrupted";
+  absl::StatusOr<results::RunResult> result = Train(options);
+  EXPECT_OK(result.status());
+  return result.ok() ? Outcome(*result, options.checkpoint_path) : "";
+}
+
+std::string Resumed(const TrainerOptions& options) {
+  absl::StatusOr<results::RunResult> result = Train(options);
+  EXPECT_OK(result.status());
+  if (!result.ok()) return "";
+  EXPECT_TRUE(result->complete());
+  return Outcome(*result, options.checkpoint_path);
+}
+
+void Pause(TrainerOptions options, int64_t step) {
+  options.pause_at_step = step;
+  EXPECT_THAT(Train(options).status(),
+              StatusIs(absl::StatusCode::kCancelled, HasSubstr("paused at training step")));
+}
+
+TEST(TrainerTest, APausedAndResumedRunGivesTheUninterruptedResultBitForBit) {
+  for (const bool with_window : {false, true}) {
+    TrainerOptions options = ResumableOptions(with_window ? "window" : "plain");
+    WindowCounts counts;
+    if (with_window) options.make_method = WindowChecking(&counts);
+    const std::string expected = Uninterrupted(options);
+    for (const int64_t step : {0, 60, 180}) {
+      Pause(options, step);
+      EXPECT_TRUE(Resumed(options) == expected)
+          << "resumed at step " << step << (with_window ? ", with a window" : "");
+      ASSERT_OK(RemoveRunState(options.state_path));
+    }
+  }
+}
+
+TEST(TrainerTest, ADamagedStateIsPassedOverForThePreviousOneOrAFreshStart) {
+  TrainerOptions options = ResumableOptions("damaged");
+  const std::string expected = Uninterrupted(options);
+  Pause(options, 120);  // states at 0, 60, 120: ".prev" holds 60's
+  ASSERT_OK_AND_ASSIGN(std::string bytes, ReadFile(options.state_path));
+  bytes[bytes.size() / 2] ^= 0x20;
+  ASSERT_OK(WriteFileAtomically(options.state_path, bytes));
+  EXPECT_TRUE(Resumed(options) == expected) << "from the previous state";
+
+  // both damaged (a torn newest, garbage as the previous): a fresh start, never garbage
+  ASSERT_OK(RemoveRunState(options.state_path));
+  Pause(options, 120);
+  ASSERT_OK_AND_ASSIGN(bytes, ReadFile(options.state_path));
+  ASSERT_OK(WriteFileAtomically(options.state_path, bytes.substr(0, bytes.size() / 3)));
+  ASSERT_OK(WriteFileAtomically(options.state_path + ".prev", "not a run state"));
+  EXPECT_TRUE(Resumed(options) == expected) << "afresh";
+}
+
+TEST(TrainerTest, AStateOfAnotherRunIsRefused) {
+  TrainerOptions options = ResumableOptions("another");
+  Pause(options, 60);
+  options.seed = 4;
+  EXPECT_THAT(Train(options).status(),
+              StatusIs(absl::StatusCode::kFailedPrecondition,
+                       AllOf(HasSubstr("holds the state of another run (ode / DR / seed 3"),
+                             HasSubstr(options.state_path))));
+  options.seed = 3;
+  options.config.set_batch_per_context(5);
+  EXPECT_THAT(Train(options).status(),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("another config")));
+}
+
+TEST(TrainerTest, ASecondProcessOnTheSameRunIsRefused) {
+  TrainerOptions options = ResumableOptions("locked");
+  ASSERT_OK(MakeDirectories(::testing::TempDir() + "/locked"));
+  ASSERT_OK_AND_ASSIGN(FileLock held, FileLock::Acquire(options.state_path + ".lock", "test"));
+  EXPECT_THAT(Train(options).status(),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("is in use")));
 }
 
 }  // namespace
