@@ -316,6 +316,7 @@ cc_binary(
         ":sweep",
         "//base:command_line",
         "//base:file_io",
+        "//base:file_lock",
         "//base:progress",
         "//base:status_macros",
         "//base:text_proto",

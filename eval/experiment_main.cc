@@ -6,12 +6,12 @@
 // complete in --out, runs the others as //rl:train processes, up to --jobs at a time (each
 // pinned to its own core while there are enough), shows one progress line for the whole sweep,
 // and ends with the report (//eval:aggregate's tables and figures) in OUT/report. Each run's
-// output goes to OUT/logs/<env>__<method>__seed<N>.log. Killed and started again, a sweep
-// re-runs only what is not complete (a run in progress starts over). One sweep at a time may
+// output goes to OUT/logs/<env>__<method>__seed<N>.log. Killed and started again (Ctrl-C,
+// kill -9: the runs die with it), a sweep re-runs only what is not complete, and a run in
+// progress continues from the state of its last evaluation (//rl:train --resume), with the
+// result it would have had uninterrupted. One sweep at a time may
 // write a directory (a lock), and a directory holding a run of the same env, method and seed
 // under another config is refused unless --allow_mixed.
-#include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -29,6 +29,7 @@
 #include "absl/strings/str_format.h"
 #include "base/command_line.h"
 #include "base/file_io.h"
+#include "base/file_lock.h"
 #include "base/progress.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
@@ -52,27 +53,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using RunKey = std::tuple<std::string, std::string, int64_t>;  // env, label, seed
-
-// Holds an exclusive lock on DIR/.sweep.lock while alive.
-class DirectoryLock {
- public:
-  static absl::StatusOr<std::unique_ptr<DirectoryLock>> Acquire(const std::string& dir) {
-    const std::string path = absl::StrCat(dir, "/.sweep.lock");
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) return absl::ErrnoToStatus(errno, absl::StrCat("cannot open '", path, "'"));
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd);
-      return absl::FailedPreconditionError(
-          absl::StrCat("another sweep is writing '", dir, "' (it holds ", path, ")"));
-    }
-    return std::unique_ptr<DirectoryLock>(new DirectoryLock(fd));
-  }
-  ~DirectoryLock() { ::close(fd_); }
-
- private:
-  explicit DirectoryLock(int fd) : fd_(fd) {}
-  int fd_;
-};
 
 absl::StatusOr<std::string> TrainBinary(const char* argv0) {
   std::string error;
@@ -128,7 +108,10 @@ absl::Status Run(const char* argv0) {
   }
   CTXRL_ASSIGN_OR_RETURN(const std::vector<PlannedRun> planned, PlanSweep(*sweep));
   CTXRL_RETURN_IF_ERROR(MakeDirectories(absl::StrCat(out, "/logs")));
-  CTXRL_ASSIGN_OR_RETURN(const std::unique_ptr<DirectoryLock> lock, DirectoryLock::Acquire(out));
+  CTXRL_ASSIGN_OR_RETURN(
+      const FileLock lock,
+      FileLock::Acquire(absl::StrCat(out, "/.sweep.lock"),
+                        absl::StrCat("the results directory '", out, "' (another sweep)")));
   int complete = 0;
   CTXRL_ASSIGN_OR_RETURN(const std::vector<PlannedRun> todo, Remaining(planned, out, &complete));
   CTXRL_ASSIGN_OR_RETURN(const std::string train, TrainBinary(argv0));

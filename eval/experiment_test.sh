@@ -1,9 +1,10 @@
 #!/bin/bash
 # End-to-end: a small sweep through //eval:experiment — every run complete, the report's
 # tables written and equal to //eval:aggregate's over the same runs; a sweep killed with
-# SIGKILL mid-way and started again ends with the same results as an uninterrupted one (runs
-# are deterministic; an interrupted run starts over); a second sweep on the same directory is
-# refused while the first runs; a directory holding runs of another config is refused.
+# SIGKILL five times at random points (in training, evaluation or a state write) and started
+# again each time ends with the same results, bit for bit, as an uninterrupted one, its runs
+# having resumed from their states; a second sweep on the same directory is refused while the
+# first runs; a directory holding runs of another config is refused.
 set -euo pipefail
 
 experiment="$1"
@@ -15,7 +16,7 @@ cat > "${sweep}" <<'PB'
 envs: "di"
 methods: ["dr", "dma_star"]
 seeds: [0, 1]
-common { sac { learning_starts: 100 total_steps: 300 eval_every: 150 eval_episodes: 1
+common { sac { learning_starts: 100 total_steps: 600 eval_every: 100 eval_episodes: 1
                representation_stride: 50 } }
 PB
 
@@ -29,23 +30,35 @@ done
 "${aggregate}" --results="${TEST_TMPDIR}/a" --out="${TEST_TMPDIR}/agg" --plots=false
 cmp "${TEST_TMPDIR}/a/report/aer.csv" "${TEST_TMPDIR}/agg/aer.csv" || fail "report differs from aggregate"
 
-# killed with SIGKILL while runs are going, then started again
-"${experiment}" --sweep="${sweep}" --out="${TEST_TMPDIR}/b" --jobs=1 --plots=false &
-pid=$!
-sleep 4
-# the lock: a second sweep on the directory is refused while the first runs
-if "${experiment}" --sweep="${sweep}" --out="${TEST_TMPDIR}/b" --plots=false 2> "${TEST_TMPDIR}/second.txt"; then
-  fail "a second sweep on a locked directory ran"
-fi
-grep -q "another sweep is writing" "${TEST_TMPDIR}/second.txt" || fail "no lock message"
-pkill -KILL -P "${pid}" || true
-kill -KILL "${pid}" || true
-wait "${pid}" || true
-"${experiment}" --sweep="${sweep}" --out="${TEST_TMPDIR}/b" --jobs=2 --plots=false
+# killed with SIGKILL while runs are going, five times, then started again to the end
+RANDOM=7  # the kill times are random, but the same in every test run
+b="${TEST_TMPDIR}/b"
+for kill in 1 2 3 4 5; do
+  "${experiment}" --sweep="${sweep}" --out="${b}" --jobs=2 --plots=false 2>> "${TEST_TMPDIR}/b.txt" &
+  pid=$!
+  sleep "$(( 1 + RANDOM % 3 )).$(( RANDOM % 10 ))"
+  if [[ "${kill}" == 1 ]]; then
+    # the lock: a second sweep on the directory is refused while the first runs
+    if "${experiment}" --sweep="${sweep}" --out="${b}" --plots=false 2> "${TEST_TMPDIR}/second.txt"; then
+      fail "a second sweep on a locked directory ran"
+    fi
+    grep -q "(another sweep) is in use by another process" "${TEST_TMPDIR}/second.txt" ||
+      fail "no lock message: $(cat "${TEST_TMPDIR}/second.txt")"
+  fi
+  kill -KILL "${pid}" || true
+  wait "${pid}" || true
+  # its runs die with it (none may hold its state lock against the restart)
+  for _ in $(seq 50); do pgrep -f -- "--out=${b}" > /dev/null || break; sleep 0.1; done
+  if pgrep -f -- "--out=${b}" > /dev/null; then fail "runs outlived the killed sweep"; fi
+done
+"${experiment}" --sweep="${sweep}" --out="${b}" --jobs=2 --plots=false
+cat "${b}"/logs/*.log | grep -c "resumed from" > "${TEST_TMPDIR}/resumes.txt" || true
+[[ "$(cat "${TEST_TMPDIR}/resumes.txt")" -ge 1 ]] || fail "no run resumed from its state"
+echo "runs resumed $(cat "${TEST_TMPDIR}/resumes.txt") times"
 decode() { protoc --decode=ctxrl.results.RunResult -I"${TEST_SRCDIR}/ctxrl" results/results.proto < "$1" \
              | grep -v "wall_time_seconds"; }
 for f in "${TEST_TMPDIR}/a"/*.runresult.pb; do
-  g="${TEST_TMPDIR}/b/$(basename "${f}")"
+  g="${b}/$(basename "${f}")"
   [[ -f "${g}" ]] || fail "missing $(basename "${f}") after the restart"
   if [[ "$(decode "${f}")" != "$(decode "${g}")" ]]; then fail "$(basename "${f}") differs"; fi
 done

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <sched.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,13 +35,18 @@ absl::StatusOr<pid_t> StartProcess(const std::vector<std::string>& command,
   std::vector<std::string> args = command;
   for (std::string& arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(log);
     return absl::ErrnoToStatus(errno, "cannot fork");
   }
   if (pid == 0) {
-    // the child: its output to the log, its one core, then the run
+    // the child: dies with the sweep (a sweep killed by kill -9 must not leave runs that hold
+    // their state locks against the restarted sweep's), its output to the log, its one core,
+    // then the run
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before prctl took effect
     ::dup2(log, 1);
     ::dup2(log, 2);
     if (core >= 0) {

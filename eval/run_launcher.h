@@ -23,6 +23,7 @@ std::vector<std::string> TrainCommand(const std::string& train_binary, const Pla
                                       const std::string& results_dir);
 
 // Starts `command` with stdout and stderr appended to `log_path`, pinned to `core` if >= 0.
+// The child is killed when the calling process dies, however it dies.
 // Returns the child's pid; the errno of a failed fork or open, naming what failed.
 absl::StatusOr<pid_t> StartProcess(const std::vector<std::string>& command,
                                    const std::string& log_path, int core);

@@ -1,6 +1,7 @@
 #include "rl/trainer.h"
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -507,7 +508,9 @@ absl::StatusOr<bool> Trainer::Resume(results::RunResult& result, int64_t* next_s
     }
     if (!bytes.ok()) {
       if (bytes.status().code() != absl::StatusCode::kDataLoss) return bytes.status();
-      progress_.Log(absl::StrCat("passing over a damaged run state: ", bytes.status().message()));
+      // always said, progress bar or not: the run loses the work since the previous state
+      std::fprintf(stderr, "passing over a damaged run state: %s\n",
+                   std::string(bytes.status().message()).c_str());
       continue;
     }
     if (state.run_key() != RunKey(result)) {
@@ -526,7 +529,8 @@ absl::StatusOr<bool> Trainer::Resume(results::RunResult& result, int64_t* next_s
     result = state.result();
     *next_step = state.next_step();
     wall_offset_ = result.wall_time_seconds();
-    progress_.Log(absl::StrCat("resumed from '", path, "' at training step ", *next_step));
+    std::fprintf(stderr, "resumed from '%s' at training step %lld\n", path.c_str(),
+                 static_cast<long long>(*next_step));
     return true;
   }
   return false;
