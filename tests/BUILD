@@ -162,3 +162,22 @@ cc_test(
         "@eigen",
     ],
 )
+
+cc_test(
+    name = "every_method_resumes_test",
+    size = "medium",
+    srcs = ["every_method_resumes_test.cc"],
+    tags = ["no_sanitizers"],  # whole training runs: ~10x slower under ASan
+    deps = [
+        "//base:file_io",
+        "//base:status_macros",
+        "//base:status_matchers",
+        "//base:text_proto",
+        "//contextual:registry",
+        "//envs:builtin_envs",
+        "//results:results_cc_proto",
+        "//rl:trainer",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
