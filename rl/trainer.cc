@@ -421,6 +421,7 @@ StreamState ToProto(const Rng& rng) {
 }
 
 absl::Status Trainer::SaveRunState(int64_t next_step, const results::RunResult& result) {
+  const Clock::time_point start = Clock::now();
   RunState state;
   state.set_run_key(RunKey(result));
   state.set_next_step(next_step);
@@ -459,7 +460,11 @@ absl::Status Trainer::SaveRunState(int64_t next_step, const results::RunResult& 
                                               ".prev': ", error.message()));
     }
   }
-  return WriteChecksummedFile(path, kRunStateFormat, bytes);
+  CTXRL_RETURN_IF_ERROR(WriteChecksummedFile(path, kRunStateFormat, bytes));
+  progress_.Log(absl::StrFormat(
+      "run state: %.1f MB saved in %.2f s", static_cast<double>(bytes.size()) / 1e6,
+      std::chrono::duration<double>(Clock::now() - start).count()));
+  return absl::OkStatus();
 }
 
 absl::Status Trainer::RestoreRunState(const RunState& state) {
