@@ -198,6 +198,7 @@ cc_binary(
     deps = [
         ":figures",
         ":report",
+        ":sweep",
         "//base:command_line",
         "//base:file_io",
         "//base:status_macros",
@@ -269,6 +270,7 @@ cc_library(
         "//contextual:method_config_cc_proto",
         "//contextual:registry",
         "//envs:context_sets",
+        "//results:results_cc_proto",
         "//rl:sac_config",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
@@ -302,6 +304,36 @@ cc_library(
     ],
 )
 
+cc_library(
+    name = "slurm_backend",
+    srcs = ["slurm_backend.cc"],
+    hdrs = ["slurm_backend.h"],
+    deps = [
+        ":run_launcher",
+        ":sweep",
+        "//base:file_io",
+        "//base:status_macros",
+        "//results:results_io",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+cc_test(
+    name = "slurm_backend_test",
+    size = "small",
+    srcs = ["slurm_backend_test.cc"],
+    deps = [
+        ":slurm_backend",
+        ":sweep",
+        "//base:file_io",
+        "//base:status_matchers",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 # An experiment grid as one command (docs/experiments.md, "sweeps").
 cc_binary(
     name = "experiment",
@@ -313,6 +345,7 @@ cc_binary(
         ":figures",
         ":report",
         ":run_launcher",
+        ":slurm_backend",
         ":sweep",
         "//base:command_line",
         "//base:file_io",

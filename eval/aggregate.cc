@@ -27,6 +27,7 @@
 #include "base/status_macros.h"
 #include "eval/figures.h"
 #include "eval/report.h"
+#include "eval/sweep.h"
 #include "results/results_io.h"
 
 ABSL_FLAG(std::string, results, "", "Results directory to read (required).");
@@ -36,6 +37,10 @@ ABSL_FLAG(uint64_t, seed, 0, "Seed of the bootstrap and t-SNE random numbers.");
 ABSL_FLAG(int, tsne_max_points, 3000, "z samples per t-SNE embedding (evenly strided); 0: none.");
 ABSL_FLAG(bool, plots, true, "Draw the figures (needs python3-matplotlib).");
 ABSL_FLAG(std::string, python, "/usr/bin/python3", "Interpreter for eval/plot_results.py.");
+ABSL_FLAG(std::string, sweep, "",
+          "The sweep the results belong to (eval/sweep.proto text): its runs missing from "
+          "--results are listed on stderr and in OUT/missing.txt (a partial sweep reports what "
+          "it has).");
 
 namespace ctxrl::eval {
 namespace {
@@ -55,6 +60,19 @@ absl::Status Aggregate(const char* argv0) {
             << dir.skipped().size() << " files skipped\n"
             << dir.SkippedReport();
 
+  std::string missing;
+  if (!absl::GetFlag(FLAGS_sweep).empty()) {
+    const std::string sweep_path = CommandLinePath(absl::GetFlag(FLAGS_sweep));
+    CTXRL_ASSIGN_OR_RETURN(const std::string text, ReadFile(sweep_path));
+    absl::StatusOr<Sweep> sweep = ParseSweep(text);
+    if (!sweep.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat(sweep_path, ": ", sweep.status().message()));
+    }
+    CTXRL_ASSIGN_OR_RETURN(const std::vector<PlannedRun> planned, PlanSweep(*sweep));
+    missing = MissingRunsReport(MissingRuns(planned, dir.runs()), planned.size());
+    std::cerr << missing;
+  }
+
   ReportOptions options;
   options.bootstrap.reps = absl::GetFlag(FLAGS_bootstrap_reps);
   options.bootstrap.seed = absl::GetFlag(FLAGS_seed);
@@ -67,6 +85,9 @@ absl::Status Aggregate(const char* argv0) {
   CTXRL_RETURN_IF_ERROR(WriteReport(report, out));
   CTXRL_RETURN_IF_ERROR(
       WriteFileAtomically(absl::StrCat(out, "/skipped.txt"), dir.SkippedReport()));
+  if (!missing.empty()) {
+    CTXRL_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(out, "/missing.txt"), missing));
+  }
   std::cerr << "wrote tables to " << out << "\n";
   if (absl::GetFlag(FLAGS_plots)) {
     CTXRL_RETURN_IF_ERROR(DrawFigures(argv0, out, absl::GetFlag(FLAGS_python)));

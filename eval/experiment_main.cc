@@ -36,6 +36,7 @@
 #include "eval/figures.h"
 #include "eval/report.h"
 #include "eval/run_launcher.h"
+#include "eval/slurm_backend.h"
 #include "eval/sweep.h"
 #include "results/results_io.h"
 #include "tools/cpp/runfiles/runfiles.h"
@@ -46,6 +47,15 @@ ABSL_FLAG(int, jobs, 1, "runs at a time (one core each while there are enough co
 ABSL_FLAG(bool, allow_mixed, false,
           "keep runs in --out whose config differs from the sweep's (otherwise an error)");
 ABSL_FLAG(bool, plots, true, "draw the report's figures (needs python3-matplotlib)");
+ABSL_FLAG(std::string, backend, "local",
+          "where runs go: local (this machine, --jobs at a time) or slurm (one job array per "
+          "env, docs/experiments.md)");
+ABSL_FLAG(bool, slurm_wait, false,
+          "with --backend=slurm: wait for the arrays to end, then write the report");
+ABSL_FLAG(std::string, sbatch, "sbatch", "with --backend=slurm: the sbatch binary");
+ABSL_FLAG(std::vector<std::string>, slurm_args, {},
+          "with --backend=slurm: extra sbatch arguments, comma-separated "
+          "(e.g. --partition=cpu,--time=04:00:00)");
 ABSL_FLAG(std::string, python, "/usr/bin/python3", "interpreter for the figures");
 
 namespace ctxrl::eval {
@@ -93,6 +103,30 @@ absl::StatusOr<std::vector<PlannedRun>> Remaining(const std::vector<PlannedRun>&
   return remaining;
 }
 
+// The report over everything complete in `out`, in OUT/report; then an error if `failed` of
+// the `attempted` runs failed.
+absl::Status WriteSweepReport(const char* argv0, const std::string& out, int failed,
+                              int attempted) {
+  CTXRL_ASSIGN_OR_RETURN(results::ResultsDir dir, results::ResultsDir::Open(out));
+  const std::string report_dir = absl::StrCat(out, "/report");
+  CTXRL_RETURN_IF_ERROR(MakeDirectories(report_dir));
+  absl::StatusOr<Report> report = BuildReport(dir.runs(), ReportOptions());
+  if (!report.ok()) {
+    return absl::Status(report.status().code(),
+                        absl::StrCat("the report: ", report.status().message()));
+  }
+  CTXRL_RETURN_IF_ERROR(WriteReport(*report, report_dir));
+  if (absl::GetFlag(FLAGS_plots)) {
+    CTXRL_RETURN_IF_ERROR(DrawFigures(argv0, report_dir, absl::GetFlag(FLAGS_python)));
+  }
+  std::fprintf(stderr, "report in %s\n", report_dir.c_str());
+  if (failed > 0) {
+    return absl::InternalError(absl::StrCat(failed, " of ", attempted,
+                                            " runs failed; their logs are in ", out, "/logs"));
+  }
+  return absl::OkStatus();
+}
+
 absl::Status Run(const char* argv0) {
   const std::string sweep_path = CommandLinePath(absl::GetFlag(FLAGS_sweep));
   const std::string out = CommandLinePath(absl::GetFlag(FLAGS_out));
@@ -115,6 +149,39 @@ absl::Status Run(const char* argv0) {
   int complete = 0;
   CTXRL_ASSIGN_OR_RETURN(const std::vector<PlannedRun> todo, Remaining(planned, out, &complete));
   CTXRL_ASSIGN_OR_RETURN(const std::string train, TrainBinary(argv0));
+  const std::string backend = absl::GetFlag(FLAGS_backend);
+  if (backend != "local" && backend != "slurm") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--backend=", backend, "; expected local or slurm"));
+  }
+  int failed = 0;
+  if (backend == "slurm") {
+    std::fprintf(stderr, "%zu runs planned, %d complete in %s, %zu to submit to Slurm\n",
+                 planned.size(), complete, out.c_str(), todo.size());
+    if (todo.empty()) return WriteSweepReport(argv0, out, 0, 0);
+    SlurmOptions slurm;
+    slurm.sbatch = absl::GetFlag(FLAGS_sbatch);
+    slurm.wait = absl::GetFlag(FLAGS_slurm_wait);
+    slurm.extra_args = absl::GetFlag(FLAGS_slurm_args);
+    CTXRL_ASSIGN_OR_RETURN(const std::vector<SubmittedArray> arrays,
+                           SubmitToSlurm(todo, train, out, slurm));
+    for (const SubmittedArray& array : arrays) {
+      std::fprintf(stderr, "[slurm] %s: job array %s, %d tasks%s\n", array.env.c_str(),
+                   array.job_id.c_str(), array.tasks,
+                   !slurm.wait ? " submitted" : array.succeeded ? " ended" : " had failures");
+    }
+    if (!slurm.wait) {
+      std::fprintf(stderr,
+                   "run this command again to submit what is still incomplete (a task resumes "
+                   "its run); //eval:aggregate --results=%s --sweep=... reports meanwhile\n",
+                   out.c_str());
+      return absl::OkStatus();
+    }
+    // the runs of an array with failures are counted by what they left
+    CTXRL_ASSIGN_OR_RETURN(const std::vector<PlannedRun> left, Remaining(planned, out, &complete));
+    return WriteSweepReport(argv0, out, static_cast<int>(left.size()),
+                            static_cast<int>(todo.size()));
+  }
   std::fprintf(stderr, "%zu runs planned, %d complete in %s, %zu to run, %d at a time\n",
                planned.size(), complete, out.c_str(), todo.size(), jobs);
 
@@ -124,7 +191,7 @@ absl::Status Run(const char* argv0) {
   std::set<int> free_cores;
   for (int c = 0; c < cores; ++c) free_cores.insert(c);
   size_t next = 0;
-  int finished = 0, failed = 0;
+  int finished = 0;
   double run_seconds = 0;
   std::map<pid_t, Clock::time_point> started;
   const auto status_line = [&](const std::string& last) {
@@ -166,25 +233,7 @@ absl::Status Run(const char* argv0) {
                              run.seed, " in ", FormatDuration(seconds)));
   }
 
-  // the report over everything complete in the directory
-  CTXRL_ASSIGN_OR_RETURN(results::ResultsDir dir, results::ResultsDir::Open(out));
-  const std::string report_dir = absl::StrCat(out, "/report");
-  CTXRL_RETURN_IF_ERROR(MakeDirectories(report_dir));
-  absl::StatusOr<Report> report = BuildReport(dir.runs(), ReportOptions());
-  if (!report.ok()) {
-    return absl::Status(report.status().code(),
-                        absl::StrCat("the report: ", report.status().message()));
-  }
-  CTXRL_RETURN_IF_ERROR(WriteReport(*report, report_dir));
-  if (absl::GetFlag(FLAGS_plots)) {
-    CTXRL_RETURN_IF_ERROR(DrawFigures(argv0, report_dir, absl::GetFlag(FLAGS_python)));
-  }
-  std::fprintf(stderr, "report in %s\n", report_dir.c_str());
-  if (failed > 0) {
-    return absl::InternalError(absl::StrCat(failed, " of ", todo.size(),
-                                            " runs failed; their logs are in ", out, "/logs"));
-  }
-  return absl::OkStatus();
+  return WriteSweepReport(argv0, out, failed, static_cast<int>(todo.size()));
 }
 
 }  // namespace

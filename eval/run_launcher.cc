@@ -55,7 +55,7 @@ absl::StatusOr<pid_t> StartProcess(const std::vector<std::string>& command,
       CPU_SET(core, &cpus);
       ::sched_setaffinity(0, sizeof cpus, &cpus);
     }
-    ::execv(argv[0], argv.data());
+    ::execvp(argv[0], argv.data());  // a bare name (sbatch) is looked up in PATH
     ::_exit(127);
   }
   ::close(log);

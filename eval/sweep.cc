@@ -1,6 +1,8 @@
 #include "eval/sweep.h"
 
 #include <set>
+#include <tuple>
+
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -149,6 +151,29 @@ absl::StatusOr<std::vector<PlannedRun>> PlanSweep(const Sweep& sweep) {
     }
   }
   return runs;
+}
+
+std::vector<PlannedRun> MissingRuns(const std::vector<PlannedRun>& planned,
+                                    const std::vector<results::RunResult>& complete) {
+  std::set<std::tuple<std::string, std::string, int64_t>> present;
+  for (const results::RunResult& run : complete) {
+    present.insert({run.env(), run.method(), run.seed()});
+  }
+  std::vector<PlannedRun> missing;
+  for (const PlannedRun& run : planned) {
+    if (!present.count({run.env, run.label, run.seed})) missing.push_back(run);
+  }
+  return missing;
+}
+
+std::string MissingRunsReport(const std::vector<PlannedRun>& missing, size_t planned) {
+  if (missing.empty()) return absl::StrCat("all ", planned, " runs of the sweep are here\n");
+  std::string report =
+      absl::StrCat(missing.size(), " of ", planned, " runs of the sweep are missing:\n");
+  for (const PlannedRun& run : missing) {
+    absl::StrAppend(&report, "  ", run.env, " / ", run.label, " / seed ", run.seed, "\n");
+  }
+  return report;
 }
 
 }  // namespace ctxrl::eval

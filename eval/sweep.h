@@ -17,6 +17,7 @@
 #include "absl/strings/string_view.h"
 #include "contextual/method_config.pb.h"
 #include "eval/sweep.pb.h"
+#include "results/results.pb.h"
 
 namespace ctxrl::eval {
 
@@ -44,6 +45,15 @@ absl::StatusOr<Sweep> ParseSweep(absl::string_view text);
 // The runs of `sweep`, env-major then method, seed, variant. Errors as ParseSweep's for a
 // sweep built in code.
 absl::StatusOr<std::vector<PlannedRun>> PlanSweep(const Sweep& sweep);
+
+// The runs of `planned` that have no result among `complete` (matched by env, label and seed),
+// in plan order.
+std::vector<PlannedRun> MissingRuns(const std::vector<PlannedRun>& planned,
+                                    const std::vector<results::RunResult>& complete);
+
+// "3 of 12 runs of the sweep are missing:" and a line per run ("  di / DR / seed 1"); "all N
+// runs of the sweep are here" when none is.
+std::string MissingRunsReport(const std::vector<PlannedRun>& missing, size_t planned);
 
 }  // namespace ctxrl::eval
 

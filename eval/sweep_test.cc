@@ -52,6 +52,27 @@ TEST(SweepTest, PlansEveryEnvMethodSeedAndVariantWithItsLabelAndConfig) {
   EXPECT_EQ(runs[0].config.sac().total_steps(), 100000);
 }
 
+TEST(SweepTest, MissingRunsAreThoseWithoutAResultByEnvLabelAndSeed) {
+  ASSERT_OK_AND_ASSIGN(Sweep sweep, ParseSweep(kSweep));
+  ASSERT_OK_AND_ASSIGN(std::vector<PlannedRun> runs, PlanSweep(sweep));
+  std::vector<results::RunResult> complete;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (i == 3 || i == 7) continue;
+    results::RunResult result;
+    result.set_env(runs[i].env);
+    result.set_method(runs[i].label);
+    result.set_seed(runs[i].seed);
+    complete.push_back(result);
+  }
+  const std::vector<PlannedRun> missing = MissingRuns(runs, complete);
+  ASSERT_EQ(missing.size(), 2u);
+  EXPECT_EQ(missing[1].label, "DMA*-SH [mask 0.4]");
+  EXPECT_EQ(MissingRunsReport(missing, runs.size()),
+            "2 of 16 runs of the sweep are missing:\n  di / DR [mask 0.4] / seed 1\n"
+            "  di / DMA*-SH [mask 0.4] / seed 1\n");
+  EXPECT_EQ(MissingRunsReport({}, 16), "all 16 runs of the sweep are here\n");
+}
+
 TEST(SweepTest, BadEntriesNameTheirLine) {
   EXPECT_THAT(ParseSweep("envs: 'di'\nenvs: 'cartpol'\nmethods: 'dr'\nseeds: 0").status(),
               StatusIs(absl::StatusCode::kInvalidArgument,
