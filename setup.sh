@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libmujoco-dev                                       # MuJoCo 2.2 physics
   python3-matplotlib python3-numpy                    # report figures
+  slurmctld slurmd slurm-client munge procps          # the Slurm backend's test cluster; pgrep
 )
 missing=()
 for p in "${packages[@]}"; do

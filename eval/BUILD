@@ -178,7 +178,7 @@ cc_binary(
 # Figures are drawn by plot_results.py run with /usr/bin/python3 from the aggregate binary,
 # not a py_binary: Bazel 4.2's autodetected Python toolchain runs the first python3 on PATH
 # (here a pyenv interpreter without matplotlib); see aggregate.cc.
-exports_files(["plot_results.py"])
+exports_files(["plot_results.py"] + glob(["sweeps/*.pbtxt"]))
 
 cc_library(
     name = "figures",

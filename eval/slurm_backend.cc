@@ -48,6 +48,16 @@ std::string ShellQuote(const std::string& word) {
                                          "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
                                          "0123456789_-+=/.,:@%") == std::string::npos;
   if (safe) return word;
+  if (word.find_first_of("\n\r\t") != std::string::npos) {
+    // bash's $'...' keeps the quoted word on one line (a task is one line of the tasks file)
+    return absl::StrCat("$'",
+                        absl::StrReplaceAll(word, {{"\\", "\\\\"},
+                                                   {"'", "\\'"},
+                                                   {"\n", "\\n"},
+                                                   {"\r", "\\r"},
+                                                   {"\t", "\\t"}}),
+                        "'");
+  }
   return absl::StrCat("'", absl::StrReplaceAll(word, {{"'", "'\\''"}}), "'");
 }
 

@@ -33,8 +33,8 @@ struct SlurmOptions {
 // (its replay buffer, the state it saves and loads), with room for the heavier methods.
 int TaskMemoryMb(const std::string& env);
 
-// `word` quoted for a POSIX shell: as is when it is made of safe characters, else in single
-// quotes.
+// `word` quoted for bash, on one line: as is when it is made of safe characters, in single
+// quotes otherwise, or as $'...' when it holds a newline, carriage return or tab.
 std::string ShellQuote(const std::string& word);
 
 // The array script for `num_tasks` tasks reading their commands from `tasks_file`.

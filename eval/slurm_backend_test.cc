@@ -37,9 +37,10 @@ std::string ThroughTheShell(const std::vector<std::string>& words) {
 TEST(SlurmBackendTest, ShellQuotingSurvivesTheShell) {
   const std::vector<std::string> words = {
       "plain", "--config=sac { total_steps: 5 }", "it's", "$HOME", "a\"b", "--label=DMA*-SH [x]",
-      "semi;colon"};
+      "semi;colon", "--config=a: 1\nb: 'x\\y'\n\ttab"};
   EXPECT_EQ(ThroughTheShell(words), absl::StrCat(absl::StrJoin(words, "\n"), "\n"));
   EXPECT_EQ(ShellQuote("--seed=3"), "--seed=3");
+  EXPECT_EQ(ShellQuote("a\nb").find('\n'), std::string::npos);
 }
 
 std::vector<PlannedRun> Runs() {

@@ -181,3 +181,27 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+# Needs root, slurm-wlm and munge (setup.sh installs them); brings up its own single-node Slurm.
+sh_test(
+    name = "slurm_sweep_test",
+    size = "large",
+    srcs = ["slurm_sweep_test.sh"],
+    args = [
+        "$(location //eval:experiment)",
+        "$(location //eval:aggregate)",
+        "$(location //eval:sweeps/smoke.pbtxt)",
+        "$(location slurm/local_cluster.sh)",
+    ],
+    data = [
+        "slurm/local_cluster.sh",
+        "//eval:aggregate",
+        "//eval:experiment",
+        "//eval:sweeps/smoke.pbtxt",
+        "//results:results.proto",
+    ],
+    tags = [
+        "no_sanitizers",  # trains a grid of runs
+        "no-sandbox",  # the daemons need the real /tmp and network
+    ],
+)
