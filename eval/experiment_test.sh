@@ -24,7 +24,7 @@ PB
 "${experiment}" --sweep="${sweep}" --out="${TEST_TMPDIR}/a" --jobs=2 --plots=false
 n=$(ls "${TEST_TMPDIR}/a"/*.runresult.pb | wc -l)
 [[ "${n}" == 4 ]] || fail "expected 4 results, found ${n}"
-for f in aer.csv aer.md iqm.csv learning_curves.csv representation.md; do
+for f in aer.csv aer.md iqm.csv learning_curves.csv representation.md runs.csv; do
   [[ -s "${TEST_TMPDIR}/a/report/${f}" ]] || fail "missing report file ${f}"
 done
 "${aggregate}" --results="${TEST_TMPDIR}/a" --out="${TEST_TMPDIR}/agg" --plots=false

@@ -357,12 +357,14 @@ absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs, co
                                              absl::StrJoin(missing, ", ")));
     }
   }
+  std::map<std::string, size_t> iqm_rows;  // method -> seeds per env in IQM and POI
   if (!tasks.empty()) {
     // normalised score matrices [seeds, tasks] per method and set
     std::map<std::pair<std::string, results::ContextSet>, ScoreMatrix> matrices;
     for (const std::string& method : report.methods) {
       size_t rows = SIZE_MAX;
       for (const std::string& env : tasks) rows = std::min(rows, grid[env][method].size());
+      iqm_rows[method] = rows;
       for (const std::string& env : tasks) {
         if (grid[env][method].size() > rows) {
           report.warnings.push_back(absl::StrCat(
@@ -436,6 +438,27 @@ absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs, co
       }
     }
   }
+  // which runs each table used
+  const std::set<std::string> iqm_envs(tasks.begin(), tasks.end());
+  for (const std::string& env : report.envs) {
+    for (const std::string& method : report.methods) {
+      auto it = grid[env].find(method);
+      if (it == grid[env].end()) continue;
+      for (size_t i = 0; i < it->second.size(); ++i) {
+        const ScoredRun& scored = it->second[i];
+        UsedRun used;
+        used.env = env;
+        used.method = method;
+        used.seed = scored.seed;
+        used.score_train = scored.score.at(results::CONTEXT_SET_TRAIN);
+        used.score_eval_in = scored.score.at(results::CONTEXT_SET_EVAL_IN);
+        used.score_eval_out = scored.score.at(results::CONTEXT_SET_EVAL_OUT);
+        used.in_iqm_poi = iqm_envs.count(env) > 0 && i < iqm_rows[method];
+        used.in_representation = scored.run->representations_size() > 0;
+        report.runs.push_back(used);
+      }
+    }
+  }
   return report;
 }
 
@@ -468,6 +491,16 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
   }
   CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("iqm.csv"), iqm_csv));
   CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("iqm.md"), iqm_md));
+
+  std::string runs_csv =
+      "env,method,seed,score_train,score_eval_in,score_eval_out,table2_and_curves,iqm_and_poi,"
+      "representation\n";
+  for (const UsedRun& r : report.runs) {
+    absl::StrAppend(&runs_csv, CsvField(r.env), ",", CsvField(r.method), ",", r.seed, ",",
+                    Num(r.score_train), ",", Num(r.score_eval_in), ",", Num(r.score_eval_out),
+                    ",1,", r.in_iqm_poi ? 1 : 0, ",", r.in_representation ? 1 : 0, "\n");
+  }
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("runs.csv"), runs_csv));
 
   std::string poi_csv = "set,method_x,method_y,poi,poi_lower,poi_upper\n";
   std::map<std::tuple<std::string, std::string, std::string>, const PoiRow*> poi_cells;

@@ -97,6 +97,17 @@ struct TsnePoint {
   int context_index = 0;
 };
 
+// One run and the tables it entered: all of them enter Table 2 and the learning curves; IQM
+// and POI take the envs every method has runs on, and the lowest seeds so that every env has
+// as many; the representation tables take the runs with z samples.
+struct UsedRun {
+  std::string env, method;
+  int64_t seed = 0;
+  double score_train = 0, score_eval_in = 0, score_eval_out = 0;  // raw run scores
+  bool in_iqm_poi = false;
+  bool in_representation = false;
+};
+
 struct Report {
   std::vector<std::string> envs;     // in KnownEnvs() order
   std::vector<std::string> methods;  // in OrderMethods order
@@ -106,6 +117,7 @@ struct Report {
   std::vector<CurveRow> curves;
   std::vector<ProbeRow> probes;
   std::vector<TsnePoint> tsne;
+  std::vector<UsedRun> runs;  // env, method, seed order
   // Things the reader should know (an env left out of the IQM because a method has no
   // run on it, seeds truncated to make the score matrix rectangular, ...).
   std::vector<std::string> warnings;
@@ -120,7 +132,8 @@ absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs, co
 
 // Writes, into the existing directory `out_dir`, atomically each:
 //   aer.csv, aer.md, iqm.csv, iqm.md, poi.csv, poi.md, learning_curves.csv,
-//   representation.csv, representation.md, tsne.csv, warnings.txt.
+//   representation.csv, representation.md, tsne.csv, runs.csv (every run, its scores and the
+//   tables and figures it entered), warnings.txt.
 // Errors as WriteFileAtomically.
 absl::Status WriteReport(const Report& report, const std::string& out_dir);
 

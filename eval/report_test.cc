@@ -177,6 +177,15 @@ TEST(ReportTest, UnequalSeedCountsAreTruncatedWithWarning) {
   EXPECT_EQ(report.iqm[0].num_runs, 1);
   ASSERT_EQ(report.warnings.size(), 1u);
   EXPECT_THAT(report.warnings[0], HasSubstr("DR on di: 2 seeds, only the lowest 1 used"));
+  // and the runs list says which runs IQM and POI used
+  ASSERT_EQ(report.runs.size(), 3u);
+  EXPECT_EQ(report.runs[0].seed, 0);
+  EXPECT_TRUE(report.runs[0].in_iqm_poi);
+  EXPECT_EQ(report.runs[1].env, "di");
+  EXPECT_EQ(report.runs[1].seed, 1);
+  EXPECT_FALSE(report.runs[1].in_iqm_poi);
+  EXPECT_EQ(report.runs[1].score_train, 20);
+  EXPECT_TRUE(report.runs[2].in_iqm_poi);
 }
 
 TEST(ReportTest, RejectsUnknownEnvAndMissingSet) {
@@ -229,7 +238,8 @@ TEST(ReportTest, WritesEveryTable) {
   const std::string dir = std::getenv("TEST_TMPDIR");
   ASSERT_OK(WriteReport(report, dir));
   for (const char* name :
-       {"aer.csv", "iqm.csv", "poi.csv", "learning_curves.csv", "representation.csv", "tsne.csv"}) {
+       {"aer.csv", "iqm.csv", "poi.csv", "learning_curves.csv", "representation.csv", "tsne.csv",
+        "runs.csv"}) {
     ASSERT_OK_AND_ASSIGN(std::string csv, ReadFile(absl::StrCat(dir, "/", name)));
     EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 1) << name;
   }
