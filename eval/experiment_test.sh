@@ -1,10 +1,11 @@
 #!/bin/bash
-# End-to-end: a small sweep through //eval:experiment — every run complete, the report's
-# tables written and equal to //eval:aggregate's over the same runs; a sweep killed with
-# SIGKILL five times at random points (in training, evaluation or a state write) and started
-# again each time ends with the same results, bit for bit, as an uninterrupted one, its runs
-# having resumed from their states; a second sweep on the same directory is refused while the
-# first runs; a directory holding runs of another config is refused.
+# End-to-end: the smoke grid's shape (DR, Concat and DMA* on DI and ODE, two seeds; a longer
+# budget, for the kills) through //eval:experiment — every run complete, the report's tables
+# written, listing every run, and equal to //eval:aggregate's over the same runs; a sweep
+# killed with SIGKILL five times at random points (in training, evaluation or a state write)
+# and started again each time ends with the same results, bit for bit, as an uninterrupted
+# one, its runs having resumed from their states; a second sweep on the same directory is
+# refused while the first runs; a directory holding runs of another config is refused.
 set -euo pipefail
 
 experiment="$1"
@@ -13,8 +14,8 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 sweep="${TEST_TMPDIR}/sweep.pbtxt"
 cat > "${sweep}" <<'PB'
-envs: "di"
-methods: ["dr", "dma_star"]
+envs: ["di", "ode"]
+methods: ["dr", "concat", "dma_star"]
 seeds: [0, 1]
 common { sac { learning_starts: 100 total_steps: 600 eval_every: 100 eval_episodes: 1
                representation_stride: 50 } }
@@ -23,12 +24,15 @@ PB
 # the uninterrupted sweep
 "${experiment}" --sweep="${sweep}" --out="${TEST_TMPDIR}/a" --jobs=2 --plots=false
 n=$(ls "${TEST_TMPDIR}/a"/*.runresult.pb | wc -l)
-[[ "${n}" == 4 ]] || fail "expected 4 results, found ${n}"
+[[ "${n}" == 12 ]] || fail "expected 12 results, found ${n}"
 for f in aer.csv aer.md iqm.csv learning_curves.csv representation.md runs.csv; do
   [[ -s "${TEST_TMPDIR}/a/report/${f}" ]] || fail "missing report file ${f}"
 done
 "${aggregate}" --results="${TEST_TMPDIR}/a" --out="${TEST_TMPDIR}/agg" --plots=false
-cmp "${TEST_TMPDIR}/a/report/aer.csv" "${TEST_TMPDIR}/agg/aer.csv" || fail "report differs from aggregate"
+for f in aer.csv iqm.csv poi.csv runs.csv; do
+  cmp "${TEST_TMPDIR}/a/report/${f}" "${TEST_TMPDIR}/agg/${f}" || fail "report's ${f} differs from aggregate's"
+done
+[[ "$(tail -n +2 "${TEST_TMPDIR}/a/report/runs.csv" | wc -l)" == 12 ]] || fail "runs.csv does not list 12 runs"
 
 # killed with SIGKILL while runs are going, five times, then started again to the end
 RANDOM=7  # the kill times are random, but the same in every test run
