@@ -516,6 +516,9 @@ absl::StatusOr<bool> Trainer::Resume(results::RunResult& result, int64_t* next_s
       // always said, progress bar or not: the run loses the work since the previous state
       std::fprintf(stderr, "passing over a damaged run state: %s\n",
                    std::string(bytes.status().message()).c_str());
+      // gone, so that the next save does not rotate it over the good previous state
+      std::error_code ignored;
+      std::filesystem::remove(path, ignored);
       continue;
     }
     if (state.run_key() != RunKey(result)) {
