@@ -276,7 +276,7 @@ cc_library(
 
 cc_test(
     name = "trainer_test",
-    size = "small",
+    size = "medium",  # a dozen short runs (resuming); ~10x slower under ASan
     srcs = ["trainer_test.cc"],
     deps = [
         ":context_method",
