@@ -1,6 +1,7 @@
 #include "rl/trainer.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -454,6 +455,12 @@ TEST(TrainerTest, ADamagedStateIsPassedOverForThePreviousOneOrAFreshStart) {
   bytes[bytes.size() / 2] ^= 0x20;
   ASSERT_OK(WriteFileAtomically(options.state_path, bytes));
   EXPECT_TRUE(Resumed(options) == expected) << "from the previous state";
+
+  // killed between moving the newest state to ".prev" and writing the new one
+  ASSERT_OK(RemoveRunState(options.state_path));
+  Pause(options, 120);
+  ASSERT_EQ(std::remove(options.state_path.c_str()), 0);
+  EXPECT_TRUE(Resumed(options) == expected) << "with only the previous state";
 
   // both damaged (a torn newest, garbage as the previous): a fresh start, never garbage
   ASSERT_OK(RemoveRunState(options.state_path));
