@@ -254,7 +254,9 @@ std::vector<double> RandomSteps(VectorEnv& env, int steps, Rng& rng) {
   const BoundedSpec& bounds = env.spec().action;
   std::vector<double> actions(static_cast<size_t>(env.num_envs() * bounds.dim));
   for (int t = 0; t < steps; ++t) {
-    if (env.timestep().last()) EXPECT_OK(env.Reset());
+    if (env.timestep().last()) {
+      EXPECT_OK(env.Reset());
+    }
     for (size_t k = 0; k < actions.size(); ++k) {
       const size_t j = k % static_cast<size_t>(bounds.dim);
       actions[k] = rng.Uniform(bounds.minimum[j], bounds.maximum[j]);
