@@ -364,7 +364,7 @@ cc_binary(
 
 sh_test(
     name = "experiment_test",
-    size = "medium",
+    size = "large",  # 12 runs, five times killed: 25 s alone, 187 s beside CI's other tests
     srcs = ["experiment_test.sh"],
     args = [
         "$(location :experiment)",
