@@ -231,6 +231,7 @@ proto_library(
     srcs = ["run_state.proto"],
     deps = [
         ":replay_state_proto",
+        "//nn:checkpoint_proto",
         "//results:results_proto",
     ],
 )

@@ -413,8 +413,8 @@ std::string Trainer::RunKey(const results::RunResult& result) const {
                       result.config_text());
 }
 
-StreamState ToProto(const Rng& rng) {
-  StreamState state;
+nn::StreamState ToProto(const Rng& rng) {
+  nn::StreamState state;
   state.set_key(rng.key());
   state.set_counter(rng.counter());
   return state;

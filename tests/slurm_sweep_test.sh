@@ -18,6 +18,8 @@ for tool in munged slurmctld slurmd sbatch scontrol sinfo; do
 done
 [[ "$(id -u)" == 0 ]] || fail "needs root: slurmd starts each task as its submitter"
 
+# /tmp on purpose: munge's socket path must fit in 108 bytes, and TEST_TMPDIR (which Bazel also
+# sets as TMPDIR) is longer than that
 cluster="$(mktemp -d /tmp/ctxrl-slurm.XXXXXX)"
 trap 'stop_local_cluster "${cluster}"; rm -rf "${cluster}"' EXIT
 start_local_cluster "${cluster}" || fail "no local Slurm"
