@@ -212,6 +212,7 @@ cc_test(
         "//rl:replay_buffer",
         "//rl:sac",
         "//tensor",
+        "//tensor:gemm",
         "//tensor:random",
         "@com_google_absl//absl/strings",
         "@com_google_googletest//:gtest_main",

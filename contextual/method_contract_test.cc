@@ -19,6 +19,7 @@
 #include "rl/context_method.h"
 #include "rl/replay_buffer.h"
 #include "rl/sac.h"
+#include "tensor/gemm.h"
 #include "tensor/random.h"
 
 namespace ctxrl::contextual {
@@ -206,6 +207,29 @@ TEST_P(MethodContractTest, CompiledUpdatesAreBitIdenticalToEagerOnes) {
     ASSERT_EQ(Values(eager.learner->checkpoint_parameters()),
               Values(compiled.learner->checkpoint_parameters()))
         << update;
+  }
+}
+
+// With two GEMM threads the method's backward half runs beside SAC's RL steps (and large
+// products are split): the numbers must be those of one thread, eager and compiled alike.
+TEST_P(MethodContractTest, TwoGemmThreadsGiveTheUpdatesOfOne) {
+  for (const bool compiled : {false, true}) {
+    Fixture one(GetParam(), compiled), two(GetParam(), compiled);
+    Rng rng(6);
+    for (int update = 0; update < 4; ++update) {
+      const rl::TransitionBatch batch = Batch(rng);
+      tensor::SetGemmThreads(1);
+      ASSERT_OK_AND_ASSIGN(rl::SacMetrics a, one.learner->Update(batch));
+      tensor::SetGemmThreads(2);
+      ASSERT_OK_AND_ASSIGN(rl::SacMetrics b, two.learner->Update(batch));
+      tensor::SetGemmThreads(1);
+      ASSERT_EQ(a.context_loss, b.context_loss) << update;
+      ASSERT_EQ(a.critic_loss, b.critic_loss) << update;
+      ASSERT_EQ(a.actor_loss, b.actor_loss) << update;
+      ASSERT_EQ(Values(one.learner->checkpoint_parameters()),
+                Values(two.learner->checkpoint_parameters()))
+          << "compiled " << compiled << ", update " << update;
+    }
   }
 }
 

@@ -153,6 +153,7 @@ cc_library(
         "//nn:parameter_set",
         "//nn:polyak",
         "//tensor",
+        "//tensor:gemm",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",

@@ -13,10 +13,13 @@
 // which of its parameters SAC's losses train.
 //
 // How a batch flows (SacLearner::Update):
-//   1. Update(batch): one step of the method's own losses, returning the tensors the RL steps
-//      of this update condition on ("conditioning inputs": the explicit context, or z, or the
-//      formed adapter weights). Randomness (masks, subsets) is drawn here, outside SAC's loss
-//      graphs, so compiled losses see fresh values every update.
+//   1. Update(batch): the forward half of one step of the method's own losses, returning the
+//      tensors the RL steps of this update condition on ("conditioning inputs": the explicit
+//      context, or z, or the formed adapter weights). Randomness (masks, subsets) is drawn
+//      here, outside SAC's loss graphs, so compiled losses see fresh values every update.
+//      Then ApplyUpdate(): the backward half and the method's optimizer steps. With two GEMM
+//      threads SAC runs it on the second core while its RL steps run on the first: the two
+//      share no state, so the numbers are those of running them one after the other.
 //   2. Inside every SAC loss (traced once when compiled), Condition(network, inputs) maps the
 //      inputs, as Vars, to each network's Conditioning. Gradients reach exactly what the Vars
 //      lead to: the method's RlParameters(network) (DA's hypernetworks) and nothing else, since
@@ -76,6 +79,8 @@ struct MethodUpdate {
   double loss = 0.0;
   // The conditioning inputs for this update's RL steps (see the file comment).
   std::vector<tensor::Tensor> conditioning_inputs;
+  // Whether ApplyUpdate has a step to apply (SAC then overlaps it with its RL steps).
+  bool step_pending = false;
 };
 
 // What a method is built for: the run's env, its dimensions and explicit context, SAC's
@@ -105,10 +110,16 @@ class ContextMethod {
   virtual std::vector<tensor::Tensor> ConditioningInputs(const TransitionBatch& batch,
                                                          bool training) = 0;
 
-  // One step of the method's own losses on `batch` (a replay sample), and the conditioning
-  // inputs for the RL steps of the same update. InternalError naming the loss if it is not
-  // finite (the step is then not applied).
+  // The forward half of one step of the method's own losses on `batch` (a replay sample),
+  // and the conditioning inputs for the RL steps of the same update. InternalError naming the
+  // loss if it is not finite (the step is then not applied).
   virtual absl::StatusOr<MethodUpdate> Update(const TransitionBatch& batch) = 0;
+
+  // The rest of that step: back-propagation and the method's optimizer steps. Called once
+  // after every Update that returned step_pending, before anything else of the method's;
+  // possibly on another thread while SAC's RL steps run, so it touches only what the
+  // method's own losses train (never RlParameters, nor the returned conditioning inputs).
+  virtual void ApplyUpdate() {}
 
   // The conditioning of `network` from Vars holding ConditioningInputs (in their order).
   // Called inside SAC's losses, traced when they are compiled: pure in `inputs` and the

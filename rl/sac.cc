@@ -13,6 +13,7 @@
 #include "nn/loss_step.h"
 #include "nn/polyak.h"
 #include "rl/sac_config.h"
+#include "tensor/gemm.h"
 
 namespace ctxrl::rl {
 namespace {
@@ -448,6 +449,26 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   CTXRL_RETURN_IF_ERROR(CheckFinite("context", metrics.context_loss, updates_));
   SetConditioning(method.conditioning_inputs);
 
+  // (1)-(4) the RL steps; the method's backward half and optimizer steps meanwhile on the
+  // second GEMM thread, if there is one (they share no state: docs/architecture.md, "Two
+  // cores on one update"), else after them
+  absl::Status status;
+  if (!method.step_pending) {
+    status = RlSteps(batch, metrics);
+  } else {
+    tensor::ParallelOnGemmThreads([&](int part, int parts) {
+      if (part == 0) status = RlSteps(batch, metrics);
+      if (part == parts - 1) method_->ApplyUpdate();
+    });
+  }
+  CTXRL_RETURN_IF_ERROR(status);
+  metrics.alpha = alpha();
+  ++updates_;
+  return metrics;
+}
+
+absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metrics) {
+  const int64_t b = batch.size();
   // the losses' inputs live in persistent buffers (a compiled update allocates nothing)
   if (!next_noise_.defined() || next_noise_.dim(0) != b) {
     next_noise_ = Tensor::Empty({b, dims_.action_dim});
@@ -497,9 +518,7 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   if (updates_ % config_.target_network_frequency() == 0) {
     for (int i = 0; i < 2; ++i) nn::PolyakUpdate(online_critic_[i], target_critic_[i], config_.tau());
   }
-  metrics.alpha = alpha();
-  ++updates_;
-  return metrics;
+  return absl::OkStatus();
 }
 
 Tensor SacLearner::Act(const TransitionBatch& inputs, bool deterministic) {

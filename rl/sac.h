@@ -202,6 +202,8 @@ class SacLearner {
   // Copies the method's conditioning inputs into conditioning_ (new buffers and new loss steps
   // when their shapes change).
   void SetConditioning(const std::vector<tensor::Tensor>& inputs);
+  // Update's steps (1)-(4): critics, actor and temperature, targets; `metrics` filled in.
+  absl::Status RlSteps(const TransitionBatch& batch, SacMetrics& metrics);
   // Every optimizer with its checkpoint name.
   std::vector<std::pair<std::string, nn::Adam*>> Optimizers() const;
 

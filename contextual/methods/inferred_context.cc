@@ -141,10 +141,15 @@ absl::StatusOr<rl::MethodUpdate> InferredContextMethod::Update(const rl::Transit
   for (size_t i = 3; i < values.size(); ++i) {
     update.conditioning_inputs.push_back(dynamics_step_->output(static_cast<int>(i)));
   }
-  nn::Adam* const optimizers[] = {encoder_optimizer_.get(), dynamics_optimizer_.get()};
-  dynamics_step_->Apply(optimizers);
+  update.step_pending = true;
   ++updates_;
   return update;
+}
+
+void InferredContextMethod::ApplyUpdate() {
+  // LossStep::Apply keeps the outputs, so the conditioning inputs stay valid meanwhile
+  nn::Adam* const optimizers[] = {encoder_optimizer_.get(), dynamics_optimizer_.get()};
+  dynamics_step_->Apply(optimizers);
 }
 
 std::vector<Tensor> InferredContextMethod::ConditioningInputs(const rl::TransitionBatch& batch,

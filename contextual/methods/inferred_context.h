@@ -61,6 +61,7 @@ class InferredContextMethod final : public rl::ContextMethod {
                                                  bool training) override;
   // InternalError "dynamics loss is <value> at update <n>" if it is not finite.
   absl::StatusOr<rl::MethodUpdate> Update(const rl::TransitionBatch& batch) override;
+  void ApplyUpdate() override;
   rl::Conditioning Condition(rl::SacNetwork network,
                              absl::Span<const autodiff::Var> inputs) const override;
   const nn::ParameterSet& OwnParameters() const override { return parameters_; }

@@ -118,6 +118,8 @@ TEST(InferredContextTest, AnUpdateTrainsTheModelAndHandsTheRlStepsItsOwnZ) {
   double first = 0, last = 0;
   for (int i = 0; i < 200; ++i) {
     ASSERT_OK_AND_ASSIGN(rl::MethodUpdate update, method->Update(batch));
+    ASSERT_TRUE(update.step_pending);
+    method->ApplyUpdate();
     ASSERT_EQ(update.conditioning_inputs.size(), 1u);
     EXPECT_EQ(update.conditioning_inputs[0].shape(), tensor::Shape({32, 8}));
     if (i == 0) first = update.loss;
