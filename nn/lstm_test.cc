@@ -165,7 +165,7 @@ TEST(LstmTest, GradientMatchesWithoutBiasesFromZeroState) {
 }
 
 // The batch split across two GEMM threads (the time loop runs per half) gives the values and
-// gradients of one thread.
+// gradients of one thread, bit for bit.
 TEST(LstmLayerTest, TwoThreadsMatchOne) {
   Rng rng(9);
   const Lstm lstm(5, 16, 1, rng);
@@ -188,8 +188,7 @@ TEST(LstmLayerTest, TwoThreadsMatchOne) {
   for (size_t i = 0; i < results[0].size(); ++i) {
     ASSERT_EQ(results[0][i].size(), results[1][i].size());
     for (size_t j = 0; j < results[0][i].size(); ++j) {
-      ASSERT_NEAR(results[1][i][j], results[0][i][j], 1e-5f * (1 + std::abs(results[0][i][j])))
-          << "result " << i << ", element " << j;
+      ASSERT_EQ(results[1][i][j], results[0][i][j]) << "result " << i << ", element " << j;
     }
   }
 }

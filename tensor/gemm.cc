@@ -13,6 +13,12 @@
 namespace ctxrl::tensor {
 namespace {
 
+inline void SpinPause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
 template <typename T>
 using MatrixMap = Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
@@ -152,11 +158,17 @@ void VectorProduct(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T*
   }
 }
 
-// Row blocks of a split product are multiples of this (Eigen's register tile along our m);
-// column blocks, of one 64-byte line (whole vector stores, no line shared between threads).
+// Split products give the bits of the whole one only if each part's blocks start where the
+// whole product's register tiles do: Eigen runs the tiles at the edges with other kernels,
+// which round differently. Row blocks are multiples of 8 (Eigen's nr = 4 along our m, two
+// tiles); column blocks of Eigen's mr along our n (48 floats with AVX-512: three 64-byte
+// lines, so no line is shared between threads either).
 constexpr int64_t kRowQuantum = 8;
 template <typename T>
-constexpr int64_t kColumnQuantum = 64 / static_cast<int64_t>(sizeof(T));
+constexpr int64_t kColumnQuantum = Eigen::internal::gebp_traits<T, T>::mr;
+static_assert(kRowQuantum % Eigen::internal::gebp_traits<float, float>::nr == 0 &&
+                  kRowQuantum % Eigen::internal::gebp_traits<double, double>::nr == 0,
+              "row blocks must hold whole register tiles");
 // Below this many FLOPs a product is not split: the hand-off would cost more than it saves.
 constexpr int64_t kMinSplitFlops = int64_t{4} << 20;
 // The same for a batch of products: per-sample GEMVs are memory-bound, and two cores stream
@@ -188,6 +200,48 @@ int gemm_threads = 1;
 
 thread_local int64_t gemm_flops = 0;
 
+std::atomic<int64_t> relayed_products{0};  // GemmProductsRelayed
+
+// While ParallelOnGemmThreads runs two parts, the part that ends first does not wait idle: it
+// serves the other part's large products as their second half until that part ends too. Only
+// the part still running can post (one job at a time), and its server cannot leave before it
+// ends, so a posted job is always run.
+struct Relay {
+  std::atomic<int> finished{0};        // parts whose task has returned
+  std::atomic<bool> serving{false};    // the first to finish is serving the other
+  std::atomic<const void*> job{nullptr};
+  void (*job_call)(const void*) = nullptr;
+
+  // Runs fn on the server and alongside `mine` here, if the other part is serving; false
+  // (nothing run) otherwise.
+  template <typename Fn, typename Mine>
+  bool Share(const Fn& fn, const Mine& mine) {
+    if (!serving.load(std::memory_order_acquire)) return false;
+    job_call = [](const void* f) { (*static_cast<const Fn*>(f))(); };
+    job.store(&fn, std::memory_order_release);
+    mine();
+    while (job.load(std::memory_order_acquire) != nullptr) SpinPause();
+    relayed_products.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
+  // Called by each part when its task has returned.
+  void Finish() {
+    if (finished.fetch_add(1, std::memory_order_acq_rel) != 0) return;  // the last one
+    serving.store(true, std::memory_order_release);
+    for (;;) {
+      if (const void* f = job.load(std::memory_order_acquire)) {
+        job_call(f);
+        job.store(nullptr, std::memory_order_release);
+      } else if (finished.load(std::memory_order_acquire) == 2) {
+        return;
+      } else {
+        SpinPause();
+      }
+    }
+  }
+};
+thread_local Relay* relay = nullptr;  // of the parallel part running on this thread
+
 // one product on raw row-major pointers: C = alpha·op(A)·op(B) + beta·C
 template <typename T>
 void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows,
@@ -217,26 +271,35 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
   const bool by_columns = n >= 4 * m;
   const int64_t units = by_columns ? n : m;
   const int64_t quantum = by_columns ? kColumnQuantum<T> : kRowQuantum;
-  GemmTeam* team = nested ? nullptr : GemmTeam::Claim(2 * m * n * k, kMinSplitFlops, units, quantum);
-  if (team != nullptr) {
-    // contiguous blocks of C's rows (or columns), one per thread; op(A)'s row r starts at
-    // a + r·lda, or at a + r when A is read transposed; op(B)'s column c at b + c, or at
-    // b + c·ldb when B is read transposed
-    const int parts = team->team.num_threads();
+  // contiguous blocks of C's rows (or columns), one per part; op(A)'s row r starts at
+  // a + r·lda, or at a + r when A is read transposed; op(B)'s column c at b + c, or at
+  // b + c·ldb when B is read transposed
+  auto run_part = [&](int part, int parts) {
     const int64_t share = (units + parts - 1) / parts;
     const int64_t block = (share + quantum - 1) / quantum * quantum;
-    team->team.Run([&](int part) {
-      const int64_t u0 = std::min(units, part * block), u1 = std::min(units, u0 + block);
-      if (u1 <= u0) return;
-      if (by_columns) {
-        EigenGemm(a, lda, ta, tb ? b + u0 * ldb : b + u0, ldb, tb, alpha, beta, out + u0, n,
-                     m, u1 - u0, k);
-      } else {
-        EigenGemm(ta ? a + u0 : a + u0 * lda, lda, ta, b, ldb, tb, alpha, beta, out + u0 * n,
-                     n, u1 - u0, n, k);
-      }
-    });
+    const int64_t u0 = std::min(units, part * block), u1 = std::min(units, u0 + block);
+    if (u1 <= u0) return;
+    if (by_columns) {
+      EigenGemm(a, lda, ta, tb ? b + u0 * ldb : b + u0, ldb, tb, alpha, beta, out + u0, n, m,
+                u1 - u0, k);
+    } else {
+      EigenGemm(ta ? a + u0 : a + u0 * lda, lda, ta, b, ldb, tb, alpha, beta, out + u0 * n, n,
+                u1 - u0, n, k);
+    }
+  };
+  if (nested) {
+    EigenGemm(a, lda, ta, b, ldb, tb, alpha, beta, out, n, m, n, k);
+    return;
+  }
+  if (GemmTeam* team = GemmTeam::Claim(2 * m * n * k, kMinSplitFlops, units, quantum)) {
+    const int parts = team->team.num_threads();
+    team->team.Run([&](int part) { run_part(part, parts); });
     team->busy.unlock();
+    return;
+  }
+  // inside a parallel part whose sibling has ended: that thread takes the second half
+  if (relay != nullptr && 2 * m * n * k >= kMinSplitFlops && units >= 2 * quantum &&
+      relay->Share([&] { run_part(1, 2); }, [&] { run_part(0, 2); })) {
     return;
   }
   EigenGemm(a, lda, ta, b, ldb, tb, alpha, beta, out, n, m, n, k);
@@ -244,6 +307,8 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
 }  // namespace
 
 int64_t GemmFlopsOnThisThread() { return gemm_flops; }
+
+int64_t GemmProductsRelayed() { return relayed_products.load(std::memory_order_relaxed); }
 
 void SetGemmThreads(int threads) {
   CTXRL_CHECK_GE(threads, 1) << "SetGemmThreads";
@@ -269,9 +334,15 @@ void ParallelOnGemmThreads(absl::FunctionRef<void(int part, int parts)> task) {
   // FLOPs move to the caller's counter
   const int parts = team->team.num_threads();
   std::atomic<int64_t> helper_flops{0};
+  Relay part_relay;
   team->team.Run([&](int part) {
     const int64_t before = gemm_flops;
+    if (parts == 2) relay = &part_relay;
     task(part, parts);
+    if (parts == 2) {
+      part_relay.Finish();
+      relay = nullptr;
+    }
     if (part != 0) {
       helper_flops.fetch_add(gemm_flops - before, std::memory_order_relaxed);
       gemm_flops = before;
@@ -354,6 +425,15 @@ void BatchedGemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>
     });
     team->busy.unlock();
     return;
+  }
+  if (relay != nullptr && flops >= kMinBatchSplitFlops && batch >= 2) {
+    const int64_t half = (batch + 1) / 2;
+    auto second = [&] { entries(half, batch, /*nested=*/true); };
+    auto first = [&] { entries(0, half, /*nested=*/true); };
+    if (relay->Share(second, first)) {
+      gemm_flops += flops;
+      return;
+    }
   }
   entries(0, batch, /*nested=*/false);
 }

@@ -36,9 +36,10 @@ void BatchedGemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>
 int64_t GemmFlopsOnThisThread();
 
 // Threads each product may use, process-wide (default 1). With more than one, products of
-// at least ~4 MFLOP are split by rows of the result across a team of spinning helper threads
-// (tensor/spin_team.h); results then depend on the thread count (blocking per part), never
-// on timing. A product issued while another one holds the team runs on its own thread.
+// at least ~4 MFLOP are split by rows (or columns) of the result across a team of spinning
+// helper threads (tensor/spin_team.h). Each part starts where the whole product's register
+// tiles do, so results are the same bits at any thread count. A product issued while another
+// one holds the team runs on its own thread.
 // REQUIRES: threads >= 1. Not to be called while another thread is multiplying.
 void SetGemmThreads(int threads);
 int GemmThreads();
@@ -46,9 +47,13 @@ int GemmThreads();
 // Calls task(part, parts) for every part in [0, parts) on the GEMM threads, parts =
 // GemmThreads() (task(0, 1) inline with one thread, or while the threads are busy), for work
 // that splits into independent pieces each larger than one product: an LSTM's time loop, by
-// rows of the batch. Products inside a part run on that part's thread, and their FLOPs count
-// on the caller's (GemmFlopsOnThisThread). REQUIRES: task does not call this again.
+// rows of the batch, or two unequal halves of an update. Products inside a part run on that
+// part's thread — but with two parts, once one has ended its thread takes the second half of
+// the other's large products — and their FLOPs count on the caller's
+// (GemmFlopsOnThisThread). A call inside a part runs task(0, 1) inline.
 void ParallelOnGemmThreads(absl::FunctionRef<void(int part, int parts)> task);
+// Products (and batches of them) of which an ended part took half, since the process started.
+int64_t GemmProductsRelayed();
 
 // Result shapes of the two products; CHECK-fail with both shapes on mismatch.
 Shape GemmShape(const Shape& a, bool transpose_a, const Shape& b, bool transpose_b);

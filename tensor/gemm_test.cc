@@ -1,6 +1,7 @@
 #include "tensor/gemm.h"
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -118,13 +119,21 @@ TEST(GemmTest, SplitAcrossThreadsMatchesDefinitionAndCountsFlopsOnce) {
   });
   for (int i = 0; i < 50; ++i) results[0] = MatMul(a, b);
   other.join();
-  for (const Tensor& r : results) {
-    for (int64_t i = 0; i < r.size(); ++i) {
-      ASSERT_NEAR(r[i], reference[i], 1e-3f * (1.0f + std::abs(reference[i])));
-    }
+  // a split product gives the bits of the whole one, whoever got the team
+  for (const Tensor& r : results) EXPECT_EQ(r.ToVector(), reference.ToVector());
+  EXPECT_EQ(split.ToVector(), reference.ToVector());
+  // so does one split by columns (much wider than tall), at widths that leave edge tiles
+  for (const int64_t n : {2048, 2000, 1234}) {
+    const Tensor h = RandomNormal<float>({240, 64}, rng), wide = RandomNormal<float>({64, n}, rng);
+    const DTensor hd = RandomNormal<double>({100, 64}, rng), wd = RandomNormal<double>({64, n}, rng);
+    const Tensor two_f = MatMul(h, wide), two_t = MatMul(wide, h, true, true);
+    const DTensor two_d = MatMul(hd, wd);
+    SetGemmThreads(1);
+    EXPECT_EQ(two_f.ToVector(), MatMul(h, wide).ToVector()) << n;
+    EXPECT_EQ(two_t.ToVector(), MatMul(wide, h, true, true).ToVector()) << n;
+    EXPECT_EQ(two_d.ToVector(), MatMul(hd, wd).ToVector()) << n;
+    SetGemmThreads(2);
   }
-  // the same thread count gives the same numbers
-  EXPECT_EQ(MatMul(a, b).ToVector(), split.ToVector());
   // batched products share out their entries (per-sample GEMVs and small GEMMs), the same
   // products as on one thread
   const Tensor w = RandomNormal<float>({240, 32, 256}, rng), h = RandomNormal<float>({240, 256, 1}, rng);
@@ -161,6 +170,38 @@ TEST(GemmTest, ParallelPartsRunOnceEachAndCountTheirFlopsOnTheCaller) {
     }
   }
   SetGemmThreads(1);
+}
+
+TEST(GemmTest, APartThatHasEndedTakesHalfOfTheOtherPartsLargeProducts) {
+  Rng rng(9);
+  const Tensor a = RandomNormal<float>({240, 256}, rng), b = RandomNormal<float>({256, 256}, rng);
+  const Tensor h = RandomNormal<float>({240, 64}, rng), wide = RandomNormal<float>({64, 2048}, rng);
+  const Tensor w = RandomNormal<float>({240, 32, 256}, rng), x = RandomNormal<float>({240, 256, 1}, rng);
+  SetGemmThreads(1);
+  const Tensor rows = MatMul(a, b), columns = MatMul(h, wide), batched = BatchedMatMul(w, x);
+  SetGemmThreads(2);
+  std::vector<Tensor> products;
+  int64_t relayed = 0, flops = 0;
+  ParallelOnGemmThreads([&](int part, int parts) {
+    ASSERT_EQ(parts, 2);
+    if (part == 1) return;  // ends at once; its thread then serves part 0
+    // the relay starts serving just after part 1 returns
+    const int64_t start = GemmProductsRelayed();
+    for (int i = 0; i < 100000 && GemmProductsRelayed() == start; ++i) MatMul(a, b);
+    relayed = GemmProductsRelayed();
+    flops = GemmFlopsOnThisThread();
+    products = {MatMul(a, b), MatMul(h, wide), BatchedMatMul(w, x)};
+    relayed = GemmProductsRelayed() - relayed;
+    flops = GemmFlopsOnThisThread() - flops;
+  });
+  SetGemmThreads(1);
+  EXPECT_EQ(relayed, 3);  // split by rows, by columns, and a batch by entries
+  ASSERT_EQ(products.size(), 3u);
+  EXPECT_EQ(products[0].ToVector(), rows.ToVector());
+  EXPECT_EQ(products[1].ToVector(), columns.ToVector());
+  EXPECT_EQ(products[2].ToVector(), batched.ToVector());
+  // each counted once, on the part that issued it
+  EXPECT_EQ(flops, 2 * 240 * 256 * 256 + 2 * 240 * 64 * 2048 + 2 * 240 * 32 * 256);
 }
 
 TEST(GemmTest, CountsFlopsOfEveryProduct) {

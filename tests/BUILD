@@ -163,6 +163,24 @@ cc_test(
     ],
 )
 
+# The same short DMA*-SH run on one and on two GEMM threads: identical RunResults. Alone on the
+# machine (exclusive): a spinning GEMM helper beside another test waits for its core.
+cc_test(
+    name = "same_numbers_whatever_threads_test",
+    size = "medium",
+    srcs = ["same_numbers_whatever_threads_test.cc"],
+    tags = [
+        "exclusive",
+        "no_sanitizers",  # whole training runs: ~10x slower under ASan
+    ],
+    deps = [
+        ":di_learning",
+        "//base:status_matchers",
+        "//results:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 cc_test(
     name = "every_method_resumes_test",
     size = "medium",

@@ -23,6 +23,7 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
   sac.set_total_steps(budget.total_steps);
   sac.set_eval_every(budget.total_steps);
   sac.set_eval_episodes(budget.eval_episodes);
+  sac.set_gemm_threads(budget.gemm_threads);
   sac.set_critic_learning_rate(1e-3);
   sac.set_alpha_learning_rate(1e-3);
   CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make, contextual::MakeMethodFactory(config.method()));

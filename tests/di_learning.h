@@ -31,6 +31,7 @@ struct DiBudget {
   int learning_starts = 2000;
   int total_steps = 30000;
   int eval_episodes = 2;
+  int gemm_threads = 1;  // SacConfig.gemm_threads
 };
 
 // Trains `method` (a registry name, with its preset and the overrides above, then

@@ -1,5 +1,6 @@
 #include "nn/internal/lstm_layer.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "Eigen/Core"
@@ -25,6 +26,14 @@ BasicTensor<T> Step(const BasicTensor<T>& x, int64_t t) {
 }
 
 // rows [r0, r0 + n) of step t
+// The first row of `part`'s share of the batch. Shares start at multiples of 8 rows, where
+// the whole batch's product starts a register tile too, so that the split products give the
+// bits of the whole one (tensor/gemm.cc): the same numbers at any thread count.
+int64_t ShareStart(int64_t batch, int part, int parts) {
+  if (part == parts) return batch;
+  return std::min(batch, (batch * part / parts + 4) / 8 * 8);
+}
+
 template <typename T>
 BasicTensor<T> StepRows(const BasicTensor<T>& x, int64_t t, int64_t r0, int64_t n) {
   return Step(x, t).Rows(r0, n);
@@ -126,7 +135,8 @@ autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
         const BasicTensor<T> c0v = c0_index >= 0 ? in.value(c0_index) : BasicTensor<T>();
         // the batch's rows are independent through time: split them across the GEMM threads
         tensor::ParallelOnGemmThreads([&](int part, int parts) {
-          const int64_t r0 = batch * part / parts, n = batch * (part + 1) / parts - r0;
+          const int64_t r0 = ShareStart(batch, part, parts),
+                        n = ShareStart(batch, part + 1, parts) - r0;
           if (n == 0) return;
           for (int64_t t = 0; t < time; ++t) {
             const BasicTensor<T> a_t = StepRows(gates, t, r0, n);
@@ -172,7 +182,8 @@ autodiff::BasicVar<T> LstmLayer(const autodiff::BasicVar<T>& projected,
         }
         const BasicTensor<T> c0v = c0_index >= 0 ? in.value(c0_index) : BasicTensor<T>();
         tensor::ParallelOnGemmThreads([&](int part, int parts) {
-          const int64_t r0 = batch * part / parts, n = batch * (part + 1) / parts - r0;
+          const int64_t r0 = ShareStart(batch, part, parts),
+                        n = ShareStart(batch, part + 1, parts) - r0;
           if (n == 0) return;
           const BasicTensor<T> dh = dh_t.Rows(r0, n), dc = dc_t.Rows(r0, n);
           for (int64_t t = time - 1; t >= 0; --t) {

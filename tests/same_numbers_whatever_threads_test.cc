@@ -1,0 +1,35 @@
+// A run must give the same bits at any GEMM thread count (docs/architecture.md, "Two cores on
+// one update"): two threads split the large products (each part starting where the whole
+// product's register tiles do) and run the dynamics model's backward half beside SAC's RL
+// steps. DMA*-SH has every kind of split: SAC's and the hypernetwork's GEMMs by rows and by
+// columns, the consumers' batched GEMVs by entries, the LSTM encoder by batch rows, and the
+// relay of an ended half's thread into the other's products.
+#include <string>
+
+#include "base/status_matchers.h"
+#include "gtest/gtest.h"
+#include "results/results.pb.h"
+#include "tests/di_learning.h"
+
+namespace ctxrl::testing {
+namespace {
+
+TEST(SameNumbersWhateverThreadsTest, DmaStarShOnTwoThreadsTrainsAsOnOne) {
+  std::string results[2];
+  for (const int threads : {1, 2}) {
+    DiBudget budget;
+    budget.learning_starts = 1000;
+    budget.total_steps = 1100;  // 100 updates
+    budget.eval_episodes = 1;
+    budget.gemm_threads = threads;
+    absl::StatusOr<results::RunResult> run = TrainOnDi("dma_star_sh", "", budget);
+    ASSERT_OK(run.status());
+    run->clear_wall_time_seconds();
+    run->clear_config_text();  // which names the thread count
+    results[threads - 1] = run->SerializeAsString();
+  }
+  EXPECT_TRUE(results[0] == results[1]) << "two GEMM threads train to other numbers than one";
+}
+
+}  // namespace
+}  // namespace ctxrl::testing
