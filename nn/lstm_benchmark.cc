@@ -2,12 +2,12 @@
 //   BM_LstmEncoderForwardBackward: the shape — batch 240 windows × 25 tokens, 32 wide,
 //     LSTM(32, 32), forward to the final h and back (no optimizer). Peer:
 //     `bench/run_peer.sh nn/lstm_benchmark_peer.py`.
-//   BM_LstmEncoderUpdate: exactly the PyTorch peer's `peer.sh lstm` update
-//     (/work/shared/bench/sac_update_bench.py, mode lstm): 256 windows × 25 tokens of
+//   BM_LstmEncoderUpdate: exactly the update of the project's external PyTorch yardstick (not
+//     part of the repository): 256 windows × 25 tokens of
 //     [s, a, s'] → Linear 32 + ReLU → LSTM(32) → cat(h_T, c_T) → Linear 8 = z → dynamics MLP
 //     (s, a, z) → 256 → 256 → obs, MSE on Δs, Adam; args: obs, act. One item = one update:
 //       taskset -c 1 bazel-bin/nn/lstm_benchmark --benchmark_min_time=3
-//       taskset -c 1 /work/shared/bench/peer.sh lstm --threads 1 --seconds 5
+//       (the yardstick pinned the same way, one torch thread)
 //   _TwoThreads: with two GEMM threads (taskset -c 0,1; the peers with --threads 2).
 // Figures: BENCHMARKS.md.
 #include <vector>

@@ -3,7 +3,7 @@
 // machine compare CPU time too: the peer prints cpu_s). Compare with the PyTorch peer in the
 // same run:
 //   taskset -c 1 bazel-bin/rl/sac_benchmark
-//   taskset -c 1 /work/shared/bench/peer.sh sac --obs 4 --act 2 --batch 240 --threads 1
+//   taskset -c 1 bench/run_peer.sh contextual/method_update_benchmark_peer.py --method dr
 #include <cstdint>
 
 #include "base/heap_counter.h"
