@@ -3,6 +3,8 @@
 // A one-line progress display on stderr for long runs: steps done of a total, the recent rate,
 // the ETA and a caller's note (e.g. the last evaluation). On a terminal the line is redrawn in
 // place about once a second; otherwise (a log file, CI) one line is printed every 10 seconds.
+// A labelled bar (one of several runs sharing stderr) always prints whole lines, each starting
+// with its label, every 30 seconds, so that the runs' lines do not overwrite each other.
 //
 //   ProgressBar progress(/*enabled=*/true, /*total=*/105000);
 //   progress.Update(step, "train", "@5000 train 41.2");
@@ -22,7 +24,7 @@ std::string FormatDuration(double seconds);
 
 class ProgressBar {
  public:
-  ProgressBar(bool enabled, int64_t total);
+  ProgressBar(bool enabled, int64_t total, std::string label = "");
 
   // Shows `done` of the total, in `phase`, with `note` ("-" when empty); throttled as above,
   // except that done == total always prints.
@@ -36,7 +38,8 @@ class ProgressBar {
   using Clock = std::chrono::steady_clock;
   bool enabled_;
   int64_t total_;
-  bool tty_;
+  std::string label_;
+  bool redraw_;  // in place, on a terminal
   Clock::time_point window_start_;
   int64_t window_done_ = 0;
   Clock::time_point last_print_;

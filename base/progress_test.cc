@@ -30,5 +30,17 @@ TEST(ProgressTest, TheLastStepAlwaysPrintsWithItsPhaseAndNote) {
   EXPECT_NE(out.find("last eval: @10 train 5.0"), std::string::npos) << out;
 }
 
+TEST(ProgressTest, ALabelledBarPrintsWholeLinesThatStartWithItsLabel) {
+  ::testing::internal::CaptureStderr();
+  ProgressBar bar(/*enabled=*/true, 10, "dma_star");
+  bar.Update(10, "train", "-");
+  bar.Log("evaluation @10");
+  bar.Finish();
+  const std::string out = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out.rfind("dma_star: [train] step 10/10", 0), 0u) << out;
+  EXPECT_NE(out.find("\ndma_star: evaluation @10\n"), std::string::npos) << out;
+  EXPECT_EQ(out.find('\r'), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace ctxrl

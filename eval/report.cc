@@ -130,7 +130,8 @@ const results::RepresentationSamples& LastRepresentation(const results::RunResul
 }
 
 absl::Status AddRepresentation(const results::RunResult& run, const ReportOptions& options, bool want_tsne,
-                               std::vector<double>& r2_out, std::vector<TsnePoint>& tsne_out) {
+                               std::vector<double>& r2_out, ProbeRow& per_context,
+                               std::vector<TsnePoint>& tsne_out) {
   const results::RepresentationSamples& samples = LastRepresentation(run);
   const int z_dim = samples.z_dim();
   const int n = samples.context_index_size();
@@ -161,6 +162,19 @@ absl::Status AddRepresentation(const results::RunResult& run, const ReportOption
           absl::StrCat("run ", RunName(run), ": ", probe.status().message()));
     }
     r2_out.push_back(probe->r2);
+    const std::vector<std::string> names(samples.context_names().begin(),
+                                         samples.context_names().end());
+    if (per_context.context_names.empty()) {
+      per_context.context_names = names;
+      per_context.r2_per_context.assign(names.size(), 0.0);
+    } else if (per_context.context_names != names) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "run ", RunName(run), ": its representation's context dimensions (",
+          absl::StrJoin(names, ", "), ") are not those of the other runs of its env and method (",
+          absl::StrJoin(per_context.context_names, ", "), ")"));
+    }
+    // summed here, averaged over the runs by the caller
+    for (size_t d = 0; d < names.size(); ++d) per_context.r2_per_context[d] += probe->r2_per_output[d];
   }
   if (want_tsne && options.tsne_max_points > 0) {
     const int stride = (n + options.tsne_max_points - 1) / options.tsne_max_points;
@@ -426,15 +440,21 @@ absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs, co
       auto it = grid[env].find(method);
       if (it == grid[env].end()) continue;
       std::vector<double> r2;
+      ProbeRow row;
       bool tsne_done = false;
       for (const ScoredRun& scored : it->second) {
         if (scored.run->representations_size() == 0) continue;
-        CTXRL_RETURN_IF_ERROR(AddRepresentation(*scored.run, options, !tsne_done, r2, report.tsne));
+        CTXRL_RETURN_IF_ERROR(
+            AddRepresentation(*scored.run, options, !tsne_done, r2, row, report.tsne));
         tsne_done = true;
       }
       if (!r2.empty()) {
-        const auto [mean, std] = MeanStd(r2);
-        report.probes.push_back({env, method, mean, std, static_cast<int>(r2.size())});
+        row.env = env;
+        row.method = method;
+        std::tie(row.r2_mean, row.r2_std) = MeanStd(r2);
+        row.num_runs = static_cast<int>(r2.size());
+        for (double& sum : row.r2_per_context) sum /= static_cast<double>(r2.size());
+        report.probes.push_back(row);
       }
     }
   }
@@ -540,14 +560,21 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
   }
   CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("learning_curves.csv"), curves_csv));
 
-  std::string probe_csv = "env,method,r2_mean,r2_std,num_runs\n";
-  std::string probe_md = "# Linear-probe R² from z to the true context (paper §5.5)\n\n" +
-                         MarkdownHeader({"Env", "Method", "R² (mean ± std)", "Runs"});
+  std::string probe_csv = "env,method,r2_mean,r2_std,num_runs,r2_per_context\n";
+  std::string probe_md =
+      "# Linear-probe R² from z to the true context (paper §5.5)\n\n" +
+      MarkdownHeader({"Env", "Method", "R² (mean ± std)", "Runs", "R² per context dimension"});
   for (const ProbeRow& r : report.probes) {
+    std::vector<std::string> csv_parts, md_parts;
+    for (size_t d = 0; d < r.context_names.size(); ++d) {
+      csv_parts.push_back(absl::StrCat(r.context_names[d], "=", Num(r.r2_per_context[d])));
+      md_parts.push_back(absl::StrFormat("%s %.3f", r.context_names[d], r.r2_per_context[d]));
+    }
     absl::StrAppend(&probe_csv, CsvField(r.env), ",", CsvField(r.method), ",", Num(r.r2_mean), ",",
-                    Num(r.r2_std), ",", r.num_runs, "\n");
+                    Num(r.r2_std), ",", r.num_runs, ",", CsvField(absl::StrJoin(csv_parts, ";")),
+                    "\n");
     probe_md += MarkdownRow({r.env, r.method, absl::StrFormat("%.3f ± %.3f", r.r2_mean, r.r2_std),
-                             absl::StrCat(r.num_runs)});
+                             absl::StrCat(r.num_runs), absl::StrJoin(md_parts, ", ")});
   }
   CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("representation.csv"), probe_csv));
   CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("representation.md"), probe_md));

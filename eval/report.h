@@ -86,6 +86,10 @@ struct ProbeRow {
   double r2_mean = 0.0;
   double r2_std = 0.0;
   int num_runs = 0;
+  // The true context's dimensions and each one's R^2, averaged over the runs (r2_mean is
+  // their average): which factor z encodes, e.g. cartpole's action factor but not its length.
+  std::vector<std::string> context_names;
+  std::vector<double> r2_per_context;
 };
 
 // One t-SNE point of one run's z.

@@ -217,6 +217,13 @@ TEST(ReportTest, RepresentationProbeRanksSyntheticMethods) {
   EXPECT_EQ(report.probes[2].method, "DMA*-SH");
   EXPECT_LT(report.probes[0].r2_mean, report.probes[2].r2_mean);
   EXPECT_EQ(report.probes[0].num_runs, 2);
+  for (const ProbeRow& probe : report.probes) {
+    EXPECT_EQ(probe.context_names, (std::vector<std::string>{"mass", "actuator_factor"}));
+    ASSERT_EQ(probe.r2_per_context.size(), 2u);
+    // r2_mean is the mean over runs of each run's average over dimensions: the same number
+    EXPECT_NEAR((probe.r2_per_context[0] + probe.r2_per_context[1]) / 2, probe.r2_mean, 1e-12)
+        << probe.method;
+  }
   // one t-SNE embedding per (env, method): contexts x z_samples points each
   EXPECT_EQ(report.tsne.size(), 3u * 4u * 50u);
 }

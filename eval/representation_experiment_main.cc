@@ -21,6 +21,8 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "base/command_line.h"
 #include "base/file_io.h"
@@ -79,7 +81,7 @@ absl::StatusOr<rl::TrainerOptions> Options(const std::string& method,
   options.seed = static_cast<uint64_t>(absl::GetFlag(FLAGS_seed));
   options.train_contexts = contexts;
   options.evaluate_eval_sets = true;
-  options.show_progress = false;
+  options.progress_label = method;  // both runs print on the same stderr
   return options;
 }
 
@@ -133,8 +135,14 @@ absl::Status Run(const char* argv0) {
   CTXRL_ASSIGN_OR_RETURN(Report report, BuildReport(complete, report_options));
   CTXRL_RETURN_IF_ERROR(WriteReport(report, report_dir));
   for (const auto& probe : report.probes) {
-    std::printf("linear probe z -> true context on the trained contexts: %s R^2 = %.1f %%\n",
-                probe.method.c_str(), 100.0 * probe.r2_mean);
+    std::vector<std::string> dimensions;
+    for (size_t d = 0; d < probe.context_names.size(); ++d) {
+      dimensions.push_back(absl::StrFormat("%s %.1f %%", probe.context_names[d],
+                                           100.0 * probe.r2_per_context[d]));
+    }
+    std::printf("linear probe z -> true context on the trained contexts: %s R^2 = %.1f %% (%s)\n",
+                probe.method.c_str(), 100.0 * probe.r2_mean,
+                absl::StrJoin(dimensions, ", ").c_str());
   }
   CTXRL_RETURN_IF_ERROR(DrawFigures(argv0, report_dir, absl::GetFlag(FLAGS_python)));
   std::printf("report and figures in %s\n", report_dir.c_str());

@@ -567,7 +567,7 @@ absl::Status Trainer::Run(results::RunResult& result) {
   CTXRL_RETURN_IF_ERROR(Setup());
   result.set_method(options_.method_label.empty() ? agent_->name() : options_.method_label);
   const int64_t total = config_.learning_starts() + config_.total_steps();
-  progress_ = ProgressBar(options_.show_progress, total);
+  progress_ = ProgressBar(options_.show_progress, total, options_.progress_label);
   auto wall = [&] {
     return wall_offset_ + std::chrono::duration<double>(Clock::now() - start).count();
   };

@@ -67,6 +67,9 @@ struct TrainerOptions {
   bool evaluate_eval_sets = true;
   // A progress line on stderr (steps/s, ETA, last evaluation) and log lines per evaluation.
   bool show_progress = true;
+  // Non-empty: the progress is printed in whole lines that start with this label, for runs
+  // that share stderr (base/progress.h).
+  std::string progress_label;
   // Where the agent is checkpointed (Agent::SaveCheckpoint) after every evaluation, its
   // directory created if missing; empty: never. A run that stops on an error keeps the
   // checkpoint of its last evaluation.
