@@ -93,6 +93,27 @@ void BM_BatchedGemmAdapter(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * batch * m * k * 4);
 }
 
+// the rows of the networks that share one sample's adapter weights, against those weights, as
+// AdaptedMlp::ForwardSharingAdapter runs them. args: batch, rows, in, out, transpose_b.
+// transpose_b = 1: the forward products [batch, rows, in] x [batch, out, in]ᵀ (in, out = 256, 32:
+// the adapter's first; 32, 256: its second); 0: their input gradients [batch, rows, in] x
+// [batch, in, out] (in, out = 32, 256: the first's; 256, 32: the second's)
+void BM_BatchedGemmSharedRows(benchmark::State& state) {
+  const int64_t batch = state.range(0), rows = state.range(1), in = state.range(2),
+                out_features = state.range(3);
+  const bool tb = state.range(4) != 0;
+  Rng rng(0);
+  Tensor h = RandomNormal<float>({batch, rows, in}, rng);
+  Tensor w = RandomNormal<float>(tb ? Shape({batch, out_features, in}) : Shape({batch, in, out_features}), rng);
+  Tensor out = Tensor::Empty({batch, rows, out_features});
+  for (auto _ : state) {
+    BatchedGemm(h, false, w, tb, 1.0f, 0.0f, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  SetFlops(state, batch * rows, in, out_features);
+  state.SetBytesProcessed(state.iterations() * batch * out_features * in * 4);
+}
+
 #define CTXRL_GEMM_SHAPES                                              \
   ->Args({240, 256, 256, 0})   /* hidden layer, forward */            \
       ->Args({240, 256, 256, 1}) /* same, weight transposed */         \
@@ -112,6 +133,11 @@ BENCHMARK(BM_GemmCtxrlTwoThreads) CTXRL_GEMM_SHAPES->UseRealTime();
 BENCHMARK(BM_GemmEigenPlain) CTXRL_GEMM_SHAPES;
 BENCHMARK(BM_GemmOpenBlas) CTXRL_GEMM_SHAPES;
 BENCHMARK(BM_BatchedGemmAdapter)->Args({240, 32, 256})->Args({240, 256, 32});
+BENCHMARK(BM_BatchedGemmSharedRows)
+    ->ArgsProduct({{240}, {2, 3, 5, 8}, {256}, {32}, {1}})
+    ->ArgsProduct({{240}, {2, 3, 5, 8}, {32}, {256}, {1}})
+    ->ArgsProduct({{240}, {2, 3, 5, 8}, {32}, {256}, {0}})
+    ->ArgsProduct({{240}, {2, 3, 5, 8}, {256}, {32}, {0}});
 
 }  // namespace
 }  // namespace ctxrl::tensor
