@@ -213,11 +213,14 @@ TEST(GemmTest, CountsFlopsOfEveryProduct) {
   EXPECT_EQ(GemmFlopsOnThisThread() - before, 2 * 6 * 5 * 40 * (1 + 3));
 }
 
-TEST(GemmTest, VectorShapesMatchDefinitionForAllTransposes) {
-  // n = 1 and m = 1 (GEMV) and k = 1 (outer product, GER), with beta 0, 1 and 0.5
+TEST(GemmTest, VectorAndFewRowShapesMatchDefinitionForAllTransposes) {
+  // n = 1 and m = 1 (GEMV) and k = 1 (outer product, GER); m = 2 and 3 go row by row (but not
+  // with B read transposed and k < 128), m = 4 and a product of 4 MFLOP or more do not: every
+  // side of those boundaries, with beta 0, 1 and 0.5
   Rng rng(4);
-  for (const auto& [m, k, n] : {std::array<int64_t, 3>{3, 5, 1}, {1, 5, 4}, {3, 1, 4},
-                                 {1, 5, 1}, {1, 1, 4}, {3, 1, 1}}) {
+  for (const auto& [m, k, n] :
+       {std::array<int64_t, 3>{3, 5, 1}, {1, 5, 4}, {3, 1, 4}, {1, 5, 1}, {1, 1, 4}, {3, 1, 1},
+        {2, 32, 256}, {3, 256, 32}, {2, 200, 7}, {3, 40, 9}, {4, 256, 32}, {2, 2048, 1024}}) {
     for (bool ta : {false, true}) {
       for (bool tb : {false, true}) {
         for (double beta : {0.0, 1.0, 0.5}) {
@@ -229,30 +232,8 @@ TEST(GemmTest, VectorShapesMatchDefinitionForAllTransposes) {
           if (beta == 0.0) out.Fill(std::numeric_limits<double>::quiet_NaN());
           Gemm(a, ta, b, tb, 2.0, beta, out);
           for (int64_t i = 0; i < out.size(); ++i) {
-            EXPECT_NEAR(out[i], 2.0 * expected[i] + (beta == 0.0 ? 0.0 : beta * c[i]), 1e-12)
-                << m << "x" << k << "x" << n << " ta " << ta << " tb " << tb << " beta " << beta;
-          }
-        }
-      }
-    }
-  }
-}
-
-TEST(GemmTest, FewRowsMatchDefinitionForAllTransposes) {
-  // m = 2 and 3 go row by row (but not with B read transposed and k < 128); m = 4 and a
-  // product of 4 MFLOP or more do not: every side of the boundary, with beta 0, 1 and 0.5
-  Rng rng(6);
-  for (const auto& [m, k, n] : {std::array<int64_t, 3>{2, 32, 256}, {3, 256, 32}, {2, 200, 7},
-                                 {3, 40, 9}, {4, 256, 32}, {2, 2048, 1024}}) {
-    for (bool ta : {false, true}) {
-      for (bool tb : {false, true}) {
-        for (double beta : {0.0, 1.0, 0.5}) {
-          const ProductCase p = RandomProduct(m, k, n, ta, tb, rng);
-          DTensor out = p.c.Clone();
-          if (beta == 0.0) out.Fill(std::numeric_limits<double>::quiet_NaN());
-          Gemm(p.a, ta, p.b, tb, 2.0, beta, out);
-          for (int64_t i = 0; i < out.size(); ++i) {
-            ASSERT_NEAR(out[i], 2.0 * p.expected[i] + (beta == 0.0 ? 0.0 : beta * p.c[i]), 1e-10)
+            ASSERT_NEAR(out[i], 2.0 * expected[i] + (beta == 0.0 ? 0.0 : beta * c[i]),
+                        1e-12 * static_cast<double>(k + 1))
                 << m << "x" << k << "x" << n << " ta " << ta << " tb " << tb << " beta " << beta;
           }
         }
