@@ -174,7 +174,8 @@ absl::Status AddRepresentation(const results::RunResult& run, const ReportOption
           absl::StrJoin(per_context.context_names, ", "), ")"));
     }
     // summed here, averaged over the runs by the caller
-    for (size_t d = 0; d < names.size(); ++d) per_context.r2_per_context[d] += probe->r2_per_output[d];
+    for (size_t d = 0; d < names.size(); ++d)
+      per_context.r2_per_context[d] += probe->r2_per_output[d];
   }
   if (want_tsne && options.tsne_max_points > 0) {
     const int stride = (n + options.tsne_max_points - 1) / options.tsne_max_points;

@@ -104,7 +104,8 @@ void BM_BatchedGemmSharedRows(benchmark::State& state) {
   const bool tb = state.range(4) != 0;
   Rng rng(0);
   Tensor h = RandomNormal<float>({batch, rows, in}, rng);
-  Tensor w = RandomNormal<float>(tb ? Shape({batch, out_features, in}) : Shape({batch, in, out_features}), rng);
+  Tensor w = RandomNormal<float>(
+      tb ? Shape({batch, out_features, in}) : Shape({batch, in, out_features}), rng);
   Tensor out = Tensor::Empty({batch, rows, out_features});
   for (auto _ : state) {
     BatchedGemm(h, false, w, tb, 1.0f, 0.0f, out);
