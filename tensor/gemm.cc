@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include "Eigen/Core"
 #include "base/check.h"
@@ -158,6 +159,28 @@ void VectorProduct(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T*
   }
 }
 
+// C = alpha·op(A)·op(B) + beta·C one row at a time, each row a vector-matrix product: for a few
+// rows against a large op(B) (the rows of the networks that share one sample's adapter weights),
+// GEMM would pack all of op(B) for every product; row by row it is read from cache instead.
+template <typename T>
+void RowByRow(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows,
+              int64_t b_cols, bool tb, T alpha, T beta, T* out, int64_t m, int64_t n, int64_t k) {
+  thread_local std::vector<T> column;  // a row of op(A) when A is read transposed
+  for (int64_t r = 0; r < m; ++r) {
+    const T* row = a + r * a_cols;
+    if (ta) {
+      column.resize(static_cast<size_t>(k));
+      for (int64_t i = 0; i < k; ++i) column[static_cast<size_t>(i)] = a[i * a_cols + r];
+      row = column.data();
+    }
+    VectorProduct(row, 1, k, false, b, b_rows, b_cols, tb, alpha, beta, out + r * n, 1, n, k);
+  }
+}
+// When a product goes RowByRow (tensor/gemm_benchmark's BM_BatchedGemmSharedRows): up to 3
+// rows, unless each output is a dot product of short rows of B (read transposed, k < 128), which
+// GEMM's packed kernel does better.
+bool GoesRowByRow(int64_t m, int64_t k, bool tb) { return m <= 3 && !(tb && k < 128); }
+
 // Split products give the bits of the whole one only if each part's blocks start where the
 // whole product's register tiles do: Eigen runs the tiles at the edges with other kernels,
 // which round differently. Row blocks are multiples of 8 (Eigen's nr = 4 along our m, two
@@ -263,6 +286,11 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
   // every entry. Every vector operand here is contiguous whatever the transpose flags.
   if (n == 1 || m == 1 || k == 1) {
     VectorProduct(a, a_rows, a_cols, ta, b, b_rows, b_cols, tb, alpha, beta, out, m, n, k);
+    return;
+  }
+  // below the split size, so the choice never depends on the thread count
+  if (GoesRowByRow(m, k, tb) && 2 * m * n * k < kMinSplitFlops) {
+    RowByRow(a, a_rows, a_cols, ta, b, b_rows, b_cols, tb, alpha, beta, out, m, n, k);
     return;
   }
   // each thread packs its part of the split operand and all of the other: a result much

@@ -214,9 +214,9 @@ TEST(GemmTest, CountsFlopsOfEveryProduct) {
 }
 
 TEST(GemmTest, VectorAndFewRowShapesMatchDefinitionForAllTransposes) {
-  // n = 1 and m = 1 (GEMV) and k = 1 (outer product, GER); and products of two to four rows,
-  // small and large, whatever path they take (BENCHMARKS.md: a row-by-row path for them was
-  // measured, and reverted), with beta 0, 1 and 0.5
+  // n = 1 and m = 1 (GEMV) and k = 1 (outer product, GER); m = 2 and 3 go row by row (but not
+  // with B read transposed and k < 128), m = 4 and a product of 4 MFLOP or more do not: every
+  // side of those boundaries, with beta 0, 1 and 0.5
   Rng rng(4);
   for (const auto& [m, k, n] :
        {std::array<int64_t, 3>{3, 5, 1}, {1, 5, 4}, {3, 1, 4}, {1, 5, 1}, {1, 1, 4}, {3, 1, 1},

@@ -1,4 +1,4 @@
-# Cross-package and learning tests. Learning tests are size = "large", with a fixed seed and a
+# Cross-package and learning tests. Learning tests are size = "large", with fixed seeds and a
 # bounded step budget.
 package(default_visibility = ["//:__subpackages__"])
 
@@ -46,6 +46,8 @@ cc_library(
         "//results:scoring",
         "//rl:trainer",
         "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
     ],
 )
 
@@ -56,7 +58,6 @@ cc_test(
     deps = [
         ":di_learning",
         "//base:status_matchers",
-        "//results:results_cc_proto",
         "@com_google_googletest//:gtest_main",
     ],
 )
@@ -68,7 +69,6 @@ cc_test(
     deps = [
         ":di_learning",
         "//base:status_matchers",
-        "//results:results_cc_proto",
         "@com_google_googletest//:gtest_main",
     ],
 )
@@ -80,7 +80,6 @@ cc_test(
     deps = [
         ":di_learning",
         "//base:status_matchers",
-        "//results:results_cc_proto",
         "@com_google_googletest//:gtest_main",
     ],
 )
@@ -88,11 +87,11 @@ cc_test(
 cc_test(
     name = "dma_star_sh_learns_di_test",
     size = "large",
+    timeout = "eternal",  # two or three seeds of ~7 min each on a loaded core
     srcs = ["dma_star_sh_learns_di_test.cc"],
     deps = [
         ":di_learning",
         "//base:status_matchers",
-        "//results:results_cc_proto",
         "@com_google_googletest//:gtest_main",
     ],
 )

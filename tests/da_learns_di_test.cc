@@ -9,9 +9,10 @@
 // budget: 5.2 / 5.1 / 10.1, tests/dr_cannot_solve_di_test), 197 s with another learning test on
 // the second core. (One rounding change earlier, in Adam's square root, it scored 42.7: a single
 // seed at this budget is that sensitive.)
+#include <vector>
+
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"
-#include "results/results.pb.h"
 #include "tests/di_learning.h"
 
 namespace ctxrl::testing {
@@ -19,9 +20,11 @@ namespace {
 
 TEST(DecisionAdapterLearnsDiTest, SolvesBothActuatorSignsWithinTheBudget) {
   ASSERT_OK_AND_ASSIGN(
-      results::RunResult run,
-      TrainOnDi("da", "adapter { bottleneck: 8 hypernetwork_hidden_sizes: [32, 32] }"));
-  EXPECT_GT(FinalAer(run, results::CONTEXT_SET_TRAIN), kBeyondAnyUnawarePolicy);
+      std::vector<double> aers,
+      TrainSeedsUntilMajority("da", "adapter { bottleneck: 8 hypernetwork_hidden_sizes: [32, 32] }",
+                              kLearningSeeds, kBeyondAnyUnawarePolicy));
+  EXPECT_GT(CountAbove(aers, kBeyondAnyUnawarePolicy), kLearningSeeds / 2)
+      << "training-set AER by seed: " << AersBySeed(aers);
 }
 
 }  // namespace

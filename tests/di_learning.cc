@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
 #include "contextual/method_config.pb.h"
@@ -32,7 +34,7 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
   options.config = sac;
   options.make_method = make;
   options.config_text = TextProtoString(config);
-  options.seed = 0;
+  options.seed = budget.seed;
   options.show_progress = false;
   CTXRL_ASSIGN_OR_RETURN(results::RunResult run, rl::Train(options));
   std::printf("%s", rl::ResultTable(run).c_str());
@@ -45,6 +47,34 @@ double FinalAer(const results::RunResult& run, results::ContextSet set) {
     if (s.set() == set) return results::SetAverageReturn(s);
   }
   return 0.0;
+}
+
+absl::StatusOr<std::vector<double>> TrainSeedsUntilMajority(const std::string& method,
+                                                            const std::string& method_overrides,
+                                                            int num_seeds, double threshold,
+                                                            DiBudget budget) {
+  const int majority = num_seeds / 2 + 1;
+  std::vector<double> aers;
+  while (static_cast<int>(aers.size()) < num_seeds) {
+    const int above = CountAbove(aers, threshold);
+    if (above >= majority || static_cast<int>(aers.size()) - above >= majority) break;
+    budget.seed = static_cast<int>(aers.size());
+    std::printf("%s, seed %d:\n", method.c_str(), budget.seed);
+    CTXRL_ASSIGN_OR_RETURN(results::RunResult run, TrainOnDi(method, method_overrides, budget));
+    aers.push_back(FinalAer(run, results::CONTEXT_SET_TRAIN));
+  }
+  return aers;
+}
+
+int CountAbove(const std::vector<double>& aers, double threshold) {
+  int above = 0;
+  for (double aer : aers) above += aer > threshold ? 1 : 0;
+  return above;
+}
+
+std::string AersBySeed(const std::vector<double>& aers) {
+  return absl::StrJoin(
+      aers, " / ", [](std::string* out, double aer) { absl::StrAppendFormat(out, "%.1f", aer); });
 }
 
 }  // namespace ctxrl::testing

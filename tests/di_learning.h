@@ -6,7 +6,7 @@
 // (paper 5 000) and 30 000 training steps (paper 100 000), one update each; the reference
 // code's learning rates (critic and temperature 1e-3, actor 3e-4), with which SAC finds DI's
 // sparse goal within this budget (Table 3's 3e-4 needs ~40 000 steps); a deterministic
-// evaluation of all three sets at the end, 2 episodes per context (paper 10); seed 0.
+// evaluation of all three sets at the end, 2 episodes per context (paper 10).
 //
 // What "learned" means. A policy that sees neither the context nor any history (DR) acts the
 // same in mirrored contexts, so it can reach the goal in the contexts of one action-factor
@@ -14,10 +14,18 @@
 // below 11/20 · 90 ≈ 50 (a return is the steps spent within 0.1 of the goal out of 100, and
 // the fastest corner-to-goal path takes ~10 of them). kBeyondAnyUnawarePolicy sits above that
 // bound.
+//
+// Why a majority of seeds. At this budget one seed's outcome is bimodal: a run that has found the
+// goal under both actuator signs scores ~75, one that has found it under one sign so far ~45. Which
+// of the two a seed gives moves with any change of rounding (a reordered sum in a product, Adam's
+// square root), so a single-seed test would fail on numerically equal code. The learning tests
+// therefore train seeds 0, 1, 2 and ask that most of them learn; they stop as soon as the
+// majority is decided, so a method that learns costs two runs.
 #ifndef CTXRL_TESTS_DI_LEARNING_H_
 #define CTXRL_TESTS_DI_LEARNING_H_
 
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "results/results.pb.h"
@@ -25,6 +33,7 @@
 namespace ctxrl::testing {
 
 inline constexpr double kBeyondAnyUnawarePolicy = 55.0;
+inline constexpr int kLearningSeeds = 3;
 
 // The budget above; tests that check something other than learning shorten it.
 struct DiBudget {
@@ -32,6 +41,7 @@ struct DiBudget {
   int total_steps = 30000;
   int eval_episodes = 2;
   int gemm_threads = 1;  // SacConfig.gemm_threads
+  int seed = 0;
 };
 
 // Trains `method` (a registry name, with its preset and the overrides above, then
@@ -43,6 +53,19 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
 
 // The AER of the final evaluation on `set`.
 double FinalAer(const results::RunResult& run, results::ContextSet set);
+
+// The training-set AERs of `method` (as in TrainOnDi) for seeds 0, 1, … in order, trained until
+// more than half of `num_seeds` runs are on one side of `threshold`; budget.seed is ignored.
+absl::StatusOr<std::vector<double>> TrainSeedsUntilMajority(const std::string& method,
+                                                            const std::string& method_overrides,
+                                                            int num_seeds, double threshold,
+                                                            DiBudget budget = DiBudget());
+
+// How many of `aers` exceed `threshold`.
+int CountAbove(const std::vector<double>& aers, double threshold);
+
+// "a / b / c", for failure messages
+std::string AersBySeed(const std::vector<double>& aers);
 
 }  // namespace ctxrl::testing
 

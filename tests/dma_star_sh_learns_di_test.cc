@@ -9,9 +9,10 @@
 // eval-out; DR at this budget: 5.2 / 5.1 / 10.1, tests/dr_cannot_solve_di_test), 438 s with
 // another learning test on the second core: beyond what any context-unaware memoryless policy can
 // reach.
+#include <vector>
+
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"
-#include "results/results.pb.h"
 #include "tests/di_learning.h"
 
 namespace ctxrl::testing {
@@ -19,9 +20,12 @@ namespace {
 
 TEST(DmaStarShLearnsDiTest, ClearlyBeatsDomainRandomisationAtTheSameBudget) {
   ASSERT_OK_AND_ASSIGN(
-      results::RunResult run,
-      TrainOnDi("dma_star_sh", "adapter { bottleneck: 8 hypernetwork_hidden_sizes: [32, 32] }"));
-  EXPECT_GT(FinalAer(run, results::CONTEXT_SET_TRAIN), kBeyondAnyUnawarePolicy);
+      std::vector<double> aers,
+      TrainSeedsUntilMajority("dma_star_sh",
+                              "adapter { bottleneck: 8 hypernetwork_hidden_sizes: [32, 32] }",
+                              kLearningSeeds, kBeyondAnyUnawarePolicy));
+  EXPECT_GT(CountAbove(aers, kBeyondAnyUnawarePolicy), kLearningSeeds / 2)
+      << "training-set AER by seed: " << AersBySeed(aers);
 }
 
 }  // namespace
