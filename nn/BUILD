@@ -485,6 +485,8 @@ cc_library(
     deps = [
         ":generated_adapter",
         ":hypernetwork",
+        ":linear",
+        ":rows_view",
         "//autodiff:var",
         "//autodiff/ops:activation",
         "//autodiff/ops:arithmetic",

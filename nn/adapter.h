@@ -11,6 +11,7 @@
 #define CTXRL_NN_ADAPTER_H_
 
 #include <cstdint>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -23,20 +24,38 @@ namespace ctxrl::nn {
 // "b1" [bottleneck], "W2" [features, bottleneck], "b2" [features]. For (256, 32): 16 672.
 std::vector<GeneratedShape> AdapterParameterShapes(int64_t features, int64_t bottleneck);
 
+// How W2 is stored: as generated, [f, k] (hypnettorch's layout), or transposed, [k, f], as
+// FormAdapterWeights stores it for the consumers that only read it. Transposed, both of their
+// products with it read its rows contiguously: the rows sharing a sample's weights (u·W2ᵀ, 8 %
+// of a DMA*-SH update as generated, BENCHMARKS.md) and a single row (W2·u).
+enum class W2Layout { kGenerated, kTransposed };
+
 // A(h) = W2·ReLU(W1·h + b1) + b2 per sample. h [batch, f]; w1 [g, k, f]; b1 [g, k];
-// w2 [g, f, k]; b2 [g, f], where g = batch gives every row its own weights and a divisor g of
-// batch makes the rows g consecutive blocks of batch / g rows that share their block's weights
-// (rows with one context share DA's weights: a replay batch is 20 blocks of 12, so 20 sets of
-// weights are generated, not 240). Returns [batch, f]. CHECK-fails naming the shapes.
+// w2 [g, f, k] (or [g, k, f] with W2Layout::kTransposed); b2 [g, f], where g = batch gives
+// every row its own weights and a divisor g of batch makes the rows g consecutive blocks of
+// batch / g rows that share their block's weights (rows with one context share DA's weights: a
+// replay batch is 20 blocks of 12, so 20 sets of weights are generated, not 240). Returns
+// [batch, f]. CHECK-fails naming the shapes.
 template <typename T>
 autodiff::BasicVar<T> AdapterForward(const autodiff::BasicVar<T>& h,
                                      const autodiff::BasicVar<T>& w1,
                                      const autodiff::BasicVar<T>& b1,
                                      const autodiff::BasicVar<T>& w2,
-                                     const autodiff::BasicVar<T>& b2);
+                                     const autodiff::BasicVar<T>& b2,
+                                     W2Layout layout = W2Layout::kGenerated);
 
-// ReLU(h + A(h)) with A's tensors taken from `weights` ("W1", "b1", "W2", "b2").
-// h: [batch, f] -> [batch, f].
+// The adapter's tensors formed from factored weights, for consumers that only read them: "W1",
+// "b1", "W2T" [k, f] (W2 transposed) and "b2", each [batch, shape...]. Equal to
+// weights.Materialize() with W2 transposed, up to float rounding. REQUIRES: weights.shapes are
+// AdapterParameterShapes (CHECK-fails naming them).
+template <typename T>
+GeneratedWeights<T> FormAdapterWeights(const FactoredWeights<T>& weights);
+
+// The names of FormAdapterWeights' tensors, in its order.
+std::vector<std::string> FormedAdapterNames();
+
+// ReLU(h + A(h)) with A's tensors taken from `weights`: "W1", "b1", "W2", "b2", or "W2T" in place
+// of "W2" (FormAdapterWeights). h: [batch, f] -> [batch, f].
 template <typename T>
 autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
                                    const GeneratedWeights<T>& weights);

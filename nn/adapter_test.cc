@@ -119,6 +119,65 @@ TEST(AdapterTest, BlockSharedWeightsEqualTheSameWeightsRepeatedPerRow) {
   for (int64_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-4) << i;
 }
 
+// W2 [g, f, k] -> [g, k, f]
+Tensor TransposeW2(const Tensor& w2) {
+  const int64_t g = w2.dim(0), f = w2.dim(1), k = w2.dim(2);
+  Tensor t = Tensor::Empty({g, k, f});
+  for (int64_t b = 0; b < g; ++b) {
+    for (int64_t j = 0; j < f; ++j) {
+      for (int64_t i = 0; i < k; ++i) t[(b * k + i) * f + j] = w2[(b * f + j) * k + i];
+    }
+  }
+  return t;
+}
+
+TEST(AdapterTest, W2StoredTransposedIsTheSameAdapterPerSampleAndPerBlock) {
+  Rng rng(6);
+  const int64_t batch = 12, f = 48, k = 8;
+  const Tensor h = tensor::RandomNormal<float>({batch, f}, rng);
+  for (const int64_t groups : {batch, int64_t{4}}) {  // per sample; blocks of 3 rows
+    const Tensor w1 = tensor::RandomNormal<float>({groups, k, f}, rng, 0, 0.2);
+    const Tensor b1 = tensor::RandomNormal<float>({groups, k}, rng);
+    const Tensor w2 = tensor::RandomNormal<float>({groups, f, k}, rng, 0, 0.3);
+    const Tensor b2 = tensor::RandomNormal<float>({groups, f}, rng);
+    const auto apply = [&](const Tensor& w, W2Layout layout) {
+      return AdapterForward(Var::Constant(h), Var::Constant(w1), Var::Constant(b1),
+                            Var::Constant(w), Var::Constant(b2), layout)
+          .value();
+    };
+    const Tensor a = apply(w2, W2Layout::kGenerated);
+    const Tensor b = apply(TransposeW2(w2), W2Layout::kTransposed);
+    for (int64_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-5) << groups << ": " << i;
+  }
+}
+
+TEST(AdapterTest, GradientMatchesCentralDifferencesWithW2StoredTransposed) {
+  Rng rng(7);
+  const int64_t batch = 6, f = 4, k = 2;
+  for (const int64_t groups : {batch, int64_t{2}}) {
+    const auto fn = [](const std::vector<DVar>& v) {
+      return AdapterForward(v[0], v[1], v[2], v[3], v[4], W2Layout::kTransposed);
+    };
+    EXPECT_THAT(
+        autodiff::testing::CheckGradient(fn, {tensor::RandomNormal<double>({batch, f}, rng),
+                                              tensor::RandomNormal<double>({groups, k, f}, rng),
+                                              tensor::RandomNormal<double>({groups, k}, rng),
+                                              tensor::RandomNormal<double>({groups, k, f}, rng),
+                                              tensor::RandomNormal<double>({groups, f}, rng)}),
+        autodiff::testing::GradientWithin(1e-6, 1e-8))
+        << groups << " groups";
+  }
+}
+
+TEST(AdapterDeathTest, W2StoredTransposedWithTheGeneratedShapeIsNamed) {
+  const Var h = Var::Constant(Tensor::Zeros({2, 4}));
+  EXPECT_DEATH(
+      AdapterForward(h, Var::Constant(Tensor::Zeros({2, 3, 4})),
+                     Var::Constant(Tensor::Zeros({2, 3})), Var::Constant(Tensor::Zeros({2, 4, 3})),
+                     Var::Constant(Tensor::Zeros({2, 4})), W2Layout::kTransposed),
+      "W2T \\[2, 4, 3\\]");
+}
+
 // Random factored weights for an adapter (f, k) on a hidden activation of width m.
 template <typename T>
 FactoredWeights<T> RandomFactored(int64_t batch, int64_t f, int64_t k, int64_t m, bool bias,
@@ -126,8 +185,8 @@ FactoredWeights<T> RandomFactored(int64_t batch, int64_t f, int64_t k, int64_t m
   const std::vector<GeneratedShape> shapes = AdapterParameterShapes(f, k);
   const int64_t n = NumGenerated(shapes);
   FactoredWeights<T> w;
-  w.hidden = autodiff::BasicVar<T>::Parameter(
-      tensor::RandomUniform<T>({batch, m}, rng, T(0), T(1)));
+  w.hidden =
+      autodiff::BasicVar<T>::Parameter(tensor::RandomUniform<T>({batch, m}, rng, T(0), T(1)));
   w.output.weight = autodiff::BasicVar<T>::Parameter(
       tensor::RandomNormal<T>({n, m}, rng, T(0), T(1) / std::sqrt(T(m * f))));
   if (bias) {
@@ -138,7 +197,8 @@ FactoredWeights<T> RandomFactored(int64_t batch, int64_t f, int64_t k, int64_t m
   return w;
 }
 
-// The factored adapter and the materialised one, with every gradient, on the same weights.
+// The factored adapter, the materialised one and the one formed for reading, with every
+// gradient, on the same weights.
 template <typename T>
 void ExpectFactoredEqualsMaterialized(int64_t batch, int64_t f, int64_t k, int64_t m, bool bias,
                                       double tolerance) {
@@ -148,27 +208,33 @@ void ExpectFactoredEqualsMaterialized(int64_t batch, int64_t f, int64_t k, int64
   const auto projection = autodiff::BasicVar<T>::Constant(tensor::RandomNormal<T>({batch, f}, rng));
   std::vector<autodiff::BasicVar<T>> inputs = {h, w.hidden, w.output.weight};
   if (bias) inputs.push_back(w.output.bias);
-  std::vector<tensor::BasicTensor<T>> grads[2];
-  tensor::BasicTensor<T> outputs[2];
-  for (int factored = 0; factored < 2; ++factored) {
+  // 0: materialised; 1: factored; 2: formed for reading, W2 transposed (FormAdapterWeights)
+  std::vector<tensor::BasicTensor<T>> grads[3];
+  tensor::BasicTensor<T> outputs[3];
+  for (int form = 0; form < 3; ++form) {
     for (const auto& v : inputs) v.ZeroGrad();
-    const autodiff::BasicVar<T> y =
-        factored == 1 ? ApplyAdapter(h, w) : ApplyAdapter(h, w.Materialize());
+    const autodiff::BasicVar<T> y = form == 0   ? ApplyAdapter(h, w.Materialize())
+                                    : form == 1 ? ApplyAdapter(h, w)
+                                                : ApplyAdapter(h, FormAdapterWeights(w));
     autodiff::Sum(y * projection).Backward();
-    outputs[factored] = y.value();
-    for (const auto& v : inputs) grads[factored].push_back(v.grad().Clone());
+    outputs[form] = y.value();
+    for (const auto& v : inputs) grads[form].push_back(v.grad().Clone());
   }
   const auto close = [tolerance](const tensor::BasicTensor<T>& a, const tensor::BasicTensor<T>& b) {
     const double scale = std::max(1.0, double{b.array().abs().maxCoeff()});
     return double{(a.array() - b.array()).abs().maxCoeff()} <= tolerance * scale;
   };
-  ASSERT_EQ(outputs[1].shape(), tensor::Shape({batch, f}));
-  EXPECT_TRUE(close(outputs[1], outputs[0]));
   // a non-trivial check: some units are active and some are not
   EXPECT_GT((outputs[0].array() > T(0)).count(), 0);
   EXPECT_GT((outputs[0].array() == T(0)).count(), 0);
+  for (int form = 1; form < 3; ++form) {
+    ASSERT_EQ(outputs[form].shape(), tensor::Shape({batch, f}));
+    EXPECT_TRUE(close(outputs[form], outputs[0])) << "form " << form;
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      EXPECT_TRUE(close(grads[form][i], grads[0][i])) << "form " << form << ", input " << i;
+    }
+  }
   for (size_t i = 0; i < inputs.size(); ++i) {
-    EXPECT_TRUE(close(grads[1][i], grads[0][i])) << "gradient of input " << i;
     EXPECT_GT(double{grads[0][i].array().abs().maxCoeff()}, 0.0) << "gradient of input " << i;
   }
 }
@@ -180,6 +246,39 @@ TEST(FactoredAdapterTest, EqualsTheMaterialisedAdapterWithGradientsInDouble) {
 
 TEST(FactoredAdapterTest, EqualsTheMaterialisedAdapterAtDmaShSizesInFloat) {
   ExpectFactoredEqualsMaterialized<float>(24, 256, 32, 64, /*bias=*/true, 1e-4);
+}
+
+TEST(FormAdapterWeightsTest, AreTheMaterialisedWeightsWithW2Transposed) {
+  Rng rng(8);
+  const int64_t batch = 3, f = 10, k = 4, m = 5;
+  for (const bool bias : {true, false}) {
+    const FactoredWeights<double> w = RandomFactored<double>(batch, f, k, m, bias, rng);
+    const GeneratedWeights<double> formed = FormAdapterWeights(w);
+    const GeneratedWeights<double> materialized = w.Materialize();
+    ASSERT_EQ(formed.names, FormedAdapterNames());
+    for (const char* name : {"W1", "b1", "b2"}) {
+      EXPECT_EQ(formed.Get(name).value().ToVector(), materialized.Get(name).value().ToVector())
+          << name;
+    }
+    const tensor::DTensor w2t = formed.Get("W2T").value(), w2 = materialized.Get("W2").value();
+    ASSERT_EQ(w2t.shape(), tensor::Shape({batch, k, f}));
+    for (int64_t b = 0; b < batch; ++b) {
+      for (int64_t j = 0; j < f; ++j) {
+        for (int64_t i = 0; i < k; ++i) {
+          EXPECT_NEAR(w2t[(b * k + i) * f + j], w2[(b * f + j) * k + i], 1e-12)
+              << (bias ? "with" : "without") << " bias, W2[" << b << ", " << j << ", " << i << "]";
+        }
+      }
+    }
+  }
+}
+
+TEST(FormAdapterWeightsDeathTest, WeightsOfAnotherLayoutAreNamed) {
+  Rng rng(9);
+  FactoredWeights<float> w = RandomFactored<float>(2, 8, 2, 3, /*bias=*/false, rng);
+  w.shapes = {{"W1", tensor::Shape({2, 8})}, {"b1", tensor::Shape({2})}};
+  EXPECT_DEATH(FormAdapterWeights(w),
+               "FormAdapterWeights of W1 \\[2, 8\\], b1 \\[2\\]: not an adapter");
 }
 
 TEST(FactoredAdapterTest, GradientMatchesCentralDifferences) {

@@ -27,25 +27,25 @@ int DefaultWindow(absl::string_view env) {
 }
 
 absl::StatusOr<std::unique_ptr<InferredContextMethod>> InferredContextMethod::Create(
-    const MethodConfig& config, const rl::MethodEnvironment& environment,
-    std::string paper_name) {
+    const MethodConfig& config, const rl::MethodEnvironment& environment, std::string paper_name) {
   const EncoderConfig& encoder = config.encoder();
   const int64_t window = encoder.window() > 0 ? encoder.window() : DefaultWindow(environment.env);
   const int64_t subset =
       static_cast<int64_t>(encoder.subset_fraction() * static_cast<double>(window));
   if (subset < 1) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "MethodConfig.encoder.subset_fraction = ", encoder.subset_fraction(), " keeps int(",
-        encoder.subset_fraction(), " · ", window, ") = 0 tokens of the window K = ", window,
-        "; expected at least 1"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("MethodConfig.encoder.subset_fraction = ", encoder.subset_fraction(),
+                     " keeps int(", encoder.subset_fraction(), " · ", window,
+                     ") = 0 tokens of the window K = ", window, "; expected at least 1"));
   }
   if (config.context_use() == CONTEXT_USE_SHARED_HYPERNETWORK) {
     const int64_t sac_width = *environment.sac.hidden_sizes().rbegin();
     const int64_t width = DynamicsHiddenSizes(config.dynamics()).back();
     if (width != sac_width) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "MethodConfig.dynamics.hidden_sizes ends in ", width, "; expected SacConfig.hidden_sizes' ",
-          sac_width, ": actor and critics apply the dynamics model's adapter weights"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("MethodConfig.dynamics.hidden_sizes ends in ", width,
+                       "; expected SacConfig.hidden_sizes' ", sac_width,
+                       ": actor and critics apply the dynamics model's adapter weights"));
     }
     if (config.adapter().bottleneck() > width) {
       return absl::InvalidArgumentError(
@@ -93,7 +93,8 @@ rl::ConditioningSpec InferredContextMethod::spec() const {
 std::vector<Var> InferredContextMethod::ConditioningOf(const Var& z) const {
   autodiff::NoGradScope no_grad;
   if (!dynamics_->shared()) return {autodiff::Detach(z)};
-  return dynamics_->hypernetwork().Forward(z).tensors;
+  // formed once here for every RL network, with W2 transposed for the readers (nn/adapter.h)
+  return nn::FormAdapterWeights(dynamics_->hypernetwork().Factored(z)).tensors;
 }
 
 std::vector<Tensor> InferredContextMethod::DynamicsInputs(const rl::TransitionBatch& batch,
@@ -142,6 +143,7 @@ absl::StatusOr<rl::MethodUpdate> InferredContextMethod::Update(const rl::Transit
     update.conditioning_inputs.push_back(dynamics_step_->output(static_cast<int>(i)));
   }
   update.step_pending = true;
+  update.conditioning_kept = dynamics_step_->compiled();
   ++updates_;
   return update;
 }
@@ -155,8 +157,7 @@ void InferredContextMethod::ApplyUpdate() {
 std::vector<Tensor> InferredContextMethod::ConditioningInputs(const rl::TransitionBatch& batch,
                                                               bool training) {
   autodiff::NoGradScope no_grad;
-  const Var z =
-      encoder_->Forward(Constants(encoder_->Inputs(batch, training, rng_)), training).z;
+  const Var z = encoder_->Forward(Constants(encoder_->Inputs(batch, training, rng_)), training).z;
   std::vector<Tensor> tensors;
   for (const Var& c : ConditioningOf(z)) tensors.push_back(c.value());
   return tensors;
@@ -166,9 +167,7 @@ rl::Conditioning InferredContextMethod::Condition(rl::SacNetwork /*network*/,
                                                   absl::Span<const Var> inputs) const {
   if (!dynamics_->shared()) return {inputs[0], {}};
   nn::GeneratedWeights<float> weights;
-  for (const nn::GeneratedShape& shape : dynamics_->hypernetwork().targets()) {
-    weights.names.push_back(shape.name);
-  }
+  weights.names = nn::FormedAdapterNames();
   weights.tensors.assign(inputs.begin(), inputs.end());
   return {Var(), weights};
 }

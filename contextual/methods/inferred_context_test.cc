@@ -85,18 +85,31 @@ TEST(InferredContextTest, SharedConsumersReceiveTheDynamicsModelsWeightsForTheSa
   const nn::GeneratedWeights<float> formed =
       method->dynamics().hypernetwork().Forward(Var::Constant(z));
   ASSERT_EQ(weights.size(), 4u);
-  for (size_t i = 0; i < 4; ++i) {
+  for (size_t i : {0, 1, 3}) {
     EXPECT_EQ(weights[i].ToVector(), formed.tensors[i].value().ToVector()) << formed.names[i];
+  }
+  // W2 stored transposed for the readers (nn/adapter.h); the same products up to rounding
+  const Tensor w2 = formed.Get("W2").value();
+  const int64_t f = w2.dim(1), k = w2.dim(2);
+  ASSERT_EQ(weights[2].shape(), tensor::Shape({w2.dim(0), k, f}));
+  for (int64_t b = 0; b < w2.dim(0); ++b) {
+    for (int64_t j = 0; j < f; ++j) {
+      for (int64_t i = 0; i < k; ++i) {
+        const float expected = w2[(b * f + j) * k + i];
+        ASSERT_NEAR(weights[2][(b * k + i) * f + j], expected, 1e-6f * (1 + std::abs(expected)))
+            << "W2[" << b << ", " << j << ", " << i << "]";
+      }
+    }
   }
   // and every one of SAC's networks is handed exactly those tensors
   std::vector<Var> inputs;
   for (const Tensor& w : weights) inputs.push_back(Var::Constant(w));
-  for (rl::SacNetwork n : {rl::SacNetwork::kActor, rl::SacNetwork::kCritic1,
-                           rl::SacNetwork::kTargetCritic2}) {
+  for (rl::SacNetwork n :
+       {rl::SacNetwork::kActor, rl::SacNetwork::kCritic1, rl::SacNetwork::kTargetCritic2}) {
     const rl::Conditioning c = method->Condition(n, inputs);
     const auto& generated = std::get<nn::GeneratedWeights<float>>(c.adapter);
-    EXPECT_EQ(generated.names, formed.names);
-    EXPECT_EQ(generated.Get("W2").value().ToVector(), weights[2].ToVector());
+    EXPECT_EQ(generated.names, nn::FormedAdapterNames());
+    EXPECT_EQ(generated.Get("W2T").value().ToVector(), weights[2].ToVector());
     EXPECT_FALSE(c.features.defined());
   }
 }
@@ -112,7 +125,8 @@ TEST(InferredContextTest, AnUpdateTrainsTheModelAndHandsTheRlStepsItsOwnZ) {
   for (int64_t i = 0; i < 32; ++i) {
     for (int64_t j = 0; j < kObs; ++j) {
       const float a = batch.actions.at(i, j % kAct);
-      batch.next_observations.at(i, j) = batch.observations.at(i, j) + (j < kAct ? 0.5f : -0.5f) * a;
+      batch.next_observations.at(i, j) =
+          batch.observations.at(i, j) + (j < kAct ? 0.5f : -0.5f) * a;
     }
   }
   double first = 0, last = 0;
@@ -135,13 +149,12 @@ TEST(InferredContextTest, AWindowSubsetWithoutTokensOrAModelNarrowerThanSacIsRef
   EXPECT_THAT(InferredContextMethod::Create(config, Di(), "DMA").status(),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        HasSubstr("keeps int(0.2 · 4) = 0 tokens of the window K = 4")));
-  EXPECT_THAT(
-      InferredContextMethod::Create(Small(CONTEXT_USE_SHARED_HYPERNETWORK), Di(/*width=*/64),
-                                    "DMA*-SH")
-          .status(),
-      StatusIs(absl::StatusCode::kInvalidArgument,
-               HasSubstr("MethodConfig.dynamics.hidden_sizes ends in 32; expected "
-                         "SacConfig.hidden_sizes' 64")));
+  EXPECT_THAT(InferredContextMethod::Create(Small(CONTEXT_USE_SHARED_HYPERNETWORK),
+                                            Di(/*width=*/64), "DMA*-SH")
+                  .status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("MethodConfig.dynamics.hidden_sizes ends in 32; expected "
+                                 "SacConfig.hidden_sizes' 64")));
 }
 
 TEST(InferredContextTest, ANonFiniteDynamicsLossIsAnErrorNamingIt) {
