@@ -81,6 +81,10 @@ struct MethodUpdate {
   std::vector<tensor::Tensor> conditioning_inputs;
   // Whether ApplyUpdate has a step to apply (SAC then overlaps it with its RL steps).
   bool step_pending = false;
+  // Whether conditioning_inputs are buffers the method keeps, at the same addresses, from one
+  // update to the next (a compiled step's outputs), unchanged until its next Update: SAC's RL
+  // steps then read them in place rather than copying them (DMA*-SH: 16 MB per update).
+  bool conditioning_kept = false;
 };
 
 // What a method is built for: the run's env, its dimensions and explicit context, SAC's
@@ -160,9 +164,7 @@ class NoContextMethod final : public ContextMethod {
     return {};
   }
   absl::StatusOr<MethodUpdate> Update(const TransitionBatch&) override { return MethodUpdate(); }
-  Conditioning Condition(SacNetwork, absl::Span<const autodiff::Var>) const override {
-    return {};
-  }
+  Conditioning Condition(SacNetwork, absl::Span<const autodiff::Var>) const override { return {}; }
 };
 
 // Builds a method for a run; errors (InvalidArgument naming the config field) when the

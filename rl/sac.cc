@@ -79,8 +79,8 @@ Var SquashLogStd(const Var& raw, double log_std_min, double log_std_max) {
                              log_std_min + half_range);
 }
 
-SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_std,
-                                              const Var& noise, const std::vector<float>& scale,
+SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_std, const Var& noise,
+                                              const std::vector<float>& scale,
                                               const std::vector<float>& bias) {
   CTXRL_CHECK(mean.shape() == log_std.shape() && mean.shape() == noise.shape())
       << "SampleSquashedGaussian: mean " << mean.ShapeString() << " log_std "
@@ -97,8 +97,7 @@ SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_st
   const Var y = autodiff::Tanh(u);
   // log N(u; mean, std) = -eps^2 / 2 - log std - log(2 pi) / 2, with eps an input
   const Var log_normal =
-      autodiff::AddScalar(autodiff::MulScalar(autodiff::Square(eps), -0.5), -kHalfLog2Pi) -
-      log_std;
+      autodiff::AddScalar(autodiff::MulScalar(autodiff::Square(eps), -0.5), -kHalfLog2Pi) - log_std;
   // change of variables a = tanh(u) * scale + bias: |da/du| = scale (1 - tanh(u)^2)
   Var one_minus_y2 = autodiff::AddScalar(autodiff::Neg(autodiff::Square(y)), 1.0);
   SquashedGaussianSample sample;
@@ -143,9 +142,8 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   // networks, initialised in CleanRL's order: actor, Q1, Q2; targets are copies
   Rng init(seed, 0);
   const std::vector<int64_t> hidden = HiddenSizes(config);
-  actor_ = std::make_unique<nn::AdaptedMlp>(o + f, hidden,
-                                            std::vector<nn::HeadSpec>{{"mean", a}, {"log_std", a}},
-                                            spec.adapter, init);
+  actor_ = std::make_unique<nn::AdaptedMlp>(
+      o + f, hidden, std::vector<nn::HeadSpec>{{"mean", a}, {"log_std", a}}, spec.adapter, init);
   const auto make_critic = [&] {
     return std::make_unique<nn::AdaptedMlp>(o + a + f, hidden, std::vector<nn::HeadSpec>{{"q", 1}},
                                             spec.adapter, init);
@@ -208,21 +206,26 @@ void SacLearner::MakeLossSteps() {
       [this](const std::vector<Var>& in) { return LogProbGraph(in); }, compiled);
 }
 
-void SacLearner::SetConditioning(const std::vector<Tensor>& inputs) {
+void SacLearner::SetConditioning(const std::vector<Tensor>& inputs, bool kept) {
   bool same_shapes = inputs.size() == conditioning_.size();
+  bool same_buffers = same_shapes;
   for (size_t i = 0; same_shapes && i < inputs.size(); ++i) {
     same_shapes = inputs[i].shape() == conditioning_[i].shape();
+    same_buffers = same_buffers && inputs[i].data() == conditioning_[i].data();
   }
-  if (same_shapes) {
-    // in place: the losses' traced graphs read these buffers
+  // the losses' traced graphs read conditioning_: the method's kept buffers themselves, or
+  // buffers of our own refilled in place
+  if (same_shapes && same_buffers && conditioning_shared_) return;
+  if (same_shapes && !kept && !conditioning_shared_) {
     for (size_t i = 0; i < inputs.size(); ++i) conditioning_[i].CopyFrom(inputs[i]);
     return;
   }
-  // new shapes: own buffers for them, and losses traced anew around them
+  // new shapes or other buffers: losses traced anew around them
   conditioning_.clear();
   conditioning_vars_.clear();
+  conditioning_shared_ = kept;
   for (const Tensor& t : inputs) {
-    conditioning_.push_back(t.Clone());
+    conditioning_.push_back(kept ? t : t.Clone());
     conditioning_vars_.push_back(Var::Constant(conditioning_.back()));
   }
   MakeLossSteps();
@@ -282,7 +285,8 @@ Conditioning SacLearner::Condition(SacNetwork network, absl::Span<const Var> inp
 
 SacLearner::ActorOutput SacLearner::ActorForward(const Var& observations,
                                                  const Conditioning& c) const {
-  const std::vector<Var> out = actor_->Forward(ConcatDefined({observations, c.features}), c.adapter);
+  const std::vector<Var> out =
+      actor_->Forward(ConcatDefined({observations, c.features}), c.adapter);
   return {out[0], SquashLogStd(out[1], config_.log_std_min(), config_.log_std_max())};
 }
 
@@ -306,11 +310,11 @@ std::pair<Var, Var> SacLearner::CriticPair(const nn::AdaptedMlp& a, const nn::Ad
     return {CriticForward(a, observations, actions, ca, frozen),
             CriticForward(b, observations, actions, cb, frozen)};
   }
-  const std::vector<std::vector<Var>> q = nn::AdaptedMlp::ForwardSharingAdapter(
-      {&a, &b},
-      {ConcatDefined({observations, actions, ca.features}),
-       ConcatDefined({observations, actions, cb.features})},
-      *wa, {frozen, frozen});
+  const std::vector<std::vector<Var>> q =
+      nn::AdaptedMlp::ForwardSharingAdapter({&a, &b},
+                                            {ConcatDefined({observations, actions, ca.features}),
+                                             ConcatDefined({observations, actions, cb.features})},
+                                            *wa, {frozen, frozen});
   return {q[0][0], q[1][0]};
 }
 
@@ -341,10 +345,10 @@ Var SacLearner::TdTargetGraph(const Var& rewards, const Var& discounts,
   // s' is that of s (one episode, one context)
   const SquashedGaussianSample next = SamplePolicy(
       next_observations, Condition(SacNetwork::kActor, conditioning, true), next_noise);
-  const auto [q1, q2] = CriticPair(
-      *q1_target_, *q2_target_, next_observations, next.action,
-      Condition(SacNetwork::kTargetCritic1, conditioning, true),
-      Condition(SacNetwork::kTargetCritic2, conditioning, true), false);
+  const auto [q1, q2] =
+      CriticPair(*q1_target_, *q2_target_, next_observations, next.action,
+                 Condition(SacNetwork::kTargetCritic1, conditioning, true),
+                 Condition(SacNetwork::kTargetCritic2, conditioning, true), false);
   const Var q = MinimumColumns(q1, q2);
   const Var soft_value = q - next.log_prob * AlphaVar();
   // the env discount: 0 ends the target at a terminal state, 1 bootstraps a truncation
@@ -355,9 +359,10 @@ std::vector<Var> SacLearner::CriticLossGraph(const std::vector<Var>& flat) const
   const auto in = CriticLossInputs::Named<Var>::Unflatten(flat);
   const Var y = TdTargetGraph(in.rewards, in.discounts, in.next_observations, in.next_noise,
                               conditioning_vars_);
-  const auto [q1, q2] = CriticPair(*q1_, *q2_, in.observations, in.actions,
-                                   Condition(SacNetwork::kCritic1, conditioning_vars_, false),
-                                   Condition(SacNetwork::kCritic2, conditioning_vars_, false), false);
+  const auto [q1, q2] =
+      CriticPair(*q1_, *q2_, in.observations, in.actions,
+                 Condition(SacNetwork::kCritic1, conditioning_vars_, false),
+                 Condition(SacNetwork::kCritic2, conditioning_vars_, false), false);
   return {autodiff::Mse(q1, y) + autodiff::Mse(q2, y), autodiff::Mean(q1), autodiff::Mean(y)};
 }
 
@@ -376,10 +381,10 @@ std::vector<Var> SacLearner::ActorLossGraph(const std::vector<Var>& flat) const 
 std::vector<Var> SacLearner::LogProbGraph(const std::vector<Var>& flat) const {
   autodiff::NoGradScope no_grad;
   const auto in = PolicyLossInputs::Named<Var>::Unflatten(flat);
-  return {autodiff::Mean(
-      SamplePolicy(in.observations, Condition(SacNetwork::kActor, conditioning_vars_, true),
-                   in.noise)
-          .log_prob)};
+  return {
+      autodiff::Mean(SamplePolicy(in.observations,
+                                  Condition(SacNetwork::kActor, conditioning_vars_, true), in.noise)
+                         .log_prob)};
 }
 
 Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
@@ -396,7 +401,7 @@ Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
 
 std::map<std::string, std::vector<std::string>> SacLearner::LossReach(
     const TransitionBatch& batch) {
-  SetConditioning(method_->ConditioningInputs(batch, /*training=*/true));
+  SetConditioning(method_->ConditioningInputs(batch, /*training=*/true), /*kept=*/false);
   Rng noise_rng(0, 0);  // the learner's own streams stay untouched
   const Tensor noise = DrawNoise(batch.size(), noise_rng);
   std::vector<Tensor> critic_inputs, policy_inputs;
@@ -447,7 +452,7 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   CTXRL_ASSIGN_OR_RETURN(const MethodUpdate method, method_->Update(batch));
   metrics.context_loss = method.loss;
   CTXRL_RETURN_IF_ERROR(CheckFinite("context", metrics.context_loss, updates_));
-  SetConditioning(method.conditioning_inputs);
+  SetConditioning(method.conditioning_inputs, method.conditioning_kept);
 
   // (1)-(4) the RL steps; the method's backward half and optimizer steps meanwhile on the
   // second GEMM thread, if there is one (they share no state: docs/architecture.md, "Two
@@ -516,7 +521,8 @@ absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metri
 
   // (4) Polyak averaging of the target critics (the method's critic parameters included)
   if (updates_ % config_.target_network_frequency() == 0) {
-    for (int i = 0; i < 2; ++i) nn::PolyakUpdate(online_critic_[i], target_critic_[i], config_.tau());
+    for (int i = 0; i < 2; ++i)
+      nn::PolyakUpdate(online_critic_[i], target_critic_[i], config_.tau());
   }
   return absl::OkStatus();
 }

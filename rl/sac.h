@@ -41,12 +41,12 @@
 #include "autodiff/var.h"
 #include "base/rng.h"
 #include "nn/adam.h"
+#include "nn/adapted_mlp.h"
 #include "nn/checkpoint.h"
 #include "nn/linear.h"
 #include "nn/loss_step.h"
 #include "nn/mlp.h"
 #include "nn/parameter_set.h"
-#include "nn/adapted_mlp.h"
 #include "rl/context_method.h"
 #include "rl/replay_buffer.h"
 #include "rl/sac_config.pb.h"
@@ -114,8 +114,8 @@ class SacLearner {
   absl::StatusOr<SacMetrics> Update(const TransitionBatch& batch);
 
   // Actions for the rows of `inputs` (observations [N, observation_dim], plus what the method
-  // reads: contexts, windows): [N, action_dim] within the action bounds. Stochastic draws come from the
-  // learner's acting stream; `deterministic` returns tanh(mean) * scale + bias.
+  // reads: contexts, windows): [N, action_dim] within the action bounds. Stochastic draws come from
+  // the learner's acting stream; `deterministic` returns tanh(mean) * scale + bias.
   tensor::Tensor Act(const TransitionBatch& inputs, bool deterministic);
 
   // The TD target y of (1) for `batch`, [B, 1], drawing a' from the learner's noise stream.
@@ -199,9 +199,10 @@ class SacLearner {
   // (Re)creates the critic, actor and log-probability LossSteps (their traces capture the
   // conditioning buffers).
   void MakeLossSteps();
-  // Copies the method's conditioning inputs into conditioning_ (new buffers and new loss steps
-  // when their shapes change).
-  void SetConditioning(const std::vector<tensor::Tensor>& inputs);
+  // Points conditioning_ at the method's conditioning inputs if it keeps them
+  // (MethodUpdate::conditioning_kept), else copies them into buffers of its own; new loss steps
+  // when their shapes or the kept buffers change.
+  void SetConditioning(const std::vector<tensor::Tensor>& inputs, bool kept);
   // Update's steps (1)-(4): critics, actor and temperature, targets; `metrics` filled in.
   absl::Status RlSteps(const TransitionBatch& batch, SacMetrics& metrics);
   // Every optimizer with its checkpoint name.
@@ -215,14 +216,14 @@ class SacLearner {
   std::vector<float> action_bias_;   // [A]
   double target_entropy_;
 
-  std::unique_ptr<nn::AdaptedMlp> actor_;  // heads "mean", "log_std"
+  std::unique_ptr<nn::AdaptedMlp> actor_;                            // heads "mean", "log_std"
   std::unique_ptr<nn::AdaptedMlp> q1_, q2_, q1_target_, q2_target_;  // head "q"
-  autodiff::Var log_alpha_;  // [1]
-  nn::ParameterSet actor_parameters_;   // the actor and the method's actor parameters
-  nn::ParameterSet online_critic_[2];   // Q_i and the method's parameters of Q_i
-  nn::ParameterSet target_critic_[2];   // their Polyak copies
-  nn::ParameterSet critic_parameters_;  // online_critic_[0] then [1]
-  nn::ParameterSet target_parameters_;  // target_critic_[0] then [1]
+  autodiff::Var log_alpha_;                                          // [1]
+  nn::ParameterSet actor_parameters_;        // the actor and the method's actor parameters
+  nn::ParameterSet online_critic_[2];        // Q_i and the method's parameters of Q_i
+  nn::ParameterSet target_critic_[2];        // their Polyak copies
+  nn::ParameterSet critic_parameters_;       // online_critic_[0] then [1]
+  nn::ParameterSet target_parameters_;       // target_critic_[0] then [1]
   nn::ParameterSet temperature_parameters_;  // log alpha
   nn::ParameterSet checkpoint_parameters_;   // all of the above and the method's own, by role
   std::unique_ptr<nn::Adam> actor_optimizer_;
@@ -238,10 +239,11 @@ class SacLearner {
   // loss captures conditioning_vars_, which alias these buffers), and the Vars.
   std::vector<tensor::Tensor> conditioning_;
   std::vector<autodiff::Var> conditioning_vars_;
+  bool conditioning_shared_ = false;          // conditioning_ are the method's kept buffers
   tensor::Tensor next_noise_, policy_noise_;  // [B, A]
-  tensor::Tensor temperature_input_;         // [1]
-  Rng update_rng_;  // noise for the updates
-  Rng act_rng_;     // noise for acting
+  tensor::Tensor temperature_input_;          // [1]
+  Rng update_rng_;                            // noise for the updates
+  Rng act_rng_;                               // noise for acting
   int64_t updates_ = 0;
 };
 
