@@ -16,6 +16,18 @@
 namespace ctxrl::nn {
 namespace {
 
+// k if `shapes` are AdapterParameterShapes(f, k) for some k, else 0
+int64_t AdapterBottleneck(const std::vector<GeneratedShape>& shapes, int64_t f) {
+  const int64_t k = shapes.empty() || shapes[0].shape.rank() != 2 ? 0 : shapes[0].shape.dim(0);
+  if (k <= 0 || f <= 0) return 0;
+  const std::vector<GeneratedShape> expected = AdapterParameterShapes(f, k);
+  if (shapes.size() != expected.size()) return 0;
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    if (shapes[i].name != expected[i].name || !(shapes[i].shape == expected[i].shape)) return 0;
+  }
+  return k;
+}
+
 // "W1 [32, 256], b1 [32], …"
 std::string ShapesString(const std::vector<GeneratedShape>& shapes) {
   std::string out;
@@ -80,12 +92,9 @@ autodiff::BasicVar<T> AdapterForward(const autodiff::BasicVar<T>& h,
 template <typename T>
 GeneratedWeights<T> FormAdapterWeights(const FactoredWeights<T>& weights) {
   const std::vector<GeneratedShape>& shapes = weights.shapes;
-  const int64_t k = shapes.size() == 4 && shapes[0].shape.rank() == 2 ? shapes[0].shape.dim(0) : 0,
-                f = k > 0 ? shapes[0].shape.dim(1) : 0;
-  CTXRL_CHECK(k > 0 && shapes.size() == 4 && shapes[2].name == "W2" &&
-              shapes[2].shape == tensor::Shape({f, k}) &&
-              NumGenerated(shapes) == NumGenerated(AdapterParameterShapes(f, k)))
-      << "FormAdapterWeights of " << ShapesString(shapes) << ": not an adapter's";
+  const int64_t f = shapes.empty() || shapes[0].shape.rank() != 2 ? 0 : shapes[0].shape.dim(1);
+  const int64_t k = AdapterBottleneck(shapes, f);
+  CTXRL_CHECK(k > 0) << "FormAdapterWeights of " << ShapesString(shapes) << ": not an adapter's";
   // as Materialize forms them, block by block on views of the output layer's rows, except that
   // W2's rows (one per W2[j, i], j-major) are first put i-major, so that its GEMM writes W2ᵀ
   const int64_t batch = weights.hidden.dim(0), m = weights.hidden.dim(1);
@@ -133,17 +142,9 @@ autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
                                    const FactoredWeights<T>& weights) {
   CTXRL_CHECK_EQ(h.rank(), 2) << "adapter input " << h.ShapeString();
   const std::vector<GeneratedShape>& shapes = weights.shapes;
-  const int64_t k = shapes.empty() || shapes[0].shape.rank() != 2 ? 0 : shapes[0].shape.dim(0);
-  bool adapter_layout = k > 0;
-  if (adapter_layout) {
-    const std::vector<GeneratedShape> expected = AdapterParameterShapes(h.dim(1), k);
-    adapter_layout = shapes.size() == expected.size();
-    for (size_t i = 0; adapter_layout && i < shapes.size(); ++i) {
-      adapter_layout = shapes[i].name == expected[i].name && shapes[i].shape == expected[i].shape;
-    }
-  }
-  CTXRL_CHECK(adapter_layout) << "factored weights " << ShapesString(shapes)
-                              << " are not an adapter's for input " << h.ShapeString();
+  const int64_t k = AdapterBottleneck(shapes, h.dim(1));
+  CTXRL_CHECK(k > 0) << "factored weights " << ShapesString(shapes)
+                     << " are not an adapter's for input " << h.ShapeString();
   return autodiff::Relu(h + internal::GeneratedAdapter(h, weights.hidden, weights.output.weight,
                                                        weights.output.bias, k));
 }
