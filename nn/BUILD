@@ -82,6 +82,7 @@ cc_test(
         ":init",
         "//autodiff/ops",
         "//base:rng",
+        "//tensor:exact_math",
         "//tensor:gemm",
         "//tensor:random",
         "@com_google_googletest//:gtest_main",

@@ -6,6 +6,7 @@
 #include "base/rng.h"
 #include "gtest/gtest.h"
 #include "nn/init.h"
+#include "tensor/exact_math.h"
 #include "tensor/gemm.h"
 #include "tensor/random.h"
 
@@ -26,7 +27,8 @@ TEST(AdamTest, FirstStepMovesByLearningRateTimesSign) {
   // after one step m̂ = g and v̂ = g², so Δp = −lr·g / (|g| + ε)
   Var p = Var::Parameter(Tensor::FromVector({3}, std::vector<float>{1, 2, 3}));
   Adam adam({p}, Options(0.1));
-  autodiff::Sum(p * Var::Constant(Tensor::FromVector({3}, std::vector<float>{4, -0.5f, 0}))).Backward();
+  autodiff::Sum(p * Var::Constant(Tensor::FromVector({3}, std::vector<float>{4, -0.5f, 0})))
+      .Backward();
   adam.Step();
   EXPECT_NEAR(p.value()[0], 1 - 0.1, 1e-6);
   EXPECT_NEAR(p.value()[1], 2 + 0.1, 1e-6);
@@ -51,8 +53,36 @@ TEST(AdamTest, SecondStepUsesBiasCorrectedMoments) {
   EXPECT_NEAR(p.value()[0], -step1 - step2, 1e-6);
 }
 
+TEST(AdamTest, LargeParametersGetTheBitsOfTheWholeArrayFormula) {
+  // Step reads large parameters in chunks; the update is elementwise, so every element must
+  // get the bits of torch's formula evaluated over the whole array at once
+  Rng rng(3);
+  const int64_t n = 5 * 1024 + 37;  // several chunks and a partial one
+  const Tensor start = tensor::RandomNormal<float>({n}, rng);
+  Var p = Var::Parameter(start.Clone());
+  const AdamOptions o = Options(1e-2, /*weight_decay=*/0.1);
+  Adam adam({p}, o);
+  Tensor expected = start.Clone(), m = Tensor::Zeros({n}), v = Tensor::Zeros({n});
+  for (int step = 1; step <= 3; ++step) {
+    const Tensor g = tensor::RandomNormal<float>({n}, rng);
+    adam.ZeroGrad();
+    autodiff::Sum(p * Var::Constant(g)).Backward();
+    adam.Step();
+    const float b1 = 0.9f, b2 = 0.999f, lr = 1e-2f;
+    const float c1 = 1.0f - static_cast<float>(std::pow(0.9, step));
+    const float c2 = 1.0f - static_cast<float>(std::pow(0.999, step));
+    m.array() = b1 * m.array() + (1.0f - b1) * g.array();
+    v.array() = b2 * v.array() + (1.0f - b2) * g.array().square();
+    expected.array() *= static_cast<float>(1.0 - 1e-2 * 0.1);
+    expected.array() -=
+        (lr / c1) * m.array() / (v.array().unaryExpr(tensor::ExactSqrt()) / std::sqrt(c2) + 1e-8f);
+  }
+  for (int64_t i = 0; i < n; ++i) ASSERT_EQ(p.value()[i], expected[i]) << "element " << i;
+}
+
 TEST(AdamTest, ParametersWithoutGradientAreUntouched) {
-  Var used = Var::Parameter(Tensor::Full({2}, 1.0f)), unused = Var::Parameter(Tensor::Full({2}, 1.0f));
+  Var used = Var::Parameter(Tensor::Full({2}, 1.0f)),
+      unused = Var::Parameter(Tensor::Full({2}, 1.0f));
   Adam adam({used, unused}, Options(0.1, 0.5));
   autodiff::Sum(used).Backward();
   adam.Step();
