@@ -65,6 +65,7 @@ cc_test(
 cc_test(
     name = "da_learns_di_test",
     size = "large",
+    timeout = "eternal",  # two or three seeds of ~9 min each on a loaded core
     srcs = ["da_learns_di_test.cc"],
     deps = [
         ":di_learning",

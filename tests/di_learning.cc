@@ -1,5 +1,6 @@
 #include "tests/di_learning.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "absl/strings/str_format.h"
@@ -23,7 +24,7 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
   rl::SacConfig& sac = *config.mutable_sac();
   sac.set_learning_starts(budget.learning_starts);
   sac.set_total_steps(budget.total_steps);
-  sac.set_eval_every(budget.total_steps);
+  sac.set_eval_every(std::min(budget.eval_every, budget.total_steps));
   sac.set_eval_episodes(budget.eval_episodes);
   sac.set_gemm_threads(budget.gemm_threads);
   sac.set_critic_learning_rate(1e-3);
@@ -49,6 +50,16 @@ double FinalAer(const results::RunResult& run, results::ContextSet set) {
   return 0.0;
 }
 
+double Score(const results::RunResult& run, results::ContextSet set) {
+  std::vector<double> aers;
+  for (const results::Evaluation& evaluation : run.evaluations()) {
+    for (const results::SetEvaluation& s : evaluation.sets()) {
+      if (s.set() == set) aers.push_back(results::SetAverageReturn(s));
+    }
+  }
+  return aers.empty() ? 0.0 : results::RunScore(aers);
+}
+
 absl::StatusOr<std::vector<double>> TrainSeedsUntilMajority(const std::string& method,
                                                             const std::string& method_overrides,
                                                             int num_seeds, double threshold,
@@ -61,7 +72,7 @@ absl::StatusOr<std::vector<double>> TrainSeedsUntilMajority(const std::string& m
     budget.seed = static_cast<int>(aers.size());
     std::printf("%s, seed %d:\n", method.c_str(), budget.seed);
     CTXRL_ASSIGN_OR_RETURN(results::RunResult run, TrainOnDi(method, method_overrides, budget));
-    aers.push_back(FinalAer(run, results::CONTEXT_SET_TRAIN));
+    aers.push_back(Score(run, results::CONTEXT_SET_TRAIN));
   }
   return aers;
 }

@@ -6,7 +6,10 @@
 // (paper 5 000) and 30 000 training steps (paper 100 000), one update each; the reference
 // code's learning rates (critic and temperature 1e-3, actor 3e-4), with which SAC finds DI's
 // sparse goal within this budget (Table 3's 3e-4 needs ~40 000 steps); a deterministic
-// evaluation of all three sets at the end, 2 episodes per context (paper 10).
+// evaluation of all three sets every 5 000 steps, 2 episodes per context (paper 10), and a run
+// scored as the protocol scores it: the better of its last two evaluations (docs/protocol.md),
+// since at this learning rate a policy that has solved DI can dip in one evaluation (DMA*,
+// seed 0: 76.2 at 25 000 steps, 47.5 at 30 000, 73.9 at 35 000).
 //
 // What "learned" means. A policy that sees neither the context nor any history (DR) acts the
 // same in mirrored contexts, so it can reach the goal in the contexts of one action-factor
@@ -39,6 +42,7 @@ inline constexpr int kLearningSeeds = 3;
 struct DiBudget {
   int learning_starts = 2000;
   int total_steps = 30000;
+  int eval_every = 5000;  // capped at total_steps
   int eval_episodes = 2;
   int gemm_threads = 1;  // SacConfig.gemm_threads
   int seed = 0;
@@ -54,8 +58,12 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
 // The AER of the final evaluation on `set`.
 double FinalAer(const results::RunResult& run, results::ContextSet set);
 
-// The training-set AERs of `method` (as in TrainOnDi) for seeds 0, 1, … in order, trained until
-// more than half of `num_seeds` runs are on one side of `threshold`; budget.seed is ignored.
+// The run's score on `set`: the better AER of its last two evaluations (results::RunScore).
+double Score(const results::RunResult& run, results::ContextSet set);
+
+// The training-set scores (Score) of `method` (as in TrainOnDi) for seeds 0, 1, … in order,
+// trained until more than half of `num_seeds` runs are on one side of `threshold`; budget.seed is
+// ignored.
 absl::StatusOr<std::vector<double>> TrainSeedsUntilMajority(const std::string& method,
                                                             const std::string& method_overrides,
                                                             int num_seeds, double threshold,
