@@ -130,9 +130,10 @@ sh_test(
 )
 
 cc_test(
-    name = "amago_learns_di_friction_test",
+    name = "amago_learns_di_test",
     size = "large",
-    srcs = ["amago_learns_di_friction_test.cc"],
+    timeout = "eternal",  # 70 000 updates, ~13 min on a loaded core
+    srcs = ["amago_learns_di_test.cc"],
     deps = [
         ":di_learning",
         "//base:status_matchers",

@@ -1,19 +1,25 @@
-// Learning test: the recurrent Amago agent (rl/amago/) learns DI-friction end to end — its GRU
-// backbone trained only by its actor and critic losses — as fast as SAC does
-// (tests/sac_learns_di_friction_test.cc: 80.2 at 25 000 steps).
+// Learning test: the recurrent Amago agent (rl/amago/), which never sees the context, solves DI
+// beyond what any context-unaware memoryless policy can (tests/di_learning.h: one actuator sign
+// at most, an AER below ~50). It can only do that by reading its own history: how the velocity
+// answered its previous actions tells it the sign. Its GRU backbone is trained only by the actor
+// and critic losses.
 //
 // Sized for CI: AMAGO-1's agent (rl/amago/presets/amago1.pbtxt: scalar critics with PopArt,
 // DPG plus filtered BC), a backbone of one GRU layer of 64 (paper: two of 256), 64-wide heads,
-// discounts {0.9, 0.99, 0.999}, learning rate 1e-3 and exploration annealed over 10 000 steps;
-// the paper's 20 training contexts, one sequence of K + 1 = 25 transitions per context per
-// update, 2 000 random vector steps, 20 000 updates, seed 0.
+// discounts {0.9, 0.99} beside the acting 0.999, learning rate 1e-3 and exploration annealed over
+// 10 000 steps; the paper's window K = 24 and its 20 training contexts, one sequence of K + 1
+// transitions per context per update, 2 000 random vector steps, 70 000 updates (paper 100 000),
+// evaluated every 5 000 steps and scored as the protocol scores a run (the better of its last two
+// evaluations), seed 0. One seed only: a second would double the test's 12 minutes.
 //
-// Measured (AMD EPYC, seed 0, evaluating every 5 000 steps): 81.6 / 81.1 / 71.0 (train / eval-in
-// / eval-out) at 20 000 steps, from 0.3 at 15 000. AMAGO-2's agent (the `amago` preset's
-// default: filtered BC alone) at the same size had not found the goal by 25 000 steps (0.4).
-// On DI, where only a policy that reads its history can beat DR, the same agent had not found
-// the goal by 30 000 steps (0.8 / 0.8 / 0.9; DR 0.0 / 0.1 / 0.0; 17 minutes on a loaded core):
-// DI's learning test for Amago needs a budget CI does not have (the paper's 60 is at 100 000).
+// Measured (AMD EPYC Zen 5, one core, train-set AER at 50k / 60k / 65k / 70k / 80k steps):
+//   seed 0: 30.2 / 50.1 / 69.7 / 73.3 / 76.5
+//   seed 1: 24.9 / 71.6 / 76.5 / 78.2 / 80.6
+// DR at the same budget (README's DR settings), seed 0: 0.0 / 4.1 / 0.8 / 23.6 / 14.9, never
+// above 23.6 in 80 000 steps: its score at 70 000 steps is 23.6. Paper (Table 2, 100 000 steps):
+// Amago 60, DR 22. Amago finds DI's sparse goal late (AER below 3 until 30 000 steps); with the
+// window cut to K = 8 (a third of the positions per update) it had not found it by 55 000 steps
+// (seed 0) and 65 000 (seed 1).
 #include <cstdio>
 #include <string>
 
@@ -50,7 +56,7 @@ constexpr char kCiSizedAgent[] = R"pb(
   }
 )pb";
 
-TEST(AmagoLearnsDiFrictionTest, ReachesTheGoalOnTrainingContextsWithinTheBudget) {
+TEST(AmagoLearnsDiTest, SolvesBothActuatorSignsFromItsHistoryAlone) {
   ASSERT_OK_AND_ASSIGN(contextual::RunConfig config, contextual::MethodPreset("amago"));
   contextual::MethodConfig overrides;
   ASSERT_OK(ParseTextProto(kCiSizedAgent, "MethodConfig", &overrides));
@@ -58,10 +64,10 @@ TEST(AmagoLearnsDiFrictionTest, ReachesTheGoalOnTrainingContextsWithinTheBudget)
   ASSERT_OK_AND_ASSIGN(rl::AgentFactory make_agent,
                        contextual::MakeAgentFactory(config.method()));
   rl::TrainerOptions options;
-  options.env = "di_friction";
+  options.env = "di";
   options.config = config.sac();
   options.config.set_learning_starts(2000);
-  options.config.set_total_steps(20000);
+  options.config.set_total_steps(70000);
   options.config.set_eval_every(5000);
   options.config.set_eval_episodes(2);
   options.make_agent = make_agent;
@@ -71,8 +77,8 @@ TEST(AmagoLearnsDiFrictionTest, ReachesTheGoalOnTrainingContextsWithinTheBudget)
   options.show_progress = false;
   ASSERT_OK_AND_ASSIGN(results::RunResult result, rl::Train(options));
   std::printf("%s", rl::ResultTable(result).c_str());
-  // DI-friction returns are in [0, 100]: steps spent within 0.1 of the goal; random: ~0.3
-  EXPECT_GT(ctxrl::testing::FinalAer(result, results::CONTEXT_SET_TRAIN), 50.0);
+  EXPECT_GT(ctxrl::testing::Score(result, results::CONTEXT_SET_TRAIN),
+            ctxrl::testing::kBeyondAnyUnawarePolicy);
 }
 
 }  // namespace
