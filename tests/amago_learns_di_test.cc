@@ -10,14 +10,18 @@
 // 10 000 steps; the paper's window K = 24 and its 20 training contexts, one sequence of K + 1
 // transitions per context per update, 2 000 random vector steps, 70 000 updates (paper 100 000),
 // evaluated every 5 000 steps and scored as the protocol scores a run (the better of its last two
-// evaluations), seed 0. One seed only: a second would double the test's 12 minutes.
+// evaluations), seed 0.
 //
 // Measured (AMD EPYC Zen 5, one core, train-set AER at 50k / 60k / 65k / 70k / 80k steps):
 //   seed 0: 30.2 / 50.1 / 69.7 / 73.3 / 76.5
 //   seed 1: 24.9 / 71.6 / 76.5 / 78.2 / 80.6
+//   seed 2: 15.6 / 17.6 / 24.9 / 40.2 / 41.4 (one actuator sign so far)
+// So at this budget the outcome is bimodal by seed, as for the context methods (di_learning.h);
+// a majority of seeds would cost two or three of these 13-minute runs, so the test trains seed
+// 0 alone.
 // DR at the same budget (README's DR settings), seed 0: 0.0 / 4.1 / 0.8 / 23.6 / 14.9, never
 // above 23.6 in 80 000 steps: its score at 70 000 steps is 23.6. Paper (Table 2, 100 000 steps):
-// Amago 60, DR 22. Amago finds DI's sparse goal late (AER below 3 until 30 000 steps); with the
+// Amago 60, DR 22. Amago finds DI's sparse goal late (AER at most 5.2 by 30 000 steps); with the
 // window cut to K = 8 (a third of the positions per update) it had not found it by 55 000 steps
 // (seed 0) and 65 000 (seed 1).
 #include <cstdio>
