@@ -8,7 +8,8 @@
 // actuator sign by 15 000–20 000 steps, but the other sign only later, and how much later varies
 // (training-set AER, evaluated every 5 000 steps: seed 0 stays at ~44 until 50 000 and reaches
 // 73.7 at 55 000; seed 1 ~37 until 45 000, then 76.7 at 50 000; seed 2 77.0 at 25 000). At
-// 30 000 steps only seed 2 had learned; each seed costs ~9 minutes on a loaded core.
+// 30 000 steps only seed 2 had learned. Scores at 60 000 steps: seed 0 77.3, seed 1 78.2 (so seed
+// 2 is not trained), 981 s for the two with another learning test on the second core.
 #include <vector>
 
 #include "base/status_matchers.h"
