@@ -132,7 +132,7 @@ sh_test(
 cc_test(
     name = "amago_learns_di_test",
     size = "large",
-    timeout = "eternal",  # 70 000 updates, ~13 min on a loaded core
+    timeout = "eternal",  # 70 000 updates, ~16 min on a loaded core
     srcs = ["amago_learns_di_test.cc"],
     deps = [
         ":di_learning",
