@@ -17,8 +17,8 @@
 //   seed 1: 24.9 / 71.6 / 76.5 / 78.2 / 80.6
 //   seed 2: 15.6 / 17.6 / 24.9 / 40.2 / 41.4 (one actuator sign so far)
 // So at this budget the outcome is bimodal by seed, as for the context methods (di_learning.h);
-// a majority of seeds would cost two or three of these 16-minute runs (978 s in CI), so the test trains seed
-// 0 alone.
+// a majority of seeds would cost two or three of these 16-minute runs (978 s in CI), so the test
+// trains seed 0 alone.
 // DR at the same budget (README's DR settings), seed 0: 0.0 / 4.1 / 0.8 / 23.6 / 14.9, never
 // above 23.6 in 80 000 steps: its score at 70 000 steps is 23.6. Paper (Table 2, 100 000 steps):
 // Amago 60, DR 22. Amago finds DI's sparse goal late (AER at most 5.2 by 30 000 steps); with the
