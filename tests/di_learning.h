@@ -49,7 +49,7 @@ struct DiBudget {
 };
 
 // Trains `method` (a registry name, with its preset and the overrides above, then
-// `method_overrides`, MethodConfig text) on DI with `budget` (one evaluation, at the end),
+// `method_overrides`, MethodConfig text) on DI with `budget` (evaluated every budget.eval_every steps),
 // prints the result table, and returns the run.
 absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
                                              const std::string& method_overrides = "",
