@@ -49,8 +49,8 @@ struct DiBudget {
 };
 
 // Trains `method` (a registry name, with its preset and the overrides above, then
-// `method_overrides`, MethodConfig text) on DI with `budget` (evaluated every budget.eval_every steps),
-// prints the result table, and returns the run.
+// `method_overrides`, MethodConfig text) on DI with `budget`, evaluating every
+// budget.eval_every steps; prints the result table and returns the run.
 absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
                                              const std::string& method_overrides = "",
                                              const DiBudget& budget = DiBudget());
