@@ -25,17 +25,20 @@ DynamicsModel::DynamicsModel(const MethodConfig& config, int64_t observation_dim
 }
 
 autodiff::Var DynamicsModel::Predict(const autodiff::Var& s, const autodiff::Var& a,
-                                     const autodiff::Var& z) const {
+                                     const autodiff::Var& z,
+                                     const nn::GeneratedWeights<float>& formed) const {
   if (shared()) {
-    return network_->Forward(autodiff::Concat(std::vector<autodiff::Var>{s, a}, 1),
-                             hypernetwork_->Factored(z))[0];
+    nn::FactoredWeights<float> weights = hypernetwork_->Factored(z);
+    weights.formed = formed;
+    return network_->Forward(autodiff::Concat(std::vector<autodiff::Var>{s, a}, 1), weights)[0];
   }
   return network_->Forward(autodiff::Concat(std::vector<autodiff::Var>{s, a, z}, 1))[0];
 }
 
 autodiff::Var DynamicsModel::Loss(const autodiff::Var& s, const autodiff::Var& a,
-                                  const autodiff::Var& z, const autodiff::Var& delta) const {
-  return autodiff::Mse(Predict(s, a, z), delta);
+                                  const autodiff::Var& z, const autodiff::Var& delta,
+                                  const nn::GeneratedWeights<float>& formed) const {
+  return autodiff::Mse(Predict(s, a, z, formed), delta);
 }
 
 }  // namespace ctxrl::contextual

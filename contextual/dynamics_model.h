@@ -34,12 +34,15 @@ class DynamicsModel {
 
   // Δŝ [B, observation_dim] for s [B, observation_dim], a [B, action_dim] and z [B, z_dim].
   // With the shared hypernetwork the adapter runs on the factored weights (this model is the
-  // consumer whose loss trains the hypernetwork; nn/hypernetwork.h).
-  autodiff::Var Predict(const autodiff::Var& s, const autodiff::Var& a,
-                        const autodiff::Var& z) const;
+  // consumer whose loss trains the hypernetwork; nn/hypernetwork.h). `formed`, if not empty:
+  // nn::FormAdapterWeights of the hypernetwork's weights for this z, formed as constants for
+  // the RL networks, which the adapter's forward reads (FactoredWeights::formed).
+  autodiff::Var Predict(const autodiff::Var& s, const autodiff::Var& a, const autodiff::Var& z,
+                        const nn::GeneratedWeights<float>& formed = {}) const;
   // The mean squared error of Predict against Δs = s' − s [B, observation_dim], [1].
   autodiff::Var Loss(const autodiff::Var& s, const autodiff::Var& a, const autodiff::Var& z,
-                     const autodiff::Var& delta) const;
+                     const autodiff::Var& delta,
+                     const nn::GeneratedWeights<float>& formed = {}) const;
 
   bool shared() const { return hypernetwork_ != nullptr; }
   // The shared hypernetwork. REQUIRES: shared().

@@ -145,8 +145,12 @@ autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
   const int64_t k = AdapterBottleneck(shapes, h.dim(1));
   CTXRL_CHECK(k > 0) << "factored weights " << ShapesString(shapes)
                      << " are not an adapter's for input " << h.ShapeString();
-  return autodiff::Relu(h + internal::GeneratedAdapter(h, weights.hidden, weights.output.weight,
-                                                       weights.output.bias, k));
+  const bool formed = !weights.formed.tensors.empty();
+  return autodiff::Relu(
+      h + internal::GeneratedAdapter(
+              h, weights.hidden, weights.output.weight, weights.output.bias, k,
+              formed ? weights.formed.Get("W2T") : autodiff::BasicVar<T>(),
+              formed ? weights.formed.Get("b2") : autodiff::BasicVar<T>()));
 }
 
 #define CTXRL_NN_INSTANTIATE_ADAPTER(T)                                                         \

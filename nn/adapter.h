@@ -63,8 +63,9 @@ autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
 // The same with the weights in factored form (HyperNetwork::Factored): equal to
 // ApplyAdapter(h, weights.Materialize()) up to float rounding, gradients included, but the
 // per-sample weights are never formed (nn/internal/generated_adapter.h; at the DMA*-SH sizes
-// ~3x faster forward and backward). REQUIRES: weights.shapes are AdapterParameterShapes(f, k)
-// for h's width f (CHECK-fails naming them).
+// ~3x faster forward and backward). If weights.formed holds FormAdapterWeights' tensors of the
+// same weights, the forward reads their "W2T" and "b2" for the second layer. REQUIRES:
+// weights.shapes are AdapterParameterShapes(f, k) for h's width f (CHECK-fails naming them).
 template <typename T>
 autodiff::BasicVar<T> ApplyAdapter(const autodiff::BasicVar<T>& h,
                                    const FactoredWeights<T>& weights);

@@ -197,8 +197,16 @@ FactoredWeights<T> RandomFactored(int64_t batch, int64_t f, int64_t k, int64_t m
   return w;
 }
 
-// The factored adapter, the materialised one and the one formed for reading, with every
-// gradient, on the same weights.
+// The factored weights with their formed copy attached (FactoredWeights::formed), as the
+// dynamics model of DMA*-SH gets them.
+template <typename T>
+FactoredWeights<T> WithFormed(FactoredWeights<T> w) {
+  w.formed = FormAdapterWeights(w).Detached();
+  return w;
+}
+
+// The factored adapter, the materialised one, the one formed for reading and the factored one
+// reading its formed copy forward, with every gradient, on the same weights.
 template <typename T>
 void ExpectFactoredEqualsMaterialized(int64_t batch, int64_t f, int64_t k, int64_t m, bool bias,
                                       double tolerance) {
@@ -208,14 +216,17 @@ void ExpectFactoredEqualsMaterialized(int64_t batch, int64_t f, int64_t k, int64
   const auto projection = autodiff::BasicVar<T>::Constant(tensor::RandomNormal<T>({batch, f}, rng));
   std::vector<autodiff::BasicVar<T>> inputs = {h, w.hidden, w.output.weight};
   if (bias) inputs.push_back(w.output.bias);
-  // 0: materialised; 1: factored; 2: formed for reading, W2 transposed (FormAdapterWeights)
-  std::vector<tensor::BasicTensor<T>> grads[3];
-  tensor::BasicTensor<T> outputs[3];
-  for (int form = 0; form < 3; ++form) {
+  // 0: materialised; 1: factored; 2: formed for reading, W2 transposed (FormAdapterWeights);
+  // 3: factored, with the formed copy
+  constexpr int kForms = 4;
+  std::vector<tensor::BasicTensor<T>> grads[kForms];
+  tensor::BasicTensor<T> outputs[kForms];
+  for (int form = 0; form < kForms; ++form) {
     for (const auto& v : inputs) v.ZeroGrad();
     const autodiff::BasicVar<T> y = form == 0   ? ApplyAdapter(h, w.Materialize())
                                     : form == 1 ? ApplyAdapter(h, w)
-                                                : ApplyAdapter(h, FormAdapterWeights(w));
+                                    : form == 2 ? ApplyAdapter(h, FormAdapterWeights(w))
+                                                : ApplyAdapter(h, WithFormed(w));
     autodiff::Sum(y * projection).Backward();
     outputs[form] = y.value();
     for (const auto& v : inputs) grads[form].push_back(v.grad().Clone());
@@ -227,7 +238,7 @@ void ExpectFactoredEqualsMaterialized(int64_t batch, int64_t f, int64_t k, int64
   // a non-trivial check: some units are active and some are not
   EXPECT_GT((outputs[0].array() > T(0)).count(), 0);
   EXPECT_GT((outputs[0].array() == T(0)).count(), 0);
-  for (int form = 1; form < 3; ++form) {
+  for (int form = 1; form < kForms; ++form) {
     ASSERT_EQ(outputs[form].shape(), tensor::Shape({batch, f}));
     EXPECT_TRUE(close(outputs[form], outputs[0])) << "form " << form;
     for (size_t i = 0; i < inputs.size(); ++i) {
@@ -273,6 +284,17 @@ TEST(FormAdapterWeightsTest, AreTheMaterialisedWeightsWithW2Transposed) {
   }
 }
 
+TEST(FactoredAdapterDeathTest, AFormedCopyOfOtherShapesIsNamed) {
+  Rng rng(10);
+  const FactoredWeights<float> w = RandomFactored<float>(2, 8, 2, 3, /*bias=*/true, rng);
+  const Var h = Var::Constant(tensor::RandomNormal<float>({2, 8}, rng));
+  FactoredWeights<float> other = RandomFactored<float>(3, 8, 2, 3, /*bias=*/true, rng);
+  FactoredWeights<float> mismatched = w;
+  mismatched.formed = FormAdapterWeights(other).Detached();
+  EXPECT_DEATH(ApplyAdapter(h, mismatched),
+               "formed W2ᵀ \\[3, 2, 8\\] and b2 \\[3, 8\\] for input \\[2, 8\\]");
+}
+
 TEST(FormAdapterWeightsDeathTest, WeightsOfAnotherLayoutAreNamed) {
   Rng rng(9);
   FactoredWeights<float> w = RandomFactored<float>(2, 8, 2, 3, /*bias=*/false, rng);
@@ -287,9 +309,10 @@ TEST(FactoredAdapterTest, GradientMatchesCentralDifferences) {
   const std::vector<GeneratedShape> shapes = AdapterParameterShapes(f, k);
   const int64_t n = NumGenerated(shapes);
   for (const bool bias : {true, false}) {
+    // alone, and reading its formed copy forward (formed from the same inputs, as constants)
     const auto fn = [&shapes, bias](const std::vector<DVar>& v) {
       FactoredWeights<double> w{v[1], {v[2], bias ? v[3] : DVar()}, shapes};
-      return ApplyAdapter(v[0], w);
+      return ApplyAdapter(v[0], w) + ApplyAdapter(v[0], WithFormed(w));
     };
     std::vector<tensor::DTensor> inputs = {tensor::RandomNormal<double>({batch, f}, rng),
                                            tensor::RandomUniform<double>({batch, m}, rng, 0, 1),

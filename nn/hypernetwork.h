@@ -63,6 +63,10 @@ struct FactoredWeights {
   autodiff::BasicVar<T> hidden;  // [batch, m]: the last hidden activation
   LinearWeights<T> output;       // weight [N, m]; bias [N] or undefined
   std::vector<GeneratedShape> shapes;
+  // Optional: the same weights already formed as constants for the consumers that only read
+  // them (nn::FormAdapterWeights), which ApplyAdapter then reads for the adapter's second
+  // layer instead of multiplying it out again. Empty: not formed.
+  GeneratedWeights<T> formed;
 
   // The generated tensors, each [batch, shape...] (HyperNetworkForward's result).
   GeneratedWeights<T> Materialize() const;

@@ -117,7 +117,15 @@ std::vector<Var> InferredContextMethod::DynamicsLossGraph(const std::vector<Var>
   const Var& delta = in[n + 2];
   const ContextEncoder::Encoding encoding =
       encoder_->Forward(absl::MakeConstSpan(in).subspan(0, n), /*training=*/true);
-  const Var mse = dynamics_->Loss(s, a, encoding.z, delta);
+  // the RL networks' conditioning, formed first: with the shared hypernetwork the dynamics
+  // model's adapter reads the same formed weights in its forward (DynamicsModel::Predict)
+  const std::vector<Var> conditioning = ConditioningOf(encoding.z);
+  nn::GeneratedWeights<float> formed;
+  if (dynamics_->shared()) {
+    formed.names = nn::FormedAdapterNames();
+    formed.tensors = conditioning;
+  }
+  const Var mse = dynamics_->Loss(s, a, encoding.z, delta, formed);
   Var loss = mse, kl = Var::Constant(Tensor::Zeros({1}));
   if (encoder_->probabilistic()) {
     // the KL enters multiplicatively, L · (1 + β·KL) (the reference's form)
@@ -125,7 +133,7 @@ std::vector<Var> InferredContextMethod::DynamicsLossGraph(const std::vector<Var>
     loss = mse * autodiff::AddScalar(autodiff::MulScalar(kl, config_.encoder().kl_weight()), 1.0);
   }
   std::vector<Var> outputs = {loss, mse, kl};
-  for (const Var& c : ConditioningOf(encoding.z)) outputs.push_back(c);
+  for (const Var& c : conditioning) outputs.push_back(c);
   return outputs;
 }
 

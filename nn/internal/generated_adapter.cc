@@ -140,7 +140,9 @@ template <typename T>
 autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
                                        const autodiff::BasicVar<T>& hidden,
                                        const autodiff::BasicVar<T>& weight,
-                                       const autodiff::BasicVar<T>& bias, int64_t bottleneck) {
+                                       const autodiff::BasicVar<T>& bias, int64_t bottleneck,
+                                       const autodiff::BasicVar<T>& formed_w2t,
+                                       const autodiff::BasicVar<T>& formed_b2) {
   CTXRL_CHECK(h.rank() == 2 && hidden.rank() == 2 && hidden.dim(0) == h.dim(0) && bottleneck > 0)
       << "generated adapter: input " << h.ShapeString() << ", hypernetwork hidden "
       << hidden.ShapeString() << ", bottleneck " << bottleneck;
@@ -153,8 +155,23 @@ autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
   CTXRL_CHECK(!has_bias || (bias.rank() == 1 && bias.dim(0) == l.rows()))
       << "generated adapter: output bias " << bias.ShapeString() << " for " << l.rows()
       << " generated numbers";
+  const bool formed = formed_w2t.defined();
+  CTXRL_CHECK(formed == formed_b2.defined() &&
+              (!formed || (formed_w2t.shape() == tensor::Shape({l.batch, l.k, l.f}) &&
+                           formed_b2.shape() == tensor::Shape({l.batch, l.f}) &&
+                           !formed_w2t.requires_grad() && !formed_b2.requires_grad())))
+      << "generated adapter: formed W2ᵀ " << formed_w2t.ShapeString() << " and b2 "
+      << formed_b2.ShapeString() << " for input " << h.ShapeString() << " and bottleneck "
+      << bottleneck << " (need both or neither, constants [" << l.batch << ", " << l.k << ", "
+      << l.f << "] and [" << l.batch << ", " << l.f << "])";
   std::vector<autodiff::BasicVar<T>> inputs = {h, hidden, weight};
   if (has_bias) inputs.push_back(bias);
+  // the formed tensors come last, at formed_at and formed_at + 1
+  const size_t formed_at = inputs.size();
+  if (formed) {
+    inputs.push_back(formed_w2t);
+    inputs.push_back(formed_b2);
+  }
   // forward intermediates kept for backward; private to this op, rewritten by every (re)play
   const BasicTensor<T> p = BasicTensor<T>::Empty({l.f, l.k * l.m});      // W1 by feature
   const BasicTensor<T> t = BasicTensor<T>::Empty({l.batch, l.k * l.m});  // h·p
@@ -166,7 +183,8 @@ autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
   const BasicTensor<T> dp = BasicTensor<T>::Empty({l.f, l.k * l.m});
   return autodiff::MakeOp<T>(
       kGeneratedAdapter, {l.batch, l.f}, std::move(inputs),
-      [l, has_bias, p, t, x, r](const autodiff::OpInputs<T>& in, const BasicTensor<T>& y) {
+      [l, has_bias, formed, formed_at, p, t, x, r](const autodiff::OpInputs<T>& in,
+                                                   const BasicTensor<T>& y) {
         const BasicTensor<T>& hv = in.value(0);
         const BasicTensor<T>& u = in.value(1);
         const Blocks<T> w(in.value(2), l);
@@ -181,8 +199,16 @@ autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
         }
         AddContractHidden(t.data(), u.data(), l, r.data());
         r.array() = r.array().max(T(0));
-        // y = (r ⊗ u)·W2ᵀ + b2, with b2 = u·Wb2ᵀ (+ the bias's share)
+        // x = r ⊗ u, which the backward needs
         Outer(r.data(), u.data(), l, x.data());
+        if (formed) {  // y = W2_b·r_b + b2_b per sample, with the formed weights
+          const BasicTensor<T>& b2 = in.value(formed_at + 1);
+          std::memcpy(y.data(), b2.data(), static_cast<size_t>(y.size()) * sizeof(T));
+          tensor::BatchedGemm(r.Reshape({l.batch, 1, l.k}), false, in.value(formed_at), false,
+                              T(1), T(1), y.Reshape({l.batch, 1, l.f}));
+          return;
+        }
+        // y = (r ⊗ u)·W2ᵀ + b2, with b2 = u·Wb2ᵀ (+ the bias's share)
         tensor::Gemm(x, false, w.w2, true, T(1), T(0), y);
         tensor::Gemm(u, false, w.wb2, true, T(1), T(1), y);
         if (has_bias) {
@@ -259,7 +285,8 @@ autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
 #define CTXRL_NN_INSTANTIATE_GENERATED_ADAPTER(T)                                              \
   template autodiff::BasicVar<T> GeneratedAdapter(                                             \
       const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&, const autodiff::BasicVar<T>&, \
-      const autodiff::BasicVar<T>&, int64_t);
+      const autodiff::BasicVar<T>&, int64_t, const autodiff::BasicVar<T>&,                      \
+      const autodiff::BasicVar<T>&);
 CTXRL_NN_INSTANTIATE_GENERATED_ADAPTER(float)
 CTXRL_NN_INSTANTIATE_GENERATED_ADAPTER(double)
 #undef CTXRL_NN_INSTANTIATE_GENERATED_ADAPTER

@@ -25,11 +25,19 @@ namespace ctxrl::nn::internal {
 // b1 [k], W2 [f, k], b2 [f] (nn/adapter.h's AdapterParameterShapes(f, k)).
 // h: [batch, f]; hidden: [batch, m]; weight: [k·f + k + f·k + f, m]; bias: [that] or
 // undefined. Returns [batch, f]; gradients reach all four. CHECK-fails naming the shapes.
+//
+// formed_w2t [batch, k, f] and formed_b2 [batch, f], if defined, are W2ᵀ and b2 of the same G
+// already formed (nn::FormAdapterWeights, for other consumers of the same hidden; constants):
+// the forward then applies them per sample, 240 GEMVs that read 8 MB, in place of the
+// [batch, k·m]·[k·m, f] product (0.25 GFLOP, 5 % of a DMA*-SH update). Equal up to float
+// rounding; the backward is unchanged (it needs no formed weights).
 template <typename T>
 autodiff::BasicVar<T> GeneratedAdapter(const autodiff::BasicVar<T>& h,
                                        const autodiff::BasicVar<T>& hidden,
                                        const autodiff::BasicVar<T>& weight,
-                                       const autodiff::BasicVar<T>& bias, int64_t bottleneck);
+                                       const autodiff::BasicVar<T>& bias, int64_t bottleneck,
+                                       const autodiff::BasicVar<T>& formed_w2t = {},
+                                       const autodiff::BasicVar<T>& formed_b2 = {});
 
 }  // namespace ctxrl::nn::internal
 
