@@ -311,7 +311,7 @@ TEST(FactoredAdapterTest, GradientMatchesCentralDifferences) {
   for (const bool bias : {true, false}) {
     // alone, and reading its formed copy forward (formed from the same inputs, as constants)
     const auto fn = [&shapes, bias](const std::vector<DVar>& v) {
-      FactoredWeights<double> w{v[1], {v[2], bias ? v[3] : DVar()}, shapes};
+      FactoredWeights<double> w{v[1], {v[2], bias ? v[3] : DVar()}, shapes, /*formed=*/{}};
       return ApplyAdapter(v[0], w) + ApplyAdapter(v[0], WithFormed(w));
     };
     std::vector<tensor::DTensor> inputs = {tensor::RandomNormal<double>({batch, f}, rng),

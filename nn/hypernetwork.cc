@@ -101,7 +101,7 @@ FactoredWeights<T> HyperNetworkFactored(const autodiff::BasicVar<T>& z,
     const std::vector<LinearWeights<T>> trunk(layers.begin(), layers.end() - 1);
     hidden = MlpForward(z, trunk, Activation::kRelu, Activation::kRelu);
   }
-  return {hidden, last, shapes};
+  return {hidden, last, shapes, /*formed=*/{}};
 }
 
 template <typename T>

@@ -6,8 +6,8 @@
 // 256 adapter (the paper's: 64, 64 and 16 672 weights of 256 → 32 → 256), which makes an update ~3×
 // cheaper; the full-size method is run at the full budget (BENCHMARKS.md). Measured (the same on
 // any x86-64 CPU with AVX-512, docs/architecture.md; scores, train / eval-in / eval-out): seed 0
-// 67.0 / 70.7 / 59.8, seed 1 75.9 / 75.5 / 68.1, so seed 2 is not trained; DR at this budget
-// 0.0 / 0.0 / 0.7 (tests/dr_cannot_solve_di_test). 763 s for the two seeds with another learning
+// 77.8 / 78.1 / 73.6, seed 1 75.7 / 75.8 / 70.3, so seed 2 is not trained; DR at this budget
+// 0.0 / 0.0 / 0.7 (tests/dr_cannot_solve_di_test). 601 s for the two seeds with another learning
 // test on the second core: beyond what any context-unaware memoryless policy can reach.
 #include <vector>
 
