@@ -505,6 +505,7 @@ cc_test(
     deps = [
         ":adam",
         ":adapter",
+        ":generated_adapter",
         ":hypernetwork",
         ":loss_step",
         "//autodiff:gradient_check",

@@ -11,6 +11,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nn/adam.h"
+#include "nn/internal/generated_adapter.h"
 #include "nn/loss_step.h"
 #include "tensor/random.h"
 
@@ -281,6 +282,33 @@ TEST(FormAdapterWeightsTest, AreTheMaterialisedWeightsWithW2Transposed) {
         }
       }
     }
+  }
+}
+
+// The op reads the formed copy's second layer forward (so it must be of the same weights): a
+// copy formed from other weights changes A(h) but not A's gradients, which its backward takes
+// from the factored form alone (the op itself: ApplyAdapter's outer ReLU would mask them by
+// the output).
+TEST(FactoredAdapterTest, TheForwardReadsTheFormedSecondLayerAndTheBackwardDoesNot) {
+  Rng rng(11);
+  const int64_t k = 3;
+  const FactoredWeights<double> w = RandomFactored<double>(4, 12, k, 5, /*bias=*/true, rng);
+  const FactoredWeights<double> other = RandomFactored<double>(4, 12, k, 5, /*bias=*/true, rng);
+  const DVar h = DVar::Parameter(tensor::RandomNormal<double>({4, 12}, rng));
+  const std::vector<DVar> inputs = {h, w.hidden, w.output.weight, w.output.bias};
+  std::vector<tensor::DTensor> outputs, grads;
+  for (const FactoredWeights<double>& source : {w, other}) {
+    const GeneratedWeights<double> formed = FormAdapterWeights(source).Detached();
+    for (const DVar& v : inputs) v.ZeroGrad();
+    const DVar a = internal::GeneratedAdapter(h, w.hidden, w.output.weight, w.output.bias, k,
+                                              formed.Get("W2T"), formed.Get("b2"));
+    autodiff::Sum(a).Backward();
+    outputs.push_back(a.value().Clone());
+    for (const DVar& v : inputs) grads.push_back(v.grad().Clone());
+  }
+  EXPECT_NE(outputs[0].ToVector(), outputs[1].ToVector());
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    EXPECT_EQ(grads[i].ToVector(), grads[inputs.size() + i].ToVector()) << "input " << i;
   }
 }
 
