@@ -58,6 +58,7 @@ cc_test(
     deps = [
         ":di_learning",
         "//base:status_matchers",
+        "//results:results_cc_proto",
         "@com_google_googletest//:gtest_main",
     ],
 )
@@ -65,7 +66,7 @@ cc_test(
 cc_test(
     name = "da_learns_di_test",
     size = "large",
-    timeout = "eternal",  # two or three seeds of ~9 min each on a loaded core
+    # two or three seeds of ~4 min each on a loaded 2.6 GHz Xeon
     srcs = ["da_learns_di_test.cc"],
     deps = [
         ":di_learning",
@@ -88,11 +89,12 @@ cc_test(
 cc_test(
     name = "dma_star_sh_learns_di_test",
     size = "large",
-    timeout = "eternal",  # two or three seeds of ~7 min each on a loaded core
+    timeout = "eternal",  # one run of ~16 minutes on a loaded 2.6 GHz Xeon
     srcs = ["dma_star_sh_learns_di_test.cc"],
     deps = [
         ":di_learning",
         "//base:status_matchers",
+        "//results:results_cc_proto",
         "@com_google_googletest//:gtest_main",
     ],
 )
@@ -132,7 +134,7 @@ sh_test(
 cc_test(
     name = "amago_learns_di_test",
     size = "large",
-    timeout = "eternal",  # 70 000 updates, ~16 min on a loaded core
+    timeout = "eternal",  # 70 000 updates, ~26 min on a loaded 2.6 GHz Xeon
     srcs = ["amago_learns_di_test.cc"],
     deps = [
         ":di_learning",

@@ -5,20 +5,21 @@
 // and critic losses.
 //
 // Sized for CI: AMAGO-1's agent (rl/amago/presets/amago1.pbtxt: scalar critics with PopArt,
-// DPG plus filtered BC), a backbone of one GRU layer of 64 (paper: two of 256), 64-wide heads,
-// discounts {0.9, 0.99} beside the acting 0.999, learning rate 1e-3 and exploration annealed over
-// 10 000 steps; the paper's window K = 24 and its 20 training contexts, one sequence of K + 1
-// transitions per context per update, 2 000 random vector steps, 70 000 updates (paper 100 000),
-// evaluated every 5 000 steps and scored as the protocol scores a run (the better of its last two
-// evaluations), seed 0.
+// DPG plus filtered BC) with two critics (AMAGO: 4), a backbone of one GRU layer of 64 (paper: two
+// of 256), 64-wide heads, discounts {0.9, 0.99} beside the acting 0.999, learning rate 1e-3 and
+// exploration annealed over 10 000 steps; the paper's window K = 24 and its 20 training contexts,
+// one sequence of K + 1 transitions per context per update, 2 000 random vector steps, 70 000
+// updates (paper 100 000), evaluated every 5 000 steps and scored as the protocol scores a run
+// (the better of its last two evaluations), seed 0.
 //
-// Measured (AMD EPYC Zen 5, one core, train-set AER at 50k / 60k / 65k / 70k / 80k steps):
-//   seed 0: 30.2 / 50.1 / 69.7 / 73.3 / 76.5
-//   seed 1: 24.9 / 71.6 / 76.5 / 78.2 / 80.6
-//   seed 2: 15.6 / 17.6 / 24.9 / 40.2 / 41.4 (one actuator sign so far)
-// So at this budget the outcome is bimodal by seed, as for the context methods (di_learning.h);
-// a majority of seeds would cost two or three of these 16-minute runs (978 s in CI), so the test
-// trains seed 0 alone.
+// Measured, seed 0, train-set AER at 45k / 50k / 55k / 70k steps: 69.4 / 75.3 / 80.4 / 79.7
+// (score 79.7 / 79.8 / 75.0, train / eval-in / eval-out), 26 minutes on a 2.6 GHz Intel Xeon
+// with other runs on the second core. With the four critics of AMAGO's default (AMD EPYC, train
+// set at 50k / 60k / 65k / 70k / 80k): seed 0 30.2 / 50.1 / 69.7 / 73.3 / 76.5, seed 1 24.9 /
+// 71.6 / 76.5 / 78.2 / 80.6, seed 2 15.6 / 17.6 / 24.9 / 40.2 / 41.4 (one actuator sign so far),
+// and the run took 736 s in that machine's CI (about 45 minutes at the Xeon's speed). At this
+// budget the outcome is bimodal by seed, as for the context methods (di_learning.h); a majority
+// of seeds would cost two or three of these runs, so the test trains seed 0 alone.
 // DR at the same budget (README's DR settings), seed 0: 0.0 / 4.1 / 0.8 / 23.6 / 14.9, never
 // above 23.6 in 80 000 steps: its score at 70 000 steps is 23.6. Paper (Table 2, 100 000 steps):
 // Amago 60, DR 22. Amago finds DI's sparse goal late (AER at most 5.2 by 30 000 steps); with the
@@ -57,6 +58,7 @@ constexpr char kCiSizedAgent[] = R"pb(
     gammas: [0.9, 0.99]
     eps_anneal_steps: 10000
     learning_rate: 1e-3
+    num_critics: 2
   }
 )pb";
 
@@ -76,7 +78,6 @@ TEST(AmagoLearnsDiTest, SolvesBothActuatorSignsFromItsHistoryAlone) {
   options.config.set_eval_episodes(2);
   options.make_agent = make_agent;
   options.config_text = TextProtoString(config);
-  options.evaluate_eval_sets = false;
   options.seed = 0;
   options.show_progress = false;
   ASSERT_OK_AND_ASSIGN(results::RunResult result, rl::Train(options));

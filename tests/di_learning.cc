@@ -18,10 +18,21 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
                                              const std::string& method_overrides,
                                              const DiBudget& budget) {
   CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig config, contextual::MethodPreset(method));
+  rl::SacConfig& sac = *config.mutable_sac();
+  if (const int width = budget.network_width; width > 0) {
+    // the dynamics model's and the adapter's fields are read only by the methods that have them
+    contextual::MethodConfig& m = *config.mutable_method();
+    sac.clear_hidden_sizes();
+    m.mutable_dynamics()->clear_hidden_sizes();
+    for (int layer = 0; layer < 2; ++layer) {
+      sac.add_hidden_sizes(width);
+      m.mutable_dynamics()->add_hidden_sizes(width);
+    }
+    m.mutable_adapter()->set_bottleneck(std::max(1, width / 8));
+  }
   contextual::MethodConfig overrides;
   CTXRL_RETURN_IF_ERROR(ParseTextProto(method_overrides, "MethodConfig", &overrides));
   MergeOverrides(overrides, config.mutable_method());
-  rl::SacConfig& sac = *config.mutable_sac();
   sac.set_learning_starts(budget.learning_starts);
   sac.set_total_steps(budget.total_steps);
   sac.set_eval_every(std::min(budget.eval_every, budget.total_steps));

@@ -5,11 +5,12 @@
 // paper's 20 training contexts and batch (12 per context = 240), 2 000 random vector steps
 // (paper 5 000) and 30 000 training steps (paper 100 000), one update each; the reference
 // code's learning rates (critic and temperature 1e-3, actor 3e-4), with which SAC finds DI's
-// sparse goal within this budget (Table 3's 3e-4 needs ~40 000 steps); a deterministic
+// sparse goal within this budget (Table 3's 3e-4 needs ~40 000 steps); networks narrowed to
+// 64 (kCiNetworkWidth below; Table 3: 256), where the method still learns; a deterministic
 // evaluation of all three sets every 5 000 steps, 2 episodes per context (paper 10), and a run
 // scored as the protocol scores it: the better of its last two evaluations (docs/protocol.md),
-// since at this learning rate a policy that has solved DI can dip in one evaluation (DMA*,
-// seed 0: 76.2 at 25 000 steps, 47.5 at 30 000, 73.9 at 35 000).
+// since at this learning rate a policy that has solved DI can dip in one evaluation (DMA* with
+// 256-wide networks, seed 0: 76.2 at 25 000 steps, 47.5 at 30 000, 73.9 at 35 000).
 //
 // What "learned" means. A policy that sees neither the context nor any history (DR) acts the
 // same in mirrored contexts, so it can reach the goal in the contexts of one action-factor
@@ -23,7 +24,9 @@
 // of the two a seed gives moves with any change of rounding (a reordered sum in a product, Adam's
 // square root), so a single-seed test would fail on numerically equal code. The learning tests
 // therefore train seeds 0, 1, 2 and ask that most of them learn; they stop as soon as the
-// majority is decided, so a method that learns costs two runs.
+// majority is decided, so a method that learns costs two runs. The tests whose method needs wider
+// networks to learn within the budget (Concat 256, DMA*-SH 128) train seed 0 alone: two such runs
+// each would not fit CI on a slow machine, and their comments say so.
 #ifndef CTXRL_TESTS_DI_LEARNING_H_
 #define CTXRL_TESTS_DI_LEARNING_H_
 
@@ -38,6 +41,12 @@ namespace ctxrl::testing {
 inline constexpr double kBeyondAnyUnawarePolicy = 55.0;
 inline constexpr int kLearningSeeds = 3;
 
+// The learning tests' networks: actor, critics and dynamics model of two hidden layers of 64
+// (Table 3: 256), adapters of bottleneck 64 / 8 = 8 (the paper's ratio, 256 / 32); hypernetworks
+// and context encoder keep the paper's sizes. An update then costs a tenth of the paper-sized
+// one's GEMM work, and DI is still learned within the budget.
+inline constexpr int kCiNetworkWidth = 64;
+
 // The budget above; tests that check something other than learning shorten it.
 struct DiBudget {
   int learning_starts = 2000;
@@ -45,8 +54,18 @@ struct DiBudget {
   int eval_every = 5000;  // capped at total_steps
   int eval_episodes = 2;
   int gemm_threads = 1;  // SacConfig.gemm_threads
+  // Hidden width of actor, critics and dynamics model (two layers each), the adapters'
+  // bottleneck a width / 8; 0 keeps the preset's (Table 3's 256, and 32).
+  int network_width = kCiNetworkWidth;
   int seed = 0;
 };
+
+// The budget above with the preset's networks (network_width 0).
+inline DiBudget PaperNetworks() {
+  DiBudget budget;
+  budget.network_width = 0;
+  return budget;
+}
 
 // Trains `method` (a registry name, with its preset and the overrides above, then
 // `method_overrides`, MethodConfig text) on DI with `budget`, evaluating every

@@ -49,6 +49,7 @@ DiBudget ShortRun(int updates) {
   budget.learning_starts = 1000;
   budget.total_steps = budget.learning_starts + updates;
   budget.eval_episodes = 1;
+  budget.network_width = 0;  // the paper's networks: products that span several cache blocks
   return budget;
 }
 

@@ -22,6 +22,7 @@ TEST(SameNumbersWhateverThreadsTest, DmaStarShOnTwoThreadsTrainsAsOnOne) {
     budget.total_steps = 1100;  // 100 updates
     budget.eval_episodes = 1;
     budget.gemm_threads = threads;
+    budget.network_width = 0;  // the paper's networks: products large enough to be split
     absl::StatusOr<results::RunResult> run = TrainOnDi("dma_star_sh", "", budget);
     ASSERT_OK(run.status());
     run->clear_wall_time_seconds();
