@@ -5,7 +5,7 @@
 // Why the paper's width: with the CI-sized 64-wide networks Concat had found the goal under one
 // actuator sign only (AER 35.5 and 35.1 for seeds 0 and 1 at 50 000 steps; 44.3 for seed 0 with
 // 128-wide ones at 30 000), where DA and DMA* at 64 found both by 30 000. Why one seed: a
-// 256-wide seed costs ~9 minutes on a 2.6 GHz Intel Xeon, and CI has to fit there; the majority
+// 256-wide seed took 353 s in CI on a 2.6 GHz Intel Xeon, and CI has to fit there; the majority
 // of seeds 0, 1, 2 that the cheaper tests ask for (di_learning.h) would double that.
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"

@@ -43,8 +43,9 @@ inline constexpr int kLearningSeeds = 3;
 
 // The learning tests' networks: actor, critics and dynamics model of two hidden layers of 64
 // (Table 3: 256), adapters of bottleneck 64 / 8 = 8 (the paper's ratio, 256 / 32); hypernetworks
-// and context encoder keep the paper's sizes. An update then costs a tenth of the paper-sized
-// one's GEMM work, and DI is still learned within the budget.
+// and context encoder keep the paper's sizes. DR's test then ran 11 times as fast, and DA and
+// DMA* still learn DI within the budget (Concat and DMA*-SH did not: their tests say what they
+// use).
 inline constexpr int kCiNetworkWidth = 64;
 
 // The budget above; tests that check something other than learning shorten it.
