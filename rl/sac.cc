@@ -62,6 +62,29 @@ struct SacLearner::CriticLossInputs {
   };
 };
 
+// The TD target's inputs, and one critic's loss inputs (the target y given), by name, as
+// CriticLossInputs: the critic step side by side (CriticStepsSideBySide).
+struct SacLearner::TdTargetInputs {
+  template <typename T>
+  struct Named {
+    T rewards, discounts, next_observations, next_noise;
+
+    void Flatten(std::vector<T>& out) const {
+      out.assign({rewards, discounts, next_observations, next_noise});
+    }
+    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1], in[2], in[3]}; }
+  };
+};
+struct SacLearner::OneCriticLossInputs {
+  template <typename T>
+  struct Named {
+    T observations, actions, targets;
+
+    void Flatten(std::vector<T>& out) const { out.assign({observations, actions, targets}); }
+    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1], in[2]}; }
+  };
+};
+
 // The actor and log-probability losses' inputs by name, as CriticLossInputs.
 struct SacLearner::PolicyLossInputs {
   template <typename T>
@@ -182,7 +205,11 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   options.learning_rate = config.actor_learning_rate();
   actor_optimizer_ = std::make_unique<nn::Adam>(actor_parameters_.vars(), options);
   options.learning_rate = config.critic_learning_rate();
-  critic_optimizer_ = std::make_unique<nn::Adam>(critic_parameters_.vars(), options);
+  // one per critic, so that the two critic steps can run side by side (Adam is elementwise:
+  // the same steps as one optimizer over both)
+  for (int i = 0; i < 2; ++i) {
+    critic_optimizers_[i] = std::make_unique<nn::Adam>(online_critic_[i].vars(), options);
+  }
   options.learning_rate = config.alpha_learning_rate();
   alpha_optimizer_ = std::make_unique<nn::Adam>(std::vector<Var>{log_alpha_}, options);
 
@@ -198,8 +225,26 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
 
 void SacLearner::MakeLossSteps() {
   const bool compiled = config_.compiled_updates();
-  critic_step_ = std::make_unique<nn::LossStep>(
-      [this](const std::vector<Var>& in) { return CriticLossGraph(in); }, compiled);
+  critic_step_.reset();
+  td_target_step_.reset();
+  for (auto& step : one_critic_steps_) step.reset();
+  if (CriticsShareAdapter()) {
+    critic_step_ = std::make_unique<nn::LossStep>(
+        [this](const std::vector<Var>& in) { return CriticLossGraph(in); }, compiled);
+  } else {
+    td_target_step_ = std::make_unique<nn::LossStep>(
+        [this](const std::vector<Var>& in) {
+          const auto named = TdTargetInputs::Named<Var>::Unflatten(in);
+          const Var y = TdTargetGraph(named.rewards, named.discounts, named.next_observations,
+                                      named.next_noise, conditioning_vars_);
+          return std::vector<Var>{autodiff::Mean(y), y};
+        },
+        compiled);
+    for (int i = 0; i < 2; ++i) {
+      one_critic_steps_[i] = std::make_unique<nn::LossStep>(
+          [this, i](const std::vector<Var>& in) { return OneCriticLossGraph(i, in); }, compiled);
+    }
+  }
   actor_step_ = std::make_unique<nn::LossStep>(
       [this](const std::vector<Var>& in) { return ActorLossGraph(in); }, compiled);
   log_prob_step_ = std::make_unique<nn::LossStep>(
@@ -234,7 +279,8 @@ void SacLearner::SetConditioning(const std::vector<Tensor>& inputs, bool kept) {
 std::vector<std::pair<std::string, nn::Adam*>> SacLearner::Optimizers() const {
   std::vector<std::pair<std::string, nn::Adam*>> optimizers = {
       {"actor", actor_optimizer_.get()},
-      {"critic", critic_optimizer_.get()},
+      {"critic.q1", critic_optimizers_[0].get()},
+      {"critic.q2", critic_optimizers_[1].get()},
       {"temperature", alpha_optimizer_.get()}};
   for (const auto& [name, optimizer] : method_->OwnOptimizers()) {
     optimizers.emplace_back(absl::StrCat("method.", name), optimizer);
@@ -295,18 +341,33 @@ Var SacLearner::CriticForward(const nn::AdaptedMlp& critic, const Var& observati
   return critic.Forward(ConcatDefined({observations, actions, c.features}), c.adapter, frozen)[0];
 }
 
+const nn::GeneratedWeights<float>* SacLearner::SharedAdapterWeights(const Conditioning& a,
+                                                                    const Conditioning& b) {
+  const auto* wa = std::get_if<nn::GeneratedWeights<float>>(&a.adapter);
+  const auto* wb = std::get_if<nn::GeneratedWeights<float>>(&b.adapter);
+  if (wa == nullptr || wb == nullptr || wa->tensors.size() != wb->tensors.size()) return nullptr;
+  for (size_t i = 0; i < wa->tensors.size(); ++i) {
+    if (wa->tensors[i].node() != wb->tensors[i].node()) return nullptr;
+  }
+  return wa;
+}
+
+bool SacLearner::CriticsShareAdapter() const {
+  // none yet (the constructor's steps; a method that conditions on inputs gets new steps
+  // with its first ones)
+  if (conditioning_vars_.empty()) return false;
+  return SharedAdapterWeights(Condition(SacNetwork::kCritic1, conditioning_vars_, true),
+                              Condition(SacNetwork::kCritic2, conditioning_vars_, true)) !=
+         nullptr;
+}
+
 std::pair<Var, Var> SacLearner::CriticPair(const nn::AdaptedMlp& a, const nn::AdaptedMlp& b,
                                            const Var& observations, const Var& actions,
                                            const Conditioning& ca, const Conditioning& cb,
                                            bool frozen) {
   // one set of adapter weights for both (DMA*-SH's shared ones): read it once for the pair
-  const auto* wa = std::get_if<nn::GeneratedWeights<float>>(&ca.adapter);
-  const auto* wb = std::get_if<nn::GeneratedWeights<float>>(&cb.adapter);
-  bool shared = wa != nullptr && wb != nullptr && wa->tensors.size() == wb->tensors.size();
-  for (size_t i = 0; shared && i < wa->tensors.size(); ++i) {
-    shared = wa->tensors[i].node() == wb->tensors[i].node();
-  }
-  if (!shared) {
+  const nn::GeneratedWeights<float>* shared = SharedAdapterWeights(ca, cb);
+  if (shared == nullptr) {
     return {CriticForward(a, observations, actions, ca, frozen),
             CriticForward(b, observations, actions, cb, frozen)};
   }
@@ -314,7 +375,7 @@ std::pair<Var, Var> SacLearner::CriticPair(const nn::AdaptedMlp& a, const nn::Ad
       nn::AdaptedMlp::ForwardSharingAdapter({&a, &b},
                                             {ConcatDefined({observations, actions, ca.features}),
                                              ConcatDefined({observations, actions, cb.features})},
-                                            *wa, {frozen, frozen});
+                                            *shared, {frozen, frozen});
   return {q[0][0], q[1][0]};
 }
 
@@ -364,6 +425,15 @@ std::vector<Var> SacLearner::CriticLossGraph(const std::vector<Var>& flat) const
                  Condition(SacNetwork::kCritic1, conditioning_vars_, false),
                  Condition(SacNetwork::kCritic2, conditioning_vars_, false), false);
   return {autodiff::Mse(q1, y) + autodiff::Mse(q2, y), autodiff::Mean(q1), autodiff::Mean(y)};
+}
+
+std::vector<Var> SacLearner::OneCriticLossGraph(int i, const std::vector<Var>& flat) const {
+  const auto in = OneCriticLossInputs::Named<Var>::Unflatten(flat);
+  const Var q = CriticForward(
+      i == 0 ? *q1_ : *q2_, in.observations, in.actions,
+      Condition(i == 0 ? SacNetwork::kCritic1 : SacNetwork::kCritic2, conditioning_vars_, false),
+      false);
+  return {autodiff::Mse(q, in.targets), autodiff::Mean(q)};
 }
 
 std::vector<Var> SacLearner::ActorLossGraph(const std::vector<Var>& flat) const {
@@ -485,15 +555,20 @@ absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metri
 
   // (1) + (2) critic step on both critics, towards the soft TD target of a' ~ pi(s')
   fill_noise(next_noise_);
-  CriticLossInputs::Named<Tensor>{batch.observations, batch.actions,           batch.rewards,
-                                  batch.discounts,    batch.next_observations, next_noise_}
-      .Flatten(critic_inputs_);
-  const absl::Span<const double> critic = critic_step_->Evaluate(critic_inputs_);
-  metrics.critic_loss = critic[0];
-  CTXRL_RETURN_IF_ERROR(CheckFinite("critic", metrics.critic_loss, updates_));
-  metrics.q1 = critic[1];
-  metrics.target = critic[2];
-  critic_step_->Apply(*critic_optimizer_);
+  if (critic_step_ != nullptr) {
+    CriticLossInputs::Named<Tensor>{batch.observations, batch.actions,           batch.rewards,
+                                    batch.discounts,    batch.next_observations, next_noise_}
+        .Flatten(critic_inputs_);
+    const absl::Span<const double> critic = critic_step_->Evaluate(critic_inputs_);
+    metrics.critic_loss = critic[0];
+    CTXRL_RETURN_IF_ERROR(CheckFinite("critic", metrics.critic_loss, updates_));
+    metrics.q1 = critic[1];
+    metrics.target = critic[2];
+    nn::Adam* const both[] = {critic_optimizers_[0].get(), critic_optimizers_[1].get()};
+    critic_step_->Apply(both);
+  } else {
+    CTXRL_RETURN_IF_ERROR(CriticStepsSideBySide(batch, metrics));
+  }
 
   // (3) delayed policy update, compensated by policy_frequency actor steps (CleanRL)
   if (updates_ % config_.policy_frequency() == 0) {
@@ -524,6 +599,35 @@ absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metri
     for (int i = 0; i < 2; ++i)
       nn::PolyakUpdate(online_critic_[i], target_critic_[i], config_.tau());
   }
+  return absl::OkStatus();
+}
+
+absl::Status SacLearner::CriticStepsSideBySide(const TransitionBatch& batch,
+                                               SacMetrics& metrics) {
+  // y once, without a gradient; then each critic's loss, backward and Adam step on its own
+  // GEMM thread (in turn on one). Each computes what the two-critic loss computes for it.
+  TdTargetInputs::Named<Tensor>{batch.rewards, batch.discounts, batch.next_observations,
+                                next_noise_}
+      .Flatten(td_target_inputs_);
+  metrics.target = td_target_step_->Evaluate(td_target_inputs_)[0];
+  OneCriticLossInputs::Named<Tensor>{batch.observations, batch.actions,
+                                     td_target_step_->output(1)}
+      .Flatten(one_critic_inputs_);
+  double loss[2], mean_q[2];
+  tensor::ParallelOnGemmThreads([&](int part, int parts) {
+    for (int i = part; i < 2; i += parts) {
+      const absl::Span<const double> values = one_critic_steps_[i]->Evaluate(one_critic_inputs_);
+      loss[i] = values[0];
+      mean_q[i] = values[1];
+    }
+  });
+  // the sum in float, as the two-critic loss adds them
+  metrics.critic_loss = static_cast<float>(loss[0]) + static_cast<float>(loss[1]);
+  CTXRL_RETURN_IF_ERROR(CheckFinite("critic", metrics.critic_loss, updates_));
+  metrics.q1 = mean_q[0];
+  tensor::ParallelOnGemmThreads([&](int part, int parts) {
+    for (int i = part; i < 2; i += parts) one_critic_steps_[i]->Apply(*critic_optimizers_[i]);
+  });
   return absl::OkStatus();
 }
 

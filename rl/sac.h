@@ -18,7 +18,8 @@
 // Update(batch), CleanRL's loop body:
 //   (0) the method's own losses, and what this update's RL steps condition on
 //   (1) y = r + gamma * discount * (min_j Q'_j(s', a') - alpha log pi(a'|s')),  a' ~ pi(s')
-//   (2) critic step on MSE(Q1, y) + MSE(Q2, y)
+//   (2) critic step on MSE(Q1, y) + MSE(Q2, y); with two GEMM threads, the two critics' parts
+//       side by side (unless they share adapter weights, DMA*-SH's, read once for both)
 //   (3) every policy_frequency-th update, policy_frequency times: actor step on
 //       mean(alpha log pi(a|s) - min_j Q_j(s, a)), then temperature step on
 //       -mean(alpha (log pi(a|s) + target_entropy))
@@ -154,6 +155,8 @@ class SacLearner {
 
  private:
   struct CriticLossInputs;
+  struct TdTargetInputs;
+  struct OneCriticLossInputs;
   struct PolicyLossInputs;
   struct ActorOutput {
     autodiff::Var mean;     // [B, A]
@@ -176,6 +179,14 @@ class SacLearner {
   static std::pair<autodiff::Var, autodiff::Var> CriticPair(
       const nn::AdaptedMlp& a, const nn::AdaptedMlp& b, const autodiff::Var& observations,
       const autodiff::Var& actions, const Conditioning& ca, const Conditioning& cb, bool frozen);
+  // The adapter weights both conditionings hold, if they hold the same ones (DMA*-SH's), else
+  // null.
+  static const nn::GeneratedWeights<float>* SharedAdapterWeights(const Conditioning& a,
+                                                                 const Conditioning& b);
+  // Whether the critics' conditioning on the current conditioning inputs shares adapter
+  // weights: then one critic loss over both reads them once (CriticLossGraph); else each
+  // critic gets a loss step of its own, and the two run side by side (CriticStepsSideBySide).
+  bool CriticsShareAdapter() const;
   // What SaveState saves, by pointer (the const overload only reads through them).
   nn::CheckpointContents Contents();
   // [rows, action_dim] standard-normal draws from `rng`.
@@ -194,6 +205,9 @@ class SacLearner {
   // mean y}; {actor loss, mean log pi}; {mean log pi} of a fresh sample, without a gradient
   // (for the temperature step).
   std::vector<autodiff::Var> CriticLossGraph(const std::vector<autodiff::Var>& in) const;
+  // Critic i's part of the critic loss, the target given (OneCriticLossInputs): {MSE(Q_i, y),
+  // mean Q_i}.
+  std::vector<autodiff::Var> OneCriticLossGraph(int i, const std::vector<autodiff::Var>& in) const;
   std::vector<autodiff::Var> ActorLossGraph(const std::vector<autodiff::Var>& in) const;
   std::vector<autodiff::Var> LogProbGraph(const std::vector<autodiff::Var>& in) const;
   // (Re)creates the critic, actor and log-probability LossSteps (their traces capture the
@@ -205,6 +219,9 @@ class SacLearner {
   void SetConditioning(const std::vector<tensor::Tensor>& inputs, bool kept);
   // Update's steps (1)-(4): critics, actor and temperature, targets; `metrics` filled in.
   absl::Status RlSteps(const TransitionBatch& batch, SacMetrics& metrics);
+  // Steps (1) + (2) with a loss step per critic: y, then both critics at once on two GEMM
+  // threads (one after the other on one), each with its own optimizer; the same numbers.
+  absl::Status CriticStepsSideBySide(const TransitionBatch& batch, SacMetrics& metrics);
   // Every optimizer with its checkpoint name.
   std::vector<std::pair<std::string, nn::Adam*>> Optimizers() const;
 
@@ -227,14 +244,19 @@ class SacLearner {
   nn::ParameterSet temperature_parameters_;  // log alpha
   nn::ParameterSet checkpoint_parameters_;   // all of the above and the method's own, by role
   std::unique_ptr<nn::Adam> actor_optimizer_;
-  std::unique_ptr<nn::Adam> critic_optimizer_;
+  std::unique_ptr<nn::Adam> critic_optimizers_[2];  // of online_critic_[i]
   std::unique_ptr<nn::Adam> alpha_optimizer_;
+  // the critic step: one loss over both critics when they share adapter weights (critic_step_),
+  // else the TD target and a loss per critic
   std::unique_ptr<nn::LossStep> critic_step_;
+  std::unique_ptr<nn::LossStep> td_target_step_;
+  std::unique_ptr<nn::LossStep> one_critic_steps_[2];
   std::unique_ptr<nn::LossStep> actor_step_;
   std::unique_ptr<nn::LossStep> log_prob_step_;
   std::unique_ptr<nn::LossStep> temperature_step_;
   // the losses' inputs (CriticLossInputs, PolicyLossInputs flattened), reused across updates
   std::vector<tensor::Tensor> critic_inputs_, policy_inputs_;
+  std::vector<tensor::Tensor> td_target_inputs_, one_critic_inputs_;
   // This update's conditioning inputs, one copy that the three losses read in place (a compiled
   // loss captures conditioning_vars_, which alias these buffers), and the Vars.
   std::vector<tensor::Tensor> conditioning_;
