@@ -234,8 +234,8 @@ TEST_P(MethodContractTest, TwoGemmThreadsGiveTheUpdatesOfOne) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, MethodContractTest, ::testing::ValuesIn(KnownMethods()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           return info.param;
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           return param_info.param;
                          });
 
 }  // namespace

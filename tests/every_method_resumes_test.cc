@@ -62,8 +62,8 @@ TEST_P(EveryMethodResumesTest, APausedRunResumesToTheUninterruptedOutcome) {
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, EveryMethodResumesTest,
                          ::testing::ValuesIn(contextual::KnownAgents()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           return info.param;
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           return param_info.param;
                          });
 
 }  // namespace
