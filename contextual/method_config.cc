@@ -83,6 +83,10 @@ absl::Status ValidateMethodConfig(const MethodConfig& c) {
   if (!(c.dynamics().learning_rate() > 0)) {
     return Bad("dynamics.learning_rate", absl::StrCat(c.dynamics().learning_rate()), "> 0");
   }
+  const double tau = c.dynamics().consumer_hypernetwork_tau();
+  if (!(tau > 0 && tau <= 1)) {
+    return Bad("dynamics.consumer_hypernetwork_tau", absl::StrCat(tau), "in (0, 1]");
+  }
   return absl::OkStatus();
 }
 

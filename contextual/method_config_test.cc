@@ -44,6 +44,9 @@ TEST(MethodConfigTest, EncoderValuesOutOfRangeNameTheField) {
       {"encoder { input_norm: NORM_UNSPECIFIED }", "encoder.input_norm"},
       {"encoder { lstm_hidden: 0 }", "encoder.lstm_hidden = 0"},
       {"dynamics { hidden_sizes: [256, 0] }", "dynamics.hidden_sizes[1] = 0"},
+      {"dynamics { consumer_hypernetwork_tau: 0 }",
+       "dynamics.consumer_hypernetwork_tau = 0; expected in (0, 1]"},
+      {"dynamics { consumer_hypernetwork_tau: 1.5 }", "dynamics.consumer_hypernetwork_tau = 1.5"},
       {"context_use: CONTEXT_USE_UNSPECIFIED", "context_use"},
   };
   for (const auto& c : cases) {

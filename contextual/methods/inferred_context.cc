@@ -6,6 +6,7 @@
 #include "autodiff/ops/ops.h"
 #include "contextual/method_config.h"
 #include "nn/adapter.h"
+#include "nn/polyak.h"
 
 namespace ctxrl::contextual {
 namespace {
@@ -69,6 +70,14 @@ InferredContextMethod::InferredContextMethod(const MethodConfig& config,
                                               environment.action_dim, encoder_->z_dim(), init);
   parameters_.Extend("encoder", encoder_->parameters());
   parameters_.Extend("dynamics", dynamics_->parameters());
+  if (dynamics_->shared() && config.dynamics().consumer_hypernetwork_tau() < 1) {
+    const nn::HyperNetwork& own = dynamics_->hypernetwork();
+    Rng unused(environment.seed, 18);  // the values are copied over at once
+    slow_hypernetwork_ = std::make_unique<nn::HyperNetwork>(
+        own.mlp().in_features(), own.targets(), unused, HypernetworkHiddenSizes(config.adapter()));
+    nn::CopyParameters(own.parameters(), slow_hypernetwork_->parameters());
+    parameters_.Extend("consumer_hypernetwork", slow_hypernetwork_->parameters());
+  }
   nn::AdamOptions options;
   options.learning_rate = config.encoder().learning_rate();
   encoder_optimizer_ = std::make_unique<nn::Adam>(encoder_->parameters().vars(), options);
@@ -90,11 +99,15 @@ rl::ConditioningSpec InferredContextMethod::spec() const {
   return spec;
 }
 
+const nn::HyperNetwork& InferredContextMethod::consumer_hypernetwork() const {
+  return slow_hypernetwork_ != nullptr ? *slow_hypernetwork_ : dynamics_->hypernetwork();
+}
+
 std::vector<Var> InferredContextMethod::ConditioningOf(const Var& z) const {
   autodiff::NoGradScope no_grad;
   if (!dynamics_->shared()) return {autodiff::Detach(z)};
   // formed once here for every RL network, with W2 transposed for the readers (nn/adapter.h)
-  return nn::FormAdapterWeights(dynamics_->hypernetwork().Factored(z)).tensors;
+  return nn::FormAdapterWeights(consumer_hypernetwork().Factored(z)).tensors;
 }
 
 std::vector<Tensor> InferredContextMethod::DynamicsInputs(const rl::TransitionBatch& batch,
@@ -118,10 +131,11 @@ std::vector<Var> InferredContextMethod::DynamicsLossGraph(const std::vector<Var>
   const ContextEncoder::Encoding encoding =
       encoder_->Forward(absl::MakeConstSpan(in).subspan(0, n), /*training=*/true);
   // the RL networks' conditioning, formed first: with the shared hypernetwork the dynamics
-  // model's adapter reads the same formed weights in its forward (DynamicsModel::Predict)
+  // model's adapter reads the same formed weights in its forward (DynamicsModel::Predict),
+  // unless they are the slow copy's
   const std::vector<Var> conditioning = ConditioningOf(encoding.z);
   nn::GeneratedWeights<float> formed;
-  if (dynamics_->shared()) {
+  if (dynamics_->shared() && slow_hypernetwork_ == nullptr) {
     formed.names = nn::FormedAdapterNames();
     formed.tensors = conditioning;
   }
@@ -160,6 +174,10 @@ void InferredContextMethod::ApplyUpdate() {
   // LossStep::Apply keeps the outputs, so the conditioning inputs stay valid meanwhile
   nn::Adam* const optimizers[] = {encoder_optimizer_.get(), dynamics_optimizer_.get()};
   dynamics_step_->Apply(optimizers);
+  if (slow_hypernetwork_ != nullptr) {
+    nn::PolyakUpdate(dynamics_->hypernetwork().parameters(), slow_hypernetwork_->parameters(),
+                     config_.dynamics().consumer_hypernetwork_tau());
+  }
 }
 
 std::vector<Tensor> InferredContextMethod::ConditioningInputs(const rl::TransitionBatch& batch,

@@ -20,7 +20,9 @@
 // its critic step after the model's step; here the RL steps read the z of the model's pass,
 // before its step: one encoder pass and one weight generation per update instead of two, and
 // RL and dynamics losses of one update see the same representation. RL losses never reach the
-// encoder, the model or the hypernetwork: what they read are constants.
+// encoder, the model or the hypernetwork: what they read are constants. With
+// DynamicsConfig.consumer_hypernetwork_tau < 1 (not the paper's) the RL networks read the
+// weights of a Polyak copy of the hypernetwork instead, formed apart from the model's.
 #ifndef CTXRL_CONTEXTUAL_METHODS_INFERRED_CONTEXT_H_
 #define CTXRL_CONTEXTUAL_METHODS_INFERRED_CONTEXT_H_
 
@@ -72,6 +74,9 @@ class InferredContextMethod final : public rl::ContextMethod {
 
   const ContextEncoder& encoder() const { return *encoder_; }
   const DynamicsModel& dynamics() const { return *dynamics_; }
+  // The hypernetwork whose weights the RL networks read: the model's own, or its Polyak copy.
+  // REQUIRES: dynamics().shared().
+  const nn::HyperNetwork& consumer_hypernetwork() const;
 
  private:
   InferredContextMethod(const MethodConfig& config, const rl::MethodEnvironment& environment,
@@ -89,7 +94,9 @@ class InferredContextMethod final : public rl::ContextMethod {
   Rng rng_;  // masks, subsets, Pearl's noise
   std::unique_ptr<ContextEncoder> encoder_;
   std::unique_ptr<DynamicsModel> dynamics_;
-  nn::ParameterSet parameters_;  // "encoder.…", "dynamics.…"
+  // the Polyak copy of the model's hypernetwork, or null (consumer_hypernetwork_tau = 1)
+  std::unique_ptr<nn::HyperNetwork> slow_hypernetwork_;
+  nn::ParameterSet parameters_;  // "encoder.…", "dynamics.…"[, "consumer_hypernetwork.…"]
   std::unique_ptr<nn::Adam> encoder_optimizer_, dynamics_optimizer_;
   std::unique_ptr<nn::LossStep> dynamics_step_;
   int64_t updates_ = 0;

@@ -114,6 +114,55 @@ TEST(InferredContextTest, SharedConsumersReceiveTheDynamicsModelsWeightsForTheSa
   }
 }
 
+TEST(InferredContextTest, ASlowConsumerHypernetworkIsAPolyakCopyOfTheModelsOwn) {
+  MethodConfig config = Small(CONTEXT_USE_SHARED_HYPERNETWORK);
+  const double tau = 0.25;
+  config.mutable_dynamics()->set_consumer_hypernetwork_tau(tau);
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<InferredContextMethod> method,
+                       InferredContextMethod::Create(config, Di(), "DMA*-SH"));
+  const nn::ParameterSet& own = method->dynamics().hypernetwork().parameters();
+  const nn::ParameterSet& slow = method->consumer_hypernetwork().parameters();
+  ASSERT_NE(&own, &slow);
+  ASSERT_EQ(own.size(), slow.size());
+  const auto values = [](const nn::ParameterSet& set) {
+    std::vector<std::vector<float>> v;
+    for (const auto& entry : set.entries()) v.push_back(entry.var.value().ToVector());
+    return v;
+  };
+  EXPECT_EQ(values(slow), values(own));  // a copy at construction
+  // checkpointed with the method, trained by no loss
+  EXPECT_EQ(method->OwnParameters().size(),
+            method->encoder().parameters().size() + method->dynamics().parameters().size() +
+                slow.size());
+  Rng rng(6);
+  const rl::TransitionBatch batch = Batch(8, 24, rng);
+  for (const std::string& name : method->OwnLossReach(batch)) {
+    EXPECT_EQ(name.rfind("consumer_hypernetwork.", 0), std::string::npos) << name;
+  }
+  const auto own_before = values(own), slow_before = values(slow);
+  ASSERT_OK(method->Update(batch).status());
+  // what acting reads before the step
+  const std::vector<Tensor> formed_slow = method->ConditioningInputs(batch, /*training=*/false);
+  method->ApplyUpdate();
+  const auto own_after = values(own), slow_after = values(slow);
+  ASSERT_NE(own_after, own_before);
+  for (size_t p = 0; p < slow_after.size(); ++p) {
+    for (size_t i = 0; i < slow_after[p].size(); ++i) {
+      ASSERT_NEAR(slow_after[p][i], tau * own_after[p][i] + (1 - tau) * slow_before[p][i], 1e-6)
+          << slow.entries()[p].name << "[" << i << "]";
+    }
+  }
+  // acting reads the slow copy: its weights for the evaluation z
+  const Tensor z = method->Representation(batch);
+  const nn::GeneratedWeights<float> expected =
+      method->consumer_hypernetwork().Forward(Var::Constant(z));
+  const std::vector<Tensor> weights = method->ConditioningInputs(batch, /*training=*/false);
+  EXPECT_EQ(weights[0].ToVector(), expected.Get("W1").value().ToVector());
+  EXPECT_NE(weights[0].ToVector(),
+            method->dynamics().hypernetwork().Forward(Var::Constant(z)).Get("W1").value().ToVector());
+  EXPECT_NE(weights[0].ToVector(), formed_slow[0].ToVector());  // the copy moved
+}
+
 TEST(InferredContextTest, AnUpdateTrainsTheModelAndHandsTheRlStepsItsOwnZ) {
   MethodConfig config = Small(CONTEXT_USE_CONCAT);
   config.mutable_encoder()->set_mask_rate(0);
