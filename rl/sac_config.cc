@@ -63,6 +63,10 @@ absl::Status ValidateSacConfig(const SacConfig& c) {
   if (c.total_steps() < 0) return Bad("total_steps", static_cast<double>(c.total_steps()), ">= 0");
   if (c.eval_every() < 1) return Bad("eval_every", static_cast<double>(c.eval_every()), ">= 1");
   if (c.eval_episodes() < 1) return Bad("eval_episodes", c.eval_episodes(), ">= 1");
+  if (c.eval_side_by_side() < 0 || c.eval_side_by_side() > c.eval_episodes()) {
+    return Bad("eval_side_by_side", c.eval_side_by_side(),
+               absl::StrCat("in [0, eval_episodes = ", c.eval_episodes(), "]"));
+  }
   if (c.env_threads() < 1) return Bad("env_threads", c.env_threads(), ">= 1");
   if (c.representation_stride() < 0) {
     return Bad("representation_stride", c.representation_stride(), ">= 0");

@@ -73,6 +73,8 @@ TEST(SacConfigTest, ValidationNamesTheFieldAndValue) {
       {"total_steps: -5", "SacConfig.total_steps = -5"},
       {"eval_every: 0", "SacConfig.eval_every = 0"},
       {"eval_episodes: 0", "SacConfig.eval_episodes = 0"},
+      {"eval_side_by_side: 11", "SacConfig.eval_side_by_side = 11; expected in [0, eval_episodes = 10]"},
+      {"eval_side_by_side: -1", "SacConfig.eval_side_by_side = -1"},
       {"env_threads: 0", "SacConfig.env_threads = 0"},
       {"target_network_frequency: 0", "SacConfig.target_network_frequency = 0"},
   };

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -56,8 +57,26 @@ struct ActingEnv {
   std::vector<char> at_start;  // [num_envs]: the next step is the first after a reset
 };
 
+// An evaluation set, its episodes of every context run `copies` at a time: in round r,
+// instance j = c·num_contexts + i holds context i's episode e = r·copies + c, so that one
+// vector step acts for `copies` episodes of every context. Each episode is seeded as if each
+// context ran its episodes one after another (one VectorEnv instance per context, e counting
+// its resets), so the episodes do not depend on `copies`.
+struct EvalEnv {
+  results::ContextSet set;
+  ActingEnv acting;
+  int num_contexts = 0;
+  int copies = 1;
+  uint64_t stream = 0;             // the set's EpisodeSeed stream
+  int64_t episodes_started = 0;    // resets of one context so far, over all evaluations
+};
+
 // How actions are chosen.
 enum class ActMode { kRandom, kStochastic, kDeterministic };
+
+// Resets the instances of an acting env for an episode: reset(0) first, reset(1) after the
+// warm-up rollout.
+using EpisodeReset = std::function<absl::Status(int)>;
 
 // Called for every instance's transition of a vector step: (instance, transition, truncated).
 using TransitionSink = std::function<void(int, const TransitionView&, bool)>;
@@ -72,20 +91,28 @@ class Trainer {
  private:
   absl::Status Setup();
   absl::StatusOr<ActingEnv> MakeActingEnv(std::unique_ptr<envs::VectorEnv> env) const;
+  // The evaluation env of `set`: EvalSideBySide() copies of each of `contexts`.
+  absl::StatusOr<EvalEnv> MakeEvalEnv(results::ContextSet set, const std::vector<envs::Context>& contexts,
+                                      uint64_t stream, const envs::VectorEnvOptions& options) const;
+  // SacConfig.eval_side_by_side, 0 resolved for the env.
+  int EvalSideBySide() const;
+  // Resets per episode: 2 with a warm-up rollout, else 1.
+  int ResetsPerEpisode() const;
   // What the policy and the method read for the current step of `acting`: observations, true
   // contexts, windows.
   TransitionBatch ActingInputs(const ActingEnv& acting) const;
   // Actions [num_envs * action_dim] for the current observations of `acting`.
   std::vector<double> Actions(const ActingEnv& acting, ActMode mode);
-  // Appends the method's evaluation z of every instance of `acting` (if it infers one) to
-  // `samples`, with each instance's index and true context.
-  void RecordRepresentation(const ActingEnv& acting, results::RepresentationSamples& samples);
+  // Appends the method's evaluation z of the first `rows` instances of `acting` (if it infers
+  // one) to `samples`, with each instance's index and true context.
+  void RecordRepresentation(const ActingEnv& acting, int rows,
+                            results::RepresentationSamples& samples);
   // The one act / step / push-window loop: a vector step of `acting` in `mode`, each
   // instance's transition pushed into its window and handed to `sink` (if any).
   absl::Status Step(ActingEnv& acting, ActMode mode, const TransitionSink& sink);
-  // Resets `acting` and, with a window, pads it or fills it by a K-step warm-up rollout
-  // followed by another reset (docs/protocol.md).
-  absl::Status BeginEpisodes(ActingEnv& acting, ActMode mode);
+  // Resets `acting` by `reset` and, with a window, pads it or fills it by a K-step warm-up
+  // rollout followed by another reset (docs/protocol.md).
+  absl::Status BeginEpisodes(ActingEnv& acting, ActMode mode, const EpisodeReset& reset);
   // BeginEpisodes for the training env, and the replay buffer's episode starts.
   absl::Status BeginTrainingEpisodes(ActMode mode);
   // One vector step of the training env; stores the transitions and restarts the episodes
@@ -109,7 +136,8 @@ class Trainer {
   std::unique_ptr<Agent> agent_;
   std::vector<envs::ContextRange> context_ranges_;
   ActingEnv train_;
-  std::vector<std::pair<results::ContextSet, ActingEnv>> eval_;
+  uint64_t eval_seed_ = 0;
+  std::vector<EvalEnv> eval_;
   Rng random_actions_{0};
   Rng sampler_{0};
   double wall_offset_ = 0.0;  // seconds the run had taken before it was resumed
@@ -135,6 +163,38 @@ absl::StatusOr<ActingEnv> Trainer::MakeActingEnv(std::unique_ptr<envs::VectorEnv
   }
   acting.env = std::move(env);
   return acting;
+}
+
+absl::StatusOr<EvalEnv> Trainer::MakeEvalEnv(results::ContextSet set,
+                                             const std::vector<envs::Context>& contexts,
+                                             uint64_t stream,
+                                             const envs::VectorEnvOptions& options) const {
+  const int side_by_side = EvalSideBySide();
+  std::vector<envs::Context> copies;
+  for (int c = 0; c < side_by_side; ++c) {
+    copies.insert(copies.end(), contexts.begin(), contexts.end());
+  }
+  CTXRL_ASSIGN_OR_RETURN(
+      std::unique_ptr<envs::VectorEnv> env,
+      envs::VectorEnv::Create(options_.env, std::move(copies), eval_seed_, stream, options));
+  EvalEnv eval;
+  eval.set = set;
+  CTXRL_ASSIGN_OR_RETURN(eval.acting, MakeActingEnv(std::move(env)));
+  eval.num_contexts = static_cast<int>(contexts.size());
+  eval.copies = side_by_side;
+  eval.stream = stream;
+  return eval;
+}
+
+int Trainer::EvalSideBySide() const {
+  if (config_.eval_side_by_side() > 0) return config_.eval_side_by_side();
+  const bool simulated =
+      options_.env == "cartpole" || options_.env == "ball_in_cup" || options_.env == "walker";
+  return simulated ? 1 : config_.eval_episodes();
+}
+
+int Trainer::ResetsPerEpisode() const {
+  return agent_->window() > 0 && config_.context_warm_up() ? 2 : 1;
 }
 
 absl::Status Trainer::Setup() {
@@ -181,28 +241,24 @@ absl::Status Trainer::Setup() {
   CTXRL_ASSIGN_OR_RETURN(agent_, make_agent(environment));
   CTXRL_ASSIGN_OR_RETURN(train_, MakeActingEnv(std::move(train_env)));
 
-  // evaluation envs: a derived seed, so that no evaluation episode replays a training one
-  const uint64_t eval_seed = MixBits(options_.seed ^ 0x6576616c5f736565ULL);
-  std::unique_ptr<envs::VectorEnv> train_eval;
-  if (options_.train_contexts.empty()) {
-    CTXRL_ASSIGN_OR_RETURN(
-        train_eval, envs::VectorEnv::CreateForContextSet(options_.env, envs::ContextSetKind::kTrain,
-                                                         eval_seed, env_options));
-  } else {
-    CTXRL_ASSIGN_OR_RETURN(
-        train_eval, envs::VectorEnv::Create(options_.env, contexts, eval_seed, 0, env_options));
-  }
-  CTXRL_ASSIGN_OR_RETURN(ActingEnv train_acting, MakeActingEnv(std::move(train_eval)));
-  eval_.emplace_back(results::CONTEXT_SET_TRAIN, std::move(train_acting));
+  // evaluation envs: a derived seed, so that no evaluation episode replays a training one;
+  // each set's stream is its kind's (envs::VectorEnv::CreateForContextSet)
+  eval_seed_ = MixBits(options_.seed ^ 0x6576616c5f736565ULL);
+  std::vector<envs::ContextSetKind> eval_kinds = {envs::ContextSetKind::kTrain};
   if (options_.evaluate_eval_sets) {
-    for (envs::ContextSetKind kind :
-         {envs::ContextSetKind::kEvalIn, envs::ContextSetKind::kEvalOut}) {
-      CTXRL_ASSIGN_OR_RETURN(
-          std::unique_ptr<envs::VectorEnv> env,
-          envs::VectorEnv::CreateForContextSet(options_.env, kind, eval_seed, env_options));
-      CTXRL_ASSIGN_OR_RETURN(ActingEnv acting, MakeActingEnv(std::move(env)));
-      eval_.emplace_back(ToProtoSet(kind), std::move(acting));
+    eval_kinds.push_back(envs::ContextSetKind::kEvalIn);
+    eval_kinds.push_back(envs::ContextSetKind::kEvalOut);
+  }
+  for (envs::ContextSetKind kind : eval_kinds) {
+    std::vector<envs::Context> set_contexts;
+    if (kind == envs::ContextSetKind::kTrain && !options_.train_contexts.empty()) {
+      set_contexts = contexts;
+    } else {
+      CTXRL_ASSIGN_OR_RETURN(set_contexts, envs::MakeContextSet(options_.env, kind, 20));
     }
+    CTXRL_ASSIGN_OR_RETURN(EvalEnv eval, MakeEvalEnv(ToProtoSet(kind), set_contexts,
+                                                     static_cast<uint64_t>(kind), env_options));
+    eval_.push_back(std::move(eval));
   }
 
   const int n = train_.env->num_envs();
@@ -270,13 +326,13 @@ TransitionBatch Trainer::ActingInputs(const ActingEnv& acting) const {
   return inputs;
 }
 
-void Trainer::RecordRepresentation(const ActingEnv& acting,
+void Trainer::RecordRepresentation(const ActingEnv& acting, int rows,
                                    results::RepresentationSamples& samples) {
   const tensor::Tensor z = agent_->Representation(ActingInputs(acting));
   if (!z.defined()) return;
   samples.set_z_dim(static_cast<int32_t>(z.dim(1)));
-  samples.mutable_z()->Add(z.data(), z.data() + z.size());
-  for (int i = 0; i < acting.env->num_envs(); ++i) {
+  samples.mutable_z()->Add(z.data(), z.data() + rows * z.dim(1));
+  for (int i = 0; i < rows; ++i) {
     samples.add_context_index(i);
     for (double v : envs::ContextVector(context_ranges_, acting.env->contexts()[i])) {
       samples.add_context_values(v);
@@ -305,8 +361,8 @@ absl::Status Trainer::Step(ActingEnv& acting, ActMode mode, const TransitionSink
   return absl::OkStatus();
 }
 
-absl::Status Trainer::BeginEpisodes(ActingEnv& acting, ActMode mode) {
-  CTXRL_RETURN_IF_ERROR(acting.env->Reset());
+absl::Status Trainer::BeginEpisodes(ActingEnv& acting, ActMode mode, const EpisodeReset& reset) {
+  CTXRL_RETURN_IF_ERROR(reset(0));
   acting.at_start.assign(static_cast<size_t>(acting.env->num_envs()), 1);
   if (acting.windows->window() == 0) return absl::OkStatus();
   for (int i = 0; i < acting.env->num_envs(); ++i) {
@@ -317,13 +373,13 @@ absl::Status Trainer::BeginEpisodes(ActingEnv& acting, ActMode mode) {
   for (int k = 0; k < acting.windows->window() && !acting.env->timestep().last(); ++k) {
     CTXRL_RETURN_IF_ERROR(Step(acting, mode, nullptr));
   }
-  CTXRL_RETURN_IF_ERROR(acting.env->Reset());
+  CTXRL_RETURN_IF_ERROR(reset(1));
   acting.at_start.assign(static_cast<size_t>(acting.env->num_envs()), 1);
   return absl::OkStatus();
 }
 
 absl::Status Trainer::BeginTrainingEpisodes(ActMode mode) {
-  CTXRL_RETURN_IF_ERROR(BeginEpisodes(train_, mode));
+  CTXRL_RETURN_IF_ERROR(BeginEpisodes(train_, mode, [&](int) { return train_.env->Reset(); }));
   for (int i = 0; i < train_.env->num_envs(); ++i) {
     if (train_.windows->window() > 0 && config_.context_warm_up()) {
       buffer_->StartEpisode(i, train_.windows->Views(i));
@@ -367,10 +423,13 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
   results::Evaluation* evaluation = result.add_evaluations();
   evaluation->set_step(step);
   std::string summary = absl::StrCat("@", step);
-  for (auto& [set, acting] : eval_) {
-    const int n = acting.env->num_envs();
+  const int episodes = config_.eval_episodes();
+  const int resets = ResetsPerEpisode();
+  for (EvalEnv& eval : eval_) {
+    ActingEnv& acting = eval.acting;
+    const int n = eval.num_contexts;
     results::SetEvaluation* set_result = evaluation->add_sets();
-    set_result->set_set(set);
+    set_result->set_set(eval.set);
     for (int i = 0; i < n; ++i) {
       results::ContextReturns* context = set_result->add_contexts();
       context->set_context_index(i);
@@ -382,25 +441,45 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
     }
     results::RepresentationSamples representation;
     representation.set_step(step);
-    representation.set_set(set);
+    representation.set_set(eval.set);
     for (const envs::ContextRange& range : context_ranges_) {
       representation.add_context_names(range.name);
     }
+    // round r's episodes, e = r·copies + c, each reset k with the seed it would have, had
+    // context i's episodes run one after another; a last round's copies past eval_episodes
+    // run too, but their returns are dropped
     const int stride = config_.representation_stride();
-    for (int e = 0; e < config_.eval_episodes(); ++e) {
-      CTXRL_RETURN_IF_ERROR(BeginEpisodes(acting, ActMode::kDeterministic));
-      std::vector<double> returns(n, 0.0);
+    const int instances = acting.env->num_envs();
+    std::vector<uint64_t> seeds(static_cast<size_t>(instances));
+    std::vector<double> returns(static_cast<size_t>(instances));
+    for (int first = 0; first < episodes; first += eval.copies) {
+      const EpisodeReset reset = [&](int k) {
+        for (int j = 0; j < instances; ++j) {
+          const int64_t e = first + j / n;
+          seeds[static_cast<size_t>(j)] = envs::EpisodeSeed(
+              eval_seed_, eval.stream, j % n, eval.episodes_started + resets * e + k);
+        }
+        return acting.env->ResetWithSeeds(seeds);
+      };
+      CTXRL_RETURN_IF_ERROR(BeginEpisodes(acting, ActMode::kDeterministic, reset));
+      std::fill(returns.begin(), returns.end(), 0.0);
       for (int64_t t = 0; !acting.env->timestep().last(); ++t) {
-        if (e == 0 && stride > 0 && t % stride == 0) RecordRepresentation(acting, representation);
+        // z of each context's first episode
+        if (first == 0 && stride > 0 && t % stride == 0) {
+          RecordRepresentation(acting, n, representation);
+        }
         CTXRL_RETURN_IF_ERROR(Step(acting, ActMode::kDeterministic,
-                                   [&](int i, const TransitionView& transition, bool) {
-                                     returns[i] += transition.reward;
+                                   [&](int j, const TransitionView& transition, bool) {
+                                     returns[static_cast<size_t>(j)] += transition.reward;
                                    }));
       }
-      for (int i = 0; i < n; ++i) set_result->mutable_contexts(i)->add_episode_returns(returns[i]);
+      for (int j = 0; j < instances && first + j / n < episodes; ++j) {
+        set_result->mutable_contexts(j % n)->add_episode_returns(returns[static_cast<size_t>(j)]);
+      }
     }
+    eval.episodes_started += int64_t{resets} * episodes;
     if (representation.z_size() > 0) *result.add_representations() = std::move(representation);
-    absl::StrAppendFormat(&summary, " %s %.1f", results::ContextSetName(set),
+    absl::StrAppendFormat(&summary, " %s %.1f", results::ContextSetName(eval.set),
                           results::SetAverageReturn(*set_result));
   }
   last_eval_ = summary;
@@ -435,8 +514,8 @@ absl::Status Trainer::SaveRunState(int64_t next_step, const results::RunResult& 
   env_state->mutable_actions()->Add(env.actions.begin(), env.actions.end());
   train_.windows->SaveState(state.mutable_train()->mutable_windows());
   state.mutable_train()->set_at_start(train_.at_start.data(), train_.at_start.size());
-  for (const auto& [set, acting] : eval_) {
-    state.add_evaluation_episodes_started(acting.env->episodes_started());
+  for (const EvalEnv& eval : eval_) {
+    state.add_evaluation_episodes_started(eval.episodes_started);
   }
   *state.mutable_sampler() = ToProto(sampler_);
   *state.mutable_random_actions() = ToProto(random_actions_);
@@ -490,9 +569,7 @@ absl::Status Trainer::RestoreRunState(const RunState& state) {
   }
   train_.at_start.assign(state.train().at_start().begin(), state.train().at_start().end());
   for (size_t i = 0; i < eval_.size(); ++i) {
-    envs::VectorEnvState counter;
-    counter.episodes_started = state.evaluation_episodes_started(static_cast<int>(i));
-    CTXRL_RETURN_IF_ERROR(eval_[i].second.env->Restore(counter));
+    eval_[i].episodes_started = state.evaluation_episodes_started(static_cast<int>(i));
   }
   sampler_ = Rng::FromState(state.sampler().key(), state.sampler().counter());
   random_actions_ = Rng::FromState(state.random_actions().key(), state.random_actions().counter());

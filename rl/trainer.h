@@ -10,7 +10,9 @@
 //     act (stochastic policy) in every instance, store the transitions, one SAC update on a
 //     batch of batch_per_context transitions from each context.
 // An evaluation runs eval_episodes episodes per context of each set (train, eval_in,
-// eval_out) with the deterministic policy and records every episode's return.
+// eval_out) with the deterministic policy, side by side (eval_episodes copies of each
+// context, each seeded as that context's episodes one after another would be), and records
+// every episode's return.
 //
 // Every env instance the policy acts in — training or evaluation — is given its true context
 // (the replay batch and the acting inputs carry it), which context-aware methods read.

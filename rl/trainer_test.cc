@@ -373,6 +373,55 @@ TEST(TrainerTest, StoredDiscountBootstrapsTruncationUnlessThePresetSaysTerminal)
   EXPECT_EQ(StoredDiscount(1.0, false, true), 1.0);   // mid-episode
 }
 
+TEST(TrainerTest, EvaluationEpisodesSideBySideAreTheEpisodesRunOneAfterAnother) {
+  // ODE: dense rewards, so the returns tell the episodes apart; 5 episodes, run one, two
+  // (rounds of 2, 2 and 1) or all five at a time, with a window (warm-up resets) and without
+  const auto run = [](int side_by_side, bool with_window) {
+    TrainerOptions options = TinyOptions();
+    options.env = "ode";
+    options.config.set_eval_episodes(5);
+    options.config.set_eval_side_by_side(side_by_side);
+    WindowCounts counts;
+    if (with_window) options.make_method = WindowChecking(&counts);
+    absl::StatusOr<results::RunResult> result = Train(options);
+    EXPECT_OK(result.status());
+    return result.value_or(results::RunResult());
+  };
+  for (const bool with_window : {false, true}) {
+    const results::RunResult one = run(1, with_window);
+    ASSERT_EQ(one.evaluations_size(), 3);
+    std::set<double> distinct;
+    for (const int side_by_side : {2, 5}) {
+      const results::RunResult batched = run(side_by_side, with_window);
+      EXPECT_EQ(batched.learning_curve_size(), one.learning_curve_size());
+      for (int c = 0; c < one.learning_curve_size(); ++c) {  // training is untouched
+        EXPECT_EQ(batched.learning_curve(c).mean_episode_return(),
+                  one.learning_curve(c).mean_episode_return());
+      }
+      ASSERT_EQ(batched.evaluations_size(), 3);
+      for (int e = 0; e < 3; ++e) {
+        for (int s = 0; s < 3; ++s) {
+          const results::SetEvaluation& a = one.evaluations(e).sets(s);
+          const results::SetEvaluation& b = batched.evaluations(e).sets(s);
+          ASSERT_EQ(a.contexts_size(), b.contexts_size());
+          for (int i = 0; i < a.contexts_size(); ++i) {
+            ASSERT_EQ(b.contexts(i).episode_returns_size(), 5);
+            for (int k = 0; k < 5; ++k) {
+              const double expected = a.contexts(i).episode_returns(k);
+              distinct.insert(expected);
+              // equal up to rounding (docs/protocol.md, "Evaluation")
+              EXPECT_NEAR(b.contexts(i).episode_returns(k), expected, 1e-6 * (1 + expected))
+                  << "evaluation " << e << " set " << s << " context " << i << " episode " << k
+                  << " side by side " << side_by_side << (with_window ? ", window" : "");
+            }
+          }
+        }
+      }
+    }
+    EXPECT_GT(distinct.size(), 20u);  // the episodes differ: each has its own seed
+  }
+}
+
 TEST(TrainerTest, FixedTrainingContextsAreUsedForTrainingAndTheTrainEvaluation) {
   TrainerOptions options = TinyOptions();
   envs::Context context;
