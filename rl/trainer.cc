@@ -1,9 +1,9 @@
 #include "rl/trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <algorithm>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -92,8 +92,10 @@ class Trainer {
   absl::Status Setup();
   absl::StatusOr<ActingEnv> MakeActingEnv(std::unique_ptr<envs::VectorEnv> env) const;
   // The evaluation env of `set`: EvalSideBySide() copies of each of `contexts`.
-  absl::StatusOr<EvalEnv> MakeEvalEnv(results::ContextSet set, const std::vector<envs::Context>& contexts,
-                                      uint64_t stream, const envs::VectorEnvOptions& options) const;
+  absl::StatusOr<EvalEnv> MakeEvalEnv(results::ContextSet set,
+                                      const std::vector<envs::Context>& contexts,
+                                      uint64_t stream,
+                                      const envs::VectorEnvOptions& options) const;
   // SacConfig.eval_side_by_side, 0 resolved for the env.
   int EvalSideBySide() const;
   // Resets per episode: 2 with a warm-up rollout, else 1.

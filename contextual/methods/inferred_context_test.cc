@@ -158,8 +158,9 @@ TEST(InferredContextTest, ASlowConsumerHypernetworkIsAPolyakCopyOfTheModelsOwn) 
       method->consumer_hypernetwork().Forward(Var::Constant(z));
   const std::vector<Tensor> weights = method->ConditioningInputs(batch, /*training=*/false);
   EXPECT_EQ(weights[0].ToVector(), expected.Get("W1").value().ToVector());
-  EXPECT_NE(weights[0].ToVector(),
-            method->dynamics().hypernetwork().Forward(Var::Constant(z)).Get("W1").value().ToVector());
+  const nn::GeneratedWeights<float> own_weights =
+      method->dynamics().hypernetwork().Forward(Var::Constant(z));
+  EXPECT_NE(weights[0].ToVector(), own_weights.Get("W1").value().ToVector());
   EXPECT_NE(weights[0].ToVector(), formed_slow[0].ToVector());  // the copy moved
 }
 
