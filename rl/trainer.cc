@@ -57,16 +57,15 @@ struct ActingEnv {
   std::vector<char> at_start;  // [num_envs]: the next step is the first after a reset
 };
 
-// An evaluation set, its episodes of every context run `copies` at a time: in round r,
-// instance j = c·num_contexts + i holds context i's episode e = r·copies + c, so that one
-// vector step acts for `copies` episodes of every context. Each episode is seeded as if each
+// An evaluation set, its episodes of every context run `copies` = num_envs / num_contexts at
+// a time: in round r, instance j = c·num_contexts + i holds context i's episode
+// e = r·copies + c, so that one vector step acts for `copies` episodes of every context. Each episode is seeded as if each
 // context ran its episodes one after another (one VectorEnv instance per context, e counting
 // its resets), so the episodes do not depend on `copies`.
 struct EvalEnv {
   results::ContextSet set;
   ActingEnv acting;
   int num_contexts = 0;
-  int copies = 1;
   uint64_t stream = 0;             // the set's EpisodeSeed stream
   int64_t episodes_started = 0;    // resets of one context so far, over all evaluations
 };
@@ -183,7 +182,6 @@ absl::StatusOr<EvalEnv> Trainer::MakeEvalEnv(results::ContextSet set,
   eval.set = set;
   CTXRL_ASSIGN_OR_RETURN(eval.acting, MakeActingEnv(std::move(env)));
   eval.num_contexts = static_cast<int>(contexts.size());
-  eval.copies = side_by_side;
   eval.stream = stream;
   return eval;
 }
@@ -454,7 +452,7 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
     const int instances = acting.env->num_envs();
     std::vector<uint64_t> seeds(static_cast<size_t>(instances));
     std::vector<double> returns(static_cast<size_t>(instances));
-    for (int first = 0; first < episodes; first += eval.copies) {
+    for (int first = 0; first < episodes; first += instances / n) {
       const EpisodeReset reset = [&](int k) {
         for (int j = 0; j < instances; ++j) {
           const int64_t e = first + j / n;
