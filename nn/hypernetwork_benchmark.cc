@@ -8,6 +8,9 @@
 //   BM_HyperAdapterShared: the DMA*-SH pattern — the forward model back-propagates into the
 //     hypernetwork; three more consumers (actor, Q1, Q2) use the weights formed once without a
 //     gradient path.
+//   BM_FormAdapterWeights: the consumers' weights formed without a gradient path, W2
+//     transposed (FormAdapterWeights), for 20 rows (acting on DI's 20 envs), 200 (an
+//     evaluation's 20 contexts x 10 episodes side by side) and 240 (a replay batch).
 #include <vector>
 
 #include "autodiff/ops/ops.h"
@@ -102,6 +105,22 @@ void BM_HyperAdapterShared(benchmark::State& state) {
   tensor::SetGemmCounters(state, flops_before);
 }
 BENCHMARK(BM_HyperAdapterShared)->Arg(240)->Unit(benchmark::kMillisecond);
+
+void BM_FormAdapterWeights(benchmark::State& state) {
+  const int64_t batch = state.range(0);
+  Rng rng(0);
+  const HyperNetwork hnet(8, AdapterParameterShapes(256, 32), rng);
+  const Var z = Var::Constant(tensor::RandomNormal<float>({batch, 8}, rng));
+  autodiff::NoGradScope no_grad;
+  const int64_t flops_before = tensor::GemmFlopsOnThisThread();
+  for (auto _ : state) {
+    const GeneratedWeights<float> formed = FormAdapterWeights(hnet.Factored(z));
+    benchmark::DoNotOptimize(formed.tensors[2].value().data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  tensor::SetGemmCounters(state, flops_before);
+}
+BENCHMARK(BM_FormAdapterWeights)->Arg(20)->Arg(200)->Arg(240)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace ctxrl::nn

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -466,6 +467,63 @@ void BatchedGemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>
   entries(0, batch, /*nested=*/false);
 }
 
+// Affine's column blocks: about this many bytes of out each, so that a block, written with
+// the bias, is still in L2 when the product reads it back (not a DRAM round trip per pass).
+constexpr int64_t kAffineBlockBytes = int64_t{256} << 10;
+// From this many rows; fewer go to the vector and row-by-row paths of GemmRaw, whose kernels
+// depend on the width.
+constexpr int64_t kAffineMinBlockRows = 8;
+
+template <typename T>
+void Affine(const BasicTensor<T>& x, const BasicTensor<T>& w, const BasicTensor<T>& bias,
+            const BasicTensor<T>& out) {
+  const Shape expected = GemmShape(x.shape(), false, w.shape(), true);
+  CTXRL_CHECK(out.shape() == expected && bias.rank() == 1 && bias.dim(0) == expected.dim(1))
+      << "Affine output " << out.ShapeString() << " bias " << bias.ShapeString() << " for x "
+      << x.ShapeString() << " w " << w.ShapeString();
+  const int64_t m = expected.dim(0), n = expected.dim(1), k = x.dim(1);
+  auto fill = [&](int64_t c0, int64_t c1) {
+    for (int64_t r = 0; r < m; ++r) {
+      std::memcpy(out.data() + r * n + c0, bias.data() + c0,
+                  static_cast<size_t>(c1 - c0) * sizeof(T));
+    }
+  };
+  // whole-tile blocks (kColumnQuantum), as the two-thread split of Gemm makes them
+  const int64_t quantum = kColumnQuantum<T>;
+  const int64_t block = std::max<int64_t>(
+      quantum, kAffineBlockBytes / (std::max<int64_t>(m, 1) * sizeof(T)) / quantum * quantum);
+  if (m < kAffineMinBlockRows || k == 0 || n <= block) {
+    fill(0, n);
+    GemmRaw(x.data(), m, k, false, w.data(), n, k, true, T(1), T(1), out.data(), m, n);
+    return;
+  }
+  const int64_t blocks = (n + block - 1) / block;
+  auto run_blocks = [&](int64_t b0, int64_t b1) {
+    for (int64_t b = b0; b < b1; ++b) {
+      const int64_t c0 = b * block, c1 = std::min(n, c0 + block);
+      fill(c0, c1);
+      EigenGemm(x.data(), k, false, w.data() + c0 * k, k, true, T(1), T(1), out.data() + c0, n,
+                m, c1 - c0, k);
+    }
+  };
+  const int64_t flops = 2 * m * n * k;
+  gemm_flops += flops;
+  if (GemmTeam* team = GemmTeam::Claim(flops, kMinSplitFlops, blocks, 1)) {
+    const int parts = team->team.num_threads();
+    team->team.Run([&](int part) {
+      run_blocks(blocks * part / parts, blocks * (part + 1) / parts);
+    });
+    team->busy.unlock();
+    return;
+  }
+  if (relay != nullptr && flops >= kMinSplitFlops && blocks >= 2) {
+    auto second = [&] { run_blocks(blocks / 2, blocks); };
+    auto first = [&] { run_blocks(0, blocks / 2); };
+    if (relay->Share(second, first)) return;
+  }
+  run_blocks(0, blocks);
+}
+
 template <typename T>
 BasicTensor<T> MatMul(const BasicTensor<T>& a, const BasicTensor<T>& b, bool transpose_a,
                       bool transpose_b) {
@@ -489,6 +547,8 @@ BasicTensor<T> BatchedMatMul(const BasicTensor<T>& a, const BasicTensor<T>& b, b
                         const BasicTensor<T>&);                                                \
   template void BatchedGemm<T>(const BasicTensor<T>&, bool, const BasicTensor<T>&, bool, T, T, \
                                const BasicTensor<T>&);                                         \
+  template void Affine<T>(const BasicTensor<T>&, const BasicTensor<T>&, const BasicTensor<T>&,  \
+                          const BasicTensor<T>&);                                              \
   template BasicTensor<T> MatMul<T>(const BasicTensor<T>&, const BasicTensor<T>&, bool, bool); \
   template BasicTensor<T> BatchedMatMul<T>(const BasicTensor<T>&, const BasicTensor<T>&, bool, \
                                            bool);

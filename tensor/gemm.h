@@ -30,6 +30,15 @@ template <typename T>
 void BatchedGemm(const BasicTensor<T>& a, bool transpose_a, const BasicTensor<T>& b,
                  bool transpose_b, T alpha, T beta, const BasicTensor<T>& out);
 
+// out = x·wᵀ + bias, bias [n] added to every row: x [m, k], w [n, k], out [m, n]. The bias is
+// written into out and the product added to it, and a wide out (a hypernetwork's output layer)
+// is done in column blocks that stay in cache between the two, which the GEMM threads share;
+// the same bits as the fill then Gemm(x, false, w, true, 1, 1, out) at any thread count.
+// CHECK-fails on shape mismatch, naming the shapes. REQUIRES: out aliases neither x nor w.
+template <typename T>
+void Affine(const BasicTensor<T>& x, const BasicTensor<T>& w, const BasicTensor<T>& bias,
+            const BasicTensor<T>& out);
+
 // Floating-point operations (2·m·n·k per product) that Gemm and BatchedGemm ran on the
 // calling thread since it started; benchmarks use it to report the share of the machine's
 // GEMM peak that a whole update reaches.

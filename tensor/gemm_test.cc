@@ -337,11 +337,72 @@ TEST(GemmTest, CacheConfigsDoChangeEigensOwnProduct) {
   EXPECT_FALSE(results[0] == results[1]);
 }
 
+// out = x·wᵀ + bias the plain way: bias in every row, then the product added
+template <typename T>
+BasicTensor<T> FillThenGemm(const BasicTensor<T>& x, const BasicTensor<T>& w,
+                            const BasicTensor<T>& bias) {
+  BasicTensor<T> out = BasicTensor<T>::Empty({x.dim(0), w.dim(0)});
+  for (int64_t r = 0; r < out.dim(0); ++r) {
+    std::memcpy(out.data() + r * out.dim(1), bias.data(),
+                static_cast<size_t>(out.dim(1)) * sizeof(T));
+  }
+  Gemm(x, false, w, true, T(1), T(1), out);
+  return out;
+}
+
+TEST(GemmTest, AffineInColumnBlocksGivesTheBitsOfFillThenGemmAtAnyThreadCount) {
+  Rng rng(11);
+  // narrow (one block), a hypernetwork's output layers at acting, evaluation and replay-batch
+  // rows, widths leaving edge tiles, and few rows (the unblocked path)
+  for (const std::array<int64_t, 3>& mkn :
+       {std::array<int64_t, 3>{240, 256, 256}, std::array<int64_t, 3>{20, 64, 8192},
+        std::array<int64_t, 3>{200, 64, 8192}, std::array<int64_t, 3>{240, 64, 16672},
+        std::array<int64_t, 3>{240, 64, 1234}, std::array<int64_t, 3>{37, 50, 5003},
+        std::array<int64_t, 3>{5, 64, 8192}}) {
+    const int64_t m = mkn[0], k = mkn[1], n = mkn[2];
+    const Tensor x = RandomNormal<float>({m, k}, rng), w = RandomNormal<float>({n, k}, rng);
+    const Tensor bias = RandomNormal<float>({n}, rng);
+    const std::vector<float> reference = FillThenGemm(x, w, bias).ToVector();
+    for (int threads : {1, 2}) {
+      SetGemmThreads(threads);
+      Tensor out = Tensor::Empty({m, n});
+      const int64_t before = GemmFlopsOnThisThread();
+      Affine(x, w, bias, out);
+      EXPECT_EQ(GemmFlopsOnThisThread() - before, 2 * m * n * k);
+      EXPECT_EQ(out.ToVector(), reference) << m << "x" << k << "x" << n << " on " << threads;
+      // inside a parallel part, where the other part may take half of the blocks
+      std::vector<Tensor> parts = {Tensor::Zeros({m, n}), Tensor::Zeros({m, n})};
+      ParallelOnGemmThreads([&](int part, int) {
+        Affine(x, w, bias, parts[static_cast<size_t>(part)]);
+      });
+      for (int part = 0; part < threads; ++part) {
+        EXPECT_EQ(parts[static_cast<size_t>(part)].ToVector(), reference)
+            << m << "x" << k << "x" << n << " in part " << part;
+      }
+    }
+    SetGemmThreads(1);
+  }
+  // and the definition, in doubles
+  const DTensor x = RandomNormal<double>({30, 20}, rng), w = RandomNormal<double>({4000, 20}, rng);
+  const DTensor bias = RandomNormal<double>({4000}, rng);
+  DTensor out = DTensor::Empty({30, 4000});
+  Affine(x, w, bias, out);
+  const DTensor product = NaiveProduct(x, false, w, true);
+  for (int64_t r = 0; r < 30; ++r) {
+    for (int64_t c = 0; c < 4000; ++c) {
+      ASSERT_NEAR(out.at(r, c), product.at(r, c) + bias[c], 1e-10) << r << ", " << c;
+    }
+  }
+}
+
 TEST(GemmDeathTest, MismatchNamesBothShapes) {
   Tensor a = Tensor::Zeros({2, 3}), b = Tensor::Zeros({4, 5});
   EXPECT_DEATH(MatMul(a, b), "inner dimensions differ: a \\[2, 3\\] b \\[4, 5\\]");
   Tensor x = Tensor::Zeros({3, 2, 3}), y = Tensor::Zeros({4, 3, 1});
   EXPECT_DEATH(BatchedMatMul(x, y), "batch sizes differ: a \\[3, 2, 3\\] b \\[4, 3, 1\\]");
+  Tensor out = Tensor::Zeros({2, 4}), bias = Tensor::Zeros({5});
+  EXPECT_DEATH(Affine(a, Tensor::Zeros({4, 3}), bias, out),
+               "Affine output \\[2, 4\\] bias \\[5\\] for x \\[2, 3\\] w \\[4, 3\\]");
 }
 
 }  // namespace

@@ -153,7 +153,8 @@ std::vector<int> InversePermutation(absl::Span<const int> permutation) {
 }
 
 template <typename T>
-BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutation) {
+void PermuteInto(const BasicTensor<T>& x, absl::Span<const int> permutation,
+                 const BasicTensor<T>& out) {
   const int r = x.rank();
   CTXRL_CHECK_EQ(static_cast<int>(permutation.size()), r) << "Permute of " << x.ShapeString();
   std::array<bool, kMaxRank> seen{};
@@ -171,8 +172,10 @@ BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutatio
     out_dims[static_cast<size_t>(i)] = x.shape().dim(p);
     strides[static_cast<size_t>(i)] = in_strides[static_cast<size_t>(p)];
   }
-  BasicTensor<T> out =
-      BasicTensor<T>::Empty(Shape(absl::MakeConstSpan(out_dims.data(), static_cast<size_t>(r))));
+  const Shape out_shape(absl::MakeConstSpan(out_dims.data(), static_cast<size_t>(r)));
+  CTXRL_CHECK(out.shape() == out_shape) << "Permute of " << x.ShapeString() << " into "
+                                        << out.ShapeString() << ": expected "
+                                        << out_shape.ToString();
   // pad to four loops; the input is read with the permuted strides
   std::array<int64_t, kMaxRank> d{1, 1, 1, 1}, st{0, 0, 0, 0};
   for (int i = 0; i < r; ++i) {
@@ -196,6 +199,20 @@ BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutatio
       }
     }
   }
+}
+
+template <typename T>
+BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutation) {
+  CTXRL_CHECK_EQ(static_cast<int>(permutation.size()), x.rank())
+      << "Permute of " << x.ShapeString();
+  std::vector<int64_t> dims;
+  for (int p : permutation) {
+    CTXRL_CHECK(p >= 0 && p < x.rank()) << "Permute: not a permutation of " << x.rank()
+                                        << " axes";
+    dims.push_back(x.shape().dim(p));
+  }
+  BasicTensor<T> out = BasicTensor<T>::Empty(Shape(dims));
+  PermuteInto(x, permutation, out);
   return out;
 }
 
@@ -208,7 +225,9 @@ BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutatio
   template BasicTensor<T> IndexSelect<T>(const BasicTensor<T>&, int, absl::Span<const int64_t>); \
   template void IndexAdd<T>(const BasicTensor<T>&, int, absl::Span<const int64_t>,             \
                             const BasicTensor<T>&);                                            \
-  template BasicTensor<T> Permute<T>(const BasicTensor<T>&, absl::Span<const int>);
+  template BasicTensor<T> Permute<T>(const BasicTensor<T>&, absl::Span<const int>);            \
+  template void PermuteInto<T>(const BasicTensor<T>&, absl::Span<const int>,                   \
+                               const BasicTensor<T>&);
 CTXRL_INSTANTIATE(float)
 CTXRL_INSTANTIATE(double)
 #undef CTXRL_INSTANTIATE

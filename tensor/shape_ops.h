@@ -49,6 +49,11 @@ void IndexAdd(const BasicTensor<T>& source, int axis, absl::Span<const int64_t> 
 // out.dim(i) = x.dim(permutation[i]). REQUIRES: a permutation of 0..rank-1.
 template <typename T>
 BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutation);
+// The same into `out`, which must have the permuted shape (CHECK-fails naming both shapes) and
+// not alias x.
+template <typename T>
+void PermuteInto(const BasicTensor<T>& x, absl::Span<const int> permutation,
+                 const BasicTensor<T>& out);
 // The permutation that undoes `permutation`.
 std::vector<int> InversePermutation(absl::Span<const int> permutation);
 

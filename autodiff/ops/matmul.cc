@@ -1,6 +1,5 @@
 #include "autodiff/ops/matmul.h"
 
-#include <cstring>
 
 #include "autodiff/op.h"
 #include "base/check.h"
@@ -113,12 +112,7 @@ BasicVar<T> Affine(const BasicVar<T>& x, const BasicVar<T>& weight, const BasicV
   return MakeOp<T>(
       kAffine, shape, {x, weight, bias},
       [](const OpInputs<T>& in, const BasicTensor<T>& y) {
-        const BasicTensor<T>& b = in.value(2);
-        const int64_t rows = y.dim(0), cols = y.dim(1);
-        for (int64_t r = 0; r < rows; ++r) {
-          std::memcpy(y.data() + r * cols, b.data(), static_cast<size_t>(cols) * sizeof(T));
-        }
-        tensor::Gemm(in.value(0), false, in.value(1), true, T(1), T(1), y);
+        tensor::Affine(in.value(0), in.value(1), in.value(2), y);
       },
       [](const OpInputs<T>& in, const BasicTensor<T>&, const BasicTensor<T>& gy,
          GradSink<T>& sink) {

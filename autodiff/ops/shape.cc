@@ -129,7 +129,7 @@ BasicVar<T> Permute(const BasicVar<T>& x, std::vector<int> permutation) {
   return MakeOp<T>(
       kPermute, tensor::Shape(dims), {x},
       [permutation](const OpInputs<T>& in, const BasicTensor<T>& y) {
-        y.CopyFrom(tensor::Permute(in.value(0), permutation));
+        tensor::PermuteInto(in.value(0), permutation, y);
       },
       [inverse](const OpInputs<T>&, const BasicTensor<T>&, const BasicTensor<T>& gy,
                 GradSink<T>& sink) {
