@@ -156,6 +156,10 @@ TEST(ShapeOpsTest, PermuteMovesAxes) {
   for (int64_t t = 0; t < 4; ++t)
     for (int64_t b = 0; b < 6; ++b)
       for (int64_t f = 0; f < 5; ++f) EXPECT_EQ(z[(t * 6 + b) * 5 + f], x[(b * 4 + t) * 5 + f]);
+  // into a tensor of the permuted shape: the same values
+  DTensor into = DTensor::Full({4, 2, 5, 3}, -1.0);
+  PermuteInto(x, p, into);
+  EXPECT_EQ(into.ToVector(), y.ToVector());
 }
 
 TEST(KernelsDeathTest, IncompatibleShapesAreNamed) {
@@ -163,6 +167,8 @@ TEST(KernelsDeathTest, IncompatibleShapesAreNamed) {
   EXPECT_DEATH(BroadcastShapeOrDie(a.shape(), b.shape(), "Add"),
                "Add: shapes \\[3, 2\\] and \\[3\\] do not broadcast");
   EXPECT_DEATH(Concat<double>({a, DTensor::Zeros({2, 3})}, 0), "Concat along axis 0");
+  EXPECT_DEATH(PermuteInto(a, std::vector<int>{1, 0}, DTensor::Zeros({3, 2})),
+               "Permute of \\[3, 2\\] into \\[3, 2\\]: expected \\[2, 3\\]");
 }
 
 }  // namespace
