@@ -10,7 +10,8 @@
 //     gradient path.
 //   BM_FormAdapterWeights: the consumers' weights formed without a gradient path, W2
 //     transposed (FormAdapterWeights), for 20 rows (acting on DI's 20 envs), 200 (an
-//     evaluation's 20 contexts x 10 episodes side by side) and 240 (a replay batch).
+//     evaluation's 20 contexts x 10 episodes side by side) and 240 (a replay batch);
+//     _TwoThreads with two GEMM threads (run with taskset -c 0,1).
 #include <vector>
 
 #include "autodiff/ops/ops.h"
@@ -106,7 +107,7 @@ void BM_HyperAdapterShared(benchmark::State& state) {
 }
 BENCHMARK(BM_HyperAdapterShared)->Arg(240)->Unit(benchmark::kMillisecond);
 
-void BM_FormAdapterWeights(benchmark::State& state) {
+void FormAdapterWeightsRows(benchmark::State& state) {
   const int64_t batch = state.range(0);
   Rng rng(0);
   const HyperNetwork hnet(8, AdapterParameterShapes(256, 32), rng);
@@ -120,7 +121,20 @@ void BM_FormAdapterWeights(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   tensor::SetGemmCounters(state, flops_before);
 }
+void BM_FormAdapterWeights(benchmark::State& state) { FormAdapterWeightsRows(state); }
 BENCHMARK(BM_FormAdapterWeights)->Arg(20)->Arg(200)->Arg(240)->Unit(benchmark::kMicrosecond);
+
+void BM_FormAdapterWeights_TwoThreads(benchmark::State& state) {
+  tensor::SetGemmThreads(2);
+  FormAdapterWeightsRows(state);
+  tensor::SetGemmThreads(1);
+}
+BENCHMARK(BM_FormAdapterWeights_TwoThreads)
+    ->Arg(20)
+    ->Arg(200)
+    ->Arg(240)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace ctxrl::nn

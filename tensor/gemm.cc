@@ -497,31 +497,34 @@ void Affine(const BasicTensor<T>& x, const BasicTensor<T>& w, const BasicTensor<
     GemmRaw(x.data(), m, k, false, w.data(), n, k, true, T(1), T(1), out.data(), m, n);
     return;
   }
-  const int64_t blocks = (n + block - 1) / block;
-  auto run_blocks = [&](int64_t b0, int64_t b1) {
-    for (int64_t b = b0; b < b1; ++b) {
-      const int64_t c0 = b * block, c1 = std::min(n, c0 + block);
-      fill(c0, c1);
-      EigenGemm(x.data(), k, false, w.data() + c0 * k, k, true, T(1), T(1), out.data() + c0, n,
-                m, c1 - c0, k);
+  // columns [c0, c1) in blocks of `block`
+  auto run_columns = [&](int64_t c0, int64_t c1) {
+    for (int64_t b0 = c0; b0 < c1; b0 += block) {
+      const int64_t b1 = std::min(c1, b0 + block);
+      fill(b0, b1);
+      EigenGemm(x.data(), k, false, w.data() + b0 * k, k, true, T(1), T(1), out.data() + b0, n,
+                m, b1 - b0, k);
     }
+  };
+  // part `part` of `parts`: an even share of whole tiles
+  auto run_part = [&](int part, int parts) {
+    const int64_t share = ((n + parts - 1) / parts + quantum - 1) / quantum * quantum;
+    run_columns(std::min(n, part * share), std::min(n, (part + 1) * share));
   };
   const int64_t flops = 2 * m * n * k;
   gemm_flops += flops;
-  if (GemmTeam* team = GemmTeam::Claim(flops, kMinSplitFlops, blocks, 1)) {
+  if (GemmTeam* team = GemmTeam::Claim(flops, kMinSplitFlops, n, quantum)) {
     const int parts = team->team.num_threads();
-    team->team.Run([&](int part) {
-      run_blocks(blocks * part / parts, blocks * (part + 1) / parts);
-    });
+    team->team.Run([&](int part) { run_part(part, parts); });
     team->busy.unlock();
     return;
   }
-  if (relay != nullptr && flops >= kMinSplitFlops && blocks >= 2) {
-    auto second = [&] { run_blocks(blocks / 2, blocks); };
-    auto first = [&] { run_blocks(0, blocks / 2); };
+  if (relay != nullptr && flops >= kMinSplitFlops && n >= 2 * quantum) {
+    auto second = [&] { run_part(1, 2); };
+    auto first = [&] { run_part(0, 2); };
     if (relay->Share(second, first)) return;
   }
-  run_blocks(0, blocks);
+  run_columns(0, n);
 }
 
 template <typename T>
