@@ -28,7 +28,7 @@ TEST(FileLockTest, ASecondHolderIsRefusedUntilTheFirstDiesEvenByKill9) {
   if (child == 0) {
     absl::StatusOr<FileLock> lock = FileLock::Acquire(path, "the test directory");
     const char byte = lock.ok() ? '1' : '0';
-    (void)::write(ready[1], &byte, 1);
+    if (::write(ready[1], &byte, 1) != 1) ::_exit(1);
     ::pause();  // held until killed
     ::_exit(0);
   }

@@ -109,6 +109,10 @@ std::vector<std::string> ContextSetEnvNames() {
   return names;
 }
 
+bool IsMujocoEnv(absl::string_view env) {
+  return env == "ball_in_cup" || env == "cartpole" || env == "walker";
+}
+
 absl::StatusOr<std::vector<ContextRange>> ContextRanges(absl::string_view env) {
   for (const EnvRanges& entry : AllRanges()) {
     if (env == entry.env) return entry.ranges;

@@ -60,6 +60,11 @@ struct ContextRange {
 // "walker".
 std::vector<std::string> ContextSetEnvNames();
 
+// Whether `env` is one of the MuJoCo (dm_control) tasks, "ball_in_cup", "cartpole" and
+// "walker": long episodes (the paper's context window of 128, Table 3) on simulator instances
+// that are costly to run many of at once.
+bool IsMujocoEnv(absl::string_view env);
+
 // The varied parameters of `env`, in Table 1 order. NotFound naming `env` and the known names.
 absl::StatusOr<std::vector<ContextRange>> ContextRanges(absl::string_view env);
 

@@ -240,6 +240,15 @@ TEST(ContextSetsTest, SetsAreSeedIndependentAndDistinct) {
   }
 }
 
+TEST(ContextSetsTest, TheMujocoEnvsAreTheThreeDmControlTasks) {
+  std::vector<std::string> mujoco;
+  for (const std::string& env : ContextSetEnvNames()) {
+    if (IsMujocoEnv(env)) mujoco.push_back(env);
+  }
+  EXPECT_EQ(mujoco, (std::vector<std::string>{"ball_in_cup", "cartpole", "walker"}));
+  EXPECT_FALSE(IsMujocoEnv("Cartpole"));
+}
+
 TEST(ContextSetsTest, ContextsNameParametersInTableOrder) {
   ASSERT_OK_AND_ASSIGN(std::vector<Context> set, MakeContextSet("walker", ContextSetKind::kTrain));
   EXPECT_EQ(set[0].ToString(), "gravity=4.91,actuator_strength=0.5");

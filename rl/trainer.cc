@@ -188,9 +188,7 @@ absl::StatusOr<EvalEnv> Trainer::MakeEvalEnv(results::ContextSet set,
 
 int Trainer::EvalSideBySide() const {
   if (config_.eval_side_by_side() > 0) return config_.eval_side_by_side();
-  const bool simulated =
-      options_.env == "cartpole" || options_.env == "ball_in_cup" || options_.env == "walker";
-  return simulated ? 1 : config_.eval_episodes();
+  return envs::IsMujocoEnv(options_.env) ? 1 : config_.eval_episodes();
 }
 
 int Trainer::ResetsPerEpisode() const {

@@ -69,6 +69,7 @@ cc_library(
         "//contextual:dynamics_model",
         "//contextual:method_config",
         "//contextual:method_config_cc_proto",
+        "//envs:context_sets",
         "//nn:adam",
         "//nn:adapter",
         "//nn:hypernetwork",

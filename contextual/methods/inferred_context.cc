@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "autodiff/ops/ops.h"
 #include "contextual/method_config.h"
+#include "envs/context_sets.h"
 #include "nn/adapter.h"
 #include "nn/polyak.h"
 
@@ -24,7 +25,7 @@ std::vector<Var> Constants(const std::vector<Tensor>& tensors) {
 }  // namespace
 
 int DefaultWindow(absl::string_view env) {
-  return env == "cartpole" || env == "ball_in_cup" || env == "walker" ? 128 : 24;
+  return envs::IsMujocoEnv(env) ? 128 : 24;
 }
 
 absl::StatusOr<std::unique_ptr<InferredContextMethod>> InferredContextMethod::Create(

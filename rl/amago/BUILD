@@ -19,6 +19,7 @@ cc_library(
     deps = [
         ":amago_config_cc_proto",
         "//base:status_macros",
+        "//envs:context_sets",
         "//base:text_proto",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",

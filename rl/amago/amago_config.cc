@@ -3,6 +3,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
+#include "envs/context_sets.h"
 
 namespace ctxrl::rl::amago {
 namespace {
@@ -138,7 +139,7 @@ absl::StatusOr<AmagoConfig> ParseAmagoConfig(absl::string_view text) {
 int AmagoWindow(const AmagoConfig& config, const std::string& env) {
   if (config.window() > 0) return config.window();
   // the paper's context window (Table 3), DMASH's context_size = AMAGO's max_seq_len
-  return env == "cartpole" || env == "ball_in_cup" || env == "walker" ? 128 : 24;
+  return envs::IsMujocoEnv(env) ? 128 : 24;
 }
 
 std::vector<double> Gammas(const AmagoConfig& config) {
