@@ -59,9 +59,9 @@ struct ActingEnv {
 
 // An evaluation set, its episodes of every context run `copies` = num_envs / num_contexts at
 // a time: in round r, instance j = c·num_contexts + i holds context i's episode
-// e = r·copies + c, so that one vector step acts for `copies` episodes of every context. Each episode is seeded as if each
-// context ran its episodes one after another (one VectorEnv instance per context, e counting
-// its resets), so the episodes do not depend on `copies`.
+// e = r·copies + c, so that one vector step acts for `copies` episodes of every context. Each
+// episode is seeded as if each context ran its episodes one after another (one VectorEnv
+// instance per context, e counting its resets), so the episodes do not depend on `copies`.
 struct EvalEnv {
   results::ContextSet set;
   ActingEnv acting;

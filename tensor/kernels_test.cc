@@ -169,6 +169,7 @@ TEST(KernelsDeathTest, IncompatibleShapesAreNamed) {
   EXPECT_DEATH(Concat<double>({a, DTensor::Zeros({2, 3})}, 0), "Concat along axis 0");
   EXPECT_DEATH(PermuteInto(a, std::vector<int>{1, 0}, DTensor::Zeros({3, 2})),
                "Permute of \\[3, 2\\] into \\[3, 2\\]: expected \\[2, 3\\]");
+  EXPECT_DEATH(Permute(a, std::vector<int>{0, 0}), "Permute: not a permutation of 2 axes");
 }
 
 }  // namespace

@@ -152,35 +152,40 @@ std::vector<int> InversePermutation(absl::Span<const int> permutation) {
   return inverse;
 }
 
+Shape PermutedShape(const Shape& shape, absl::Span<const int> permutation) {
+  const int r = shape.rank();
+  CTXRL_CHECK_EQ(static_cast<int>(permutation.size()), r) << "Permute of " << shape.ToString();
+  std::array<bool, kMaxRank> seen{};
+  std::vector<int64_t> dims;
+  for (int p : permutation) {
+    CTXRL_CHECK(p >= 0 && p < r && !seen[static_cast<size_t>(p)])
+        << "Permute: not a permutation of " << r << " axes";
+    seen[static_cast<size_t>(p)] = true;
+    dims.push_back(shape.dim(p));
+  }
+  return Shape(dims);
+}
+
 template <typename T>
 void PermuteInto(const BasicTensor<T>& x, absl::Span<const int> permutation,
                  const BasicTensor<T>& out) {
+  const Shape out_shape = PermutedShape(x.shape(), permutation);
+  CTXRL_CHECK(out.shape() == out_shape) << "Permute of " << x.ShapeString() << " into "
+                                        << out.ShapeString() << ": expected "
+                                        << out_shape.ToString();
   const int r = x.rank();
-  CTXRL_CHECK_EQ(static_cast<int>(permutation.size()), r) << "Permute of " << x.ShapeString();
-  std::array<bool, kMaxRank> seen{};
-  std::array<int64_t, kMaxRank> out_dims{}, in_strides{}, strides{};
+  std::array<int64_t, kMaxRank> in_strides{};
   int64_t stride = 1;
   for (int i = r - 1; i >= 0; --i) {
     in_strides[static_cast<size_t>(i)] = stride;
     stride *= x.shape().dim(i);
   }
-  for (int i = 0; i < r; ++i) {
-    const int p = permutation[static_cast<size_t>(i)];
-    CTXRL_CHECK(p >= 0 && p < r && !seen[static_cast<size_t>(p)])
-        << "Permute: not a permutation of " << r << " axes";
-    seen[static_cast<size_t>(p)] = true;
-    out_dims[static_cast<size_t>(i)] = x.shape().dim(p);
-    strides[static_cast<size_t>(i)] = in_strides[static_cast<size_t>(p)];
-  }
-  const Shape out_shape(absl::MakeConstSpan(out_dims.data(), static_cast<size_t>(r)));
-  CTXRL_CHECK(out.shape() == out_shape) << "Permute of " << x.ShapeString() << " into "
-                                        << out.ShapeString() << ": expected "
-                                        << out_shape.ToString();
   // pad to four loops; the input is read with the permuted strides
   std::array<int64_t, kMaxRank> d{1, 1, 1, 1}, st{0, 0, 0, 0};
   for (int i = 0; i < r; ++i) {
-    d[static_cast<size_t>(kMaxRank - r + i)] = out_dims[static_cast<size_t>(i)];
-    st[static_cast<size_t>(kMaxRank - r + i)] = strides[static_cast<size_t>(i)];
+    d[static_cast<size_t>(kMaxRank - r + i)] = out_shape.dim(i);
+    st[static_cast<size_t>(kMaxRank - r + i)] =
+        in_strides[static_cast<size_t>(permutation[static_cast<size_t>(i)])];
   }
   T* o = out.data();
   const T* in = x.data();
@@ -203,15 +208,7 @@ void PermuteInto(const BasicTensor<T>& x, absl::Span<const int> permutation,
 
 template <typename T>
 BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutation) {
-  CTXRL_CHECK_EQ(static_cast<int>(permutation.size()), x.rank())
-      << "Permute of " << x.ShapeString();
-  std::vector<int64_t> dims;
-  for (int p : permutation) {
-    CTXRL_CHECK(p >= 0 && p < x.rank()) << "Permute: not a permutation of " << x.rank()
-                                        << " axes";
-    dims.push_back(x.shape().dim(p));
-  }
-  BasicTensor<T> out = BasicTensor<T>::Empty(Shape(dims));
+  BasicTensor<T> out = BasicTensor<T>::Empty(PermutedShape(x.shape(), permutation));
   PermuteInto(x, permutation, out);
   return out;
 }

@@ -46,6 +46,9 @@ template <typename T>
 void IndexAdd(const BasicTensor<T>& source, int axis, absl::Span<const int64_t> indices,
               const BasicTensor<T>& target);
 
+// The shape with dim(i) = shape.dim(permutation[i]). CHECK-fails unless `permutation` is a
+// permutation of 0..rank-1.
+Shape PermutedShape(const Shape& shape, absl::Span<const int> permutation);
 // out.dim(i) = x.dim(permutation[i]). REQUIRES: a permutation of 0..rank-1.
 template <typename T>
 BasicTensor<T> Permute(const BasicTensor<T>& x, absl::Span<const int> permutation);

@@ -121,13 +121,10 @@ BasicVar<T> IndexSelect(const BasicVar<T>& x, int axis, std::vector<int64_t> ind
 
 template <typename T>
 BasicVar<T> Permute(const BasicVar<T>& x, std::vector<int> permutation) {
-  CTXRL_CHECK_EQ(static_cast<int>(permutation.size()), x.rank())
-      << "Permute of " << x.ShapeString();
-  std::vector<int64_t> dims;
-  for (int p : permutation) dims.push_back(x.dim(p));
+  const tensor::Shape shape = tensor::PermutedShape(x.shape(), permutation);
   const std::vector<int> inverse = tensor::InversePermutation(permutation);
   return MakeOp<T>(
-      kPermute, tensor::Shape(dims), {x},
+      kPermute, shape, {x},
       [permutation](const OpInputs<T>& in, const BasicTensor<T>& y) {
         tensor::PermuteInto(in.value(0), permutation, y);
       },
