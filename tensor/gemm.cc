@@ -492,7 +492,9 @@ void Affine(const BasicTensor<T>& x, const BasicTensor<T>& w, const BasicTensor<
   const int64_t quantum = kColumnQuantum<T>;
   const int64_t block = std::max<int64_t>(
       quantum, kAffineBlockBytes / (std::max<int64_t>(m, 1) * sizeof(T)) / quantum * quantum);
-  if (m < kAffineMinBlockRows || k == 0 || n <= block) {
+  // k = 1 stays whole too: GemmRaw gives an outer product to Eigen's outer-product kernel, which
+  // rounds the product and the sum apart where the GEMM kernel fuses them
+  if (m < kAffineMinBlockRows || k <= 1 || n <= block) {
     fill(0, n);
     GemmRaw(x.data(), m, k, false, w.data(), n, k, true, T(1), T(1), out.data(), m, n);
     return;

@@ -353,9 +353,11 @@ BasicTensor<T> FillThenGemm(const BasicTensor<T>& x, const BasicTensor<T>& w,
 TEST(GemmTest, AffineInColumnBlocksGivesTheBitsOfFillThenGemmAtAnyThreadCount) {
   Rng rng(11);
   // narrow (one block), a hypernetwork's output layers at acting, evaluation and replay-batch
-  // rows, widths leaving edge tiles, and few rows (the unblocked path)
+  // rows, widths leaving edge tiles, few rows (the unblocked path), and a one-input layer (an
+  // outer product: ODE's actor on its scalar state)
   for (const std::array<int64_t, 3>& mkn :
-       {std::array<int64_t, 3>{240, 256, 256}, std::array<int64_t, 3>{20, 64, 8192},
+       {std::array<int64_t, 3>{240, 256, 256}, std::array<int64_t, 3>{240, 1, 256},
+        std::array<int64_t, 3>{200, 1, 8192}, std::array<int64_t, 3>{20, 64, 8192},
         std::array<int64_t, 3>{200, 64, 8192}, std::array<int64_t, 3>{240, 64, 16672},
         std::array<int64_t, 3>{240, 64, 1234}, std::array<int64_t, 3>{37, 50, 5003},
         std::array<int64_t, 3>{5, 64, 8192}}) {
