@@ -267,6 +267,13 @@ struct Relay {
 thread_local Relay* relay = nullptr;  // of the parallel part running on this thread
 
 // one product on raw row-major pointers: C = alpha·op(A)·op(B) + beta·C
+// Products GemmRaw gives to Eigen's GEMV or outer-product kernels rather than its GEMM kernel
+// (per-sample adapter products in a batched GEMM: n = 1 forward, k = 1 for the weight
+// gradient; a one-input layer): GEMM would pack both operands for every entry. The outer
+// product rounds its multiply and add apart, where the GEMM kernel fuses them, so a caller that
+// would block such a product itself must leave it to GemmRaw to keep its bits.
+bool IsVectorProduct(int64_t m, int64_t n, int64_t k) { return n == 1 || m == 1 || k == 1; }
+
 template <typename T>
 void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows,
              int64_t b_cols, bool tb, T alpha, T beta, T* out, int64_t m, int64_t n,
@@ -282,10 +289,9 @@ void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, in
     return;
   }
   const int64_t lda = a_cols, ldb = b_cols;
-  // vector shapes (per-sample adapter products in a batched GEMM: n = 1 forward, k = 1 for
-  // the weight gradient) go to Eigen's GEMV / outer product: GEMM would pack both operands for
-  // every entry. Every vector operand here is contiguous whatever the transpose flags.
-  if (n == 1 || m == 1 || k == 1) {
+  // vector shapes go to Eigen's GEMV / outer product (IsVectorProduct). Every vector operand
+  // here is contiguous whatever the transpose flags.
+  if (IsVectorProduct(m, n, k)) {
     VectorProduct(a, a_rows, a_cols, ta, b, b_rows, b_cols, tb, alpha, beta, out, m, n, k);
     return;
   }
@@ -492,9 +498,8 @@ void Affine(const BasicTensor<T>& x, const BasicTensor<T>& w, const BasicTensor<
   const int64_t quantum = kColumnQuantum<T>;
   const int64_t block = std::max<int64_t>(
       quantum, kAffineBlockBytes / (std::max<int64_t>(m, 1) * sizeof(T)) / quantum * quantum);
-  // k = 1 stays whole too: GemmRaw gives an outer product to Eigen's outer-product kernel, which
-  // rounds the product and the sum apart where the GEMM kernel fuses them
-  if (m < kAffineMinBlockRows || k <= 1 || n <= block) {
+  // vector products stay with GemmRaw's kernels, whose rounding the blocks would change
+  if (m < kAffineMinBlockRows || k == 0 || n <= block || IsVectorProduct(m, n, k)) {
     fill(0, n);
     GemmRaw(x.data(), m, k, false, w.data(), n, k, true, T(1), T(1), out.data(), m, n);
     return;
