@@ -266,7 +266,6 @@ struct Relay {
 };
 thread_local Relay* relay = nullptr;  // of the parallel part running on this thread
 
-// one product on raw row-major pointers: C = alpha·op(A)·op(B) + beta·C
 // Products GemmRaw gives to Eigen's GEMV or outer-product kernels rather than its GEMM kernel
 // (per-sample adapter products in a batched GEMM: n = 1 forward, k = 1 for the weight
 // gradient; a one-input layer): GEMM would pack both operands for every entry. The outer
@@ -274,6 +273,7 @@ thread_local Relay* relay = nullptr;  // of the parallel part running on this th
 // would block such a product itself must leave it to GemmRaw to keep its bits.
 bool IsVectorProduct(int64_t m, int64_t n, int64_t k) { return n == 1 || m == 1 || k == 1; }
 
+// one product on raw row-major pointers: C = alpha·op(A)·op(B) + beta·C
 template <typename T>
 void GemmRaw(const T* a, int64_t a_rows, int64_t a_cols, bool ta, const T* b, int64_t b_rows,
              int64_t b_cols, bool tb, T alpha, T beta, T* out, int64_t m, int64_t n,
