@@ -65,14 +65,31 @@ CONF
   return 1
 }
 
+# Waits up to 10 s for process PID to exit.
+wait_for_exit() {
+  local pid="$1"
+  for _ in $(seq 100); do
+    kill -0 "${pid}" 2> /dev/null || return 0
+    sleep 0.1
+  done
+  echo "process ${pid} still running after 10 s" >&2
+}
+
+# Stops the daemons and returns once they have exited: each writes into DIR as it goes (state,
+# logs, munged's seed file), so removing DIR earlier races with them. The pids are read before
+# the shutdown, because a daemon removes its pid file before it is done.
 stop_local_cluster() {
   local dir="$1"
-  SLURM_CONF="${dir}/slurm.conf" scontrol shutdown > /dev/null 2>&1 || true
+  local pids=() pidfile
   for pidfile in slurmctld.pid slurmd.pid; do
-    for _ in $(seq 50); do
-      [[ -f "${dir}/${pidfile}" ]] && kill -0 "$(cat "${dir}/${pidfile}")" 2> /dev/null || break
-      sleep 0.1
-    done
+    [[ -f "${dir}/${pidfile}" ]] && pids+=("$(cat "${dir}/${pidfile}")")
   done
-  if [[ -f "${dir}/munged.pid" ]]; then kill "$(cat "${dir}/munged.pid")" 2> /dev/null || true; fi
+  SLURM_CONF="${dir}/slurm.conf" scontrol shutdown > /dev/null 2>&1 || true
+  local pid
+  for pid in "${pids[@]}"; do wait_for_exit "${pid}"; done
+  if [[ -f "${dir}/munged.pid" ]]; then
+    pid="$(cat "${dir}/munged.pid")"
+    kill "${pid}" 2> /dev/null || true
+    wait_for_exit "${pid}"
+  fi
 }
