@@ -134,7 +134,7 @@ sh_test(
 cc_test(
     name = "amago_learns_di_test",
     size = "large",
-    timeout = "eternal",  # 70 000 updates, ~26 min on a loaded 2.6 GHz Xeon
+    timeout = "eternal",  # 50 000 updates: ~4.5 min on an AMD EPYC, ~19 on a loaded Xeon
     srcs = ["amago_learns_di_test.cc"],
     deps = [
         ":di_learning",
