@@ -355,6 +355,7 @@ cc_binary(
         "//base:status_macros",
         "//base:text_proto",
         "//results:results_io",
+        "//rl:sac_config",
         "@bazel_tools//tools/cpp/runfiles",
         "@com_google_absl//absl/flags:flag",
         "@com_google_absl//absl/status",

@@ -38,6 +38,7 @@
 #include "eval/run_launcher.h"
 #include "eval/slurm_backend.h"
 #include "eval/sweep.h"
+#include "rl/sac_config.h"
 #include "results/results_io.h"
 #include "tools/cpp/runfiles/runfiles.h"
 
@@ -91,7 +92,8 @@ absl::StatusOr<std::vector<PlannedRun>> Remaining(const std::vector<PlannedRun>&
       remaining.push_back(run);
       continue;
     }
-    if (it->second->config_text() != TextProtoString(run.config) &&
+    if (rl::WithoutExecutionFields(it->second->config_text()) !=
+            rl::WithoutExecutionFields(TextProtoString(run.config)) &&
         !absl::GetFlag(FLAGS_allow_mixed)) {
       return absl::FailedPreconditionError(absl::StrCat(
           "'", out, "' holds ", run.env, " / ", run.label, " / seed ", run.seed,

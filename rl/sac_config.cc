@@ -1,8 +1,15 @@
 #include "rl/sac_config.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <vector>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
 
@@ -91,6 +98,20 @@ std::vector<int64_t> HiddenSizes(const SacConfig& config) {
 
 std::string SacConfigToText(const SacConfig& config) {
   return TextProtoString(config);
+}
+
+std::string WithoutExecutionFields(absl::string_view config_text) {
+  constexpr absl::string_view kExecutionFields[] = {"gemm_threads:", "env_threads:",
+                                                    "compiled_updates:"};
+  std::vector<absl::string_view> kept;
+  for (absl::string_view line : absl::StrSplit(config_text, '\n')) {
+    const absl::string_view field = absl::StripLeadingAsciiWhitespace(line);
+    if (std::none_of(std::begin(kExecutionFields), std::end(kExecutionFields),
+                     [&](absl::string_view name) { return absl::StartsWith(field, name); })) {
+      kept.push_back(line);
+    }
+  }
+  return absl::StrJoin(kept, "\n");
 }
 
 }  // namespace ctxrl::rl

@@ -98,5 +98,16 @@ TEST(SacConfigTest, ReferenceCodePresetParsesValidatesAndDiffersFromThePaper) {
   EXPECT_EQ(preset.actor_learning_rate(), paper.actor_learning_rate());
 }
 
+TEST(SacConfigTest, WithoutExecutionFieldsDropsJustThemAtAnyDepth) {
+  const std::string run = "sac {\n  tau: 0.5\n  gemm_threads: 2\n  env_threads: 3\n}\n"
+                          "method {\n  compiled_updates: false\n  name: \"x\"\n}\n";
+  EXPECT_EQ(WithoutExecutionFields(run), "sac {\n  tau: 0.5\n}\nmethod {\n  name: \"x\"\n}\n");
+  SacConfig a, b;
+  a.set_gemm_threads(2);
+  EXPECT_EQ(WithoutExecutionFields(SacConfigToText(a)), WithoutExecutionFields(SacConfigToText(b)));
+  b.set_tau(0.5);
+  EXPECT_NE(WithoutExecutionFields(SacConfigToText(a)), WithoutExecutionFields(SacConfigToText(b)));
+}
+
 }  // namespace
 }  // namespace ctxrl::rl

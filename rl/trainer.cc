@@ -596,7 +596,9 @@ absl::StatusOr<bool> Trainer::Resume(results::RunResult& result, int64_t* next_s
       std::filesystem::remove(path, ignored);
       continue;
     }
-    if (state.run_key() != RunKey(result)) {
+    // the key as saved (its whole config); execution fields may differ (another
+    // gemm_threads, say): they never change the numbers
+    if (WithoutExecutionFields(state.run_key()) != WithoutExecutionFields(RunKey(result))) {
       const std::string theirs = state.run_key().substr(0, state.run_key().find('\n'));
       return absl::FailedPreconditionError(absl::StrCat(
           "'", path, "' holds the state of another run (", theirs,

@@ -520,6 +520,16 @@ TEST(TrainerTest, ADamagedStateIsPassedOverForThePreviousOneOrAFreshStart) {
   EXPECT_TRUE(Resumed(options) == expected) << "afresh";
 }
 
+TEST(TrainerTest, ARunResumesUnderOtherExecutionFieldsWithTheUninterruptedResult) {
+  TrainerOptions options = ResumableOptions("execution");
+  const std::string expected = Uninterrupted(options);
+  Pause(options, 120);
+  options.config.set_gemm_threads(2);
+  options.config.set_env_threads(2);
+  options.config.set_compiled_updates(false);
+  EXPECT_TRUE(Resumed(options) == expected);
+}
+
 TEST(TrainerTest, AStateOfAnotherRunIsRefused) {
   TrainerOptions options = ResumableOptions("another");
   Pause(options, 60);
