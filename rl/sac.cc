@@ -62,17 +62,38 @@ struct SacLearner::CriticLossInputs {
   };
 };
 
-// The TD target's inputs, and one critic's loss inputs (the target y given), by name, as
-// CriticLossInputs: the critic step side by side (CriticStepsSideBySide).
-struct SacLearner::TdTargetInputs {
+// The TD target's three steps' inputs (a' ~ pi(s'); a target critic's Q(s', a'); y from
+// both), and one critic's loss inputs (the target y given), by name, as CriticLossInputs: the
+// critic step side by side (CriticStepsSideBySide).
+struct SacLearner::NextActionInputs {
   template <typename T>
   struct Named {
-    T rewards, discounts, next_observations, next_noise;
+    T next_observations, next_noise;
+
+    void Flatten(std::vector<T>& out) const { out.assign({next_observations, next_noise}); }
+    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1]}; }
+  };
+};
+struct SacLearner::TargetQInputs {
+  template <typename T>
+  struct Named {
+    T next_observations, next_actions;
+
+    void Flatten(std::vector<T>& out) const { out.assign({next_observations, next_actions}); }
+    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1]}; }
+  };
+};
+struct SacLearner::SoftTargetInputs {
+  template <typename T>
+  struct Named {
+    T rewards, discounts, q1, q2, next_log_prob;
 
     void Flatten(std::vector<T>& out) const {
-      out.assign({rewards, discounts, next_observations, next_noise});
+      out.assign({rewards, discounts, q1, q2, next_log_prob});
     }
-    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1], in[2], in[3]}; }
+    static Named Unflatten(const std::vector<T>& in) {
+      return {in[0], in[1], in[2], in[3], in[4]};
+    }
   };
 };
 struct SacLearner::OneCriticLossInputs {
@@ -226,17 +247,42 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
 void SacLearner::MakeLossSteps() {
   const bool compiled = config_.compiled_updates();
   critic_step_.reset();
-  td_target_step_.reset();
+  next_action_step_.reset();
+  soft_target_step_.reset();
+  for (auto& step : target_q_steps_) step.reset();
   for (auto& step : one_critic_steps_) step.reset();
   if (CriticsShareAdapter()) {
     critic_step_ = std::make_unique<nn::LossStep>(
         [this](const std::vector<Var>& in) { return CriticLossGraph(in); }, compiled);
   } else {
-    td_target_step_ = std::make_unique<nn::LossStep>(
+    // TdTargetGraph in three steps, so that the two target critics can run side by side
+    next_action_step_ = std::make_unique<nn::LossStep>(
         [this](const std::vector<Var>& in) {
-          const auto named = TdTargetInputs::Named<Var>::Unflatten(in);
-          const Var y = TdTargetGraph(named.rewards, named.discounts, named.next_observations,
-                                      named.next_noise, conditioning_vars_);
+          const auto named = NextActionInputs::Named<Var>::Unflatten(in);
+          const SquashedGaussianSample next =
+              NextActionGraph(named.next_observations, named.next_noise, conditioning_vars_);
+          return std::vector<Var>{autodiff::Mean(next.log_prob), next.action, next.log_prob};
+        },
+        compiled);
+    for (int i = 0; i < 2; ++i) {
+      target_q_steps_[i] = std::make_unique<nn::LossStep>(
+          [this, i](const std::vector<Var>& in) {
+            const auto named = TargetQInputs::Named<Var>::Unflatten(in);
+            autodiff::NoGradScope no_grad;
+            const Var q = CriticForward(
+                i == 0 ? *q1_target_ : *q2_target_, named.next_observations, named.next_actions,
+                Condition(i == 0 ? SacNetwork::kTargetCritic1 : SacNetwork::kTargetCritic2,
+                          conditioning_vars_, true),
+                false);
+            return std::vector<Var>{autodiff::Mean(q), q};
+          },
+          compiled);
+    }
+    soft_target_step_ = std::make_unique<nn::LossStep>(
+        [this](const std::vector<Var>& in) {
+          const auto named = SoftTargetInputs::Named<Var>::Unflatten(in);
+          const Var y = SoftTdTargetGraph(named.rewards, named.discounts, named.q1, named.q2,
+                                          named.next_log_prob);
           return std::vector<Var>{autodiff::Mean(y), y};
         },
         compiled);
@@ -398,22 +444,35 @@ Var SacLearner::AlphaVar() const {
   return autodiff::Exp(autodiff::Detach(log_alpha_));  // read at every replay, no gradient
 }
 
+SquashedGaussianSample SacLearner::NextActionGraph(const Var& next_observations,
+                                                   const Var& next_noise,
+                                                   absl::Span<const Var> conditioning) const {
+  autodiff::NoGradScope no_grad;
+  // the context of s' is that of s (one episode, one context)
+  return SamplePolicy(next_observations, Condition(SacNetwork::kActor, conditioning, true),
+                      next_noise);
+}
+
+Var SacLearner::SoftTdTargetGraph(const Var& rewards, const Var& discounts, const Var& q1,
+                                  const Var& q2, const Var& next_log_prob) const {
+  autodiff::NoGradScope no_grad;
+  const Var q = MinimumColumns(q1, q2);
+  const Var soft_value = q - next_log_prob * AlphaVar();
+  // the env discount: 0 ends the target at a terminal state, 1 bootstraps a truncation
+  return rewards + autodiff::MulScalar(discounts * soft_value, config_.discount());
+}
+
 Var SacLearner::TdTargetGraph(const Var& rewards, const Var& discounts,
                               const Var& next_observations, const Var& next_noise,
                               absl::Span<const Var> conditioning) const {
   autodiff::NoGradScope no_grad;
-  // (Eq. 3) a' ~ pi(.|s'), soft value min_j Q'_j(s', a') - alpha log pi(a'|s'); the context of
-  // s' is that of s (one episode, one context)
-  const SquashedGaussianSample next = SamplePolicy(
-      next_observations, Condition(SacNetwork::kActor, conditioning, true), next_noise);
+  // (Eq. 3) a' ~ pi(.|s'), soft value min_j Q'_j(s', a') - alpha log pi(a'|s')
+  const SquashedGaussianSample next = NextActionGraph(next_observations, next_noise, conditioning);
   const auto [q1, q2] =
       CriticPair(*q1_target_, *q2_target_, next_observations, next.action,
                  Condition(SacNetwork::kTargetCritic1, conditioning, true),
                  Condition(SacNetwork::kTargetCritic2, conditioning, true), false);
-  const Var q = MinimumColumns(q1, q2);
-  const Var soft_value = q - next.log_prob * AlphaVar();
-  // the env discount: 0 ends the target at a terminal state, 1 bootstraps a truncation
-  return rewards + autodiff::MulScalar(discounts * soft_value, config_.discount());
+  return SoftTdTargetGraph(rewards, discounts, q1, q2, next.log_prob);
 }
 
 std::vector<Var> SacLearner::CriticLossGraph(const std::vector<Var>& flat) const {
@@ -604,14 +663,24 @@ absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metri
 
 absl::Status SacLearner::CriticStepsSideBySide(const TransitionBatch& batch,
                                                SacMetrics& metrics) {
-  // y once, without a gradient; then each critic's loss, backward and Adam step on its own
-  // GEMM thread (in turn on one). Each computes what the two-critic loss computes for it.
-  TdTargetInputs::Named<Tensor>{batch.rewards, batch.discounts, batch.next_observations,
-                                next_noise_}
-      .Flatten(td_target_inputs_);
-  metrics.target = td_target_step_->Evaluate(td_target_inputs_)[0];
+  // y once, without a gradient: a' ~ pi(s'), then the two target critics on their own GEMM
+  // threads (in turn on one), then y from both; then each critic's loss, backward and Adam
+  // step on its own thread. Each step computes what TdTargetGraph and the two-critic loss
+  // compute for it.
+  NextActionInputs::Named<Tensor>{batch.next_observations, next_noise_}.Flatten(
+      next_action_inputs_);
+  next_action_step_->Evaluate(next_action_inputs_);
+  TargetQInputs::Named<Tensor>{batch.next_observations, next_action_step_->output(1)}.Flatten(
+      target_q_inputs_);
+  tensor::ParallelOnGemmThreads([&](int part, int parts) {
+    for (int i = part; i < 2; i += parts) target_q_steps_[i]->Evaluate(target_q_inputs_);
+  });
+  SoftTargetInputs::Named<Tensor>{batch.rewards, batch.discounts, target_q_steps_[0]->output(1),
+                                  target_q_steps_[1]->output(1), next_action_step_->output(2)}
+      .Flatten(soft_target_inputs_);
+  metrics.target = soft_target_step_->Evaluate(soft_target_inputs_)[0];
   OneCriticLossInputs::Named<Tensor>{batch.observations, batch.actions,
-                                     td_target_step_->output(1)}
+                                     soft_target_step_->output(1)}
       .Flatten(one_critic_inputs_);
   double loss[2], mean_q[2];
   tensor::ParallelOnGemmThreads([&](int part, int parts) {

@@ -155,7 +155,9 @@ class SacLearner {
 
  private:
   struct CriticLossInputs;
-  struct TdTargetInputs;
+  struct NextActionInputs;
+  struct TargetQInputs;
+  struct SoftTargetInputs;
   struct OneCriticLossInputs;
   struct PolicyLossInputs;
   struct ActorOutput {
@@ -195,7 +197,15 @@ class SacLearner {
                                       const autodiff::Var& noise) const;
   // exp(log alpha) without a gradient (or the fixed alpha), [1].
   autodiff::Var AlphaVar() const;
-  // y of (1), [B, 1], without a gradient.
+  // a' ~ pi(.|s') with log pi(a'|s'), without a gradient.
+  SquashedGaussianSample NextActionGraph(const autodiff::Var& next_observations,
+                                         const autodiff::Var& next_noise,
+                                         absl::Span<const autodiff::Var> conditioning) const;
+  // y = r + gamma·d·(min(Q'_1, Q'_2) - alpha log pi(a'|s')), [B, 1], without a gradient.
+  autodiff::Var SoftTdTargetGraph(const autodiff::Var& rewards, const autodiff::Var& discounts,
+                                  const autodiff::Var& q1, const autodiff::Var& q2,
+                                  const autodiff::Var& next_log_prob) const;
+  // y of (1), [B, 1], without a gradient: the two above around the target critics.
   autodiff::Var TdTargetGraph(const autodiff::Var& rewards, const autodiff::Var& discounts,
                               const autodiff::Var& next_observations,
                               const autodiff::Var& next_noise,
@@ -219,8 +229,9 @@ class SacLearner {
   void SetConditioning(const std::vector<tensor::Tensor>& inputs, bool kept);
   // Update's steps (1)-(4): critics, actor and temperature, targets; `metrics` filled in.
   absl::Status RlSteps(const TransitionBatch& batch, SacMetrics& metrics);
-  // Steps (1) + (2) with a loss step per critic: y, then both critics at once on two GEMM
-  // threads (one after the other on one), each with its own optimizer; the same numbers.
+  // Steps (1) + (2) with a loss step per critic: y (its two target critics at once on two GEMM
+  // threads), then both critics at once, each with its own optimizer (one after the other on
+  // one thread); the same numbers.
   absl::Status CriticStepsSideBySide(const TransitionBatch& batch, SacMetrics& metrics);
   // Every optimizer with its checkpoint name.
   std::vector<std::pair<std::string, nn::Adam*>> Optimizers() const;
@@ -247,16 +258,19 @@ class SacLearner {
   std::unique_ptr<nn::Adam> critic_optimizers_[2];  // of online_critic_[i]
   std::unique_ptr<nn::Adam> alpha_optimizer_;
   // the critic step: one loss over both critics when they share adapter weights (critic_step_),
-  // else the TD target and a loss per critic
+  // else the TD target in three steps (a', each target critic's Q, y) and a loss per critic
   std::unique_ptr<nn::LossStep> critic_step_;
-  std::unique_ptr<nn::LossStep> td_target_step_;
+  std::unique_ptr<nn::LossStep> next_action_step_;
+  std::unique_ptr<nn::LossStep> target_q_steps_[2];
+  std::unique_ptr<nn::LossStep> soft_target_step_;
   std::unique_ptr<nn::LossStep> one_critic_steps_[2];
   std::unique_ptr<nn::LossStep> actor_step_;
   std::unique_ptr<nn::LossStep> log_prob_step_;
   std::unique_ptr<nn::LossStep> temperature_step_;
   // the losses' inputs (CriticLossInputs, PolicyLossInputs flattened), reused across updates
   std::vector<tensor::Tensor> critic_inputs_, policy_inputs_;
-  std::vector<tensor::Tensor> td_target_inputs_, one_critic_inputs_;
+  std::vector<tensor::Tensor> next_action_inputs_, target_q_inputs_, soft_target_inputs_;
+  std::vector<tensor::Tensor> one_critic_inputs_;
   // This update's conditioning inputs, one copy that the three losses read in place (a compiled
   // loss captures conditioning_vars_, which alias these buffers), and the Vars.
   std::vector<tensor::Tensor> conditioning_;
