@@ -255,7 +255,8 @@ void SacLearner::MakeLossSteps() {
     critic_step_ = std::make_unique<nn::LossStep>(
         [this](const std::vector<Var>& in) { return CriticLossGraph(in); }, compiled);
   } else {
-    // TdTargetGraph in three steps, so that the two target critics can run side by side
+    // TdTargetGraph in three steps, so that the two target critics can run side by side (they
+    // share no adapter weights either: a method's target critics are its critics' copies)
     next_action_step_ = std::make_unique<nn::LossStep>(
         [this](const std::vector<Var>& in) {
           const auto named = NextActionInputs::Named<Var>::Unflatten(in);
