@@ -130,7 +130,9 @@ void BasicCompiledGraph<T>::Plan(const Options& options) {
     read_at(node, step);  // a rule may read its own output
     for (const auto& input : node->inputs) {
       read_at(input.get(), step);
-      if (input->requires_grad && grad_start.count(input.get()) == 0) grad_start[input.get()] = step;
+      if (input->requires_grad && grad_start.count(input.get()) == 0) {
+        grad_start[input.get()] = step;
+      }
     }
   }
   for (const auto& out : outputs_) value_end[root(out.get())] = kForever;

@@ -9,7 +9,9 @@
 // the same inputs, because the same kernels run in the same order.
 //
 //   auto graph = CompiledGraph::Trace(
-//       [&](const std::vector<Var>& in) { return std::vector<Var>{Mse(net.Forward(in[0]), in[1])}; },
+//       [&](const std::vector<Var>& in) {
+//         return std::vector<Var>{Mse(net.Forward(in[0]), in[1])};
+//       },
 //       {Shape({240, 17}), Shape({240, 1})});
 //   for (...) {
 //     CTXRL_RETURN_IF_ERROR(graph.Forward({x, y}));   // shapes checked
@@ -28,14 +30,16 @@
 //    lifetimes do not overlap share memory. A value lives from its op until the last forward
 //    or backward rule that reads it (outputs: for good); a gradient from the first rule that
 //    writes it until its own rule has run. That first writer overwrites it (GradSink::
-//    full_write: a GEMM with beta 0, a store) or, for rules that only add, zero-fills it. Views (Reshape, rows)
-//    alias their root's slice. A buffer still held outside the graph (a tensor captured by an
-//    op's closure, say) keeps its own storage, so planning never changes a result.
-//  - fusion (Options::fuse_elementwise): consecutive elementwise ops over the same rows (a bias add and its activation,
-//    the squashed-Gaussian arithmetic) run block by block — every op on rows [0, 16), then
-//    every op on rows [16, 32), ... — so each intermediate block is read back from L1 rather
-//    than from L2 or memory. The ops' own forward rules run on row views of their operands;
-//    blocks start on cache-line boundaries of the same buffers, so results are bit-identical.
+//    full_write: a GEMM with beta 0, a store) or, for rules that only add, zero-fills it.
+//    Views (Reshape, rows) alias their root's slice. A buffer still held outside the graph (a
+//    tensor captured by an op's closure, say) keeps its own storage, so planning never changes
+//    a result.
+//  - fusion (Options::fuse_elementwise): consecutive elementwise ops over the same rows (a bias
+//    add and its activation, the squashed-Gaussian arithmetic) run block by block — every op on
+//    rows [0, 16), then every op on rows [16, 32), ... — so each intermediate block is read
+//    back from L1 rather than from L2 or memory. The ops' own forward rules run on row views of
+//    their operands; blocks start on cache-line boundaries of the same buffers, so results are
+//    bit-identical.
 //    Backward rules are not fused.
 #ifndef CTXRL_AUTODIFF_COMPILED_GRAPH_H_
 #define CTXRL_AUTODIFF_COMPILED_GRAPH_H_
@@ -67,9 +71,11 @@ class BasicCompiledGraph {
   };
 
   // Traces `fn` on inputs of `input_shapes` (zeros). REQUIRES: fn returns at least one Var.
-  static BasicCompiledGraph Trace(const Function& fn, const std::vector<tensor::Shape>& input_shapes,
+  static BasicCompiledGraph Trace(const Function& fn,
+                                  const std::vector<tensor::Shape>& input_shapes,
                                   const Options& options);
-  static BasicCompiledGraph Trace(const Function& fn, const std::vector<tensor::Shape>& input_shapes) {
+  static BasicCompiledGraph Trace(const Function& fn,
+                                  const std::vector<tensor::Shape>& input_shapes) {
     return Trace(fn, input_shapes, Options());
   }
 

@@ -48,7 +48,8 @@ ModelData MakeModelData(uint64_t seed) {
               Var::Parameter(tensor::RandomNormal<float>({4, 1}, rng))};
   Tensor mask = Tensor::Empty({6, 4});
   tensor::FillBernoulli(mask, rng, 0.5);
-  s.inputs = {tensor::RandomNormal<float>({6, 3}, rng), tensor::RandomNormal<float>({6, 1}, rng), mask};
+  s.inputs = {tensor::RandomNormal<float>({6, 3}, rng), tensor::RandomNormal<float>({6, 1}, rng),
+              mask};
   return s;
 }
 
@@ -290,9 +291,11 @@ TEST(CompiledGraphTest, WrongInputShapesAreAClearError) {
       {Shape({6, 3}), Shape({6, 1}), Shape({6, 4})});
   std::vector<Tensor> wrong = s.inputs;
   wrong[0] = Tensor::Zeros({7, 3});
-  EXPECT_THAT(graph.Forward(wrong), StatusIs(absl::StatusCode::kInvalidArgument,
-                                             HasSubstr("input 0 was traced with shape [6, 3] but given [7, 3]")));
-  EXPECT_THAT(graph.Forward({s.inputs[0]}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("3 inputs")));
+  EXPECT_THAT(graph.Forward(wrong),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("input 0 was traced with shape [6, 3] but given [7, 3]")));
+  EXPECT_THAT(graph.Forward({s.inputs[0]}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("3 inputs")));
 }
 
 }  // namespace

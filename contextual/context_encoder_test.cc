@@ -29,7 +29,8 @@ rl::TransitionBatch Windows(int64_t rows, int64_t k) {
     for (int64_t t = 0; t < k; ++t) {
       for (int64_t j = 0; j < kObs; ++j) {
         batch.window_observations[(r * k + t) * kObs + j] = 1000.0f * r + 10.0f * t + j + 1;
-        batch.window_next_observations[(r * k + t) * kObs + j] = 1000.0f * r + 10.0f * t + 2 * j + 3;
+        batch.window_next_observations[(r * k + t) * kObs + j] =
+            1000.0f * r + 10.0f * t + 2 * j + 3;
       }
       for (int64_t j = 0; j < kAct; ++j) batch.window_actions[(r * k + t) * kAct + j] = -(t + 1.0f);
     }
@@ -166,7 +167,8 @@ TEST(ContextEncoderTest, PearlSamplesInTrainingAndReturnsTheMeanAtEvaluation) {
   const std::vector<Tensor> train = encoder.Inputs(batch, true, rng);
   const std::vector<Tensor> eval = encoder.Inputs(batch, false, rng);
   ASSERT_EQ(train.size(), 2u);  // tokens, noise
-  const ContextEncoder::Encoding e = encoder.Forward({Var::Constant(eval[0]), Var::Constant(eval[1])}, false);
+  const ContextEncoder::Encoding e =
+      encoder.Forward({Var::Constant(eval[0]), Var::Constant(eval[1])}, false);
   EXPECT_EQ(e.z.value().ToVector(), e.mean.value().ToVector());
   const ContextEncoder::Encoding t =
       encoder.Forward({Var::Constant(train[0]), Var::Constant(train[1])}, true);

@@ -13,7 +13,8 @@ void ExplicitContext::TrainingRange(const envs::ContextRange& range, double* lo,
     *hi = range.train_max;
     return;
   }
-  const auto [min, max] = std::minmax_element(range.listed_values.begin(), range.listed_values.end());
+  const auto [min, max] =
+      std::minmax_element(range.listed_values.begin(), range.listed_values.end());
   *lo = *min;
   *hi = *max;
 }

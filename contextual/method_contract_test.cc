@@ -161,12 +161,14 @@ TEST_P(MethodContractTest, TargetsArePolyakCopiesOfEverythingThatHasATarget) {
   ASSERT_OK(f.learner->Update(Batch(rng)).status());
   const std::vector<std::vector<float>> target_before = Values(target);
   ASSERT_OK(f.learner->Update(Batch(rng)).status());
-  const std::vector<std::vector<float>> online_after = Values(online), target_after = Values(target);
+  const std::vector<std::vector<float>> online_after = Values(online),
+                                        target_after = Values(target);
   const double tau = f.config.tau();
   for (size_t p = 0; p < target_after.size(); ++p) {
     for (size_t i = 0; i < target_after[p].size(); ++i) {
       const double expected = tau * online_after[p][i] + (1 - tau) * target_before[p][i];
-      ASSERT_NEAR(target_after[p][i], expected, 1e-6) << online.entries()[p].name << "[" << i << "]";
+      ASSERT_NEAR(target_after[p][i], expected, 1e-6)
+          << online.entries()[p].name << "[" << i << "]";
     }
   }
 }

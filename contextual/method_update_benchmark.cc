@@ -31,7 +31,8 @@ constexpr int kObs = 4, kAct = 2, kContexts = 20, kPerContext = 12, kWindow = 24
 // A replay-shaped batch: 20 blocks of 12 rows, block c in DI's training context c.
 rl::TransitionBatch DiBatch(Rng& rng) {
   const std::vector<envs::ContextRange> ranges = *envs::ContextRanges("di");
-  const std::vector<envs::Context> train = *envs::MakeContextSet("di", envs::ContextSetKind::kTrain);
+  const std::vector<envs::Context> train =
+      *envs::MakeContextSet("di", envs::ContextSetKind::kTrain);
   const int64_t b = kContexts * kPerContext;
   rl::TransitionBatch batch;
   batch.observations = tensor::RandomNormal<float>({b, kObs}, rng);

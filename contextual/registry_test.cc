@@ -71,16 +71,18 @@ TEST(RegistryTest, AmagoIsAnAgentNotAContextMethodAndItsConfigIsValidated) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("MakeAgentFactory")));
   preset.mutable_method()->mutable_amago()->set_num_critics(2);
   preset.mutable_method()->mutable_amago()->set_num_critics_td(3);
-  EXPECT_THAT(MakeAgentFactory(preset.method()).status(),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("AmagoConfig.num_critics_td = 3; expected in [1, num_critics = 2]")));
+  EXPECT_THAT(
+      MakeAgentFactory(preset.method()).status(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("AmagoConfig.num_critics_td = 3; expected in [1, num_critics = 2]")));
 }
 
 TEST(RegistryTest, UnknownNamesListTheKnownOnes) {
-  EXPECT_THAT(MethodPreset("dma_strar").status(),
-              StatusIs(absl::StatusCode::kNotFound,
-                       HasSubstr("unknown method 'dma_strar'; known: dr, concat, da, dma, dma_pearl, "
-                                 "dma_star, dma_star_sh, amago")));
+  EXPECT_THAT(
+      MethodPreset("dma_strar").status(),
+      StatusIs(absl::StatusCode::kNotFound,
+               HasSubstr("unknown method 'dma_strar'; known: dr, concat, da, dma, dma_pearl, "
+                         "dma_star, dma_star_sh, amago")));
   MethodConfig config;
   config.set_name("conact");
   EXPECT_THAT(MakeMethodFactory(config).status(),

@@ -27,8 +27,8 @@ class EpisodeClock {
   absl::Status CheckCanStep(absl::string_view env_name) const {
     if (running_) return absl::OkStatus();
     return absl::FailedPreconditionError(
-        absl::StrCat(env_name, ": Step called ", steps_ == 0 ? "before Reset" : "after the last step",
-                     "; call Reset first"));
+        absl::StrCat(env_name, ": Step called ",
+                     steps_ == 0 ? "before Reset" : "after the last step", "; call Reset first"));
   }
 
   // Counts one step; kLast when it reaches the time limit (the episode is then truncated).

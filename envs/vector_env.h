@@ -2,9 +2,9 @@
 //
 // VectorEnv steps N instances of one environment together, instance i under context i (one
 // per context of a set; DMASH's SyncVectorEnv with autoreset disabled, docs/protocol.md). All
-// six envs have fixed episode lengths, so the episodes of all instances start and end together: Reset
-// resets all of them and Step advances all of them; a vector step whose instances disagree on
-// the step type is an error.
+// six envs have fixed episode lengths, so the episodes of all instances start and end
+// together: Reset resets all of them and Step advances all of them; a vector step whose
+// instances disagree on the step type is an error.
 //
 // Seeding: instance i's e-th episode (e counts Resets of this VectorEnv, from 0) uses
 // EpisodeSeed(run_seed, set_stream, i, e), so every instance of every set of every run gets

@@ -274,10 +274,12 @@ class VectorEnvRestoreTest : public ::testing::TestWithParam<std::string> {};
 // Mid-episode, in the second episode: a restored env continues bit for bit, for every env
 // (the MuJoCo ones included, whose simulators keep more state than the observation shows).
 TEST_P(VectorEnvRestoreTest, ARestoredEnvContinuesBitForBit) {
-  ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> original,
-                       VectorEnv::CreateForContextSet(GetParam(), ContextSetKind::kTrain, 7, {}, 3));
-  ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> restored,
-                       VectorEnv::CreateForContextSet(GetParam(), ContextSetKind::kTrain, 7, {}, 3));
+  ASSERT_OK_AND_ASSIGN(
+      std::unique_ptr<VectorEnv> original,
+      VectorEnv::CreateForContextSet(GetParam(), ContextSetKind::kTrain, 7, {}, 3));
+  ASSERT_OK_AND_ASSIGN(
+      std::unique_ptr<VectorEnv> restored,
+      VectorEnv::CreateForContextSet(GetParam(), ContextSetKind::kTrain, 7, {}, 3));
   ASSERT_OK(original->Reset());
   Rng rng(3);
   RandomSteps(*original, original->spec().max_episode_steps + 13, rng);

@@ -99,5 +99,6 @@ absl::Status Aggregate(const char* argv0) {
 }  // namespace ctxrl::eval
 
 int main(int argc, char** argv) {
-  return ctxrl::RunMain(argc, argv, "aggregate", [argv] { return ctxrl::eval::Aggregate(argv[0]); });
+  return ctxrl::RunMain(argc, argv, "aggregate",
+                        [argv] { return ctxrl::eval::Aggregate(argv[0]); });
 }

@@ -42,7 +42,8 @@
 #include "results/results_io.h"
 #include "tools/cpp/runfiles/runfiles.h"
 
-ABSL_FLAG(std::string, sweep, "", "the sweep (eval/sweep.proto text), e.g. eval/sweeps/smoke.pbtxt");
+ABSL_FLAG(std::string, sweep, "",
+          "the sweep (eval/sweep.proto text), e.g. eval/sweeps/smoke.pbtxt");
 ABSL_FLAG(std::string, out, "", "results directory; created if missing");
 ABSL_FLAG(int, jobs, 1, "runs at a time (one core each while there are enough cores)");
 ABSL_FLAG(bool, allow_mixed, false,

@@ -129,8 +129,8 @@ const results::RepresentationSamples& LastRepresentation(const results::RunResul
   return *chosen;
 }
 
-absl::Status AddRepresentation(const results::RunResult& run, const ReportOptions& options, bool want_tsne,
-                               std::vector<double>& r2_out, ProbeRow& per_context,
+absl::Status AddRepresentation(const results::RunResult& run, const ReportOptions& options,
+                               bool want_tsne, std::vector<double>& r2_out, ProbeRow& per_context,
                                std::vector<TsnePoint>& tsne_out) {
   const results::RepresentationSamples& samples = LastRepresentation(run);
   const int z_dim = samples.z_dim();
@@ -300,7 +300,8 @@ std::vector<std::string> OrderMethods(std::vector<std::string> methods) {
   return ordered;
 }
 
-absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs, const ReportOptions& options) {
+absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
+                                   const ReportOptions& options) {
   if (runs.empty()) return absl::InvalidArgumentError("no complete runs to report on");
   Report report;
 

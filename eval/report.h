@@ -132,7 +132,8 @@ struct Report {
 // InvalidArgument if `runs` is empty, a run has no evaluation of some set, a context
 // has no episode returns, or representation samples are malformed — messages name the
 // run (env, method, seed) and what is wrong.
-absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs, const ReportOptions& options);
+absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
+                                   const ReportOptions& options);
 
 // Writes, into the existing directory `out_dir`, atomically each:
 //   aer.csv, aer.md, iqm.csv, iqm.md, poi.csv, poi.md, learning_curves.csv,

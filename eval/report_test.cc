@@ -34,7 +34,8 @@ results::RunResult MakeRun(const std::string& env, const std::string& method, in
   for (size_t e = 0; e < aer[0].size(); ++e) {
     results::Evaluation* evaluation = run.add_evaluations();
     evaluation->set_step(static_cast<int64_t>(1000 * (e + 1)));
-    const results::ContextSet sets[] = {results::CONTEXT_SET_TRAIN, results::CONTEXT_SET_EVAL_IN, results::CONTEXT_SET_EVAL_OUT};
+    const results::ContextSet sets[] = {results::CONTEXT_SET_TRAIN, results::CONTEXT_SET_EVAL_IN,
+                                        results::CONTEXT_SET_EVAL_OUT};
     for (int s = 0; s < 3; ++s) {
       results::SetEvaluation* set = evaluation->add_sets();
       set->set_set(sets[s]);
@@ -171,8 +172,8 @@ TEST(ReportTest, EnvMissingForAMethodIsLeftOutOfIqmWithWarning) {
 }
 
 TEST(ReportTest, UnequalSeedCountsAreTruncatedWithWarning) {
-  std::vector<results::RunResult> runs = {FlatRun("di", "DR", 0, {10}), FlatRun("di", "DR", 1, {20}),
-                                 FlatRun("ode", "DR", 0, {10})};
+  std::vector<results::RunResult> runs = {
+      FlatRun("di", "DR", 0, {10}), FlatRun("di", "DR", 1, {20}), FlatRun("ode", "DR", 0, {10})};
   ASSERT_OK_AND_ASSIGN(Report report, BuildReport(runs, ReportOptions{}));
   EXPECT_EQ(report.iqm[0].num_runs, 1);
   ASSERT_EQ(report.warnings.size(), 1u);

@@ -93,7 +93,8 @@ absl::Status Run(const char* argv0) {
     return absl::InvalidArgumentError(absl::StrCat("--jobs=", jobs, "; expected 1 or 2"));
   }
   CTXRL_ASSIGN_OR_RETURN(const std::vector<envs::Context> contexts, HandcraftedContexts());
-  const std::string runs_dir = absl::StrCat(out, "/runs"), report_dir = absl::StrCat(out, "/report");
+  const std::string runs_dir = absl::StrCat(out, "/runs"),
+                    report_dir = absl::StrCat(out, "/report");
   CTXRL_RETURN_IF_ERROR(MakeDirectories(runs_dir));
   CTXRL_RETURN_IF_ERROR(MakeDirectories(report_dir));
 
@@ -153,5 +154,6 @@ absl::Status Run(const char* argv0) {
 }  // namespace ctxrl::eval
 
 int main(int argc, char** argv) {
-  return ctxrl::RunMain(argc, argv, "representation_experiment", [argv] { return ctxrl::eval::Run(argv[0]); });
+  return ctxrl::RunMain(argc, argv, "representation_experiment",
+                        [argv] { return ctxrl::eval::Run(argv[0]); });
 }

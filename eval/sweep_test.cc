@@ -82,8 +82,9 @@ TEST(SweepTest, BadEntriesNameTheirLine) {
                        HasSubstr("line 3: unknown method 'dma_strar'")));
   EXPECT_THAT(ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: 0\nvariants { nmae: 'x' }").status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("line 4")));
-  EXPECT_THAT(ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: [0, 0]").status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("seed 0 is negative or repeated")));
+  EXPECT_THAT(
+      ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: [0, 0]").status(),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("seed 0 is negative or repeated")));
   EXPECT_THAT(
       ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: 0\n"
                  "variants { name: 'bad' config { method { encoder { mask_rate: 2 } } } }")

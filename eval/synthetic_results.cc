@@ -46,7 +46,8 @@ results::RunResult MakeSyntheticRun(const std::string& env, int method_index, in
   run.set_seed(seed);
   run.set_config_text(
       absl::StrCat("env: \"", env, "\" method: \"", run.method(), "\" seed: ", seed));
-  const results::ContextSet sets[] = {results::CONTEXT_SET_TRAIN, results::CONTEXT_SET_EVAL_IN, results::CONTEXT_SET_EVAL_OUT};
+  const results::ContextSet sets[] = {results::CONTEXT_SET_TRAIN, results::CONTEXT_SET_EVAL_IN,
+                                      results::CONTEXT_SET_EVAL_OUT};
   const double set_penalty[] = {0.0, 0.1, 0.2};
   for (int e = 0; e < options.evaluations; ++e) {
     results::Evaluation* evaluation = run.add_evaluations();

@@ -65,7 +65,10 @@ void BM_HyperAdapterForwardBackward_TwoThreads(benchmark::State& state) {
   HyperAdapterForwardBackward(state, /*factored=*/true);
   tensor::SetGemmThreads(1);
 }
-BENCHMARK(BM_HyperAdapterForwardBackward_TwoThreads)->Arg(240)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_HyperAdapterForwardBackward_TwoThreads)
+    ->Arg(240)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_HyperAdapterForwardBackward_Materialized_TwoThreads(benchmark::State& state) {
   tensor::SetGemmThreads(2);

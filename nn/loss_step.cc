@@ -26,7 +26,9 @@ absl::Span<const double> LossStep::Evaluate(absl::Span<const tensor::Tensor> inp
     last_graph_ = &graphs_.For(inputs);
     const absl::Status status = last_graph_->Forward(inputs);
     CTXRL_CHECK(status.ok()) << status.message();  // For() matched the shapes
-    for (int i = 0; i < last_graph_->num_outputs(); ++i) values.push_back(Value(i, last_graph_->output(i)));
+    for (int i = 0; i < last_graph_->num_outputs(); ++i) {
+      values.push_back(Value(i, last_graph_->output(i)));
+    }
     return values;
   }
   std::vector<autodiff::Var> vars;

@@ -99,7 +99,10 @@ void BM_LstmEncoderUpdate_TwoThreads(benchmark::State& state) {
   BM_LstmEncoderUpdate(state);
   tensor::SetGemmThreads(1);
 }
-BENCHMARK(BM_LstmEncoderUpdate_TwoThreads)->Args({5, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LstmEncoderUpdate_TwoThreads)
+    ->Args({5, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace ctxrl::nn

@@ -29,9 +29,12 @@ int Main() {
   Tensor y = Tensor::Empty({n, 1});
   for (int64_t i = 0; i < n; ++i) y[i] = std::sin(3 * x.at(i, 0)) * std::cos(2 * x.at(i, 1));
   // a 2-64-64-1 MLP with PyTorch's default initialisation
-  Var w1 = Var::Parameter(nn::UniformFanIn({2, 64}, 2, rng)), b1 = Var::Parameter(nn::UniformFanIn({64}, 2, rng));
-  Var w2 = Var::Parameter(nn::UniformFanIn({64, 64}, 64, rng)), b2 = Var::Parameter(nn::UniformFanIn({64}, 64, rng));
-  Var w3 = Var::Parameter(nn::UniformFanIn({64, 1}, 64, rng)), b3 = Var::Parameter(nn::UniformFanIn({1}, 64, rng));
+  Var w1 = Var::Parameter(nn::UniformFanIn({2, 64}, 2, rng)),
+      b1 = Var::Parameter(nn::UniformFanIn({64}, 2, rng));
+  Var w2 = Var::Parameter(nn::UniformFanIn({64, 64}, 64, rng)),
+      b2 = Var::Parameter(nn::UniformFanIn({64}, 64, rng));
+  Var w3 = Var::Parameter(nn::UniformFanIn({64, 1}, 64, rng)),
+      b3 = Var::Parameter(nn::UniformFanIn({1}, 64, rng));
   nn::AdamOptions options;
   options.learning_rate = 3e-3;
   nn::Adam adam({w1, b1, w2, b2, w3, b3}, options);
@@ -56,7 +59,8 @@ int Main() {
       std::printf("%8d  %12.6f  %8.4f\n", step, loss_value, 1 - loss_value / variance);
     }
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("final R^2 %.4f after %d steps, %.0f steps/s\n", 1 - loss_value / variance, steps,
               steps / seconds);
   return 0;

@@ -40,7 +40,9 @@ void BM_MlpTrainStep(benchmark::State& state) {
   autodiff::CompiledGraph::Options options;
   options.fuse_elementwise = state.range(3) == 2;
   auto graph = autodiff::CompiledGraph::Trace(
-      [&](const std::vector<Var>& traced) { return std::vector<Var>{loss_of(traced[0], traced[1])}; },
+      [&](const std::vector<Var>& traced) {
+        return std::vector<Var>{loss_of(traced[0], traced[1])};
+      },
       {x.shape(), y.shape()}, options);
   graph.input(0).CopyFrom(x.value());
   graph.input(1).CopyFrom(y.value());
@@ -61,8 +63,10 @@ void BM_MlpTrainStep(benchmark::State& state) {
   state.counters["heap_allocs_per_step"] =
       static_cast<double>(allocations) / static_cast<double>(state.iterations());
   const double flops = 2.0 * 3 * batch * (in * hidden + hidden * hidden + hidden);
-  state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["sys_allocs"] = static_cast<double>(tensor::GetAllocatorStats().system_allocations);
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["sys_allocs"] =
+      static_cast<double>(tensor::GetAllocatorStats().system_allocations);
   state.SetItemsProcessed(state.iterations());
 }
 // args: batch, input width, hidden width, mode (0 = eager, 1 = traced once and replayed,

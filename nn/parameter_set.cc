@@ -5,7 +5,9 @@
 namespace ctxrl::nn {
 
 autodiff::Var ParameterSet::Add(const std::string& name, tensor::Tensor value) {
-  for (const Entry& e : entries_) CTXRL_CHECK(e.name != name) << "parameter '" << name << "' registered twice";
+  for (const Entry& e : entries_) {
+    CTXRL_CHECK(e.name != name) << "parameter '" << name << "' registered twice";
+  }
   autodiff::Var var = autodiff::Var::Parameter(std::move(value), name);
   entries_.push_back({name, var});
   return var;
@@ -14,7 +16,9 @@ autodiff::Var ParameterSet::Add(const std::string& name, tensor::Tensor value) {
 void ParameterSet::Extend(const std::string& prefix, const ParameterSet& child) {
   for (const Entry& e : child.entries_) {
     const std::string name = prefix.empty() ? e.name : prefix + "." + e.name;
-    for (const Entry& mine : entries_) CTXRL_CHECK(mine.name != name) << "parameter '" << name << "' registered twice";
+    for (const Entry& mine : entries_) {
+      CTXRL_CHECK(mine.name != name) << "parameter '" << name << "' registered twice";
+    }
     entries_.push_back({name, e.var});
   }
 }

@@ -59,7 +59,9 @@ void ActingWindows::Fill(TransitionBatch& batch) const {
         batch.window_observations[w * o_ + j] = static_cast<float>(t.observation[j]);
         batch.window_next_observations[w * o_ + j] = static_cast<float>(t.next_observation[j]);
       }
-      for (int j = 0; j < a_; ++j) batch.window_actions[w * a_ + j] = static_cast<float>(t.action[j]);
+      for (int j = 0; j < a_; ++j) {
+        batch.window_actions[w * a_ + j] = static_cast<float>(t.action[j]);
+      }
       batch.window_rewards[w] = static_cast<float>(t.reward);
       batch.window_firsts[w] = t.first ? 1.0f : 0.0f;
     }

@@ -95,7 +95,9 @@ BENCHMARK(BM_SacUpdate_TwoThreads) CTXRL_SAC_UPDATE_SHAPES;
 
 // policy_frequency 1: every update is critic + 1 actor + 1 temperature step + Polyak, exactly
 // the peer's "update".
-void BM_SacUpdate_PeerShape(benchmark::State& state) { RunSacUpdates(state, /*policy_frequency=*/1); }
+void BM_SacUpdate_PeerShape(benchmark::State& state) {
+  RunSacUpdates(state, /*policy_frequency=*/1);
+}
 BENCHMARK(BM_SacUpdate_PeerShape) CTXRL_SAC_UPDATE_SHAPES;
 
 // End-to-end: the whole training loop on 20 training contexts (random steps, acting, storing,

@@ -210,9 +210,9 @@ absl::Status Trainer::Setup() {
       contexts.push_back(all[index]);
     }
   }
-  CTXRL_ASSIGN_OR_RETURN(
-      std::unique_ptr<envs::VectorEnv> train_env,
-      envs::VectorEnv::Create(options_.env, contexts, options_.seed, /*set_stream=*/0, env_options));
+  CTXRL_ASSIGN_OR_RETURN(std::unique_ptr<envs::VectorEnv> train_env,
+                         envs::VectorEnv::Create(options_.env, contexts, options_.seed,
+                                                 /*set_stream=*/0, env_options));
   const envs::EnvSpec& spec = train_env->spec();
   obs_dim_ = spec.observation.dim;
   act_dim_ = spec.action.dim;

@@ -127,7 +127,8 @@ class DivergingMethod : public ContextMethod {
 
 TEST(TrainerTest, NanLossStopsTheRunNamingLossAndStepAndKeepsPartialResults) {
   TrainerOptions options = TinyOptions();
-  options.make_method = [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
+  options.make_method =
+      [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
     return std::make_unique<DivergingMethod>(/*at=*/0);
   };
   results::RunResult partial;
@@ -143,7 +144,8 @@ TEST(TrainerTest, NanLossKeepsTheCheckpointOfTheLastEvaluation) {
   TrainerOptions options = TinyOptions();
   options.checkpoint_path = path;
   // evaluations at steps 0 and 10, NaN at step 15
-  options.make_method = [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
+  options.make_method =
+      [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
     return std::make_unique<DivergingMethod>(/*at=*/15);
   };
   results::RunResult partial;
@@ -344,7 +346,8 @@ class TrueContextRepresentation : public ContextMethod {
 TEST(TrainerTest, RepresentationSamplesAreTakenInTheFirstEpisodeOfEverySetAndEvaluation) {
   TrainerOptions options = TinyOptions();  // 3 evaluations of 3 sets, 1 episode of 100 steps
   options.config.set_representation_stride(25);
-  options.make_method = [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
+  options.make_method =
+      [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
     return std::make_unique<TrueContextRepresentation>();
   };
   ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));

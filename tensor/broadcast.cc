@@ -30,8 +30,8 @@ Shape BroadcastShapeOrDie(const Shape& a, const Shape& b, const char* op) {
 BroadcastPlan MakeBroadcastPlan(const Shape& a, const Shape& b, const Shape& out) {
   bool ok_a = false, ok_b = false;
   const Shape a_out = BroadcastShapes(a, out, &ok_a), b_out = BroadcastShapes(b, out, &ok_b);
-  CTXRL_CHECK(ok_a && ok_b && a_out == out && b_out == out) << "broadcast of " << a.ToString() << " and " << b.ToString()
-                               << " to " << out.ToString();
+  CTXRL_CHECK(ok_a && ok_b && a_out == out && b_out == out)
+      << "broadcast of " << a.ToString() << " and " << b.ToString() << " to " << out.ToString();
   const auto sa = BroadcastStrides(a, out), sb = BroadcastStrides(b, out);
   BroadcastPlan plan;
   // drop size-1 dims, then merge a dim into the next when both operands continue contiguously

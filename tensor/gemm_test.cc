@@ -125,7 +125,8 @@ TEST(GemmTest, SplitAcrossThreadsMatchesDefinitionAndCountsFlopsOnce) {
   // so does one split by columns (much wider than tall), at widths that leave edge tiles
   for (const int64_t n : {2048, 2000, 1234}) {
     const Tensor h = RandomNormal<float>({240, 64}, rng), wide = RandomNormal<float>({64, n}, rng);
-    const DTensor hd = RandomNormal<double>({100, 64}, rng), wd = RandomNormal<double>({64, n}, rng);
+    const DTensor hd = RandomNormal<double>({100, 64}, rng),
+                  wd = RandomNormal<double>({64, n}, rng);
     const Tensor two_f = MatMul(h, wide), two_t = MatMul(wide, h, true, true);
     const DTensor two_d = MatMul(hd, wd);
     SetGemmThreads(1);
@@ -136,7 +137,8 @@ TEST(GemmTest, SplitAcrossThreadsMatchesDefinitionAndCountsFlopsOnce) {
   }
   // batched products share out their entries (per-sample GEMVs and small GEMMs), the same
   // products as on one thread
-  const Tensor w = RandomNormal<float>({240, 32, 256}, rng), h = RandomNormal<float>({240, 256, 1}, rng);
+  const Tensor w = RandomNormal<float>({240, 32, 256}, rng),
+               h = RandomNormal<float>({240, 256, 1}, rng);
   const Tensor shared = RandomNormal<float>({256, 20}, rng);
   const int64_t before = GemmFlopsOnThisThread();
   const Tensor gemv_split = BatchedMatMul(w, h), gemm_split = BatchedMatMul(w, shared);
@@ -176,7 +178,8 @@ TEST(GemmTest, APartThatHasEndedTakesHalfOfTheOtherPartsLargeProducts) {
   Rng rng(9);
   const Tensor a = RandomNormal<float>({240, 256}, rng), b = RandomNormal<float>({256, 256}, rng);
   const Tensor h = RandomNormal<float>({240, 64}, rng), wide = RandomNormal<float>({64, 2048}, rng);
-  const Tensor w = RandomNormal<float>({240, 32, 256}, rng), x = RandomNormal<float>({240, 256, 1}, rng);
+  const Tensor w = RandomNormal<float>({240, 32, 256}, rng),
+               x = RandomNormal<float>({240, 256, 1}, rng);
   SetGemmThreads(1);
   const Tensor rows = MatMul(a, b), columns = MatMul(h, wide), batched = BatchedMatMul(w, x);
   SetGemmThreads(2);
@@ -263,14 +266,17 @@ TEST(GemmTest, BatchedMatchesPerEntryProductsAndSharedOperand) {
     DTensor es = NaiveProduct(ai, false, shared, false);
     for (int64_t j = 0; j < 3; ++j) {
       EXPECT_NEAR(out.data()[i * 3 + j], e[j], 1e-12);
-      for (int64_t c = 0; c < 2; ++c) EXPECT_NEAR(out_shared.data()[(i * 3 + j) * 2 + c], es.at(j, c), 1e-12);
+      for (int64_t c = 0; c < 2; ++c) {
+        EXPECT_NEAR(out_shared.data()[(i * 3 + j) * 2 + c], es.at(j, c), 1e-12);
+      }
     }
   }
   // transposed batched operands
   DTensor at = RandomNormal<double>({2, 5, 3}, rng), bt = RandomNormal<double>({2, 4, 5}, rng);
   DTensor o = BatchedMatMul(at, bt, true, true);
   EXPECT_EQ(o.shape(), Shape({2, 3, 4}));
-  DTensor e1 = NaiveProduct(at.Rows(1, 1).Reshape({5, 3}), true, bt.Rows(1, 1).Reshape({4, 5}), true);
+  DTensor e1 =
+      NaiveProduct(at.Rows(1, 1).Reshape({5, 3}), true, bt.Rows(1, 1).Reshape({4, 5}), true);
   for (int64_t j = 0; j < 12; ++j) EXPECT_NEAR(o.data()[12 + j], e1[j], 1e-12);
 }
 

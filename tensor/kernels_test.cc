@@ -38,10 +38,13 @@ std::vector<int64_t> Unravel(int64_t flat, const Shape& shape) {
 
 TEST(BroadcastTest, BinaryMatchesElementwiseDefinition) {
   Rng rng(1);
-  const std::vector<std::pair<Shape, Shape>> cases = {
-      {Shape({4, 5}), Shape({4, 5})}, {Shape({4, 5}), Shape({5})},      {Shape({4, 1}), Shape({1, 5})},
-      {Shape({3, 1, 5}), Shape({4, 1})}, {Shape({2, 3, 4, 5}), Shape({3, 1, 5})}, {Shape(), Shape({3, 2})},
-      {Shape({6, 1}), Shape()}};
+  const std::vector<std::pair<Shape, Shape>> cases = {{Shape({4, 5}), Shape({4, 5})},
+                                                      {Shape({4, 5}), Shape({5})},
+                                                      {Shape({4, 1}), Shape({1, 5})},
+                                                      {Shape({3, 1, 5}), Shape({4, 1})},
+                                                      {Shape({2, 3, 4, 5}), Shape({3, 1, 5})},
+                                                      {Shape(), Shape({3, 2})},
+                                                      {Shape({6, 1}), Shape()}};
   for (const auto& [sa, sb] : cases) {
     DTensor a = RandomNormal<double>(sa, rng), b = RandomNormal<double>(sb, rng);
     const Shape so = BroadcastShapeOrDie(sa, sb, "test");
@@ -64,9 +67,12 @@ TEST(BroadcastTest, BinaryMatchesElementwiseDefinition) {
 TEST(BroadcastTest, SumToShapeIsTheAdjointOfBroadcasting) {
   // <broadcast(t), s> == <t, SumToShape(s)> for random t, s
   Rng rng(2);
-  for (const auto& [target, source] : std::vector<std::pair<Shape, Shape>>{
-           {Shape({5}), Shape({4, 5})}, {Shape({4, 1}), Shape({4, 5})}, {Shape({3, 1, 5}), Shape({2, 3, 4, 5})},
-           {Shape(), Shape({3, 2})}, {Shape({3, 2}), Shape({3, 2})}}) {
+  for (const auto& [target, source] :
+       std::vector<std::pair<Shape, Shape>>{{Shape({5}), Shape({4, 5})},
+                                            {Shape({4, 1}), Shape({4, 5})},
+                                            {Shape({3, 1, 5}), Shape({2, 3, 4, 5})},
+                                            {Shape(), Shape({3, 2})},
+                                            {Shape({3, 2}), Shape({3, 2})}}) {
     DTensor t = RandomNormal<double>(target, rng), s = RandomNormal<double>(source, rng);
     DTensor bt = BroadcastTo(t, source);
     DTensor st = SumToShape(s, target);

@@ -54,7 +54,8 @@ void SpinTeam::HelperLoop(int part) {
   uint64_t seen = 0;
   for (;;) {
     // spin for the next task, then sleep
-    const Clock::time_point spin_until = Clock::now() + std::chrono::microseconds(spin_microseconds_);
+    const Clock::time_point spin_until =
+        Clock::now() + std::chrono::microseconds(spin_microseconds_);
     uint64_t generation = generation_.load(std::memory_order_acquire);
     for (int spins = 0; generation == seen && !stop_.load(std::memory_order_relaxed); ++spins) {
       CpuRelax();

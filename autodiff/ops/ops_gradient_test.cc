@@ -75,15 +75,21 @@ std::vector<OpCase> AllCases() {
       {"sqrt", {Shape({3, 3})}, [](V v) { return Sqrt(v[0]); }, Domain::kPositive},
       {"abs", {Shape({3, 3})}, [](V v) { return Abs(v[0]); }, Domain::kAwayFromZero},
       // bounds between sample values (|v| > 0.1 keeps them off ±0.05)
-      {"clamp", {Shape({4, 4})}, [](V v) { return Clamp(v[0], -0.05, 0.05) + Clamp(v[0], -5.0, 5.0); },
+      {"clamp", {Shape({4, 4})},
+       [](V v) { return Clamp(v[0], -0.05, 0.05) + Clamp(v[0], -5.0, 5.0); },
        Domain::kAwayFromZero},
       {"pow", {Shape({3, 3})}, [](V v) { return Pow(v[0], 2.5); }, Domain::kPositive},
       {"matmul", {Shape({3, 4}), Shape({4, 2})}, [](V v) { return MatMul(v[0], v[1]); }},
-      {"matmul_ta", {Shape({4, 3}), Shape({4, 2})}, [](V v) { return MatMul(v[0], v[1], true, false); }},
-      {"matmul_tb", {Shape({3, 4}), Shape({2, 4})}, [](V v) { return MatMul(v[0], v[1], false, true); }},
-      {"matmul_tatb", {Shape({4, 3}), Shape({2, 4})}, [](V v) { return MatMul(v[0], v[1], true, true); }},
-      {"affine", {Shape({3, 4}), Shape({2, 4}), Shape({2})}, [](V v) { return Affine(v[0], v[1], v[2]); }},
-      {"batched_matmul", {Shape({3, 2, 4}), Shape({3, 4, 1})}, [](V v) { return BatchedMatMul(v[0], v[1]); }},
+      {"matmul_ta", {Shape({4, 3}), Shape({4, 2})},
+       [](V v) { return MatMul(v[0], v[1], true, false); }},
+      {"matmul_tb", {Shape({3, 4}), Shape({2, 4})},
+       [](V v) { return MatMul(v[0], v[1], false, true); }},
+      {"matmul_tatb", {Shape({4, 3}), Shape({2, 4})},
+       [](V v) { return MatMul(v[0], v[1], true, true); }},
+      {"affine", {Shape({3, 4}), Shape({2, 4}), Shape({2})},
+       [](V v) { return Affine(v[0], v[1], v[2]); }},
+      {"batched_matmul", {Shape({3, 2, 4}), Shape({3, 4, 1})},
+       [](V v) { return BatchedMatMul(v[0], v[1]); }},
       {"batched_matmul_shared_b", {Shape({3, 2, 4}), Shape({4, 5})},
        [](V v) { return BatchedMatMul(v[0], v[1]); }},
       {"batched_matmul_shared_a", {Shape({2, 4}), Shape({3, 4, 5})},
@@ -93,17 +99,21 @@ std::vector<OpCase> AllCases() {
       {"batched_matmul_shared_transposed", {Shape({3, 4, 2}), Shape({5, 4})},
        [](V v) { return BatchedMatMul(v[0], v[1], true, true); }},
       {"sum", {Shape({3, 4})}, [](V v) { return Sum(v[0]); }},
-      {"sum_along", {Shape({2, 3, 4})}, [](V v) { return Sum(v[0], 1, true) + Sum(v[0], -1, true) + Sum(v[0], 0, false); }},
+      {"sum_along", {Shape({2, 3, 4})},
+       [](V v) { return Sum(v[0], 1, true) + Sum(v[0], -1, true) + Sum(v[0], 0, false); }},
       {"mean", {Shape({2, 3, 4})}, [](V v) { return Mean(v[0], 0) + Mean(v[0]); }},
-      {"max_along", {Shape({3, 5})}, [](V v) { return Max(v[0], 1, true) + Max(v[0], 0, true) + Sum(Max(v[0], 1, false)); }},
+      {"max_along", {Shape({3, 5})},
+       [](V v) { return Max(v[0], 1, true) + Max(v[0], 0, true) + Sum(Max(v[0], 1, false)); }},
       {"softmax", {Shape({3, 4})}, [](V v) { return Softmax(v[0], -1) + Softmax(v[0], 0); }},
       {"softmax_groups", {Shape({5, 2, 4})}, [](V v) { return Softmax(v[0], 2); }},
-      {"logsumexp", {Shape({3, 4})}, [](V v) { return LogSumExp(v[0], 1, true) + LogSumExp(v[0], 0); }},
+      {"logsumexp", {Shape({3, 4})},
+       [](V v) { return LogSumExp(v[0], 1, true) + LogSumExp(v[0], 0); }},
       {"log_softmax", {Shape({3, 4})}, [](V v) { return LogSoftmax(v[0]); }},
       {"reshape", {Shape({3, 4})}, [](V v) { return Tanh(Reshape(v[0], Shape({2, 6}))); }},
       {"concat", {Shape({2, 3}), Shape({2, 1}), Shape({2, 2})},
        [](V v) { return Concat<double>({v[0], v[1], v[2]}, 1); }},
-      {"concat_axis0", {Shape({2, 3}), Shape({1, 3})}, [](V v) { return Concat<double>({v[0], v[1]}, 0); }},
+      {"concat_axis0", {Shape({2, 3}), Shape({1, 3})},
+       [](V v) { return Concat<double>({v[0], v[1]}, 0); }},
       // an inner-axis slice reads strided memory
       {"slice_inner", {Shape({3, 6})}, [](V v) { return Slice(v[0], 1, 2, 3); }},
       {"split", {Shape({4, 5})},
@@ -112,7 +122,10 @@ std::vector<OpCase> AllCases() {
          return MatMul(parts[0], parts[1], true, false);
        }},
       {"index_select", {Shape({4, 3})},
-       [](V v) { return IndexSelect(v[0], 0, {3, 0, 3, 1}) * 1.5 + Sum(IndexSelect(v[0], 1, {2, 2}), 1, true); }},
+       [](V v) {
+         return IndexSelect(v[0], 0, {3, 0, 3, 1}) * 1.5 +
+                Sum(IndexSelect(v[0], 1, {2, 2}), 1, true);
+       }},
       {"permute", {Shape({2, 3, 4})}, [](V v) { return Permute(v[0], {2, 0, 1}); }},
       {"transpose", {Shape({2, 3, 4})}, [](V v) { return Transpose(v[0]); }},
       {"broadcast_to", {Shape({3, 1})}, [](V v) { return BroadcastTo(v[0], Shape({2, 3, 4})); }},
@@ -145,7 +158,9 @@ TEST_P(OpGradientTest, MatchesCentralDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllOps, OpGradientTest, ::testing::ValuesIn(AllCases()),
-                         [](const ::testing::TestParamInfo<OpCase>& test) { return test.param.name; });
+                         [](const ::testing::TestParamInfo<OpCase>& test) {
+                           return test.param.name;
+                         });
 
 TEST(OpCoverageTest, EveryRegisteredOpHasAGradientCheck) {
   std::set<std::string> checked;
@@ -168,14 +183,17 @@ TEST(GradientCheckTest, DetectsAWrongGradient) {
   auto wrong = [](const DVar& x) {
     return MakeOp<double>(
         kWrong, x.shape(), {x},
-        [](const OpInputs<double>& in, const DTensor& y) { y.array() = in.value(0).array().square(); },
+        [](const OpInputs<double>& in, const DTensor& y) {
+          y.array() = in.value(0).array().square();
+        },
         [](const OpInputs<double>& in, const DTensor&, const DTensor& gy, GradSink<double>& sink) {
           sink.grad(0).array() += 3.0 * in.value(0).array() * gy.array();
         });
   };
   Rng rng(3);
-  EXPECT_THAT(CheckGradient([&](V v) { return wrong(v[0]); }, {tensor::RandomNormal<double>({3}, rng)}),
-              ::testing::Not(GradientWithin(1e-3, 1e-5)));
+  EXPECT_THAT(
+      CheckGradient([&](V v) { return wrong(v[0]); }, {tensor::RandomNormal<double>({3}, rng)}),
+      ::testing::Not(GradientWithin(1e-3, 1e-5)));
 }
 
 }  // namespace

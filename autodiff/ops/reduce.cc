@@ -27,7 +27,9 @@ template <typename T>
 BasicVar<T> Sum(const BasicVar<T>& x) {
   return MakeOp<T>(
       kSum, tensor::Shape(), {x},
-      [](const OpInputs<T>& in, const BasicTensor<T>& y) { y.data()[0] = in.value(0).array().sum(); },
+      [](const OpInputs<T>& in, const BasicTensor<T>& y) {
+        y.data()[0] = in.value(0).array().sum();
+      },
       [](const OpInputs<T>&, const BasicTensor<T>&, const BasicTensor<T>& gy, GradSink<T>& sink) {
         if (sink.needs(0)) sink.grad(0).array() += gy.data()[0];
       });
@@ -54,7 +56,9 @@ BasicVar<T> Max(const BasicVar<T>& x, int axis, bool keep_dims) {
   const tensor::Shape kept = x.shape().WithDim(a, 1);
   return MakeOp<T>(
       kMaxAlong, keep_dims ? kept : x.shape().WithDim(a, -1), {x},
-      [a](const OpInputs<T>& in, const BasicTensor<T>& y) { tensor::MaxAlongInto(in.value(0), a, y); },
+      [a](const OpInputs<T>& in, const BasicTensor<T>& y) {
+        tensor::MaxAlongInto(in.value(0), a, y);
+      },
       [a](const OpInputs<T>& in, const BasicTensor<T>& y, const BasicTensor<T>& gy,
           GradSink<T>& sink) {
         if (!sink.needs(0)) return;

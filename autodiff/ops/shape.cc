@@ -176,15 +176,16 @@ BasicVar<T> Where(const BasicTensor<T>& condition, const BasicVar<T>& a, const B
       });
 }
 
-#define CTXRL_INSTANTIATE(T)                                                                  \
-  template BasicVar<T> Reshape<T>(const BasicVar<T>&, const tensor::Shape&);                  \
-  template BasicVar<T> Concat<T>(const std::vector<BasicVar<T>>&, int);                       \
-  template BasicVar<T> Slice<T>(const BasicVar<T>&, int, int64_t, int64_t);                   \
-  template std::vector<BasicVar<T>> Split<T>(const BasicVar<T>&, int, const std::vector<int64_t>&); \
-  template BasicVar<T> IndexSelect<T>(const BasicVar<T>&, int, std::vector<int64_t>);         \
-  template BasicVar<T> Permute<T>(const BasicVar<T>&, std::vector<int>);                      \
-  template BasicVar<T> Transpose<T>(const BasicVar<T>&);                                      \
-  template BasicVar<T> BroadcastTo<T>(const BasicVar<T>&, const tensor::Shape&);              \
+#define CTXRL_INSTANTIATE(T)                                                          \
+  template BasicVar<T> Reshape<T>(const BasicVar<T>&, const tensor::Shape&);          \
+  template BasicVar<T> Concat<T>(const std::vector<BasicVar<T>>&, int);               \
+  template BasicVar<T> Slice<T>(const BasicVar<T>&, int, int64_t, int64_t);           \
+  template std::vector<BasicVar<T>> Split<T>(const BasicVar<T>&, int,                 \
+                                             const std::vector<int64_t>&);            \
+  template BasicVar<T> IndexSelect<T>(const BasicVar<T>&, int, std::vector<int64_t>); \
+  template BasicVar<T> Permute<T>(const BasicVar<T>&, std::vector<int>);              \
+  template BasicVar<T> Transpose<T>(const BasicVar<T>&);                              \
+  template BasicVar<T> BroadcastTo<T>(const BasicVar<T>&, const tensor::Shape&);      \
   template BasicVar<T> Where<T>(const BasicTensor<T>&, const BasicVar<T>&, const BasicVar<T>&);
 CTXRL_INSTANTIATE(float)
 CTXRL_INSTANTIATE(double)

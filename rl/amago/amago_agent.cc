@@ -85,7 +85,8 @@ AmagoAgent::AmagoAgent(const AmagoConfig& config, const AgentEnvironment& enviro
   input_norm_ = std::make_unique<InputNorm>(input_dim, config.input_norm_beta());
   backbone_ = std::make_unique<Backbone>(config, input_dim, init);
   actor_ = std::make_unique<Actor>(config, config.state_dim(), action_dim_, g, init);
-  critics_ = std::make_unique<CriticEnsemble>(config, config.state_dim(), action_dim_, outputs, init);
+  critics_ =
+      std::make_unique<CriticEnsemble>(config, config.state_dim(), action_dim_, outputs, init);
   // targets start as copies (AMAGO's hard_sync_targets); their own draws are overwritten
   Rng unused(environment.seed, 5);
   target_actor_ = std::make_unique<Actor>(config, config.state_dim(), action_dim_, g, unused);
@@ -201,7 +202,8 @@ absl::StatusOr<AmagoMetrics> AmagoAgent::UpdateWithMetrics(const TransitionBatch
   } else {
     critic_targets = Tensor::Empty({r, g, 1});
     for (int64_t i = 0; i < r * g; ++i) {
-      critic_targets[i] = static_cast<float>(popart_->NormalizeValue(y[i], static_cast<int>(i % g)));
+      critic_targets[i] =
+          static_cast<float>(popart_->NormalizeValue(y[i], static_cast<int>(i % g)));
     }
   }
   // the filter on A = mean_c Q(s, a) - V(s), and the masked means as weights
@@ -221,7 +223,8 @@ absl::StatusOr<AmagoMetrics> AmagoAgent::UpdateWithMetrics(const TransitionBatch
                                 ? (advantage > 0 ? 1.0 : 0.0)
                                 : std::max(std::exp(advantage), 1e-7);
       const double m = seq.valid[i];
-      actor_weights[i * g + j] = static_cast<float>(config_.offline_coeff() * filter * m / (valid * g));
+      actor_weights[i * g + j] =
+          static_cast<float>(config_.offline_coeff() * filter * m / (valid * g));
       critic_weights[i * g + j] = static_cast<float>(m / (valid * c * g));
       dpg_weights[i * g + j] = static_cast<float>(config_.online_coeff() * m / (valid * g));
       approved += m * (advantage > 0 ? 1.0 : 0.0) / (valid * g);

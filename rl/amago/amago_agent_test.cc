@@ -86,9 +86,10 @@ std::vector<float> Values(const nn::ParameterSet& set) {
 TEST(AmagoAgentTest, CreateRejectsBadConfigsNamingTheField) {
   AmagoConfig config = Small();
   config.set_num_critics_td(9);
-  EXPECT_THAT(AmagoAgent::Create(config, Environment()).status(),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       HasSubstr("AmagoConfig.num_critics_td = 9; expected in [1, num_critics = 4]")));
+  EXPECT_THAT(
+      AmagoAgent::Create(config, Environment()).status(),
+      StatusIs(absl::StatusCode::kInvalidArgument,
+               HasSubstr("AmagoConfig.num_critics_td = 9; expected in [1, num_critics = 4]")));
   config = Small();
   config.set_window(-3);
   EXPECT_THAT(AmagoAgent::Create(config, Environment()).status(),
@@ -125,7 +126,8 @@ TEST(AmagoAgentTest, ActsWithinTheBoundsDeterministicallyOrWithExploration) {
 }
 
 TEST(AmagoAgentTest, AnUpdateTrainsTheSharedBackboneAndAveragesTheTargetsFromPreStepWeights) {
-  ASSERT_OK_AND_ASSIGN(std::unique_ptr<AmagoAgent> agent, AmagoAgent::Create(Small(), Environment()));
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<AmagoAgent> agent,
+                       AmagoAgent::Create(Small(), Environment()));
   Rng rng(2);
   const TransitionBatch batch = Batch(rng);
   const std::vector<float> online = Values(agent->trainable_parameters());

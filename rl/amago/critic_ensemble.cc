@@ -107,8 +107,8 @@ CriticEnsemble::CriticEnsemble(const AmagoConfig& config, int64_t state_dim, int
   for (size_t l = 0; l + 1 < widths.size(); ++l) {
     const int64_t fan_in = widths[l], out = widths[l + 1];
     const std::string name = std::to_string(l + 1);
-    weights_.w.push_back(
-        parameters_.Add(name + ".weight", UniformBound({c, fan_in, out}, std::sqrt(3.0 / fan_in), rng)));
+    weights_.w.push_back(parameters_.Add(
+        name + ".weight", UniformBound({c, fan_in, out}, std::sqrt(3.0 / fan_in), rng)));
     weights_.b.push_back(
         parameters_.Add(name + ".bias", UniformBound({c, 1, out}, std::sqrt(1.0 / fan_in), rng)));
   }

@@ -96,8 +96,10 @@ TEST(CriticEnsembleTest, OneSharedActionEqualsItsCopyInEveryColumn) {
     }
   }
   const Var gammas = Var::Constant(GammaFeatures({0.1, 0.9, 0.95, 0.97, 0.99, 0.995, 0.999}));
-  const Tensor shared = critics.Forward(Var::Constant(states), Var::Constant(action), gammas).value();
-  const Tensor copied = critics.Forward(Var::Constant(states), Var::Constant(copies), gammas).value();
+  const Tensor shared =
+      critics.Forward(Var::Constant(states), Var::Constant(action), gammas).value();
+  const Tensor copied =
+      critics.Forward(Var::Constant(states), Var::Constant(copies), gammas).value();
   for (int64_t i = 0; i < shared.size(); ++i) EXPECT_NEAR(shared[i], copied[i], 1e-5);
 }
 

@@ -44,8 +44,9 @@ TEST(GraphStepTest, CompiledEqualsEagerInOutputsAndGradients) {
 
 TEST(GraphStepTest, NewShapesTraceAgain) {
   const Var w = Var::Parameter(Tensor::Full({2, 2}, 0.5f));
-  GraphStep step([&](const std::vector<Var>& in) { return std::vector<Var>{autodiff::MatMul(in[0], w)}; },
-                 true);
+  GraphStep step(
+      [&](const std::vector<Var>& in) { return std::vector<Var>{autodiff::MatMul(in[0], w)}; },
+      true);
   step.Run({Tensor::Full({3, 2}, 1.0f)});
   const std::vector<Tensor>& out = step.Run({Tensor::Full({4, 2}, 1.0f)});
   EXPECT_EQ(out[0].shape(), tensor::Shape({4, 2}));

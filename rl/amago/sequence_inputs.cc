@@ -68,7 +68,8 @@ ReplaySequences MakeReplaySequences(const TransitionBatch& batch, const ActionSc
       << batch.next_observations.ShapeString() << " rewards " << batch.rewards.ShapeString()
       << " discounts " << batch.discounts.ShapeString() << " firsts "
       << (batch.firsts.defined() ? batch.firsts.ShapeString() : "undefined");
-  const int64_t l = k + 1, steps = k + 2, in = StepInputDim(static_cast<int>(o), static_cast<int>(a));
+  const int64_t l = k + 1, steps = k + 2,
+                in = StepInputDim(static_cast<int>(o), static_cast<int>(a));
   ReplaySequences s;
   s.inputs = tensor::Tensor::Empty({b, steps, in});
   s.keep = tensor::Tensor::Empty({b, steps, 1});

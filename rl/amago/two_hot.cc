@@ -93,7 +93,8 @@ template <typename T>
 autodiff::BasicVar<T> TwoHotCrossEntropy(const autodiff::BasicVar<T>& logits,
                                          const autodiff::BasicVar<T>& labels) {
   const int64_t n = logits.dim(-1), rows = logits.value().size() / n;
-  CTXRL_CHECK(labels.dim(-1) == n && labels.value().size() > 0 && rows % (labels.value().size() / n) == 0)
+  CTXRL_CHECK(labels.dim(-1) == n && labels.value().size() > 0 &&
+              rows % (labels.value().size() / n) == 0)
       << "TwoHotCrossEntropy: labels " << labels.ShapeString() << " for logits "
       << logits.ShapeString();
   const int64_t label_rows = labels.value().size() / n;
