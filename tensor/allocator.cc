@@ -5,6 +5,8 @@
 #include <mutex>
 #include <vector>
 
+#include <sys/mman.h>
+
 #include "base/check.h"
 
 namespace ctxrl::tensor {
@@ -21,6 +23,10 @@ constexpr bool kCacheEnabled = true;
 // beyond this a cached block would pin too much memory; such blocks go straight to the system
 constexpr size_t kMaxCachedBlock = size_t{1} << 30;
 constexpr int64_t kMaxCachedBytes = int64_t{4} << 30;
+// Blocks of a huge page or more start on one and ask the kernel for huge pages (where
+// transparent huge pages are on "madvise", as on Debian 12): a pass over DMA*-SH's 16 MB of
+// formed adapter weights, whose rows are 64 KB apart, then walks 8 pages instead of 4 096.
+constexpr size_t kHugePage = size_t{2} << 20;
 
 int SizeClass(size_t bytes) {
   int c = 6;  // 64 bytes minimum
@@ -57,8 +63,11 @@ void* AllocateBuffer(size_t bytes) {
     }
     ++cache.stats.system_allocations;
   }
-  void* p = std::aligned_alloc(kTensorAlignment, block);
+  const bool huge = block >= kHugePage;
+  void* p = std::aligned_alloc(huge ? kHugePage : kTensorAlignment, block);
   CTXRL_CHECK(p != nullptr) << "out of memory allocating " << block << " bytes";
+  // advice only: without transparent huge pages the block keeps small pages
+  if (huge) madvise(p, block, MADV_HUGEPAGE);
   return p;
 }
 

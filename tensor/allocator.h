@@ -4,7 +4,8 @@
 // one AVX-512 register). Freed buffers go back to a free list per power-of-two size class and
 // are reused, so an eager training step that allocates the same activation sizes every
 // iteration stops touching the system allocator (and the kernel: glibc serves ~256 KB blocks
-// with mmap/munmap, a page fault per page, otherwise).
+// with mmap/munmap, a page fault per page, otherwise). Blocks of 2 MB or more start on a 2 MB
+// boundary and are advised to the kernel as huge-page memory (MADV_HUGEPAGE).
 #ifndef CTXRL_TENSOR_ALLOCATOR_H_
 #define CTXRL_TENSOR_ALLOCATOR_H_
 
@@ -15,7 +16,7 @@ namespace ctxrl::tensor {
 
 inline constexpr size_t kTensorAlignment = 64;
 
-// Returns a 64-byte-aligned block of at least `bytes` bytes (never null; aborts when the
+// Returns a 64-byte-aligned (from 2 MB on, 2 MB-aligned) block of at least `bytes` bytes (never null; aborts when the
 // system is out of memory). Thread-safe.
 void* AllocateBuffer(size_t bytes);
 // Returns a block from AllocateBuffer(bytes) to the cache. Thread-safe.

@@ -87,5 +87,18 @@ TEST(AllocatorTest, ReusesFreedBuffersOfTheSameSize) {
 }
 #endif
 
+TEST(AllocatorTest, BlocksOfAHugePageOrMoreStartOnOne) {
+  constexpr uintptr_t kHugePage = uintptr_t{2} << 20;
+  for (size_t bytes : {kHugePage, kHugePage + 1, size_t{16005120}}) {  // the last: [240, 16672]
+    void* p = AllocateBuffer(bytes);
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(p) % kHugePage, 0u) << bytes << " bytes";
+    static_cast<char*>(p)[bytes - 1] = 1;  // all of it is usable
+    FreeBuffer(p, bytes);
+  }
+  void* small = AllocateBuffer(1000);
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(small) % kTensorAlignment, 0u);
+  FreeBuffer(small, 1000);
+}
+
 }  // namespace
 }  // namespace ctxrl::tensor
