@@ -1,11 +1,11 @@
 #include "tensor/allocator.h"
 
+#include <sys/mman.h>
+
 #include <array>
 #include <cstdlib>
 #include <mutex>
 #include <vector>
-
-#include <sys/mman.h>
 
 #include "base/check.h"
 

@@ -16,8 +16,8 @@ namespace ctxrl::tensor {
 
 inline constexpr size_t kTensorAlignment = 64;
 
-// Returns a 64-byte-aligned (from 2 MB on, 2 MB-aligned) block of at least `bytes` bytes (never null; aborts when the
-// system is out of memory). Thread-safe.
+// Returns a block of at least `bytes` bytes, 64-byte-aligned (2 MB-aligned from 2 MB on; never
+// null; aborts when the system is out of memory). Thread-safe.
 void* AllocateBuffer(size_t bytes);
 // Returns a block from AllocateBuffer(bytes) to the cache. Thread-safe.
 void FreeBuffer(void* pointer, size_t bytes);
