@@ -79,7 +79,7 @@ absl::StatusOr<ScoredRun> ScoreRun(const results::RunResult& run) {
       }
       std::vector<double> context_means;
       for (const results::ContextReturns& context : set.contexts()) {
-        if (context.episode_returns().empty()) {
+        if (context.episode_returns().empty() && context.num_episodes() <= 0) {
           return absl::InvalidArgumentError(absl::StrCat(
               "run ", RunName(run), ": set ", ContextSetName(set.set()), " at step ",
               evaluation.step(), ", context ", context.context_index(), " has no episode returns"));

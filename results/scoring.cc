@@ -39,6 +39,9 @@ double RunScore(absl::Span<const double> aer_per_evaluation) {
 }
 
 double ContextMeanReturn(const ContextReturns& context) {
+  if (context.episode_returns_size() == 0 && context.num_episodes() > 0) {
+    return context.mean_return();  // compacted
+  }
   CTXRL_CHECK(context.episode_returns_size() > 0)
       << "context " << context.context_index() << " has no episode returns";
   double sum = 0.0;

@@ -29,11 +29,12 @@ double AverageEpisodicReturn(absl::Span<const double> per_context_mean_returns);
 // order; one evaluation: that one). REQUIRES: non-empty.
 double RunScore(absl::Span<const double> aer_per_evaluation);
 
-// The mean of a context's episode returns. REQUIRES: at least one return.
+// The mean of a context's episode returns (its mean_return when compacted).
+// REQUIRES: at least one return, or num_episodes > 0.
 double ContextMeanReturn(const ContextReturns& context);
 
 // The AER of `set` (AverageEpisodicReturn of its ContextMeanReturns).
-// REQUIRES: at least one context, each with at least one return.
+// REQUIRES: at least one context, each with at least one return (or compacted).
 double SetAverageReturn(const SetEvaluation& set);
 
 }  // namespace ctxrl::results

@@ -28,6 +28,16 @@ TEST(ScoringTest, SetAverageReturnWeighsContextsEquallyWhateverTheirEpisodeCount
   EXPECT_DOUBLE_EQ(SetAverageReturn(set), 40.0);
 }
 
+TEST(ScoringTest, ACompactedContextScoresByItsStoredMean) {
+  SetEvaluation set;
+  ContextReturns* compacted = set.add_contexts();
+  compacted->set_mean_return(20.0);
+  compacted->set_num_episodes(10);
+  set.add_contexts()->add_episode_returns(60.0);
+  EXPECT_DOUBLE_EQ(ContextMeanReturn(set.contexts(0)), 20.0);
+  EXPECT_DOUBLE_EQ(SetAverageReturn(set), 40.0);
+}
+
 TEST(ScoringTest, SetNamesAreThePapersInItsOrder) {
   std::vector<std::string> names;
   for (ContextSet set : PaperContextSets()) names.push_back(ContextSetName(set));

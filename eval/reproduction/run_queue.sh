@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Works through a queue of reproduction cells on one core: each line of QUEUE holds the
+# arguments of run_cell.sh after CORE (ENV METHOD SEED [VARIANT [TRAIN_FLAG...]], shell-quoted;
+# blank lines and # comments are skipped). Start one per core on the same QUEUE; each takes the
+# next line no other has taken (QUEUE.taken, under a lock), so a core that finishes early does
+# not wait for the other. Lines may be appended while it runs.
+#
+#   nohup eval/reproduction/run_queue.sh 0 /root/ctxrl-runs/queue >/dev/null 2>&1 &
+set -uo pipefail
+[ $# -eq 2 ] || { sed -n '2,8p' "$0" >&2; exit 2; }
+core=$1 queue=$2
+here=$(dirname "$0")
+touch "$queue.taken"
+while true; do
+  line=$(
+    flock 9
+    while IFS= read -r candidate; do
+      case "$candidate" in '' | \#*) continue ;; esac
+      if ! grep -qxF -- "$candidate" "$queue.taken"; then
+        echo "$candidate" >>"$queue.taken"
+        echo "$candidate"
+        break
+      fi
+    done <"$queue"
+  ) 9>"$queue.lock"
+  [ -n "$line" ] || break
+  echo "$(date -u +%FT%TZ) core $core: $line"
+  eval "\"$here/run_cell.sh\" $core $line" || echo "$(date -u +%FT%TZ) core $core: failed: $line"
+done
+echo "$(date -u +%FT%TZ) core $core: queue empty"
