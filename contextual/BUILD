@@ -38,9 +38,12 @@ cc_test(
     name = "method_config_test",
     size = "small",
     srcs = ["method_config_test.cc"],
+    data = glob(["presets/reference_code/*.pbtxt"]),
     deps = [
         ":method_config",
+        "//base:file_io",
         "//base:status_matchers",
+        "@com_google_absl//absl/strings",
         "@com_google_googletest//:gtest_main",
     ],
 )
@@ -176,7 +179,7 @@ cc_test(
 cc_binary(
     name = "train",
     srcs = ["train_main.cc"],
-    data = ["//rl:presets"],
+    data = ["//rl:presets"] + glob(["presets/reference_code/*.pbtxt"]),
     deps = [
         ":method_config",
         ":method_config_cc_proto",

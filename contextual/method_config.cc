@@ -105,6 +105,23 @@ absl::StatusOr<RunConfig> ParseRunConfig(absl::string_view text) {
   return config;
 }
 
+absl::StatusOr<RunConfig> ParseConfigFile(absl::string_view text) {
+  absl::StatusOr<RunConfig> run_config = ParseRunConfig(text);
+  if (run_config.ok()) return run_config;
+  RunConfig probe;
+  if (ParseTextProto(text, "RunConfig", &probe).ok()) return run_config;  // parses, invalid
+  absl::StatusOr<rl::SacConfig> sac = rl::ParseSacConfig(text);
+  if (!sac.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("neither a RunConfig (",
+                                                   run_config.status().message(),
+                                                   ") nor a SacConfig (", sac.status().message(),
+                                                   ")"));
+  }
+  RunConfig config;
+  *config.mutable_sac() = *std::move(sac);
+  return config;
+}
+
 std::vector<int64_t> DynamicsHiddenSizes(const DynamicsConfig& config) {
   if (config.hidden_sizes_size() == 0) return {256, 256};
   return {config.hidden_sizes().begin(), config.hidden_sizes().end()};

@@ -27,6 +27,12 @@ absl::Status ValidateMethodConfig(const MethodConfig& config);
 absl::StatusOr<MethodConfig> ParseMethodConfig(absl::string_view text);
 absl::StatusOr<RunConfig> ParseRunConfig(absl::string_view text);
 
+// A config file's text, as --config_file takes it: a RunConfig (`sac { ... } method { ... }`,
+// as contextual/presets/reference_code/ writes them), or a bare SacConfig (as
+// rl/presets/reference_code.pbtxt), which becomes the RunConfig's sac. Both validated; when the
+// text is neither, InvalidArgument with both parsers' messages.
+absl::StatusOr<RunConfig> ParseConfigFile(absl::string_view text);
+
 // dynamics.hidden_sizes, or [256, 256] when empty.
 std::vector<int64_t> DynamicsHiddenSizes(const DynamicsConfig& config);
 

@@ -63,7 +63,9 @@ ABSL_FLAG(std::string, train_context, "",
           "train on this one fixed context instead of the training set, e.g. "
           "length=0.5,action_factor=1 (evaluation then uses it alone)");
 ABSL_FLAG(std::string, config_file, "",
-          "SacConfig text file to start from (e.g. rl/presets/reference_code.pbtxt)");
+          "config file applied over the method's preset: a RunConfig (sac { ... } method { ... }, "
+          "e.g. contextual/presets/reference_code/dma_star_sh.pbtxt) or a SacConfig (e.g. "
+          "rl/presets/reference_code.pbtxt)");
 ABSL_FLAG(std::string, config, "",
           "SacConfig in protobuf text format, applied over --config_file (a field given here "
           "replaces the file's, hidden_sizes included)");
@@ -90,17 +92,20 @@ absl::StatusOr<T> ParseFlag(absl::string_view what, absl::string_view text,
   return parsed;
 }
 
-// The method's preset, then --config_file and --config over its SacConfig and --method_config
-// over its MethodConfig.
+// The method's preset, then --config_file over it, --config over its SacConfig and
+// --method_config over its MethodConfig.
 absl::StatusOr<RunConfig> LoadConfig(const std::string& method) {
   CTXRL_ASSIGN_OR_RETURN(RunConfig config, MethodPreset(method));
   const std::string file = absl::GetFlag(FLAGS_config_file);
   if (!file.empty()) {
     CTXRL_ASSIGN_OR_RETURN(std::string contents, ReadFile(file));
-    CTXRL_ASSIGN_OR_RETURN(
-        SacConfig from_file,
-        ParseFlag<SacConfig>(absl::StrCat("--config_file=", file), contents, &rl::ParseSacConfig));
-    MergeOverrides(from_file, config.mutable_sac());
+    CTXRL_ASSIGN_OR_RETURN(RunConfig from_file,
+                           ParseFlag<RunConfig>(absl::StrCat("--config_file=", file), contents,
+                                                &ParseConfigFile));
+    MergeOverrides(from_file.sac(), config.mutable_sac());
+    // the method is the one --method names, whatever the file says
+    from_file.mutable_method()->clear_name();
+    MergeOverrides(from_file.method(), config.mutable_method());
   }
   CTXRL_ASSIGN_OR_RETURN(
       SacConfig overrides,
