@@ -164,10 +164,12 @@ cc_test(
     name = "registry_test",
     size = "small",
     srcs = ["registry_test.cc"],
-    data = glob(["presets/*.pbtxt"]),
+    data = glob(["presets/*.pbtxt"]) + ["//rl/amago:presets/amago2_reduced.pbtxt"],
     deps = [
         ":registry",
         "//base:file_io",
+        "//rl/amago:amago_config",
+        "//rl/amago:amago_config_cc_proto",
         "//base:status_matchers",
         "//envs:context_sets",
         "//rl:agent",

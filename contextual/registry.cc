@@ -72,9 +72,23 @@ constexpr Registered kMethods[] = {
     {"dma_star_sh", kDmaStarSh, &MakeInferred<kDmaStarSh>},
 };
 
-// The methods that are agents of their own rather than context methods of SAC
-constexpr char kAmago[] = "amago";
-constexpr char kAmagoPaperName[] = "Amago";
+// The methods that are agents of their own rather than context methods of SAC: the Amago agent
+// at the paper's size, and reduced to fit a 2-core machine (contextual/presets/amago_reduced.pbtxt)
+struct RegisteredAgent {
+  const char* name;
+  const char* paper_name;
+};
+constexpr RegisteredAgent kAmagoAgents[] = {
+    {"amago", "Amago"},
+    {"amago_reduced", "Amago (reduced)"},
+};
+
+bool IsAmago(absl::string_view name) {
+  for (const RegisteredAgent& agent : kAmagoAgents) {
+    if (name == agent.name) return true;
+  }
+  return false;
+}
 
 absl::Status Unknown(absl::string_view name) {
   return absl::NotFoundError(
@@ -91,7 +105,7 @@ std::vector<std::string> KnownMethods() {
 
 std::vector<std::string> KnownAgents() {
   std::vector<std::string> names = KnownMethods();
-  names.emplace_back(kAmago);
+  for (const RegisteredAgent& agent : kAmagoAgents) names.emplace_back(agent.name);
   return names;
 }
 
@@ -99,7 +113,9 @@ absl::StatusOr<std::string> PaperName(absl::string_view name) {
   for (const Registered& method : kMethods) {
     if (name == method.name) return std::string(method.paper_name);
   }
-  if (name == kAmago) return std::string(kAmagoPaperName);
+  for (const RegisteredAgent& agent : kAmagoAgents) {
+    if (name == agent.name) return std::string(agent.paper_name);
+  }
   return Unknown(name);
 }
 
@@ -118,10 +134,10 @@ absl::StatusOr<RunConfig> MethodPreset(absl::string_view name) {
 
 absl::StatusOr<rl::MethodFactory> MakeMethodFactory(const MethodConfig& config) {
   CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(config));
-  if (config.name() == kAmago) {
-    return absl::InvalidArgumentError(
-        "method 'amago' is an agent of its own, not a context method of SAC; build it with "
-        "MakeAgentFactory");
+  if (IsAmago(config.name())) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "method '", config.name(),
+        "' is an agent of its own, not a context method of SAC; build it with MakeAgentFactory"));
   }
   for (const Registered& method : kMethods) {
     if (config.name() != method.name) continue;
@@ -134,10 +150,11 @@ absl::StatusOr<rl::MethodFactory> MakeMethodFactory(const MethodConfig& config) 
 }
 
 absl::StatusOr<rl::AgentFactory> MakeAgentFactory(const MethodConfig& config) {
-  if (config.name() == kAmago) {
+  if (IsAmago(config.name())) {
     CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(config));
     CTXRL_RETURN_IF_ERROR(rl::amago::ValidateAmagoConfig(config.amago()));
-    return rl::amago::AmagoAgentFactory(config.amago());
+    CTXRL_ASSIGN_OR_RETURN(std::string paper_name, PaperName(config.name()));
+    return rl::amago::AmagoAgentFactory(config.amago(), paper_name);
   }
   CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make_method, MakeMethodFactory(config));
   return rl::SacAgentFactory(std::move(make_method));

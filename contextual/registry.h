@@ -26,10 +26,12 @@ namespace ctxrl::contextual {
 // dma_star, dma_star_sh (what the method contract covers).
 std::vector<std::string> KnownMethods();
 
-// Every name --method accepts: KnownMethods(), then amago.
+// Every name --method accepts: KnownMethods(), then amago and amago_reduced (the same agent,
+// reduced to fit a 2-core machine).
 std::vector<std::string> KnownAgents();
 
-// The name the paper and the RunResult use ("DR", "Concat", "DA", "DMA*-SH", "Amago"); NotFound
+// The name the paper and the RunResult use ("DR", "Concat", "DA", "DMA*-SH", "Amago", "Amago
+// (reduced)"); NotFound
 // as below.
 absl::StatusOr<std::string> PaperName(absl::string_view name);
 

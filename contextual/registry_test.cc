@@ -3,11 +3,14 @@
 #include <memory>
 #include <string>
 
+#include "base/file_io.h"
 #include "base/status_matchers.h"
 #include "envs/context_sets.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "rl/agent.h"
+#include "rl/amago/amago_config.h"
+#include "rl/amago/amago_config.pb.h"
 #include "rl/sac_config.h"
 
 namespace ctxrl::contextual {
@@ -51,7 +54,8 @@ rl::AgentEnvironment DiAgentEnvironment() {
 
 TEST(RegistryTest, EveryNameBuildsItsAgentForDiUnderItsPaperName) {
   EXPECT_EQ(KnownAgents(), (std::vector<std::string>{"dr", "concat", "da", "dma", "dma_pearl",
-                                                    "dma_star", "dma_star_sh", "amago"}));
+                                                    "dma_star", "dma_star_sh", "amago",
+                                                    "amago_reduced"}));
   for (const std::string& name : KnownAgents()) {
     ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
     EXPECT_EQ(preset.method().name(), name);
@@ -77,12 +81,25 @@ TEST(RegistryTest, AmagoIsAnAgentNotAContextMethodAndItsConfigIsValidated) {
                HasSubstr("AmagoConfig.num_critics_td = 3; expected in [1, num_critics = 2]")));
 }
 
+TEST(RegistryTest, TheReducedAmagoIsTheAmagoPresetAtTheSizesOfItsAmagoConfigOverrides) {
+  ASSERT_OK_AND_ASSIGN(RunConfig paper_sized, MethodPreset("amago"));
+  ASSERT_OK_AND_ASSIGN(RunConfig reduced, MethodPreset("amago_reduced"));
+  EXPECT_EQ(reduced.sac().SerializeAsString(), paper_sized.sac().SerializeAsString());
+  ASSERT_OK_AND_ASSIGN(std::string text, ReadFile("rl/amago/presets/amago2_reduced.pbtxt"));
+  ASSERT_OK_AND_ASSIGN(rl::amago::AmagoConfig overrides, rl::amago::ParseAmagoConfig(text));
+  EXPECT_EQ(reduced.method().amago().SerializeAsString(), overrides.SerializeAsString());
+  EXPECT_EQ(reduced.method().amago().num_critics(), 2);
+  EXPECT_EQ(reduced.method().amago().critic_kind(), rl::amago::CRITIC_KIND_TWO_HOT);
+  ASSERT_OK_AND_ASSIGN(std::string paper_name, PaperName("amago_reduced"));
+  EXPECT_EQ(paper_name, "Amago (reduced)");
+}
+
 TEST(RegistryTest, UnknownNamesListTheKnownOnes) {
   EXPECT_THAT(
       MethodPreset("dma_strar").status(),
       StatusIs(absl::StatusCode::kNotFound,
                HasSubstr("unknown method 'dma_strar'; known: dr, concat, da, dma, dma_pearl, "
-                         "dma_star, dma_star_sh, amago")));
+                         "dma_star, dma_star_sh, amago, amago_reduced")));
   MethodConfig config;
   config.set_name("conact");
   EXPECT_THAT(MakeMethodFactory(config).status(),

@@ -2,6 +2,9 @@
 # GRU backbone, as an rl::Agent for the training loop.
 package(default_visibility = ["//:__subpackages__"])
 
+# the AmagoConfig presets, read by contextual/registry_test (the reduced preset's twin)
+exports_files(glob(["presets/*.pbtxt"]))
+
 proto_library(
     name = "amago_config_proto",
     srcs = ["amago_config.proto"],
@@ -437,8 +440,10 @@ cc_binary(
     name = "amago_update_benchmark",
     testonly = True,
     srcs = ["amago_update_benchmark.cc"],
+    data = ["presets/amago2_reduced.pbtxt"],
     tags = ["benchmark"],
     deps = [
+        "//base:file_io",
         ":amago_agent",
         ":amago_config",
         ":amago_config_cc_proto",

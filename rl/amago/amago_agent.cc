@@ -314,10 +314,12 @@ absl::Status AmagoAgent::LoadState(absl::string_view state, absl::string_view wh
   return nn::RestoreCheckpoint(state, where, Contents());
 }
 
-AgentFactory AmagoAgentFactory(const AmagoConfig& config) {
-  return [config](const AgentEnvironment& environment) -> absl::StatusOr<std::unique_ptr<Agent>> {
+AgentFactory AmagoAgentFactory(const AmagoConfig& config, std::string name) {
+  return [config, name](const AgentEnvironment& environment)
+             -> absl::StatusOr<std::unique_ptr<Agent>> {
     CTXRL_ASSIGN_OR_RETURN(std::unique_ptr<AmagoAgent> agent,
                            AmagoAgent::Create(config, environment));
+    agent->set_name(name);
     return std::unique_ptr<Agent>(std::move(agent));
   };
 }

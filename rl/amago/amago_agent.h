@@ -84,7 +84,9 @@ class AmagoAgent final : public Agent {
   AmagoAgent(const AmagoAgent&) = delete;
   AmagoAgent& operator=(const AmagoAgent&) = delete;
 
-  std::string name() const override { return "Amago"; }
+  std::string name() const override { return name_; }
+  // The name results carry ("Amago", or "Amago (reduced)" for the reduced preset).
+  void set_name(std::string name) { name_ = std::move(name); }
   int window() const override { return window_; }
   // Update and its measurements. InternalError "<what> is <value> at update <n>" for a
   // non-finite loss or gradient norm (that step is not applied). REQUIRES: a replay batch with
@@ -148,10 +150,11 @@ class AmagoAgent final : public Agent {
   Rng subset_rng_;  // the ensemble subsets of the TD targets
   Rng act_rng_;     // acting samples
   int64_t updates_ = 0;
+  std::string name_ = "Amago";
 };
 
-// An AgentFactory building AmagoAgent::Create(config, environment).
-AgentFactory AmagoAgentFactory(const AmagoConfig& config);
+// An AgentFactory building AmagoAgent::Create(config, environment), named `name`.
+AgentFactory AmagoAgentFactory(const AmagoConfig& config, std::string name = "Amago");
 
 }  // namespace ctxrl::rl::amago
 

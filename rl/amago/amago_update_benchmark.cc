@@ -5,6 +5,9 @@
 // steps/s), wall-clock time, as the peer's "ups".
 //   DI        obs 4, act 2, K = 24   (Args {0, threads})
 //   cartpole  obs 5, act 1, K = 128  (Args {1, threads})
+// The third argument picks the agent: 0 the paper's (AmagoConfig's defaults), 1 the reduced
+// one of rl/amago/presets/amago2_reduced.pbtxt (read from the working directory: run it from
+// the workspace root or through bazel run).
 // Compare with the PyTorch peer written the same way, in the same run, on the same core:
 //   taskset -c 0 bazel-bin/rl/amago/amago_update_benchmark --benchmark_filter='/1$'
 //   taskset -c 0 bench/run_peer.sh rl/amago/amago_update_benchmark_peer.py --env di
@@ -13,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "base/file_io.h"
 #include "base/rng.h"
 #include "benchmark/benchmark.h"
 #include "rl/agent.h"
@@ -68,12 +72,26 @@ TransitionBatch Batch(const Shapes& shapes, int k, Rng& rng) {
   return batch;
 }
 
-// state.range(0): the shapes (0 DI, 1 cartpole); state.range(1): GEMM threads.
+// The agent of state.range(2): 0 the paper's, 1 the reduced preset.
+absl::StatusOr<std::unique_ptr<AmagoAgent>> MakeAgent(const benchmark::State& state,
+                                                      const Shapes& shapes) {
+  AmagoConfig config;
+  if (state.range(2) == 1) {
+    absl::StatusOr<std::string> text = ReadFile("rl/amago/presets/amago2_reduced.pbtxt");
+    if (!text.ok()) return text.status();
+    absl::StatusOr<AmagoConfig> reduced = ParseAmagoConfig(*text);
+    if (!reduced.ok()) return reduced.status();
+    config = *reduced;
+  }
+  return AmagoAgent::Create(config, Environment(shapes));
+}
+
+// state.range(0): the shapes (0 DI, 1 cartpole); state.range(1): GEMM threads;
+// state.range(2): the agent (MakeAgent).
 void BM_AmagoUpdate(benchmark::State& state) {
   const Shapes& shapes = kShapes[state.range(0)];
   tensor::SetGemmThreads(static_cast<int>(state.range(1)));
-  absl::StatusOr<std::unique_ptr<AmagoAgent>> agent =
-      AmagoAgent::Create(AmagoConfig(), Environment(shapes));
+  absl::StatusOr<std::unique_ptr<AmagoAgent>> agent = MakeAgent(state, shapes);
   if (!agent.ok()) {
     state.SkipWithError(std::string(agent.status().message()).c_str());
     return;
@@ -97,19 +115,22 @@ void BM_AmagoUpdate(benchmark::State& state) {
   tensor::SetGemmThreads(1);
 }
 BENCHMARK(BM_AmagoUpdate)
-    ->Args({0, 1})
-    ->Args({0, 2})
-    ->Args({1, 1})
-    ->Args({1, 2})
+    ->Args({0, 1, 0})
+    ->Args({0, 2, 0})
+    ->Args({1, 1, 0})
+    ->Args({1, 2, 0})
+    ->Args({0, 1, 1})
+    ->Args({0, 2, 1})
+    ->Args({1, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// One stochastic acting step of the 20 training envs (the backbone over K + 1 steps).
+// One stochastic acting step of the 20 training envs (the backbone over K + 1 steps); the
+// arguments as BM_AmagoUpdate's.
 void BM_AmagoAct(benchmark::State& state) {
   const Shapes& shapes = kShapes[state.range(0)];
   tensor::SetGemmThreads(static_cast<int>(state.range(1)));
-  absl::StatusOr<std::unique_ptr<AmagoAgent>> agent =
-      AmagoAgent::Create(AmagoConfig(), Environment(shapes));
+  absl::StatusOr<std::unique_ptr<AmagoAgent>> agent = MakeAgent(state, shapes);
   if (!agent.ok()) {
     state.SkipWithError(std::string(agent.status().message()).c_str());
     return;
@@ -125,10 +146,13 @@ void BM_AmagoAct(benchmark::State& state) {
   tensor::SetGemmThreads(1);
 }
 BENCHMARK(BM_AmagoAct)
-    ->Args({0, 1})
-    ->Args({0, 2})
-    ->Args({1, 1})
-    ->Args({1, 2})
+    ->Args({0, 1, 0})
+    ->Args({0, 2, 0})
+    ->Args({1, 1, 0})
+    ->Args({1, 2, 0})
+    ->Args({0, 1, 1})
+    ->Args({0, 2, 1})
+    ->Args({1, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
