@@ -243,18 +243,47 @@ cc_proto_library(
 )
 
 cc_library(
+    name = "diagnostics_csv",
+    srcs = ["diagnostics_csv.cc"],
+    hdrs = ["diagnostics_csv.h"],
+    deps = [
+        ":agent",
+        "//base:file_io",
+        "//base:status_macros",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+cc_test(
+    name = "diagnostics_csv_test",
+    size = "small",
+    srcs = ["diagnostics_csv_test.cc"],
+    deps = [
+        ":diagnostics_csv",
+        "//base:file_io",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "trainer",
     srcs = ["trainer.cc"],
     hdrs = ["trainer.h"],
     deps = [
         ":acting_windows",
         ":agent",
+        ":diagnostics_csv",
         ":context_method",
         ":replay_buffer",
         ":sac_agent",
         ":sac_config",
         ":sac_config_cc_proto",
         ":run_state_cc_proto",
+        "//base:check",
         "//base:checksummed_file",
         "//base:file_io",
         "//base:file_lock",

@@ -28,6 +28,12 @@ struct AgentEnvironment : MethodEnvironment {
   std::vector<double> action_maximum;  // [action_dim], finite, > minimum
 };
 
+// One named scalar an update measured ("critic_loss", "alpha"), for training diagnostics.
+struct Diagnostic {
+  std::string name;
+  double value = 0.0;
+};
+
 class Agent {
  public:
   virtual ~Agent() = default;
@@ -47,6 +53,9 @@ class Agent {
   // The inferred context of each row as evaluation computes it, [N, z_dim], for the
   // representation analysis; undefined when the agent infers none.
   virtual tensor::Tensor Representation(const TransitionBatch& inputs) { return tensor::Tensor(); }
+  // What the last Update measured, the same names in the same order after every update (the
+  // trainer's diagnostics, docs/experiments.md); empty before the first.
+  virtual std::vector<Diagnostic> LastDiagnostics() const { return {}; }
 
   // Everything the agent's future depends on (networks, optimizers, random streams, counters,
   // statistics) as bytes, and back, all or nothing: an agent restored from them acts and

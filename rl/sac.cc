@@ -693,6 +693,8 @@ absl::Status SacLearner::CriticStepsSideBySide(const TransitionBatch& batch,
   });
   // the sum in float, as the two-critic loss adds them
   metrics.critic_loss = static_cast<float>(loss[0]) + static_cast<float>(loss[1]);
+  metrics.critic1_loss = loss[0];
+  metrics.critic2_loss = loss[1];
   CTXRL_RETURN_IF_ERROR(CheckFinite("critic", metrics.critic_loss, updates_));
   metrics.q1 = mean_q[0];
   tensor::ParallelOnGemmThreads([&](int part, int parts) {

@@ -31,6 +31,7 @@
 #define CTXRL_RL_SAC_H_
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -78,6 +79,10 @@ SquashedGaussianSample SampleSquashedGaussian(const autodiff::Var& mean,
 struct SacMetrics {
   int64_t update = 0;        // index of this update, from 0
   double critic_loss = 0.0;  // MSE(Q1, y) + MSE(Q2, y)
+  // each term, where the two critics step apart (CriticStepsSideBySide); NaN where one graph
+  // steps both (a shared adapter)
+  double critic1_loss = std::numeric_limits<double>::quiet_NaN();
+  double critic2_loss = std::numeric_limits<double>::quiet_NaN();
   double q1 = 0.0;           // mean Q1(s, a)
   double target = 0.0;       // mean y
   bool actor_updated = false;

@@ -17,7 +17,26 @@ SacAgent::SacAgent(std::unique_ptr<ContextMethod> method, const AgentEnvironment
 }
 
 absl::Status SacAgent::Update(const TransitionBatch& batch) {
-  return learner_->Update(batch).status();
+  absl::StatusOr<SacMetrics> metrics = learner_->Update(batch);
+  if (!metrics.ok()) return metrics.status();
+  // the actor's values are those of its last step (it steps every policy_frequency updates)
+  if (!metrics->actor_updated && last_metrics_.has_value()) {
+    metrics->actor_loss = last_metrics_->actor_loss;
+    metrics->entropy = last_metrics_->entropy;
+    metrics->alpha_loss = last_metrics_->alpha_loss;
+  }
+  last_metrics_ = *metrics;
+  return absl::OkStatus();
+}
+
+std::vector<Diagnostic> SacAgent::LastDiagnostics() const {
+  if (!last_metrics_.has_value()) return {};
+  const SacMetrics& m = *last_metrics_;
+  return {{"critic_loss", m.critic_loss}, {"critic1_loss", m.critic1_loss},
+          {"critic2_loss", m.critic2_loss}, {"q1", m.q1},
+          {"target", m.target},           {"actor_loss", m.actor_loss},
+          {"entropy", m.entropy},         {"alpha", m.alpha},
+          {"alpha_loss", m.alpha_loss},   {"method_loss", m.context_loss}};
 }
 
 tensor::Tensor SacAgent::Act(const TransitionBatch& inputs, bool deterministic) {

@@ -6,7 +6,9 @@
 #define CTXRL_RL_SAC_AGENT_H_
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "rl/agent.h"
 #include "rl/context_method.h"
@@ -25,6 +27,9 @@ class SacAgent final : public Agent {
   absl::Status Update(const TransitionBatch& batch) override;
   tensor::Tensor Act(const TransitionBatch& inputs, bool deterministic) override;
   tensor::Tensor Representation(const TransitionBatch& inputs) override;
+  // SacMetrics of the last update: each critic's loss where the critics step apart (their sum
+  // always), mean Q1 and TD target, actor loss, entropy, alpha and its loss, the method's loss.
+  std::vector<Diagnostic> LastDiagnostics() const override;
   absl::StatusOr<std::string> SaveState() const override { return learner_->SaveState(); }
   absl::Status LoadState(absl::string_view state, absl::string_view where) override {
     return learner_->LoadState(state, where);
@@ -36,6 +41,7 @@ class SacAgent final : public Agent {
  private:
   std::unique_ptr<ContextMethod> method_;
   std::unique_ptr<SacLearner> learner_;
+  std::optional<SacMetrics> last_metrics_;
 };
 
 // An AgentFactory building `make_method`'s method (null: DR) and SAC around it.

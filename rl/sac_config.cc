@@ -78,6 +78,9 @@ absl::Status ValidateSacConfig(const SacConfig& c) {
   if (c.representation_stride() < 0) {
     return Bad("representation_stride", c.representation_stride(), ">= 0");
   }
+  if (c.diagnostics_every() < 0) {
+    return Bad("diagnostics_every", static_cast<double>(c.diagnostics_every()), ">= 0");
+  }
   if (c.gemm_threads() < 1 || c.gemm_threads() > 64) {
     return Bad("gemm_threads", c.gemm_threads(), "in [1, 64]");
   }
@@ -102,7 +105,7 @@ std::string SacConfigToText(const SacConfig& config) {
 
 std::string WithoutExecutionFields(absl::string_view config_text) {
   constexpr absl::string_view kExecutionFields[] = {"gemm_threads:", "env_threads:",
-                                                    "compiled_updates:"};
+                                                    "compiled_updates:", "diagnostics_every:"};
   std::vector<absl::string_view> kept;
   for (absl::string_view line : absl::StrSplit(config_text, '\n')) {
     const absl::string_view field = absl::StripLeadingAsciiWhitespace(line);

@@ -33,7 +33,8 @@ std::string SacConfigToText(const SacConfig& config);
 
 // A config's text (SacConfigToText, or TextProtoString of a config holding a SacConfig: one
 // field per line) without the execution fields that never change a run's numbers —
-// gemm_threads, env_threads and compiled_updates (docs/protocol.md, "Seeding"). Two runs whose
+// gemm_threads, env_threads and compiled_updates (docs/protocol.md, "Seeding") — and
+// diagnostics_every, which only chooses what is recorded. Two runs whose
 // texts are equal after this are the same run: one may resume the other's state, and a sweep
 // counts either as done.
 std::string WithoutExecutionFields(absl::string_view config_text);

@@ -12,6 +12,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/check.h"
 #include "base/checksummed_file.h"
 #include "base/file_io.h"
 #include "base/file_lock.h"
@@ -23,6 +24,7 @@
 #include "envs/vector_env.h"
 #include "results/scoring.h"
 #include "rl/acting_windows.h"
+#include "rl/diagnostics_csv.h"
 #include "rl/replay_buffer.h"
 #include "rl/run_state.pb.h"
 #include "rl/sac_agent.h"
@@ -129,6 +131,10 @@ class Trainer {
   // Continues from the newest undamaged state file, if any: sets `result` and `*next_step`
   // and returns true; false when there is none.
   absl::StatusOr<bool> Resume(results::RunResult& result, int64_t* next_step);
+  // The agent's diagnostics after `updates` updates, into the result and the CSV (if any); the
+  // latest critic loss and alpha into the progress line.
+  absl::Status RecordDiagnostics(int64_t updates, double wall_seconds,
+                                 results::RunResult& result);
   absl::Status RestoreRunState(const RunState& state);
 
   TrainerOptions options_;
@@ -148,6 +154,10 @@ class Trainer {
   double curve_sum_ = 0.0;
   int64_t curve_count_ = 0;
   std::string last_eval_;
+  std::string last_diagnostics_;  // for the progress line: the latest critic loss and alpha
+  std::optional<DiagnosticsCsv> diagnostics_csv_;
+  Clock::time_point diagnostics_time_;  // of the previous row (or the training phase's start)
+  int64_t diagnostics_update_ = 0;      // its update
 };
 
 absl::StatusOr<ActingEnv> Trainer::MakeActingEnv(std::unique_ptr<envs::VectorEnv> env) const {
@@ -485,6 +495,39 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
   return absl::OkStatus();
 }
 
+absl::Status Trainer::RecordDiagnostics(int64_t updates, double wall_seconds,
+                                        results::RunResult& result) {
+  const std::vector<Diagnostic> values = agent_->LastDiagnostics();
+  results::TrainingDiagnostics& diagnostics = *result.mutable_diagnostics();
+  if (diagnostics.names().empty()) {
+    for (const Diagnostic& d : values) diagnostics.add_names(d.name);
+  }
+  CTXRL_CHECK(diagnostics.names_size() == static_cast<int>(values.size()))
+      << "agent " << agent_->name() << " reported " << values.size() << " diagnostics, the run "
+      << diagnostics.names_size() << " before";
+  diagnostics.add_updates(updates);
+  for (const Diagnostic& d : values) diagnostics.add_values(d.value);
+  last_diagnostics_.clear();
+  for (const Diagnostic& d : values) {
+    if (d.name == "critic_loss") absl::StrAppendFormat(&last_diagnostics_, " critic %.3g", d.value);
+    if (d.name == "alpha") absl::StrAppendFormat(&last_diagnostics_, " alpha %.3g", d.value);
+  }
+  if (!diagnostics_csv_.has_value()) return absl::OkStatus();
+  const Clock::time_point now = Clock::now();
+  const double seconds = std::chrono::duration<double>(now - diagnostics_time_).count();
+  const double updates_done = static_cast<double>(updates - diagnostics_update_);
+  DiagnosticsTiming timing;
+  timing.update = updates;
+  timing.vector_step = config_.learning_starts() + updates;
+  timing.wall_seconds = wall_seconds;
+  timing.updates_per_second = seconds > 0 ? updates_done / seconds : 0.0;
+  timing.env_steps_per_second =
+      seconds > 0 ? updates_done * static_cast<double>(train_.env->num_envs()) / seconds : 0.0;
+  diagnostics_time_ = now;
+  diagnostics_update_ = updates;
+  return diagnostics_csv_->Append(timing, values);
+}
+
 std::string Trainer::RunKey(const results::RunResult& result) const {
   return absl::StrCat(result.env(), " / ", result.method(), " / seed ", result.seed(), "\n",
                       result.config_text());
@@ -678,6 +721,14 @@ absl::Status Trainer::Run(results::RunResult& result) {
     RecordCurve(0, result);
   }
 
+  // the diagnostics' CSV, from the update the run resumes at
+  if (!options_.diagnostics_path.empty() && config_.diagnostics_every() > 0) {
+    CTXRL_ASSIGN_OR_RETURN(diagnostics_csv_,
+                           DiagnosticsCsv::Open(options_.diagnostics_path, first_step));
+  }
+  diagnostics_time_ = Clock::now();
+  diagnostics_update_ = first_step;
+
   // then one update per vector step, evaluating every eval_every steps and at the end (a
   // resumed run has done the evaluation of its first step)
   for (int64_t step = first_step;; ++step) {
@@ -703,7 +754,11 @@ absl::Status Trainer::Run(results::RunResult& result) {
       return absl::Status(updated.code(),
                           absl::StrCat("training step ", step, ": ", updated.message()));
     }
-    progress_.Update(config_.learning_starts() + step + 1, "train", last_eval_);
+    if (config_.diagnostics_every() > 0 && (step + 1) % config_.diagnostics_every() == 0) {
+      CTXRL_RETURN_IF_ERROR(RecordDiagnostics(step + 1, wall(), result));
+    }
+    progress_.Update(config_.learning_starts() + step + 1, "train",
+                     absl::StrCat(last_eval_, last_diagnostics_));
   }
   progress_.Finish();
   result.set_wall_time_seconds(wall());

@@ -86,6 +86,9 @@ struct TrainerOptions {
   // corrupted, not a state) is passed over for the previous one, and with neither the run
   // starts afresh; a state of another run (env, seed, method or config) is an error.
   bool resume = true;
+  // Where the training diagnostics go as CSV (rl/diagnostics_csv.h), every
+  // config.diagnostics_every updates; empty: into the RunResult only.
+  std::string diagnostics_path;
   // >= 0: stop with Cancelled right after the state is written at the evaluation of this
   // training step, to be resumed later (schedulers that run jobs in slices; tests).
   int64_t pause_at_step = -1;

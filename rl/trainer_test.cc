@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
+#include "absl/strings/str_split.h"
 #include "base/file_io.h"
 #include "base/file_lock.h"
 #include "base/status_matchers.h"
@@ -69,6 +71,27 @@ TEST(TrainerTest, RunsTheScheduleAndEvaluatesAllThreeSets) {
   }
   EXPECT_THAT(result.config_text(), HasSubstr("total_steps: 20"));
   EXPECT_THAT(ResultTable(result), HasSubstr("score"));
+}
+
+TEST(TrainerTest, DiagnosticsGoIntoTheResultAndTheCsvEveryNUpdates) {
+  TrainerOptions options = TinyOptions();
+  options.config.set_diagnostics_every(5);
+  options.diagnostics_path = std::string(std::getenv("TEST_TMPDIR")) + "/diagnostics.csv";
+  ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));
+  const results::TrainingDiagnostics& diagnostics = result.diagnostics();
+  EXPECT_THAT(diagnostics.updates(), ::testing::ElementsAre(5, 10, 15, 20));
+  ASSERT_GE(diagnostics.names_size(), 2);
+  EXPECT_EQ(diagnostics.names(0), "critic_loss");
+  EXPECT_EQ(diagnostics.values_size(), 4 * diagnostics.names_size());
+  ASSERT_OK_AND_ASSIGN(std::string csv, ReadFile(options.diagnostics_path));
+  const std::vector<std::string> lines = absl::StrSplit(csv, '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_TRUE(absl::StartsWith(lines[0], "update,vector_step,wall_seconds,")) << lines[0];
+  EXPECT_TRUE(absl::StartsWith(lines[4], "20,30,")) << lines[4];  // 10 random steps first
+  // none without diagnostics_every
+  options.config.set_diagnostics_every(0);
+  ASSERT_OK_AND_ASSIGN(results::RunResult without, Train(options));
+  EXPECT_FALSE(without.has_diagnostics());
 }
 
 TEST(TrainerTest, SameSeedGivesTheSameRun) {

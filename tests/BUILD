@@ -100,6 +100,20 @@ cc_test(
 )
 
 cc_test(
+    name = "diagnostics_show_learning_test",
+    size = "medium",
+    srcs = ["diagnostics_show_learning_test.cc"],
+    tags = ["no_sanitizers"],  # trains a short run
+    deps = [
+        ":di_learning",
+        "//base:file_io",
+        "//base:status_matchers",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_test(
     name = "dr_cannot_solve_di_test",
     size = "large",
     srcs = ["dr_cannot_solve_di_test.cc"],

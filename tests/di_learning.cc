@@ -40,6 +40,7 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
   sac.set_gemm_threads(budget.gemm_threads);
   sac.set_critic_learning_rate(1e-3);
   sac.set_alpha_learning_rate(1e-3);
+  if (budget.diagnostics_every > 0) sac.set_diagnostics_every(budget.diagnostics_every);
   CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make, contextual::MakeMethodFactory(config.method()));
   rl::TrainerOptions options;
   options.env = "di";
@@ -48,6 +49,7 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
   options.config_text = TextProtoString(config);
   options.seed = budget.seed;
   options.show_progress = false;
+  options.diagnostics_path = budget.diagnostics_path;
   CTXRL_ASSIGN_OR_RETURN(results::RunResult run, rl::Train(options));
   std::printf("%s", rl::ResultTable(run).c_str());
   return run;

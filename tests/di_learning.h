@@ -59,6 +59,10 @@ struct DiBudget {
   // bottleneck a width / 8; 0 keeps the preset's (Table 3's 256, and 32).
   int network_width = kCiNetworkWidth;
   int seed = 0;
+  // Training diagnostics every this many updates (0: SacConfig's default), and their CSV file
+  // (empty: none).
+  int diagnostics_every = 0;
+  std::string diagnostics_path;
 };
 
 // The budget above with the preset's networks (network_width 0).

@@ -151,7 +151,23 @@ double AmagoAgent::LearningRate(int64_t update) const {
 }
 
 absl::Status AmagoAgent::Update(const TransitionBatch& batch) {
-  return UpdateWithMetrics(batch).status();
+  absl::StatusOr<AmagoMetrics> metrics = UpdateWithMetrics(batch);
+  if (!metrics.ok()) return metrics.status();
+  last_metrics_ = *metrics;
+  return absl::OkStatus();
+}
+
+std::vector<Diagnostic> AmagoAgent::LastDiagnostics() const {
+  if (!last_metrics_.has_value()) return {};
+  const AmagoMetrics& m = *last_metrics_;
+  return {{"loss", m.loss},
+          {"actor_loss", m.actor_loss},
+          {"critic_loss", m.critic_loss},
+          {"dpg_loss", m.dpg_loss},
+          {"target", m.target},
+          {"approved", m.approved},
+          {"gradient_norm", m.gradient_norm},
+          {"learning_rate", m.learning_rate}};
 }
 
 absl::StatusOr<AmagoMetrics> AmagoAgent::UpdateWithMetrics(const TransitionBatch& batch) {

@@ -31,6 +31,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,8 @@ class AmagoAgent final : public Agent {
   std::string name() const override { return name_; }
   // The name results carry ("Amago", or "Amago (reduced)" for the reduced preset).
   void set_name(std::string name) { name_ = std::move(name); }
+  // AmagoMetrics of the last update.
+  std::vector<Diagnostic> LastDiagnostics() const override;
   int window() const override { return window_; }
   // Update and its measurements. InternalError "<what> is <value> at update <n>" for a
   // non-finite loss or gradient norm (that step is not applied). REQUIRES: a replay batch with
@@ -151,6 +154,7 @@ class AmagoAgent final : public Agent {
   Rng act_rng_;     // acting samples
   int64_t updates_ = 0;
   std::string name_ = "Amago";
+  std::optional<AmagoMetrics> last_metrics_;
 };
 
 // An AgentFactory building AmagoAgent::Create(config, environment), named `name`.
