@@ -9,11 +9,16 @@
 //   1  the run itself failed (a non-finite loss, a full disk, an internal error)
 // The error is one line on stderr, "<program>: <message>".
 //
-//   int main(int argc, char** argv) { return ctxrl::RunMain(argc, argv, "train", Run); }
+//   int main(int argc, char** argv) {
+//     return ctxrl::RunMain(argc, argv, "train", "trains a method ...; usage: train --env=di ...",
+//                           Run);
+//   }
 #ifndef CTXRL_BASE_COMMAND_LINE_H_
 #define CTXRL_BASE_COMMAND_LINE_H_
 
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 
@@ -23,15 +28,29 @@ inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitFailed = 1;
 
 // OK if every "--name[=value]" argument (before a bare "--") names a defined flag and its value
-// parses; else InvalidArgument naming the argument. Absl's own parser would print its errors
-// and exit with 1, which reads as a failed run.
+// parses, or is one of absl's usage flags (RunMain); else InvalidArgument naming the argument.
+// Absl's own parser would print its errors and exit with 1, which reads as a failed run.
 absl::Status CheckCommandLine(int argc, char** argv);
 
 // kExitBadInput for the codes that name bad input, else kExitFailed. REQUIRES: !status.ok().
 int ExitCodeFor(const absl::Status& status);
 
-// CheckCommandLine, absl::ParseCommandLine (--help and friends exit as absl decides), then
-// run(); the exit code as above.
+// CheckCommandLine, absl's parser, then run(); the exit code as above. `usage` is the
+// program's line for --help: what it does and how it is called (absl prints it after
+// "<program>: "). Absl's usage flags (--help, --helpfull, --helpshort, --helppackage,
+// --helpon=, --helpmatch=, --version, --only_check_args) print what absl prints for them on
+// stdout and end with 0 without running: asking for help is done, not a failed run (absl's
+// own ParseCommandLine would exit 1).
+int RunMain(int argc, char** argv, const char* program, const char* usage,
+            const std::function<absl::Status()>& run);
+
+// The same for a program that takes positional arguments: run gets them in order, without
+// argv[0] and the flags ("show FILE": {"FILE"}).
+int RunMain(int argc, char** argv, const char* program, const char* usage,
+            const std::function<absl::Status(const std::vector<std::string>&)>& run);
+
+// The same without a usage line, for a binary that calls absl::SetProgramUsageMessage itself
+// (else --help opens with absl's warning that it was never called).
 int RunMain(int argc, char** argv, const char* program,
             const std::function<absl::Status()>& run);
 

@@ -47,6 +47,17 @@ TEST(CheckCommandLineTest, NamesTheValueThatDoesNotParse) {
   EXPECT_EQ(Check({"--test_steps"}).code(), absl::StatusCode::kInvalidArgument);  // no value
 }
 
+TEST(CheckCommandLineTest, LeavesAbslUsageFlagsToAbsl) {
+  EXPECT_THAT(Check({"--help"}), testing::IsOk());
+  EXPECT_THAT(Check({"--helpfull", "-helpshort", "--helppackage", "--version"}), testing::IsOk());
+  EXPECT_THAT(Check({"--help=steps", "--helpmatch=test", "--helpon=command_line_test"}),
+              testing::IsOk());
+  EXPECT_THAT(Check({"--only_check_args", "--test_steps=3"}), testing::IsOk());
+  // a usage flag takes no value from the next argument, which is checked as usual
+  EXPECT_EQ(Check({"--help", "--test_steps=ten"}).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(Check({"--helpme"}).code(), absl::StatusCode::kInvalidArgument);
+}
+
 TEST(ExitCodeForTest, BadInputIsTwoAndAFailedRunIsOne) {
   EXPECT_EQ(ExitCodeFor(absl::InvalidArgumentError("x")), kExitBadInput);
   EXPECT_EQ(ExitCodeFor(absl::NotFoundError("x")), kExitBadInput);
@@ -54,6 +65,26 @@ TEST(ExitCodeForTest, BadInputIsTwoAndAFailedRunIsOne) {
   EXPECT_EQ(ExitCodeFor(absl::OutOfRangeError("x")), kExitBadInput);
   EXPECT_EQ(ExitCodeFor(absl::InternalError("non-finite loss")), kExitFailed);
   EXPECT_EQ(ExitCodeFor(absl::ResourceExhaustedError("disk full")), kExitFailed);
+}
+
+// The one RunMain call of this binary: absl keeps the usage message and help mode for the
+// process.
+TEST(RunMainTest, HelpIsDoneWithoutRunning) {
+  std::vector<std::string> arguments = {"program", "--helpfull"};
+  std::vector<char*> argv;
+  for (std::string& argument : arguments) argv.push_back(argument.data());
+  bool ran = false;
+  ::testing::internal::CaptureStdout();
+  const int code = RunMain(static_cast<int>(argv.size()), argv.data(), "program",
+                           "checks RunMain's help; usage: program [--test_steps=N]", [&ran] {
+                             ran = true;
+                             return absl::InternalError("must not run");
+                           });
+  const std::string help = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(code, 0);
+  EXPECT_FALSE(ran);
+  EXPECT_NE(help.find("checks RunMain's help; usage: program"), std::string::npos) << help;
+  EXPECT_NE(help.find("--test_steps (an integer flag); default: 5;"), std::string::npos) << help;
 }
 
 }  // namespace

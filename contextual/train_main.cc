@@ -46,19 +46,26 @@
 ABSL_FLAG(std::string, env, "di",
           "environment: di, di_friction, ode, cartpole, ball_in_cup, walker");
 ABSL_FLAG(std::string, method, "dr",
-          "method: dr, concat, da, dma, dma_pearl, dma_star, dma_star_sh, amago");
-ABSL_FLAG(int64_t, steps, -1, "training vector steps after learning_starts (config total_steps)");
+          "method: dr, concat, da, dma, dma_pearl, dma_star, dma_star_sh, amago, amago_reduced "
+          "(docs/methods.md)");
+ABSL_FLAG(int64_t, steps, -1,
+          "training vector steps after learning_starts (-1: the config's total_steps)");
 ABSL_FLAG(int64_t, seed, 0, "run seed, >= 0");
-ABSL_FLAG(std::string, out, "", "results directory for the RunResult (none if empty)");
+ABSL_FLAG(std::string, out, "",
+          "directory for the RunResult, checkpoints in OUT/checkpoints (empty: nothing written)");
 ABSL_FLAG(bool, resume, true,
           "continue from the run's state in --out when there is one (false: start afresh)");
 ABSL_FLAG(int64_t, pause_at_step, -1,
           "stop after the state is written at the evaluation of this training step, to be "
           "resumed later (-1: never)");
-ABSL_FLAG(int64_t, eval_every, -1, "evaluate every N training steps (config eval_every)");
-ABSL_FLAG(int, eval_episodes, -1, "evaluation episodes per context (config eval_episodes)");
-ABSL_FLAG(int64_t, learning_starts, -1, "random-action vector steps (config learning_starts)");
-ABSL_FLAG(int, num_train_envs, -1, "training contexts, 1..20 (config num_train_envs)");
+ABSL_FLAG(int64_t, eval_every, -1,
+          "evaluate every N training vector steps (-1: the config's eval_every)");
+ABSL_FLAG(int, eval_episodes, -1,
+          "evaluation episodes per context (-1: the config's eval_episodes)");
+ABSL_FLAG(int64_t, learning_starts, -1,
+          "vector steps of random actions before training (-1: the config's learning_starts)");
+ABSL_FLAG(int, num_train_envs, -1,
+          "training contexts, 1..20 (-1: the config's num_train_envs)");
 ABSL_FLAG(std::string, train_context, "",
           "train on this one fixed context instead of the training set, e.g. "
           "length=0.5,action_factor=1 (evaluation then uses it alone)");
@@ -71,7 +78,7 @@ ABSL_FLAG(std::string, config, "",
           "replaces the file's, hidden_sizes included)");
 ABSL_FLAG(std::string, method_config, "",
           "MethodConfig in protobuf text format, applied over the method's preset");
-ABSL_FLAG(bool, progress, true, "print a progress line on stderr");
+ABSL_FLAG(bool, progress, true, "show a progress line on stderr");
 ABSL_FLAG(std::string, label, "",
           "the result's method name, e.g. 'DMA*-SH [mask 0.4]' for a variant (default: the "
           "method's paper name)");
@@ -206,5 +213,9 @@ absl::Status Run() {
 }  // namespace ctxrl::contextual
 
 int main(int argc, char** argv) {
-  return ctxrl::RunMain(argc, argv, "train", ctxrl::contextual::Run);
+  return ctxrl::RunMain(argc, argv, "train",
+                        "trains a method on an env's training contexts and scores it zero-shot on "
+                        "train, eval_in and eval_out; usage: train [--env=di] [--method=dr] "
+                        "[--steps=N] [--seed=S] [--out=DIR] [--config='FIELD: VALUE ...']",
+                        ctxrl::contextual::Run);
 }

@@ -59,5 +59,8 @@ absl::Status Run() {
 }  // namespace ctxrl::envs
 
 int main(int argc, char** argv) {
-  return ctxrl::RunMain(argc, argv, "print_context_sets", ctxrl::envs::Run);
+  return ctxrl::RunMain(argc, argv, "print_context_sets",
+                        "prints an env's context ranges and its train, eval_in and eval_out "
+                        "context sets; usage: print_context_sets [--env=di] [--set=eval_out]",
+                        ctxrl::envs::Run);
 }

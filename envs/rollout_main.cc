@@ -21,7 +21,7 @@
 
 ABSL_FLAG(std::string, env, "di", "registered environment name");
 ABSL_FLAG(std::string, context, "", "context as name=value pairs, e.g. mass=0.5,action_factor=-1");
-ABSL_FLAG(int, episodes, 3, "number of episodes (>= 1)");
+ABSL_FLAG(int, episodes, 3, "episodes to play, >= 1");
 ABSL_FLAG(std::string, policy, "random", "'random' (uniform in the action bounds) or 'zero'");
 ABSL_FLAG(uint64_t, seed, 0, "seed of the env resets and of the random policy");
 
@@ -84,5 +84,9 @@ absl::Status Run() {
 }  // namespace ctxrl::envs
 
 int main(int argc, char** argv) {
-  return ctxrl::RunMain(argc, argv, "rollout", ctxrl::envs::Run);
+  return ctxrl::RunMain(argc, argv, "rollout",
+                        "plays random or zero actions in one env under one context and prints "
+                        "each episode's return; usage: rollout [--env=di] "
+                        "[--context=mass=0.5,action_factor=-1] [--episodes=3] [--policy=zero]",
+                        ctxrl::envs::Run);
 }

@@ -165,11 +165,11 @@ cc_binary(
     srcs = ["make_synthetic_results.cc"],
     deps = [
         ":synthetic_results",
+        "//base:command_line",
         "//base:status_macros",
         "//results:results_cc_proto",
         "//results:results_io",
         "@com_google_absl//absl/flags:flag",
-        "@com_google_absl//absl/flags:parse",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/strings",
     ],

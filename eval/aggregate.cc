@@ -3,11 +3,15 @@
 //   bazel run //eval:aggregate -- --results=DIR --out=DIR [--bootstrap_reps=5000] [--seed=0]
 //       [--tsne_max_points=3000] [--plots=true] [--python=/usr/bin/python3]
 //
-// Reads every complete run in --results (eval/results_io.h; files that are corrupt,
+// Reads every complete run in --results (results/results_io.h; files that are corrupt,
 // partial or duplicated are listed on stderr and in OUT/skipped.txt, never counted),
 // writes the tables of eval/report.h into --out, then draws the figures with
 // eval/plot_results.py (matplotlib). Relative paths are taken from the directory
-// `bazel run` was started in. Exit status 0 on success, 1 on any error.
+// `bazel run` was started in. Exit codes as base/command_line.h: 0 done; 2 bad input, one
+// error line and nothing written (--results or --out missing, --bootstrap_reps <= 0, a results
+// directory that cannot be listed, a --sweep that cannot be read or parsed, no complete run
+// to report on); 1 failed (a table that cannot be written; the figure script failing, with
+// the tables already in --out).
 //
 // The figures are drawn by eval/figures.h with --python.
 
@@ -30,17 +34,19 @@
 #include "eval/sweep.h"
 #include "results/results_io.h"
 
-ABSL_FLAG(std::string, results, "", "Results directory to read (required).");
-ABSL_FLAG(std::string, out, "", "Directory for tables and figures; created if missing (required).");
-ABSL_FLAG(int, bootstrap_reps, 5000, "Bootstrap replicates for IQM and POI intervals (> 0).");
-ABSL_FLAG(uint64_t, seed, 0, "Seed of the bootstrap and t-SNE random numbers.");
-ABSL_FLAG(int, tsne_max_points, 3000, "z samples per t-SNE embedding (evenly strided); 0: none.");
-ABSL_FLAG(bool, plots, true, "Draw the figures (needs python3-matplotlib).");
-ABSL_FLAG(std::string, python, "/usr/bin/python3", "Interpreter for eval/plot_results.py.");
+ABSL_FLAG(std::string, results, "", "results directory to read (required)");
+ABSL_FLAG(std::string, out, "",
+          "directory for the tables and figures; created if missing (required)");
+ABSL_FLAG(int, bootstrap_reps, 5000, "bootstrap replicates for the IQM and POI intervals, > 0");
+ABSL_FLAG(uint64_t, seed, 0, "seed of the bootstrap and t-SNE random numbers");
+ABSL_FLAG(int, tsne_max_points, 3000,
+          "z samples per t-SNE embedding, evenly strided (0: no t-SNE)");
+ABSL_FLAG(bool, plots, true, "draw the figures (needs python3-matplotlib)");
+ABSL_FLAG(std::string, python, "/usr/bin/python3", "interpreter for eval/plot_results.py");
 ABSL_FLAG(std::string, sweep, "",
-          "The sweep the results belong to (eval/sweep.proto text): its runs missing from "
+          "the sweep the results belong to (eval/sweep.proto text): its runs missing from "
           "--results are listed on stderr and in OUT/missing.txt (a partial sweep reports what "
-          "it has).");
+          "it has)");
 
 namespace ctxrl::eval {
 namespace {
@@ -100,5 +106,8 @@ absl::Status Aggregate(const char* argv0) {
 
 int main(int argc, char** argv) {
   return ctxrl::RunMain(argc, argv, "aggregate",
+                        "writes the paper's tables and figures for the complete runs of a "
+                        "results directory; usage: aggregate --results=DIR --out=DIR "
+                        "[--sweep=FILE] [--plots=false]",
                         [argv] { return ctxrl::eval::Aggregate(argv[0]); });
 }

@@ -243,5 +243,9 @@ absl::Status Run(const char* argv0) {
 }  // namespace ctxrl::eval
 
 int main(int argc, char** argv) {
-  return ctxrl::RunMain(argc, argv, "experiment", [argv] { return ctxrl::eval::Run(argv[0]); });
+  return ctxrl::RunMain(argc, argv, "experiment",
+                        "trains a sweep's grid of runs (those not yet complete in --out) and "
+                        "writes its report; usage: experiment --sweep=FILE --out=DIR [--jobs=2] "
+                        "[--backend=slurm]",
+                        [argv] { return ctxrl::eval::Run(argv[0]); });
 }

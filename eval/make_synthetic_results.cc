@@ -14,23 +14,23 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "base/command_line.h"
 #include "base/status_macros.h"
 #include "eval/synthetic_results.h"
 #include "results/results.pb.h"
 #include "results/results_io.h"
 
-ABSL_FLAG(std::string, out, "", "Directory to write into; created if missing (required).");
+ABSL_FLAG(std::string, out, "", "directory to write into; created if missing (required)");
 ABSL_FLAG(std::string, envs, "di,di_friction,ode,cartpole,ball_in_cup,walker",
-          "Comma-separated environments.");
+          "comma-separated environments");
 ABSL_FLAG(std::string, methods, "DR,Concat,DMA,DMA*,DMA*-SH",
-          "Comma-separated methods, worst first.");
-ABSL_FLAG(int, seeds, 5, "Seeds per (env, method).");
-ABSL_FLAG(int, z_samples, 100, "z samples per context (0: no representation).");
-ABSL_FLAG(bool, with_bad_files, false, "Also write a corrupt, a truncated and a partial file.");
+          "comma-separated method names, worst first (the synthetic returns rise along the list)");
+ABSL_FLAG(int, seeds, 5, "seeds per (env, method)");
+ABSL_FLAG(int, z_samples, 100, "z samples per context (0: no representation samples)");
+ABSL_FLAG(bool, with_bad_files, false, "also write a corrupt, a truncated and a partial file");
 
 namespace ctxrl::eval {
 namespace {
@@ -69,11 +69,9 @@ absl::Status Main() {
 }  // namespace ctxrl::eval
 
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
-  const absl::Status status = ctxrl::eval::Main();
-  if (!status.ok()) {
-    std::cerr << "make_synthetic_results: " << status << "\n";
-    return 1;
-  }
-  return 0;
+  return ctxrl::RunMain(argc, argv, "make_synthetic_results",
+                        "writes a results directory of synthetic RunResults for tests and demos "
+                        "of aggregate; usage: make_synthetic_results --out=DIR [--seeds=5] "
+                        "[--with_bad_files]",
+                        ctxrl::eval::Main);
 }

@@ -155,5 +155,8 @@ absl::Status Run(const char* argv0) {
 
 int main(int argc, char** argv) {
   return ctxrl::RunMain(argc, argv, "representation_experiment",
+                        "trains DMA and DMA* on handcrafted cartpole contexts and reports their "
+                        "z (t-SNE, linear-probe R^2; paper section 5.5); usage: "
+                        "representation_experiment --out=DIR [--steps=100000] [--jobs=2]",
                         [argv] { return ctxrl::eval::Run(argv[0]); });
 }

@@ -97,10 +97,12 @@ cc_binary(
         ":adam",
         ":init",
         "//autodiff/ops",
+        "//base:command_line",
         "//base:rng",
         "//tensor:random",
         "@com_google_absl//absl/flags:flag",
-        "@com_google_absl//absl/flags:parse",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
     ],
 )
 

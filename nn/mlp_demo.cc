@@ -5,14 +5,16 @@
 #include <cmath>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
 #include "autodiff/ops/ops.h"
+#include "base/command_line.h"
 #include "base/rng.h"
 #include "nn/adam.h"
 #include "nn/init.h"
 #include "tensor/random.h"
 
-ABSL_FLAG(int, steps, 2000, "Adam steps");
+ABSL_FLAG(int, steps, 2000, "Adam steps, >= 1");
 ABSL_FLAG(int, seed, 0, "random seed (data and initialisation)");
 
 namespace ctxrl {
@@ -21,7 +23,11 @@ namespace {
 using autodiff::Var;
 using tensor::Tensor;
 
-int Main() {
+absl::Status Run() {
+  const int steps = absl::GetFlag(FLAGS_steps);
+  if (steps < 1) {
+    return absl::InvalidArgumentError(absl::StrCat("--steps=", steps, "; expected >= 1"));
+  }
   Rng rng(static_cast<uint64_t>(absl::GetFlag(FLAGS_seed)));
   const int64_t n = 240;
   // data: y = sin(3·x0)·cos(2·x1), x ~ U[-1, 1]²
@@ -45,7 +51,6 @@ int Main() {
 
   std::printf("%8s  %12s  %8s\n", "step", "mse", "R^2");
   const auto start = std::chrono::steady_clock::now();
-  const int steps = absl::GetFlag(FLAGS_steps);
   double loss_value = 0;
   for (int step = 1; step <= steps; ++step) {
     adam.ZeroGrad();
@@ -63,13 +68,15 @@ int Main() {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("final R^2 %.4f after %d steps, %.0f steps/s\n", 1 - loss_value / variance, steps,
               steps / seconds);
-  return 0;
+  return absl::OkStatus();
 }
 
 }  // namespace
 }  // namespace ctxrl
 
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
-  return ctxrl::Main();
+  return ctxrl::RunMain(argc, argv, "mlp_demo",
+                        "fits a 2-64-64-1 MLP to a wavy surface with Adam and prints the loss as "
+                        "it learns; usage: mlp_demo [--steps=2000] [--seed=0]",
+                        ctxrl::Run);
 }

@@ -145,6 +145,35 @@ sh_test(
     ],
 )
 
+# --help of every user-facing binary, and an unknown flag of those bad_input_test leaves out.
+sh_test(
+    name = "help_test",
+    size = "small",
+    srcs = ["help_test.sh"],
+    args = [
+        "$(location //rl:train) steps",
+        "$(location //envs:rollout) episodes",
+        "$(location //envs:print_context_sets) set",
+        "$(location //eval:aggregate) results",
+        "$(location //eval:experiment) sweep",
+        "$(location //eval:representation_experiment) lengths",
+        "$(location //eval:make_synthetic_results) seeds",
+        "$(location //nn:mlp_demo) steps",
+        "$(location //eval/reproduction:add_run) ledger",
+    ],
+    data = [
+        "//envs:print_context_sets",
+        "//envs:rollout",
+        "//eval:aggregate",
+        "//eval:experiment",
+        "//eval:make_synthetic_results",
+        "//eval:representation_experiment",
+        "//eval/reproduction:add_run",
+        "//nn:mlp_demo",
+        "//rl:train",
+    ],
+)
+
 cc_test(
     name = "amago_learns_di_test",
     size = "large",
