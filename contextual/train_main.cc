@@ -128,6 +128,32 @@ absl::StatusOr<RunConfig> LoadConfig(const std::string& method) {
   return config;
 }
 
+// The run's first line (stderr, so stdout stays the result table): what it trains, on what
+// budget and threads, and where it writes, so that a long run can be stopped at once if that is
+// not what was meant.
+std::string RunBanner(const rl::TrainerOptions& options, const std::string& method,
+                      const std::string& paper_name, const std::string& out) {
+  const SacConfig& config = options.config;
+  const std::string contexts =
+      options.train_contexts.empty()
+          ? absl::StrCat(config.num_train_envs(), " training contexts")
+          : absl::StrCat("the one context ", absl::GetFlag(FLAGS_train_context));
+  const std::string where =
+      out.empty()
+          ? "no --out: nothing is written"
+          : absl::StrCat("result to ", out, "/",
+                         results::RunFileStem(options.env, paper_name,
+                                              static_cast<int64_t>(options.seed)),
+                         results::kRunResultSuffix, ", checkpoints to ", options.checkpoint_path);
+  const std::string episodes = absl::StrCat(config.eval_episodes(),
+                                            config.eval_episodes() == 1 ? " episode" : " episodes");
+  return absl::StrCat("run ", options.env, " / ", paper_name, " (", method, ") / seed ",
+                      options.seed, ": ", config.learning_starts(), " random + ",
+                      config.total_steps(), " training vector steps on ", contexts,
+                      ", evaluated every ", config.eval_every(), " steps on ", episodes,
+                      " per context; gemm_threads ", config.gemm_threads(), "; ", where, "\n");
+}
+
 absl::Status Run() {
   const std::string method = absl::AsciiStrToLower(absl::GetFlag(FLAGS_method));
   if (absl::GetFlag(FLAGS_seed) < 0) {
@@ -180,6 +206,8 @@ absl::Status Run() {
     options.resume = absl::GetFlag(FLAGS_resume);
     options.pause_at_step = absl::GetFlag(FLAGS_pause_at_step);
   }
+
+  std::fputs(RunBanner(options, method, paper_name, out).c_str(), stderr);
 
   results::RunResult partial;
   absl::StatusOr<results::RunResult> result = rl::Train(options, &partial);

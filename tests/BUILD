@@ -174,6 +174,15 @@ sh_test(
     ],
 )
 
+# The first line of a run says what it will do (contextual/train_main.cc); a bare train too.
+sh_test(
+    name = "run_banner_test",
+    size = "small",
+    srcs = ["run_banner_test.sh"],
+    args = ["$(location //rl:train)"],
+    data = ["//rl:train"],
+)
+
 cc_test(
     name = "amago_learns_di_test",
     size = "large",
