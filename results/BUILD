@@ -63,3 +63,44 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_library(
+    name = "run_text",
+    srcs = ["run_text.cc"],
+    hdrs = ["run_text.h"],
+    deps = [
+        ":results_cc_proto",
+        ":scoring",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+cc_test(
+    name = "run_text_test",
+    size = "small",
+    srcs = ["run_text_test.cc"],
+    deps = [
+        ":results_cc_proto",
+        ":run_text",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+# A RunResult file as text: bazel run //results:show -- FILE (tests/show_test.sh).
+cc_binary(
+    name = "show",
+    srcs = ["show_main.cc"],
+    deps = [
+        ":results_cc_proto",
+        ":results_io",
+        ":run_text",
+        "//base:command_line",
+        "//base:file_io",
+        "//base:text_proto",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)

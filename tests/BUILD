@@ -160,6 +160,7 @@ sh_test(
         "$(location //eval:make_synthetic_results) seeds",
         "$(location //nn:mlp_demo) steps",
         "$(location //eval/reproduction:add_run) ledger",
+        "$(location //results:show) proto",
     ],
     data = [
         "//envs:print_context_sets",
@@ -170,6 +171,7 @@ sh_test(
         "//eval:representation_experiment",
         "//eval/reproduction:add_run",
         "//nn:mlp_demo",
+        "//results:show",
         "//rl:train",
     ],
 )
@@ -181,6 +183,22 @@ sh_test(
     srcs = ["run_banner_test.sh"],
     args = ["$(location //rl:train)"],
     data = ["//rl:train"],
+)
+
+# //results:show on a run written here and on a truncated copy.
+sh_test(
+    name = "show_test",
+    size = "small",
+    srcs = ["show_test.sh"],
+    args = [
+        "$(location //results:show)",
+        "$(location //eval:make_synthetic_results)",
+    ],
+    data = [
+        "//eval:make_synthetic_results",
+        "//results:results.proto",
+        "//results:show",
+    ],
 )
 
 cc_test(
