@@ -160,6 +160,8 @@ sh_test(
         "$(location //eval:make_synthetic_results) seeds",
         "$(location //nn:mlp_demo) steps",
         "$(location //eval/reproduction:add_run) ledger",
+        "$(location //eval/reproduction:report) check",
+        "$(location //eval/oracle:oracle_aer) envs",
         "$(location //results:show) proto",
     ],
     data = [
@@ -169,7 +171,9 @@ sh_test(
         "//eval:experiment",
         "//eval:make_synthetic_results",
         "//eval:representation_experiment",
+        "//eval/oracle:oracle_aer",
         "//eval/reproduction:add_run",
+        "//eval/reproduction:report",
         "//nn:mlp_demo",
         "//results:show",
         "//rl:train",

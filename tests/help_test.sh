@@ -10,7 +10,7 @@ failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 # the binaries whose usage line is still absl's placeholder: their owners set it (issue 34)
-pending_usage=" add_run "
+pending_usage=" "
 
 while (( $# >= 2 )); do
   binary="$1"; flag="$2"; shift 2

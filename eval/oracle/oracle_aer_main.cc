@@ -300,5 +300,9 @@ absl::Status Run() {
 }  // namespace ctxrl::eval::oracle
 
 int main(int argc, char** argv) {
-  return ctxrl::RunMain(argc, argv, "oracle_aer", ctxrl::eval::oracle::Run);
+  return ctxrl::RunMain(argc, argv, "oracle_aer",
+                        "the AER of controllers told the context (DI, DI-friction, ODE) on the "
+                        "learners' evaluation episodes; usage: oracle_aer [--envs=di,ode] "
+                        "[--out=FILE]",
+                        ctxrl::eval::oracle::Run);
 }

@@ -111,3 +111,39 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+cc_binary(
+    name = "report",
+    srcs = ["report_main.cc"],
+    copts = EIGEN_COPTS,
+    deps = [
+        ":ledger",
+        ":reproduction_report",
+        "//base:command_line",
+        "//base:file_io",
+        "//base:status_macros",
+        "//base:text_proto",
+        "//eval/oracle:oracle_scores",
+        "//results:scoring",
+        "@com_google_absl//absl/flags:flag",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+# The committed report is the one the command writes from the committed ledger.
+sh_test(
+    name = "report_test",
+    size = "small",
+    srcs = ["report_test.sh"],
+    args = ["$(location :report)"],
+    data = [
+        ":report",
+        "grid.txtpb",
+        "paper_table2.txtpb",
+        "//docs:results.md",
+    ] + glob([
+        "ledger/**",
+        "tables/*.csv",
+        "oracle.txtpb",
+    ]),
+)

@@ -30,8 +30,6 @@ ABSL_FLAG(bool, replace, false, "overwrite a run that is already in the ledger")
 namespace ctxrl::eval::reproduction {
 namespace {
 
-std::vector<std::string> g_run_dirs;
-
 std::string DefaultLedger() {
   const char* workspace = std::getenv("BUILD_WORKSPACE_DIRECTORY");
   return absl::StrCat(workspace == nullptr ? "." : workspace, "/eval/reproduction/ledger");
@@ -69,13 +67,13 @@ absl::Status AddRun(const std::string& run_dir, const std::string& ledger) {
   return absl::OkStatus();
 }
 
-absl::Status Run() {
-  if (g_run_dirs.empty()) {
+absl::Status Run(const std::vector<std::string>& run_dirs) {
+  if (run_dirs.empty()) {
     return absl::InvalidArgumentError("no RUN_DIR given (usage: add_run RUN_DIR...)");
   }
   const std::string ledger =
       absl::GetFlag(FLAGS_ledger).empty() ? DefaultLedger() : absl::GetFlag(FLAGS_ledger);
-  for (const std::string& run_dir : g_run_dirs) CTXRL_RETURN_IF_ERROR(AddRun(run_dir, ledger));
+  for (const std::string& run_dir : run_dirs) CTXRL_RETURN_IF_ERROR(AddRun(run_dir, ledger));
   return absl::OkStatus();
 }
 
@@ -83,8 +81,8 @@ absl::Status Run() {
 }  // namespace ctxrl::eval::reproduction
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    if (argv[i][0] != '-') ctxrl::eval::reproduction::g_run_dirs.push_back(argv[i]);
-  }
-  return ctxrl::RunMain(argc, argv, "add_run", ctxrl::eval::reproduction::Run);
+  return ctxrl::RunMain(argc, argv, "add_run",
+                        "takes finished cells of the reproduction grid into the ledger; usage: "
+                        "add_run RUN_DIR... [--ledger=DIR] [--replace]",
+                        ctxrl::eval::reproduction::Run);
 }

@@ -497,7 +497,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
   // ---- Figure 8: learning curves, at quarters of the budget ----
   md += "\n## Learning curves (Figure 8)\n\n"
         "The mean over seeds of the three sets' mean AER at each quarter of the run; every "
-        "evaluation of every set is in `eval/reproduction/report/learning_curves.csv`.\n\n";
+        "evaluation of every set is in `eval/reproduction/tables/learning_curves.csv`.\n\n";
   md += Header({"env", "method", "0", "¼", "½", "¾", "end"});
   for (const std::string& env : envs) {
     for (const std::string& label : labels) {
