@@ -203,6 +203,11 @@ absl::Status Run() {
         results::RunFileStem(options.env, paper_name, static_cast<int64_t>(options.seed)));
     options.checkpoint_path = absl::StrCat(stem, ".checkpoint");
     options.state_path = absl::StrCat(stem, ".state");
+    // the training diagnostics beside them (docs/experiments.md, "Training diagnostics")
+    options.diagnostics_path = absl::StrCat(
+        out, "/metrics/",
+        results::RunFileStem(options.env, paper_name, static_cast<int64_t>(options.seed)),
+        ".csv");
     options.resume = absl::GetFlag(FLAGS_resume);
     options.pause_at_step = absl::GetFlag(FLAGS_pause_at_step);
   }

@@ -693,7 +693,8 @@ absl::Status Trainer::Run(results::RunResult& result) {
   };
 
   // made once setup has succeeded, not by the caller: a run refused at setup leaves nothing
-  for (const std::string* path : {&options_.checkpoint_path, &options_.state_path}) {
+  for (const std::string* path :
+       {&options_.checkpoint_path, &options_.state_path, &options_.diagnostics_path}) {
     if (path->empty()) continue;
     CTXRL_RETURN_IF_ERROR(
         MakeDirectories(std::filesystem::path(*path).parent_path().string()));
