@@ -66,7 +66,7 @@ class BasicCompiledGraph {
     // Fuse chains of elementwise ops (see the file comment). Off by default: it measured no
     // gain here — the SAC update 1-2 % slower fused (every tensor fits in L2 and a block's
     // dispatch costs about what it saves), an MLP step at batch 240 or 4096 unchanged
-    // (BENCHMARKS.md). Elementwise ops are ~6 % of a compiled SAC update on this CPU.
+    // (docs/benchmarks_log.md). Elementwise ops are ~6 % of a compiled SAC update on this CPU.
     bool fuse_elementwise = false;
   };
 

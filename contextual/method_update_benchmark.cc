@@ -6,7 +6,7 @@
 //   taskset -c 1 bazel-bin/contextual/method_update_benchmark --benchmark_filter=/1$
 //   taskset -c 1 bench/run_peer.sh contextual/method_update_benchmark_peer.py --method da
 // (two threads: taskset -c 0,1, the benchmark's /2 arguments and the peer's --threads 2).
-// Figures: BENCHMARKS.md.
+// Figures: docs/benchmarks_log.md.
 #include <memory>
 #include <string>
 #include <vector>

@@ -27,7 +27,7 @@ std::vector<GeneratedShape> AdapterParameterShapes(int64_t features, int64_t bot
 // How W2 is stored: as generated, [f, k] (hypnettorch's layout), or transposed, [k, f], as
 // FormAdapterWeights stores it for the consumers that only read it. Transposed, both of their
 // products with it read its rows contiguously: the rows sharing a sample's weights (u·W2ᵀ, 8 %
-// of a DMA*-SH update as generated, BENCHMARKS.md) and a single row (W2·u).
+// of a DMA*-SH update as generated, docs/benchmarks_log.md) and a single row (W2·u).
 enum class W2Layout { kGenerated, kTransposed };
 
 // A(h) = W2·ReLU(W1·h + b1) + b2 per sample. h [batch, f]; w1 [g, k, f]; b1 [g, k];

@@ -4,7 +4,7 @@
 //   BM_HyperAdapterForwardBackward: one consumer (the dynamics model's trunk), on the
 //     factored weights (nn/internal/generated_adapter.h); _Materialized: on the formed weights,
 //     as the peer does. Peer: `bench/run_peer.sh nn/hypernetwork_benchmark_peer.py` (--factored
-//     writes the factored form in torch ops). Figures: BENCHMARKS.md.
+//     writes the factored form in torch ops). Figures: docs/benchmarks_log.md.
 //   BM_HyperAdapterShared: the DMA*-SH pattern — the forward model back-propagates into the
 //     hypernetwork; three more consumers (actor, Q1, Q2) use the weights formed once without a
 //     gradient path.

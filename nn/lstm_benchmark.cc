@@ -9,7 +9,7 @@
 //       taskset -c 1 bazel-bin/nn/lstm_benchmark --benchmark_min_time=3
 //       (the yardstick pinned the same way, one torch thread)
 //   _TwoThreads: with two GEMM threads (taskset -c 0,1; the peers with --threads 2).
-// Figures: BENCHMARKS.md.
+// Figures: docs/benchmarks_log.md.
 #include <vector>
 
 #include "autodiff/ops/ops.h"

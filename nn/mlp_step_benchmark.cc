@@ -1,6 +1,6 @@
 // One eager training step of a critic-sized MLP (30 → 256 → 256 → 1, batch 240): forward,
 // MSE, backward, Adam. Compare with `bench/run_peer.sh nn/mlp_step_peer.py` (PyTorch, same shapes)
-// in the same run: see BENCHMARKS.md.
+// in the same run: see docs/benchmarks_log.md.
 #include <cstdint>
 
 #include "autodiff/compiled_graph.h"

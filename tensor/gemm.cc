@@ -61,7 +61,7 @@ Eigen::Index DepthBlock(Eigen::Index k) {
 // call. At the update's shapes (240×256×256: ~0.5 MB) glibc serves those from fresh pages
 // (mmap, or sbrk after a trim), so the product ran page-fault bound at ~35 GFLOP/s instead of
 // ~150. Handing Eigen a per-thread packing arena that only ever grows removes that: the same
-// kernels then beat OpenBLAS's sgemm by 1.3-1.45× (BENCHMARKS.md).
+// kernels then beat OpenBLAS's sgemm by 1.3-1.45× (docs/benchmarks_log.md).
 template <typename T>
 class PackingBlocking : public Eigen::internal::level3_blocking<T, T> {
  public:

@@ -3,7 +3,8 @@
 // Matrix products: Eigen's blocked GEMM kernels fed a per-thread packing arena, with a depth
 // blocking fixed independently of the CPU's caches, and Eigen's GEMV / outer product for vector
 // shapes; the same product gives the same bits on every x86-64 CPU with AVX-512
-// (docs/architecture.md, "Numerics"; BENCHMARKS.md has the measurements behind each choice).
+// (docs/architecture.md, "Numerics"; docs/benchmarks_log.md has the measurements behind each
+// choice).
 //
 //   Gemm(a, /*transpose_a=*/false, b, /*transpose_b=*/true, 1.0f, 0.0f, out);  // out = a·bᵀ
 //   BatchedGemm(w, false, h, false, 1.0f, 0.0f, y);  // y[i] = w[i]·h[i] for every i
