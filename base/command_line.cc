@@ -106,6 +106,28 @@ absl::Status CheckCommandLine(int argc, char** argv) {
   return absl::OkStatus();
 }
 
+std::vector<std::string> RepeatedFlagValues(int argc, char** argv, const std::string& name) {
+  std::vector<std::string> values;
+  for (int i = 1; i < argc; ++i) {
+    const absl::string_view argument = argv[i];
+    if (argument == "--") break;
+    if (!absl::StartsWith(argument, "-") || argument == "-") continue;  // positional
+    const absl::string_view body = argument.substr(absl::StartsWith(argument, "--") ? 2 : 1);
+    const size_t equals = body.find('=');
+    const bool has_value = equals != absl::string_view::npos;
+    const absl::string_view flag_name = has_value ? body.substr(0, equals) : body;
+    // as CheckCommandLine: a non-boolean flag without "=value" takes the next argument
+    const absl::CommandLineFlag* flag = absl::FindCommandLineFlag(flag_name);
+    const bool takes_next =
+        !has_value && flag != nullptr && !flag->IsOfType<bool>() && i + 1 < argc;
+    const std::string value =
+        has_value ? std::string(body.substr(equals + 1)) : takes_next ? argv[i + 1] : "";
+    if (takes_next) ++i;
+    if (flag_name == name && (has_value || takes_next)) values.push_back(value);
+  }
+  return values;
+}
+
 int ExitCodeFor(const absl::Status& status) {
   CTXRL_CHECK(!status.ok()) << "ExitCodeFor(OK)";
   switch (status.code()) {

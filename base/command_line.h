@@ -32,6 +32,12 @@ inline constexpr int kExitFailed = 1;
 // Absl's own parser would print its errors and exit with 1, which reads as a failed run.
 absl::Status CheckCommandLine(int argc, char** argv);
 
+// The values of every occurrence of the flag `name` on the command line, in order
+// ("--name=V", "--name V", one dash or two; up to a bare "--"), for a flag that may be repeated:
+// absl keeps only the last. Other flags' values given as the next argument are skipped as absl
+// skips them. Occurrences inside a --flagfile are not seen.
+std::vector<std::string> RepeatedFlagValues(int argc, char** argv, const std::string& name);
+
 // kExitBadInput for the codes that name bad input, else kExitFailed. REQUIRES: !status.ok().
 int ExitCodeFor(const absl::Status& status);
 

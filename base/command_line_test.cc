@@ -58,6 +58,26 @@ TEST(CheckCommandLineTest, LeavesAbslUsageFlagsToAbsl) {
   EXPECT_EQ(Check({"--helpme"}).code(), absl::StatusCode::kInvalidArgument);
 }
 
+std::vector<std::string> Values(std::vector<std::string> arguments, const std::string& name) {
+  arguments.insert(arguments.begin(), "program");
+  std::vector<char*> argv;
+  for (std::string& argument : arguments) argv.push_back(argument.data());
+  return RepeatedFlagValues(static_cast<int>(argv.size()), argv.data(), name);
+}
+
+TEST(RepeatedFlagValuesTest, EveryOccurrenceInOrderWithItsCommas) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(Values({"--test_name=a,b", "--test_steps=3", "-test_name", "--x=1,2", "--test_name=",
+                    "positional", "--test_name", "last"},
+                   "test_name"),
+            (V{"a,b", "--x=1,2", "", "last"}));
+  // another flag's value in the next argument is that flag's, not an occurrence
+  EXPECT_EQ(Values({"--test_steps", "--test_name=x", "--test_name=y"}, "test_name"), V{"y"});
+  // nothing after "--", and a trailing name without its value
+  EXPECT_EQ(Values({"--test_name=a", "--", "--test_name=b"}, "test_name"), V{"a"});
+  EXPECT_EQ(Values({"--test_name"}, "test_name"), V{});
+}
+
 TEST(ExitCodeForTest, BadInputIsTwoAndAFailedRunIsOne) {
   EXPECT_EQ(ExitCodeFor(absl::InvalidArgumentError("x")), kExitBadInput);
   EXPECT_EQ(ExitCodeFor(absl::NotFoundError("x")), kExitBadInput);

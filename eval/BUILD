@@ -312,6 +312,8 @@ cc_library(
     deps = [
         ":run_launcher",
         ":sweep",
+        "//base:check",
+        "//base:checksummed_file",
         "//base:file_io",
         "//base:status_macros",
         "//results:results_io",

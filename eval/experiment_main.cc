@@ -11,7 +11,10 @@
 // progress continues from the state of its last evaluation (//rl:train --resume), with the
 // result it would have had uninterrupted. One sweep at a time may
 // write a directory (a lock), and a directory holding a run of the same env, method and seed
-// under another config is refused unless --allow_mixed.
+// under another config is refused unless --allow_mixed. With --backend=slurm the runs go to a
+// Slurm cluster instead (eval/slurm_backend.h: a copy of //rl:train that travels, one job array
+// per env); --dry_run prints what would be submitted.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -55,9 +58,19 @@ ABSL_FLAG(std::string, backend, "local",
 ABSL_FLAG(bool, slurm_wait, false,
           "with --backend=slurm: wait for the arrays to end, then write the report");
 ABSL_FLAG(std::string, sbatch, "sbatch", "with --backend=slurm: the sbatch binary");
+ABSL_FLAG(std::string, slurm_arg, "",
+          "with --backend=slurm: one extra sbatch argument, passed as is (commas too); repeat "
+          "it for more, e.g. --slurm_arg=--partition=cpu --slurm_arg=--exclude=n1,n2. A --time "
+          "replaces the limit from the runs' measured cost");
 ABSL_FLAG(std::vector<std::string>, slurm_args, {},
-          "with --backend=slurm: extra sbatch arguments, comma-separated "
-          "(e.g. --partition=cpu,--time=04:00:00)");
+          "deprecated, use --slurm_arg: extra sbatch arguments, split on every comma (so "
+          "--exclude=n1,n2 breaks), e.g. --partition=cpu,--time=04:00:00");
+ABSL_FLAG(int, max_concurrent, 0,
+          "with --backend=slurm: at most this many tasks of each job array at once (the "
+          "array's %N throttle); 0: no throttle");
+ABSL_FLAG(bool, dry_run, false,
+          "with --backend=slurm: print the sbatch commands, scripts and task lists, then exit "
+          "without copying, writing or submitting anything");
 ABSL_FLAG(std::string, python, "/usr/bin/python3", "interpreter for the figures");
 
 namespace ctxrl::eval {
@@ -66,14 +79,33 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using RunKey = std::tuple<std::string, std::string, int64_t>;  // env, label, seed
 
-absl::StatusOr<std::string> TrainBinary(const char* argv0) {
+// //rl:train from our runfiles, and where those are: they hold train's own (its data is ours).
+absl::StatusOr<TrainBinary> FindTrainBinary(const char* argv0) {
   std::string error;
   std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles(
       bazel::tools::cpp::runfiles::Runfiles::Create(argv0, &error));
   if (runfiles == nullptr) {
     return absl::NotFoundError(absl::StrCat("cannot find runfiles for //rl:train: ", error));
   }
-  return runfiles->Rlocation("ctxrl/contextual/train");
+  TrainBinary train;
+  train.path = runfiles->Rlocation("ctxrl/contextual/train");
+  for (const auto& [name, value] : runfiles->EnvVars()) {
+    if (name == "RUNFILES_MANIFEST_FILE") train.runfiles_manifest = value;
+    if (name == "RUNFILES_DIR") train.runfiles_dir = value;
+  }
+  return train;
+}
+
+// The Slurm options of the flags; `slurm_arg` holds every --slurm_arg given.
+SlurmOptions SlurmOptionsFromFlags(const std::vector<std::string>& slurm_arg) {
+  SlurmOptions slurm;
+  slurm.sbatch = absl::GetFlag(FLAGS_sbatch);
+  slurm.wait = absl::GetFlag(FLAGS_slurm_wait);
+  slurm.extra_args = absl::GetFlag(FLAGS_slurm_args);
+  slurm.extra_args.insert(slurm.extra_args.end(), slurm_arg.begin(), slurm_arg.end());
+  slurm.max_concurrent = absl::GetFlag(FLAGS_max_concurrent);
+  slurm.dry_run = absl::GetFlag(FLAGS_dry_run);
+  return slurm;
 }
 
 // The runs still to do: those without a complete result; an existing result of another config
@@ -111,6 +143,12 @@ absl::StatusOr<std::vector<PlannedRun>> Remaining(const std::vector<PlannedRun>&
 absl::Status WriteSweepReport(const char* argv0, const std::string& out, int failed,
                               int attempted) {
   CTXRL_ASSIGN_OR_RETURN(results::ResultsDir dir, results::ResultsDir::Open(out));
+  const auto failures = [&] {
+    return absl::InternalError(absl::StrCat(failed, " of ", attempted,
+                                            " runs failed; their logs are in ", out, "/logs"));
+  };
+  // nothing to report on: what failed is the news, not the empty report
+  if (dir.runs().empty() && failed > 0) return failures();
   const std::string report_dir = absl::StrCat(out, "/report");
   CTXRL_RETURN_IF_ERROR(MakeDirectories(report_dir));
   absl::StatusOr<Report> report = BuildReport(dir.runs(), ReportOptions());
@@ -123,52 +161,76 @@ absl::Status WriteSweepReport(const char* argv0, const std::string& out, int fai
     CTXRL_RETURN_IF_ERROR(DrawFigures(argv0, report_dir, absl::GetFlag(FLAGS_python)));
   }
   std::fprintf(stderr, "report in %s\n", report_dir.c_str());
-  if (failed > 0) {
-    return absl::InternalError(absl::StrCat(failed, " of ", attempted,
-                                            " runs failed; their logs are in ", out, "/logs"));
-  }
+  if (failed > 0) return failures();
   return absl::OkStatus();
 }
 
-absl::Status Run(const char* argv0) {
+absl::Status Run(const char* argv0, const std::vector<std::string>& slurm_arg) {
   const std::string sweep_path = CommandLinePath(absl::GetFlag(FLAGS_sweep));
   const std::string out = CommandLinePath(absl::GetFlag(FLAGS_out));
   const int jobs = absl::GetFlag(FLAGS_jobs);
+  const std::string backend = absl::GetFlag(FLAGS_backend);
+  const bool dry_run = absl::GetFlag(FLAGS_dry_run);
+  // bad input is refused before anything is written
   if (sweep_path.empty() || out.empty()) {
     return absl::InvalidArgumentError("--sweep and --out are required");
   }
   if (jobs < 1) return absl::InvalidArgumentError(absl::StrCat("--jobs=", jobs, "; expected >= 1"));
+  if (backend != "local" && backend != "slurm") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--backend=", backend, "; expected local or slurm"));
+  }
+  if (absl::GetFlag(FLAGS_max_concurrent) < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--max_concurrent=", absl::GetFlag(FLAGS_max_concurrent), "; expected >= 0"));
+  }
+  if (dry_run && backend != "slurm") {
+    return absl::InvalidArgumentError("--dry_run is for --backend=slurm");
+  }
   CTXRL_ASSIGN_OR_RETURN(const std::string text, ReadFile(sweep_path));
   absl::StatusOr<Sweep> sweep = ParseSweep(text);
   if (!sweep.ok()) {
     return absl::InvalidArgumentError(absl::StrCat(sweep_path, ": ", sweep.status().message()));
   }
   CTXRL_ASSIGN_OR_RETURN(const std::vector<PlannedRun> planned, PlanSweep(*sweep));
+  CTXRL_ASSIGN_OR_RETURN(const TrainBinary train, FindTrainBinary(argv0));
+  int complete = 0;
+  if (dry_run) {
+    // a look that writes nothing: no directories, no lock; a missing --out holds no run yet
+    struct stat info;
+    std::vector<PlannedRun> todo = planned;
+    if (::stat(out.c_str(), &info) == 0) {
+      CTXRL_ASSIGN_OR_RETURN(todo, Remaining(planned, out, &complete));
+    }
+    std::fprintf(stderr, "%zu runs planned, %d complete in %s, %zu to submit to Slurm\n",
+                 planned.size(), complete, out.c_str(), todo.size());
+    if (todo.empty()) return absl::OkStatus();
+    CTXRL_ASSIGN_OR_RETURN(const SlurmSubmission submission,
+                           SubmitToSlurm(todo, train, out, SlurmOptionsFromFlags(slurm_arg)));
+    std::fputs(DryRunText(submission).c_str(), stdout);
+    return absl::OkStatus();
+  }
   CTXRL_RETURN_IF_ERROR(MakeDirectories(absl::StrCat(out, "/logs")));
   CTXRL_ASSIGN_OR_RETURN(
       const FileLock lock,
       FileLock::Acquire(absl::StrCat(out, "/.sweep.lock"),
                         absl::StrCat("the results directory '", out, "' (another sweep)")));
-  int complete = 0;
   CTXRL_ASSIGN_OR_RETURN(const std::vector<PlannedRun> todo, Remaining(planned, out, &complete));
-  CTXRL_ASSIGN_OR_RETURN(const std::string train, TrainBinary(argv0));
-  const std::string backend = absl::GetFlag(FLAGS_backend);
-  if (backend != "local" && backend != "slurm") {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--backend=", backend, "; expected local or slurm"));
-  }
   int failed = 0;
   if (backend == "slurm") {
     std::fprintf(stderr, "%zu runs planned, %d complete in %s, %zu to submit to Slurm\n",
                  planned.size(), complete, out.c_str(), todo.size());
     if (todo.empty()) return WriteSweepReport(argv0, out, 0, 0);
-    SlurmOptions slurm;
-    slurm.sbatch = absl::GetFlag(FLAGS_sbatch);
-    slurm.wait = absl::GetFlag(FLAGS_slurm_wait);
-    slurm.extra_args = absl::GetFlag(FLAGS_slurm_args);
-    CTXRL_ASSIGN_OR_RETURN(const std::vector<SubmittedArray> arrays,
+    const SlurmOptions slurm = SlurmOptionsFromFlags(slurm_arg);
+    CTXRL_ASSIGN_OR_RETURN(const SlurmSubmission submission,
                            SubmitToSlurm(todo, train, out, slurm));
-    for (const SubmittedArray& array : arrays) {
+    std::fprintf(stderr,
+                 "[slurm] the tasks run %s/train, %s %s (built for %s; a node needs the %d "
+                 "libraries of its libraries.txt)\n",
+                 submission.binary_dir.c_str(), submission.reused ? "the copy made earlier of"
+                                                                   : "a copy of",
+                 submission.source.c_str(), submission.isa.name.c_str(), submission.libraries);
+    for (const SubmittedArray& array : submission.arrays) {
       std::fprintf(stderr, "[slurm] %s: job array %s, %d tasks%s\n", array.env.c_str(),
                    array.job_id.c_str(), array.tasks,
                    !slurm.wait ? " submitted" : array.succeeded ? " ended" : " had failures");
@@ -215,7 +277,7 @@ absl::Status Run(const char* argv0) {
       const std::string log = absl::StrCat(
           out, "/logs/", results::RunFileStem(run.env, run.label, run.seed), ".log");
       CTXRL_ASSIGN_OR_RETURN(const pid_t pid,
-                             StartProcess(TrainCommand(train, run, out), log, core));
+                             StartProcess(TrainCommand(train.path, run, out), log, core));
       running[pid] = {&run, core};
       started[pid] = Clock::now();
       status_line(absl::StrCat("started ", run.env, " / ", run.label, " / seed ", run.seed));
@@ -246,6 +308,14 @@ int main(int argc, char** argv) {
   return ctxrl::RunMain(argc, argv, "experiment",
                         "trains a sweep's grid of runs (those not yet complete in --out) and "
                         "writes its report; usage: experiment --sweep=FILE --out=DIR [--jobs=2] "
-                        "[--backend=slurm]",
-                        [argv] { return ctxrl::eval::Run(argv[0]); });
+                        "[--backend=slurm [--slurm_arg=ARG]... [--max_concurrent=N] [--dry_run]]",
+                        [argc, argv] {
+                          // absl keeps a repeated flag's last value only
+                          std::vector<std::string> slurm_arg =
+                              ctxrl::RepeatedFlagValues(argc, argv, "slurm_arg");
+                          if (slurm_arg.empty() && !absl::GetFlag(FLAGS_slurm_arg).empty()) {
+                            slurm_arg = {absl::GetFlag(FLAGS_slurm_arg)};  // a --flagfile's
+                          }
+                          return ctxrl::eval::Run(argv[0], slurm_arg);
+                        });
 }

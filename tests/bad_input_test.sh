@@ -69,6 +69,10 @@ expect_bad_input "missing_sweep.pbtxt" "${experiment}" \
 expect_bad_input "nope" "${experiment}" --sweep="${TEST_TMPDIR}/bad_sweep.pbtxt" \
   --out="${out}/sweep"
 expect_bad_input "--jobs=two" "${experiment}" --jobs=two
+expect_bad_input "--max_concurrent=-1" "${experiment}" --sweep="${TEST_TMPDIR}/bad_sweep.pbtxt" \
+  --out="${out}/sweep" --backend=slurm --max_concurrent=-1
+expect_bad_input "--dry_run" "${experiment}" --sweep="${TEST_TMPDIR}/bad_sweep.pbtxt" \
+  --out="${out}/sweep" --dry_run
 
 if [[ "${failures}" != 0 ]]; then echo "${failures} bad-input cases failed"; exit 1; fi
 echo "every bad-input case: exit 2, one line, nothing written"
