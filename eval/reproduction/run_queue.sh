@@ -13,6 +13,7 @@ here=$(dirname "$0")
 touch "$queue.taken"
 while true; do
   line=$(
+    exec 9>"$queue.lock"
     flock 9
     while IFS= read -r candidate; do
       case "$candidate" in '' | \#*) continue ;; esac
@@ -22,7 +23,7 @@ while true; do
         break
       fi
     done <"$queue"
-  ) 9>"$queue.lock"
+  )
   [ -n "$line" ] || break
   echo "$(date -u +%FT%TZ) core $core: $line"
   eval "\"$here/run_cell.sh\" $core $line" || echo "$(date -u +%FT%TZ) core $core: failed: $line"
