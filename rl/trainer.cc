@@ -39,18 +39,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr char kRunStateFormat[] = "ctxrl.rl.RunState/1";
 
-results::ContextSet ToProtoSet(envs::ContextSetKind kind) {
-  switch (kind) {
-    case envs::ContextSetKind::kTrain:
-      return results::CONTEXT_SET_TRAIN;
-    case envs::ContextSetKind::kEvalIn:
-      return results::CONTEXT_SET_EVAL_IN;
-    case envs::ContextSetKind::kEvalOut:
-      return results::CONTEXT_SET_EVAL_OUT;
-  }
-  return results::CONTEXT_SET_UNSPECIFIED;
-}
-
 // A vector env the policy acts in, with the acting windows and true contexts of its instances.
 struct ActingEnv {
   std::unique_ptr<envs::VectorEnv> env;
@@ -251,7 +239,7 @@ absl::Status Trainer::Setup() {
 
   // evaluation envs: a derived seed, so that no evaluation episode replays a training one;
   // each set's stream is its kind's (envs::VectorEnv::CreateForContextSet)
-  eval_seed_ = MixBits(options_.seed ^ 0x6576616c5f736565ULL);
+  eval_seed_ = EvaluationSeed(options_.seed);
   std::vector<envs::ContextSetKind> eval_kinds = {envs::ContextSetKind::kTrain};
   if (options_.evaluate_eval_sets) {
     eval_kinds.push_back(envs::ContextSetKind::kEvalIn);
@@ -264,7 +252,7 @@ absl::Status Trainer::Setup() {
     } else {
       CTXRL_ASSIGN_OR_RETURN(set_contexts, envs::MakeContextSet(options_.env, kind, 20));
     }
-    CTXRL_ASSIGN_OR_RETURN(EvalEnv eval, MakeEvalEnv(ToProtoSet(kind), set_contexts,
+    CTXRL_ASSIGN_OR_RETURN(EvalEnv eval, MakeEvalEnv(ResultContextSet(kind), set_contexts,
                                                      static_cast<uint64_t>(kind), env_options));
     eval_.push_back(std::move(eval));
   }
@@ -768,6 +756,22 @@ absl::Status Trainer::Run(results::RunResult& result) {
 }
 
 }  // namespace
+
+uint64_t EvaluationSeed(uint64_t run_seed) {
+  return MixBits(run_seed ^ 0x6576616c5f736565ULL);  // "eval_see"
+}
+
+results::ContextSet ResultContextSet(envs::ContextSetKind kind) {
+  switch (kind) {
+    case envs::ContextSetKind::kTrain:
+      return results::CONTEXT_SET_TRAIN;
+    case envs::ContextSetKind::kEvalIn:
+      return results::CONTEXT_SET_EVAL_IN;
+    case envs::ContextSetKind::kEvalOut:
+      return results::CONTEXT_SET_EVAL_OUT;
+  }
+  return results::CONTEXT_SET_UNSPECIFIED;
+}
 
 double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation) {
   return truncated && terminal_on_truncation ? 0.0 : env_discount;

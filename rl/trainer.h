@@ -37,6 +37,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "envs/context_sets.h"
 #include "envs/env.h"
 #include "results/results.pb.h"
 #include "rl/agent.h"
@@ -115,6 +116,14 @@ absl::Status RemoveRunState(const std::string& state_path);
 // The discount stored for a transition: the env's, or 0 on truncation when
 // terminal_on_truncation.
 double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation);
+
+// The seed of run `run_seed`'s evaluation episodes: each reset of an evaluation env is seeded
+// envs::EpisodeSeed(EvaluationSeed(run_seed), set, context, reset count) (docs/protocol.md,
+// "Seeding"); eval/oracle replays the same episodes with it.
+uint64_t EvaluationSeed(uint64_t run_seed);
+
+// A context set's name in results (train, eval_in, eval_out).
+results::ContextSet ResultContextSet(envs::ContextSetKind kind);
 
 // A table, one row per evaluation: step, then the AER of each evaluated set; the last line
 // gives the run score (results/scoring.h: max of the last two evaluations).

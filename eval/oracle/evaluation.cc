@@ -6,18 +6,17 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "base/rng.h"
 #include "base/status_macros.h"
 #include "envs/registry.h"
 #include "envs/vector_env.h"
 #include "results/scoring.h"
+#include "rl/trainer.h"
 
 namespace ctxrl::eval::oracle {
 namespace {
 
 // rl/trainer.cc, Trainer::Setup: "evaluation envs: a derived seed, so that no evaluation
 // episode replays a training one"
-constexpr uint64_t kEvaluationSeedSalt = 0x6576616c5f736565ULL;  // "eval_see"
 
 absl::Status WithContext(const absl::Status& status, const std::string& env_name, int index,
                          const envs::Context& context) {
@@ -39,7 +38,7 @@ absl::Status ValidateEvaluationProtocol(const EvaluationProtocol& protocol) {
   return absl::OkStatus();
 }
 
-uint64_t EvaluationSeed(uint64_t run_seed) { return MixBits(run_seed ^ kEvaluationSeedSalt); }
+uint64_t EvaluationSeed(uint64_t run_seed) { return rl::EvaluationSeed(run_seed); }
 
 uint64_t EvaluationEpisodeSeed(const EvaluationProtocol& protocol, uint64_t set_stream,
                                int context_index, int episode) {

@@ -14,9 +14,9 @@
 // window and SacConfig.context_warm_up is on (reset k = 0 starts the K-step warm-up rollout,
 // k = 1 the episode), else 1. An env's Reset is a function of its context and seed alone, so
 // the start state of an evaluation episode is that of its last reset, whatever the warm-up
-// did; the oracle plays no warm-up. eval_seed's derivation is a private detail of the trainer,
-// replicated here (EvaluationSeed); //eval/oracle:trainer_seeding_test checks it against
-// rl::Train, episode for episode. The episodes do not depend on SacConfig.eval_side_by_side
+// did; the oracle plays no warm-up. eval_seed is the trainer's rl::EvaluationSeed;
+// //eval/oracle:trainer_seeding_test checks the whole rule against rl::Train, episode for
+// episode. The episodes do not depend on SacConfig.eval_side_by_side
 // (the trainer seeds each copy as if the episodes ran one after another).
 #ifndef CTXRL_EVAL_ORACLE_EVALUATION_H_
 #define CTXRL_EVAL_ORACLE_EVALUATION_H_
@@ -53,7 +53,7 @@ struct EvaluationProtocol {
 // InvalidArgument naming the field for evaluation_index < 0 or episodes_per_context < 1.
 absl::Status ValidateEvaluationProtocol(const EvaluationProtocol& protocol);
 
-// The trainer's eval_seed of run `run_seed` (see the file comment).
+// The trainer's eval_seed of run `run_seed` (rl::EvaluationSeed).
 uint64_t EvaluationSeed(uint64_t run_seed);
 
 // The reset seed of the episode `episode` (0-based, < episodes_per_context) of context

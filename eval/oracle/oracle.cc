@@ -10,23 +10,9 @@
 #include "base/status_macros.h"
 #include "eval/oracle/double_integrator_oracle.h"
 #include "eval/oracle/ode_oracle.h"
+#include "rl/trainer.h"
 
 namespace ctxrl::eval::oracle {
-namespace {
-
-results::ContextSet ToProtoSet(envs::ContextSetKind kind) {
-  switch (kind) {
-    case envs::ContextSetKind::kTrain:
-      return results::CONTEXT_SET_TRAIN;
-    case envs::ContextSetKind::kEvalIn:
-      return results::CONTEXT_SET_EVAL_IN;
-    case envs::ContextSetKind::kEvalOut:
-      return results::CONTEXT_SET_EVAL_OUT;
-  }
-  return results::CONTEXT_SET_UNSPECIFIED;
-}
-
-}  // namespace
 
 std::vector<std::string> OracleEnvNames() { return {"di", "di_friction", "ode"}; }
 
@@ -59,7 +45,7 @@ absl::StatusOr<OracleScores> MeasureOracleScores(const std::vector<std::string>&
                              EvaluateContextSet(env, kind, protocol, MakeOracleController));
       OracleRow* row = scores.add_rows();
       row->set_env(env);
-      row->set_set(ToProtoSet(kind));
+      row->set_set(rl::ResultContextSet(kind));
       row->set_aer(set.aer);
       row->set_controller(set.controller);
       row->set_episodes_per_context(protocol.episodes_per_context);
