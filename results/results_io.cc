@@ -99,7 +99,8 @@ absl::StatusOr<ResultsDir> ResultsDir::Open(const std::string& dir) {
 
   ResultsDir results;
   results.dir_ = dir;
-  std::map<std::tuple<std::string, std::string, int64_t>, std::string> taken;
+  // (env, method, seed) -> index into runs_ and run_paths_
+  std::map<std::tuple<std::string, std::string, int64_t>, size_t> taken;
   for (const std::string& name : names) {
     const std::string path = JoinPath(dir, name);
     struct stat info;
@@ -135,18 +136,24 @@ absl::StatusOr<ResultsDir> ResultsDir::Open(const std::string& dir) {
       continue;
     }
     auto key = std::make_tuple(run->env(), run->method(), run->seed());
-    auto [it, inserted] = taken.emplace(key, path);
+    auto [it, inserted] = taken.emplace(key, results.runs_.size());
     if (!inserted) {
-      results.skipped_.push_back(
-          {path, absl::StrCat("duplicate: same env, method and seed as '", it->second, "'")});
+      results.skipped_.push_back({path, absl::StrCat("duplicate: same env, method and seed as '",
+                                                     results.run_paths_[it->second], "'")});
       continue;
     }
     results.runs_.push_back(*std::move(run));
+    results.run_paths_.push_back(path);
   }
-  std::sort(results.runs_.begin(), results.runs_.end(), [](const RunResult& a, const RunResult& b) {
-    return std::make_tuple(a.env(), a.method(), a.seed()) <
-           std::make_tuple(b.env(), b.method(), b.seed());
-  });
+  // sorted by (env, method, seed), the order of `taken`, with their paths
+  std::vector<RunResult> runs;
+  std::vector<std::string> paths;
+  for (const auto& [key, index] : taken) {
+    runs.push_back(std::move(results.runs_[index]));
+    paths.push_back(std::move(results.run_paths_[index]));
+  }
+  results.runs_ = std::move(runs);
+  results.run_paths_ = std::move(paths);
   return results;
 }
 

@@ -71,6 +71,8 @@ class ResultsDir {
 
   // Complete runs, sorted by (env, method, seed).
   const std::vector<RunResult>& runs() const { return runs_; }
+  // The file each of runs() was read from, in the same order.
+  const std::vector<std::string>& run_paths() const { return run_paths_; }
 
   // Files not taken, sorted by path:
   //   corrupt      the bytes do not parse, or env / method is empty;
@@ -86,6 +88,7 @@ class ResultsDir {
  private:
   std::string dir_;
   std::vector<RunResult> runs_;
+  std::vector<std::string> run_paths_;
   std::vector<SkippedFile> skipped_;
 };
 

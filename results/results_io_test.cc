@@ -187,6 +187,10 @@ TEST(ResultsDirTest, ListsCompleteRunsAndReportsEverythingElse) {
   EXPECT_EQ(results.runs()[1].env(), "di");
   EXPECT_EQ(results.runs()[1].method(), "DR");
   EXPECT_EQ(results.runs()[2].env(), "walker");
+  // each run with the file it came from: the first of the two di / DR files by name
+  EXPECT_THAT(results.run_paths(),
+              ElementsAre(dir + "/di__Concat__seed0.runresult.pb", dir + "/copy.runresult.pb",
+                          dir + "/walker__DR__seed1.runresult.pb"));
 
   std::vector<std::string> reasons;
   for (const SkippedFile& file : results.skipped()) {
