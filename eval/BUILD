@@ -109,6 +109,12 @@ cc_library(
     hdrs = ["report.h"],
     copts = EIGEN_COPTS,
     deps = [
+        ":report_config",
+        ":report_csv",
+        ":report_diagnostics",
+        ":report_heatmap",
+        ":report_index",
+        ":report_profiles",
         ":representation",
         ":statistics",
         "//base:rng",
@@ -125,6 +131,87 @@ cc_library(
     ],
 )
 
+# The report's pieces (eval/report.h composes them): cell formatting, what produced the runs,
+# per-context returns, performance profiles, training diagnostics, index.md.
+cc_library(
+    name = "report_csv",
+    srcs = ["report_csv.cc"],
+    hdrs = ["report_csv.h"],
+    deps = [
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+cc_library(
+    name = "report_config",
+    srcs = ["report_config.cc"],
+    hdrs = ["report_config.h"],
+    deps = [
+        ":report_csv",
+        "//base:text_proto",
+        "//contextual:method_config_cc_proto",
+        "//results:results_cc_proto",
+        "//rl:sac_config",
+        "//rl:sac_config_cc_proto",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@com_google_protobuf//:protobuf",
+    ],
+)
+
+cc_library(
+    name = "report_heatmap",
+    srcs = ["report_heatmap.cc"],
+    hdrs = ["report_heatmap.h"],
+    deps = [
+        ":report_csv",
+        "//base:check",
+        "//results:results_cc_proto",
+        "//results:scoring",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_library(
+    name = "report_profiles",
+    srcs = ["report_profiles.cc"],
+    hdrs = ["report_profiles.h"],
+    copts = EIGEN_COPTS,
+    deps = [
+        ":report_csv",
+        ":statistics",
+        "//base:check",
+        "@com_google_absl//absl/strings",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "report_diagnostics",
+    srcs = ["report_diagnostics.cc"],
+    hdrs = ["report_diagnostics.h"],
+    deps = [
+        ":report_csv",
+        "//results:results_cc_proto",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_library(
+    name = "report_index",
+    srcs = ["report_index.cc"],
+    hdrs = ["report_index.h"],
+    deps = [
+        ":report_config",
+        "//base:check",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
 cc_test(
     name = "report_test",
     size = "small",
@@ -132,13 +219,33 @@ cc_test(
     copts = EIGEN_COPTS,
     deps = [
         ":report",
+        ":results_dirs",
         ":synthetic_results",
+        "//base:file_io",
         "//base:status_matchers",
         "//results:results_cc_proto",
         "//results:results_io",
+        "//results:scoring",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
         "@com_google_googletest//:gtest_main",
+    ],
+)
+
+# Several results directories read as one (//eval:aggregate --results=DIR1,DIR2).
+cc_library(
+    name = "results_dirs",
+    srcs = ["results_dirs.cc"],
+    hdrs = ["results_dirs.h"],
+    deps = [
+        "//base:check",
+        "//base:status_macros",
+        "//results:results_cc_proto",
+        "//results:results_io",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
     ],
 )
 
@@ -198,6 +305,7 @@ cc_binary(
     deps = [
         ":figures",
         ":report",
+        ":results_dirs",
         ":sweep",
         "//base:command_line",
         "//base:file_io",

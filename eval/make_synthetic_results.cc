@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -29,6 +30,8 @@ ABSL_FLAG(std::string, envs, "di,di_friction,ode,cartpole,ball_in_cup,walker",
 ABSL_FLAG(std::string, methods, "DR,Concat,DMA,DMA*,DMA*-SH",
           "comma-separated method names, worst first (the synthetic returns rise along the list)");
 ABSL_FLAG(int, seeds, 5, "seeds per (env, method)");
+ABSL_FLAG(int, first_seed, 0, "the first seed: seeds first_seed .. first_seed + seeds - 1");
+ABSL_FLAG(int64_t, learning_starts, 1000, "the budget's random-action steps, in config_text");
 ABSL_FLAG(int, z_samples, 100, "z samples per context (0: no representation samples)");
 ABSL_FLAG(bool, with_bad_files, false, "also write a corrupt, a truncated and a partial file");
 
@@ -44,10 +47,16 @@ absl::Status Main() {
   if (::mkdir(out.c_str(), 0755) != 0 && errno != EEXIST) {
     return absl::ErrnoToStatus(errno, absl::StrCat("cannot create directory '", out, "'"));
   }
+  if (absl::GetFlag(FLAGS_first_seed) < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--first_seed=", absl::GetFlag(FLAGS_first_seed), "; expected >= 0"));
+  }
   SyntheticOptions options;
   options.envs = absl::StrSplit(absl::GetFlag(FLAGS_envs), ',', absl::SkipEmpty());
   options.methods = absl::StrSplit(absl::GetFlag(FLAGS_methods), ',', absl::SkipEmpty());
   options.seeds = absl::GetFlag(FLAGS_seeds);
+  options.first_seed = absl::GetFlag(FLAGS_first_seed);
+  options.learning_starts = absl::GetFlag(FLAGS_learning_starts);
   options.z_samples = absl::GetFlag(FLAGS_z_samples);
   options.representation = options.z_samples > 0;
   CTXRL_RETURN_IF_ERROR(WriteSyntheticResults(out, options));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <limits>
 #include <map>
@@ -22,6 +23,8 @@
 #include "absl/types/span.h"
 #include "base/rng.h"
 #include "base/status_macros.h"
+#include "eval/report_csv.h"
+#include "eval/report_index.h"
 #include "eval/representation.h"
 #include "eval/statistics.h"
 #include "results/results.pb.h"
@@ -211,32 +214,21 @@ absl::Status AddRepresentation(const results::RunResult& run, const ReportOption
 
 // ---- file formatting ----
 
-std::string Num(double v) { return absl::StrFormat("%.10g", v); }
+std::string Num(double v) { return CsvNumber(v); }
 
-std::string CsvField(absl::string_view s) {
-  if (s.find_first_of(",\"\n") == absl::string_view::npos) return std::string(s);
-  std::string quoted = "\"";
-  for (char c : s) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
+// The runs a table rests on, by (env, method, seed).
+using RunKeys = std::set<std::tuple<std::string, std::string, int64_t>>;
 
-std::string MarkdownRow(const std::vector<std::string>& cells) {
-  return absl::StrCat("| ", absl::StrJoin(cells, " | "), " |\n");
-}
-
-std::string MarkdownHeader(const std::vector<std::string>& cells) {
-  std::vector<std::string> rule(cells.size(), "---");
-  return MarkdownRow(cells) + MarkdownRow(rule);
+std::function<bool(const RunSetup&)> In(const RunKeys& keys) {
+  return [&keys](const RunSetup& run) { return keys.count({run.env, run.method, run.seed}) > 0; };
 }
 
 std::string AerMarkdown(const Report& report) {
   std::map<std::tuple<std::string, std::string, std::string>, const AerRow*> cells;
   for (const AerRow& row : report.aer) cells[{row.env, row.method, row.set}] = &row;
   std::string md =
-      "# AER (paper Table 2)\n\nMean ± std over seeds of each run's score (max of the last two "
+      "# AER (paper Table 2)\n\n" + SetupLine(report.setup, [](const RunSetup&) { return true; }) +
+      "\n\nMean ± std over seeds of each run's score (max of the last two "
       "evaluations). Bold: within 99% of the best in the row. *Norm. Mean*: mean over envs of "
       "the min-max normalised mean.\n";
   std::vector<std::string> sets;
@@ -288,6 +280,36 @@ std::string AerMarkdown(const Report& report) {
   return md;
 }
 
+IndexContents IndexFor(const Report& report, const ReportSources& sources,
+                       const std::vector<std::string>& warnings) {
+  IndexContents index;
+  index.title =
+      absl::StrCat("Report on ", report.runs.size(), report.runs.size() == 1 ? " run" : " runs",
+                   ": ", report.envs.size(), report.envs.size() == 1 ? " env" : " envs", " × ",
+                   report.methods.size(), report.methods.size() == 1 ? " method" : " methods");
+  index.results_dirs = sources.results_dirs;
+  index.num_skipped = sources.num_skipped;
+  index.setup = &report.setup;
+  index.warnings = warnings;
+  index.runs_with_diagnostics = static_cast<int>(report.diagnostics.size());
+  index.runs_without_diagnostics = report.runs_without_diagnostics;
+  TablesFilled filled;
+  filled.iqm = !report.iqm.empty();
+  filled.representation = !report.probes.empty();
+  filled.tsne = !report.tsne.empty();
+  filled.profiles = !report.profiles.empty();
+  filled.diagnostics = !report.diagnostics.empty();
+  index.tables = ReportTables(filled);
+  if (!sources.results_dirs.empty()) {
+    index.tables.push_back(
+        {"skipped.txt", "", "the files of the results directories not taken as runs, and why"});
+  }
+  for (const auto& [file, description] : sources.extra_files) {
+    index.tables.push_back({file, "", description});
+  }
+  return index;
+}
+
 }  // namespace
 
 std::vector<std::string> OrderMethods(std::vector<std::string> methods) {
@@ -303,6 +325,11 @@ std::vector<std::string> OrderMethods(std::vector<std::string> methods) {
 absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
                                    const ReportOptions& options) {
   if (runs.empty()) return absl::InvalidArgumentError("no complete runs to report on");
+  if (options.profile_thresholds < 0 || options.profile_thresholds == 1) {
+    return absl::InvalidArgumentError(absl::StrCat("profile_thresholds is ",
+                                                   options.profile_thresholds,
+                                                   "; expected 0 (no profiles) or >= 2"));
+  }
   Report report;
 
   // env -> method -> scored runs (by seed)
@@ -326,6 +353,8 @@ absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
                 [](const ScoredRun& a, const ScoredRun& b) { return a.seed < b.seed; });
     }
   }
+  report.setup = DescribeSetup(runs, report.envs, report.methods);
+  report.evidence_warnings = report.setup.warnings;
 
   // Table 2 and learning curves
   for (const std::string& env : report.envs) {
@@ -333,6 +362,17 @@ absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
       auto it = grid[env].find(method);
       if (it == grid[env].end()) continue;
       const std::vector<ScoredRun>& scored = it->second;
+      std::vector<const results::RunResult*> cell_runs;
+      for (const ScoredRun& run : scored) cell_runs.push_back(run.run);
+      for (HeatmapRow& row : ContextHeatmap(cell_runs)) report.heatmap.push_back(std::move(row));
+      for (const results::RunResult* run : cell_runs) {
+        absl::StatusOr<bool> has = ReadDiagnostics(*run, report.diagnostics);
+        if (!has.ok()) {
+          report.evidence_warnings.push_back(
+              absl::StrCat(has.status().message(), ": left out of diagnostics.csv"));
+        }
+        if (!has.ok() || !*has) ++report.runs_without_diagnostics;
+      }
       double mean_of_means = 0.0;
       double mean_of_stds = 0.0;
       for (results::ContextSet set : PaperContextSets()) {
@@ -400,6 +440,23 @@ absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
         matrices[{method, set}] = std::move(m);
       }
     }
+    // an interval over fewer than 3 seeds per env says little (over 1, nothing)
+    std::map<size_t, std::vector<std::string>> few_seeds;
+    for (const std::string& method : report.methods) {
+      if (iqm_rows[method] < 3) few_seeds[iqm_rows[method]].push_back(method);
+    }
+    for (const auto& [rows, methods_with_few] : few_seeds) {
+      report.evidence_warnings.push_back(absl::StrCat(
+          "IQM, POI and performance profiles of ", absl::StrJoin(methods_with_few, ", "),
+          " rest on ", rows, rows == 1 ? " seed" : " seeds", " per env (fewer than 3): ",
+          rows == 1 ? "their intervals collapse to the point, since a bootstrap of one run "
+                      "cannot vary, and say nothing of the spread over seeds"
+                    : "their bootstrap intervals resample so few runs that they understate "
+                      "the spread over seeds"));
+    }
+    const std::vector<double> taus = options.profile_thresholds > 0
+                                         ? ProfileThresholds(options.profile_thresholds)
+                                         : std::vector<double>{};
     for (results::ContextSet set : PaperContextSets()) {
       for (size_t mi = 0; mi < report.methods.size(); ++mi) {
         const std::string& method = report.methods[mi];
@@ -416,6 +473,15 @@ absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
         row.num_runs = static_cast<int>(m.rows());
         row.num_envs = static_cast<int>(m.cols());
         report.iqm.push_back(row);
+        if (!taus.empty()) {
+          BootstrapOptions profile_bootstrap = options.bootstrap;
+          profile_bootstrap.seed =
+              IntervalSeed(options.bootstrap.seed, {"profile", ContextSetName(set), method});
+          for (ProfileRow& profile :
+               PerformanceProfile(ContextSetName(set), method, m, taus, profile_bootstrap)) {
+            report.profiles.push_back(std::move(profile));
+          }
+        }
       }
       for (size_t xi = 0; xi < report.methods.size(); ++xi) {
         for (size_t yi = 0; yi < report.methods.size(); ++yi) {
@@ -485,7 +551,18 @@ absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
 }
 
 absl::Status WriteReport(const Report& report, const std::string& out_dir) {
+  return WriteReport(report, out_dir, ReportSources{});
+}
+
+absl::Status WriteReport(const Report& report, const std::string& out_dir,
+                         const ReportSources& sources) {
   auto path = [&](absl::string_view name) { return absl::StrCat(out_dir, "/", name); };
+  RunKeys iqm_runs, representation_runs;
+  for (const UsedRun& run : report.runs) {
+    if (run.in_iqm_poi) iqm_runs.insert({run.env, run.method, run.seed});
+    if (run.in_representation) representation_runs.insert({run.env, run.method, run.seed});
+  }
+  const std::string iqm_line = SetupLine(report.setup, In(iqm_runs));
 
   std::string aer_csv = "env,method,set,mean,std,num_seeds\n";
   for (const AerRow& r : report.aer) {
@@ -497,10 +574,10 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
 
   std::string iqm_csv =
       "set,method,iqm,iqm_lower,iqm_upper,median,mean,optimality_gap,num_runs,num_envs\n";
-  std::string iqm_md =
-      "# IQM of normalised scores (paper Fig. 2)\n\n95% stratified-bootstrap percentile CIs.\n\n" +
-      MarkdownHeader(
-          {"Set", "Method", "IQM", "95% CI", "Median", "Mean", "Optimality gap", "Runs × envs"});
+  std::string iqm_md = "# IQM of normalised scores (paper Fig. 2)\n\n" + iqm_line +
+                       "\n\n95% stratified-bootstrap percentile CIs.\n\n" +
+                       MarkdownHeader({"Set", "Method", "IQM", "95% CI", "Median", "Mean",
+                                       "Optimality gap", "Runs × envs"});
   for (const IqmRow& r : report.iqm) {
     absl::StrAppend(&iqm_csv, r.set, ",", CsvField(r.method), ",", Num(r.iqm.point), ",",
                     Num(r.iqm.lower), ",", Num(r.iqm.upper), ",", Num(r.median), ",", Num(r.mean),
@@ -531,9 +608,9 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
                     Num(r.poi.point), ",", Num(r.poi.lower), ",", Num(r.poi.upper), "\n");
     poi_cells[{r.set, r.method_x, r.method_y}] = &r;
   }
-  std::string poi_md =
-      "# Probability of improvement P(row > column)\n\nMann-Whitney U / (n m) per env, averaged "
-      "over envs; 95% stratified independent bootstrap CIs.\n";
+  std::string poi_md = "# Probability of improvement P(row > column)\n\n" + iqm_line +
+                       "\n\nMann-Whitney U / (n m) per env, averaged "
+                       "over envs; 95% stratified independent bootstrap CIs.\n";
   for (results::ContextSet set : PaperContextSets()) {
     const std::string name = ContextSetName(set);
     absl::StrAppend(&poi_md, "\n## ", name, "\n\n");
@@ -565,6 +642,9 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
   std::string probe_csv = "env,method,r2_mean,r2_std,num_runs,r2_per_context\n";
   std::string probe_md =
       "# Linear-probe R² from z to the true context (paper §5.5)\n\n" +
+      (representation_runs.empty() ? std::string("No run carries z samples.")
+                                   : SetupLine(report.setup, In(representation_runs))) +
+      "\n\n" +
       MarkdownHeader({"Env", "Method", "R² (mean ± std)", "Runs", "R² per context dimension"});
   for (const ProbeRow& r : report.probes) {
     std::vector<std::string> csv_parts, md_parts;
@@ -588,9 +668,19 @@ absl::Status WriteReport(const Report& report, const std::string& out_dir) {
   }
   CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("tsne.csv"), tsne_csv));
 
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("heatmap.csv"), HeatmapCsv(report.heatmap)));
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("profiles.csv"), ProfilesCsv(report.profiles)));
+  CTXRL_RETURN_IF_ERROR(
+      WriteFileAtomically(path("diagnostics.csv"), DiagnosticsCsv(report.diagnostics)));
+
+  std::vector<std::string> all_warnings = report.warnings;
+  all_warnings.insert(all_warnings.end(), report.evidence_warnings.begin(),
+                      report.evidence_warnings.end());
   std::string warnings;
-  for (const std::string& w : report.warnings) absl::StrAppend(&warnings, w, "\n");
-  return WriteFileAtomically(path("warnings.txt"), warnings);
+  for (const std::string& w : all_warnings) absl::StrAppend(&warnings, w, "\n");
+  CTXRL_RETURN_IF_ERROR(WriteFileAtomically(path("warnings.txt"), warnings));
+  return WriteFileAtomically(path("index.md"),
+                             IndexMarkdown(IndexFor(report, sources, all_warnings)));
 }
 
 }  // namespace ctxrl::eval

@@ -13,7 +13,11 @@
 //   * learning curves: AER mean / std over seeds at every evaluation step;
 //   * representation: linear-probe R^2 of z per run (mean / std per env x method; the
 //     training set's samples of the run's last evaluation that has any) and
-//     a t-SNE embedding of one run's z per env x method (Fig. 3).
+//     a t-SNE embedding of one run's z per env x method (Fig. 3);
+//   * what produced them: each run's budget and settings from its config_text, the seeds per
+//     env x method (eval/report_config.h), stated in index.md and under each table's title;
+//   * per-context returns at the last evaluation (eval/report_heatmap.h), performance profiles
+//     (eval/report_profiles.h) and the runs' training diagnostics (eval/report_diagnostics.h).
 //
 //   CTXRL_ASSIGN_OR_RETURN(Report report, BuildReport(dir.runs(), ReportOptions{}));
 //   CTXRL_RETURN_IF_ERROR(WriteReport(report, "/tmp/out"));
@@ -22,12 +26,17 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/types/span.h"
+#include "eval/report_config.h"
+#include "eval/report_diagnostics.h"
+#include "eval/report_heatmap.h"
+#include "eval/report_profiles.h"
 #include "eval/statistics.h"
 #include "results/results.pb.h"
 
@@ -45,6 +54,8 @@ struct ReportOptions {
   // t-SNE seed and threads (other t-SNE options are the defaults of TsneOptions).
   uint64_t tsne_seed = 0;
   int tsne_threads = 2;
+  // Thresholds of the performance profiles, evenly spaced over [0, 1]; 0 skips them, else >= 2.
+  int profile_thresholds = 101;
 };
 
 // One cell of Table 2.
@@ -125,22 +136,53 @@ struct Report {
   // Things the reader should know (an env left out of the IQM because a method has no
   // run on it, seeds truncated to make the score matrix rectangular, ...).
   std::vector<std::string> warnings;
+
+  // Budgets, settings and seeds of the runs, read from their config_text.
+  ReportSetup setup;
+  // Per-context mean returns at the last evaluation, per env x method (heatmap.csv).
+  std::vector<HeatmapRow> heatmap;
+  // Performance profiles per set and method over the IQM's score matrices (profiles.csv).
+  std::vector<ProfileRow> profiles;
+  // The training diagnostics of the runs that have them (diagnostics.csv), and how many have
+  // none.
+  std::vector<DiagnosticsSeries> diagnostics;
+  int runs_without_diagnostics = 0;
+  // What the numbers rest on: an IQM / POI over fewer than 3 seeds per env, runs of one env
+  // that differ in budget or of one env x method in configuration, configs that do not parse,
+  // malformed diagnostics. Kept apart from `warnings`, which other reports copy beside checks
+  // of their own (eval/reproduction states seeds and configs itself); WriteReport writes both.
+  std::vector<std::string> evidence_warnings;
 };
 
 // Computes every table from `runs` (complete runs, e.g. ResultsDir::runs()).
 // NotFound if an env has no normalisation bounds (the message names the known envs);
 // InvalidArgument if `runs` is empty, a run has no evaluation of some set, a context
 // has no episode returns, or representation samples are malformed — messages name the
-// run (env, method, seed) and what is wrong.
+// run (env, method, seed) and what is wrong — or options.profile_thresholds is negative or 1.
+// A config_text that does not parse and malformed diagnostics are evidence_warnings, not
+// errors: they change no score.
 absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
                                    const ReportOptions& options);
+
+// Where a report's runs came from, for index.md.
+struct ReportSources {
+  std::vector<std::string> results_dirs;
+  int num_skipped = 0;  // files skipped there (the caller writes skipped.txt)
+  // Further files the caller writes into the directory, and what each holds: linked from
+  // index.md ("missing.txt", "the sweep's runs missing from the results").
+  std::vector<std::pair<std::string, std::string>> extra_files;
+};
 
 // Writes, into the existing directory `out_dir`, atomically each:
 //   aer.csv, aer.md, iqm.csv, iqm.md, poi.csv, poi.md, learning_curves.csv,
 //   representation.csv, representation.md, tsne.csv, runs.csv (every run, its scores and the
-//   tables and figures it entered), warnings.txt.
+//   tables and figures it entered), heatmap.csv, profiles.csv, diagnostics.csv,
+//   warnings.txt (warnings, then evidence_warnings), index.md (eval/report_index.h).
+// Each .md table has the runs' budget, settings and seeds on the line under its title.
 // Errors as WriteFileAtomically.
 absl::Status WriteReport(const Report& report, const std::string& out_dir);
+absl::Status WriteReport(const Report& report, const std::string& out_dir,
+                         const ReportSources& sources);
 
 }  // namespace ctxrl::eval
 

@@ -1,5 +1,7 @@
 #include "eval/synthetic_results.h"
 
+#include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -25,10 +27,50 @@ uint64_t StableHash(const std::string& s) {
   return h;
 }
 
+// The registry name of a paper name: "DMA*-SH" -> "dma_star_sh", "DMA-Pearl" -> "dma_pearl".
+std::string RegistryName(const std::string& method) {
+  std::string name;
+  for (char c : method) {
+    if (c == '*') {
+      name += "_star";
+    } else if (c == '-' || c == ' ') {
+      name += '_';
+    } else if (std::isalnum(static_cast<unsigned char>(c))) {
+      name += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+  }
+  return name;
+}
+
+// SAC's diagnostics every 1000 updates: losses falling with the updates, faster for better
+// methods, with a little noise from its own stream.
+void AddDiagnostics(results::RunResult& run, double skill, int64_t total_steps, Rng rng) {
+  const char* names[] = {"critic_loss", "critic1_loss", "critic2_loss", "q1",
+                         "target",      "actor_loss",   "entropy",      "alpha",
+                         "alpha_loss",  "method_loss"};
+  results::TrainingDiagnostics* diagnostics = run.mutable_diagnostics();
+  for (const char* name : names) diagnostics->add_names(name);
+  const bool shared_adapter = run.method() == "DMA*-SH";
+  for (int64_t update = 1000; update <= total_steps; update += 1000) {
+    const double t = static_cast<double>(update) / static_cast<double>(total_steps);
+    const double decay = std::exp(-3.0 * skill * t);
+    const double noise = 1.0 + 0.05 * rng.Normal();
+    const double critic = 2.0 * decay * noise;
+    const double q1 = 40.0 * skill * t;
+    diagnostics->add_updates(update);
+    for (double value : {critic, shared_adapter ? std::nan("") : critic / 2,
+                         shared_adapter ? std::nan("") : critic / 2, q1, q1 + critic / 4, -q1,
+                         -1.0 + 0.5 * decay, 0.5 * decay + 0.01, -0.1 * decay * noise,
+                         run.method() == "DR" ? 0.0 : 0.01 * decay * noise}) {
+      diagnostics->add_values(value);
+    }
+  }
+}
+
 }  // namespace
 
 results::RunResult MakeSyntheticRun(const std::string& env, int method_index, int64_t seed,
-                           const SyntheticOptions& options) {
+                                    const SyntheticOptions& options) {
   const int num_methods = static_cast<int>(options.methods.size());
   CTXRL_CHECK(method_index >= 0 && method_index < num_methods) << "method " << method_index;
   absl::StatusOr<NormalizationBounds> bounds = BoundsForEnv(env);
@@ -44,11 +86,17 @@ results::RunResult MakeSyntheticRun(const std::string& env, int method_index, in
   run.set_env(env);
   run.set_method(options.methods[static_cast<size_t>(method_index)]);
   run.set_seed(seed);
-  run.set_config_text(
-      absl::StrCat("env: \"", env, "\" method: \"", run.method(), "\" seed: ", seed));
+  const int64_t total_steps = int64_t{5000} * options.evaluations;
+  // a RunConfig as contextual/train_main.cc writes it: one field per line
+  run.set_config_text(absl::StrCat("sac {\n  learning_starts: ", options.learning_starts,
+                                   "\n  total_steps: ", total_steps, "\n  eval_every: 5000\n",
+                                   "  eval_episodes: ", options.episodes, "\n}\nmethod {\n",
+                                   "  name: \"", RegistryName(run.method()), "\"\n}\n"));
   const results::ContextSet sets[] = {results::CONTEXT_SET_TRAIN, results::CONTEXT_SET_EVAL_IN,
                                       results::CONTEXT_SET_EVAL_OUT};
   const double set_penalty[] = {0.0, 0.1, 0.2};
+  // the evaluation sets' masses: between the training ones, and beyond them
+  const double mass_offset[] = {0.0, 0.125, 0.25 * options.contexts};
   for (int e = 0; e < options.evaluations; ++e) {
     results::Evaluation* evaluation = run.add_evaluations();
     evaluation->set_step(int64_t{5000} * (e + 1));
@@ -61,7 +109,10 @@ results::RunResult MakeSyntheticRun(const std::string& env, int method_index, in
         context->set_context_index(c);
         results::ContextValue* mass = context->add_values();
         mass->set_name("mass");
-        mass->set_value(0.5 + 0.25 * c);
+        mass->set_value(0.5 + 0.25 * c + mass_offset[s]);
+        results::ContextValue* factor = context->add_values();
+        factor->set_name("actuator_factor");
+        factor->set_value(c % 2 == 0 ? 1.0 : -1.0);
         for (int k = 0; k < options.episodes; ++k) {
           const double fraction =
               progress * (skill - set_penalty[s]) + options.noise * rng.Normal();
@@ -97,6 +148,12 @@ results::RunResult MakeSyntheticRun(const std::string& env, int method_index, in
       }
     }
   }
+  if (options.diagnostics) {
+    AddDiagnostics(run, skill, total_steps,
+                   Rng(options.seed)
+                       .Fork(StableHash(env) ^ 0xd1a9)
+                       .Fork(static_cast<uint64_t>(method_index * 1000 + seed)));
+  }
   run.set_wall_time_seconds(60.0 + seed);
   run.set_ctxrl_version("synthetic");
   run.set_ctxrl_commit("none");
@@ -107,7 +164,7 @@ results::RunResult MakeSyntheticRun(const std::string& env, int method_index, in
 absl::Status WriteSyntheticResults(const std::string& dir, const SyntheticOptions& options) {
   for (const std::string& env : options.envs) {
     for (int m = 0; m < static_cast<int>(options.methods.size()); ++m) {
-      for (int seed = 0; seed < options.seeds; ++seed) {
+      for (int seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
         CTXRL_RETURN_IF_ERROR(
             results::WriteRunResultToDir(MakeSyntheticRun(env, m, seed, options), dir).status());
       }
