@@ -30,6 +30,10 @@ for flag in avx512f avx512bw avx512cd avx512dq avx512vl; do
   if ! grep -qw "$flag" /proc/cpuinfo; then
     grep -qs -- "--config=avx2" "$user_rc" ||
       echo "build --config=avx2  # setup.sh: this CPU lacks $flag" >>"$user_rc"
+    consumer_rc="$(dirname "$0")/examples/autodiff_consumer/user.bazelrc"
+    grep -qs -- "x86-64-v3" "$consumer_rc" ||
+      echo "build --copt=-march=x86-64-v3 --host_copt=-march=x86-64-v3  # setup.sh: no $flag" \
+        >>"$consumer_rc"
     echo "setup.sh: this CPU lacks $flag; building for AVX2 (results differ from AVX-512 machines)"
     break
   fi

@@ -40,6 +40,8 @@ cc_test(
 cc_library(
     name = "gradient_check",
     testonly = True,
+    # public: a consumer checks the gradients of its own functions with it
+    visibility = ["//visibility:public"],
     srcs = ["gradient_check.cc"],
     hdrs = ["gradient_check.h"],
     deps = [

@@ -13,3 +13,18 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_test(
+    name = "smooth_abs_gradient_test",
+    size = "small",
+    srcs = ["smooth_abs_gradient_test.cc"],
+    deps = [
+        "@ctxrl//autodiff:gradient_check",
+        "@ctxrl//autodiff:var",
+        "@ctxrl//autodiff/ops",
+        "@ctxrl//base:rng",
+        "@ctxrl//tensor",
+        "@ctxrl//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
