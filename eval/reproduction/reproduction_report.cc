@@ -98,6 +98,12 @@ std::string FirstDifference(const std::string& a, const std::string& b) {
   return "(none)";
 }
 
+// The paper's column a method is compared with: its own, but the Amago agent reduced to fit a
+// 2-core machine (docs/methods.md) stands in the paper's Amago column, labelled as reduced.
+std::string PaperColumn(const std::string& method) {
+  return method == "Amago (reduced)" ? "Amago" : method;
+}
+
 // ---- small statistics ----
 
 struct MeanCi {
@@ -312,7 +318,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
       const Cell* cell = find_cell(env, label);
       if (cell == nullptr || cell->method.variant != "default") continue;
       const MeanCi ci = MeanWithCi(all_scores(*cell), bootstrap);
-      auto p = paper.find({env, cell->method.method});
+      auto p = paper.find({env, PaperColumn(cell->method.method)});
       std::string paper_text = "–", delta = "–", in_ci = "–";
       if (p != paper.end()) {
         paper_text = absl::StrFormat("%.0f", p->second);
@@ -359,7 +365,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
       double mean = 0.0;
       for (double s : scores) mean += s;
       ours += Normalize(mean / static_cast<double>(scores.size()), bounds);
-      auto p = paper.find({env, label});
+      auto p = paper.find({env, PaperColumn(label)});
       if (p != paper.end()) {
         theirs += Normalize(p->second, bounds);
         ++theirs_n;
@@ -367,7 +373,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
       used.push_back(env);
     }
     const double n = static_cast<double>(used.size());
-    auto pr = printed.find(label);
+    auto pr = printed.find(PaperColumn(label));
     md += Row({label, absl::StrJoin(used, ", "), F2(ours / n),
                theirs_n == static_cast<int>(used.size()) ? F2(theirs / n) : "–",
                pr == printed.end() ? "–" : F2(pr->second)});
@@ -542,7 +548,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
         base_text = CiText(b);
         delta = Signed1(ci.mean - b.mean);
       }
-      auto p = paper.find({env, cell->method.method});
+      auto p = paper.find({env, PaperColumn(cell->method.method)});
       md += Row({env, cell->method.method, cell->method.variant, SeedList(*cell), CiText(ci),
                  base_text, delta, p == paper.end() ? "–" : absl::StrFormat("%.0f", p->second)});
     }
@@ -636,7 +642,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
       "wall_seconds,commit,cpu\n";
   for (const auto& [key, cell] : cells) {
     const MeanCi ci = MeanWithCi(all_scores(cell), bootstrap);
-    auto p = paper.find({cell.env, cell.method.method});
+    auto p = paper.find({cell.env, PaperColumn(cell.method.method)});
     absl::StrAppend(&files.table2_csv, cell.env, ",", CsvField(cell.method.method), ",",
                     CsvField(cell.method.variant), ",", cell.runs.size(), ",", Csv(ci.mean), ",",
                     Csv(ci.lower), ",", Csv(ci.upper), ",",

@@ -111,6 +111,18 @@ TEST(ReproductionReportTest, ADeviationStandsBesideItsDefaultCell) {
   EXPECT_THAT(files.markdown, HasSubstr("cell di / DMA*-SH rests on 2 seeds"));
 }
 
+TEST(ReproductionReportTest, TheReducedAmagoStandsInThePapersAmagoColumnUnderItsOwnName) {
+  ReproductionInputs inputs = Inputs();
+  PaperCell* amago = inputs.paper.add_cells();
+  amago->set_env("di");
+  amago->set_method("Amago");
+  amago->set_aer(60);
+  inputs.runs.push_back(MakeRun("di", "Amago (reduced)", 0, 0.0, 50.0));
+  ASSERT_OK_AND_ASSIGN(ReproductionFiles files, BuildReproductionReport(inputs, FastOptions()));
+  EXPECT_THAT(files.markdown,
+              HasSubstr("| di | Amago (reduced) | 0 | 50.0 (one seed) | 60 | -10.0 | – |"));
+}
+
 TEST(ReproductionReportTest, ACellOfTwoConfigurationsIsRefusedUnlessAllowed) {
   ReproductionInputs inputs = Inputs();
   inputs.runs.push_back(MakeRun("di", "DR", 0, 0.0, 20.0));
