@@ -1,16 +1,10 @@
 # Evaluation (docs/architecture.md): zero-shot statistics, context-representation analysis,
 # the `aggregate` report tool (the results format is //results).
 load("//base:fuzzing.bzl", "ctxrl_fuzz_test")
+load("//eval:copts.bzl", "EIGEN_COPTS")
 
 package(default_visibility = ["//:__subpackages__"])
 
-# gcc 12 reports false -W(maybe-)uninitialized inside its own AVX-512 intrinsics when they
-# are inlined from Eigen (GCC bug 105593, fixed in gcc 13); silence only those two for
-# targets that compile Eigen code.
-EIGEN_COPTS = [
-    "-Wno-uninitialized",
-    "-Wno-maybe-uninitialized",
-]
 
 cc_library(
     name = "statistics",

@@ -1,11 +1,8 @@
 # The reproduction of the paper's Table 2 (README.md here): the ledger of finished runs, the
 # paper's numbers as data, and the report that one command regenerates from them.
-package(default_visibility = ["//:__subpackages__"])
+load("//eval:copts.bzl", "EIGEN_COPTS")
 
-EIGEN_COPTS = [
-    "-Wno-uninitialized",
-    "-Wno-maybe-uninitialized",
-]
+package(default_visibility = ["//:__subpackages__"])
 
 proto_library(
     name = "ledger_proto",
