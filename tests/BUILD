@@ -261,6 +261,8 @@ cc_test(
 cc_test(
     name = "every_method_resumes_test",
     size = "medium",
+    # 182 s on a loaded EPYC, 118 s of it the paper-sized Amago: room for a 2.4x slower machine
+    timeout = "long",
     srcs = ["every_method_resumes_test.cc"],
     tags = ["no_sanitizers"],  # whole training runs: ~10x slower under ASan
     deps = [
