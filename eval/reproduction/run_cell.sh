@@ -50,6 +50,8 @@ fi
 cmd=("$binary" --env="$env" --method="$method" --seed="$seed" --out="$run_dir/out"
      --progress=false "${label_flags[@]}" "$@")
 printf '%q ' "${cmd[@]}" >"$run_dir/command"
+# relative paths in TRAIN_FLAGs (--config_file=contextual/presets/...) name files of this tree
+cd "$repo"
 exit_code=0
 start=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 /usr/bin/time -f '%e %U %S' -o "$run_dir/time.$start" \
