@@ -142,7 +142,8 @@ class Trainer {
   double curve_sum_ = 0.0;
   int64_t curve_count_ = 0;
   std::string last_eval_;
-  std::string last_diagnostics_;  // for the progress line: the latest critic loss and alpha
+  std::string last_diagnostics_;  // the latest critic loss and alpha
+  std::string progress_note_;     // the progress line's note: the two above, formed when they change
   std::optional<DiagnosticsCsv> diagnostics_csv_;
   Clock::time_point diagnostics_time_;  // of the previous row (or the training phase's start)
   int64_t diagnostics_update_ = 0;      // its update
@@ -479,6 +480,7 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
                           results::SetAverageReturn(*set_result));
   }
   last_eval_ = summary;
+  progress_note_ = absl::StrCat(last_eval_, last_diagnostics_);
   progress_.Log(absl::StrCat("evaluation ", summary));
   return absl::OkStatus();
 }
@@ -500,6 +502,7 @@ absl::Status Trainer::RecordDiagnostics(int64_t updates, double wall_seconds,
     if (d.name == "critic_loss") absl::StrAppendFormat(&last_diagnostics_, " critic %.3g", d.value);
     if (d.name == "alpha") absl::StrAppendFormat(&last_diagnostics_, " alpha %.3g", d.value);
   }
+  progress_note_ = absl::StrCat(last_eval_, last_diagnostics_);
   if (!diagnostics_csv_.has_value()) return absl::OkStatus();
   const Clock::time_point now = Clock::now();
   const double seconds = std::chrono::duration<double>(now - diagnostics_time_).count();
@@ -746,8 +749,7 @@ absl::Status Trainer::Run(results::RunResult& result) {
     if (config_.diagnostics_every() > 0 && (step + 1) % config_.diagnostics_every() == 0) {
       CTXRL_RETURN_IF_ERROR(RecordDiagnostics(step + 1, wall(), result));
     }
-    progress_.Update(config_.learning_starts() + step + 1, "train",
-                     absl::StrCat(last_eval_, last_diagnostics_));
+    progress_.Update(config_.learning_starts() + step + 1, "train", progress_note_);
   }
   progress_.Finish();
   result.set_wall_time_seconds(wall());
