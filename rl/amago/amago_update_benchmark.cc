@@ -72,6 +72,20 @@ TransitionBatch Batch(const Shapes& shapes, int k, Rng& rng) {
   return batch;
 }
 
+// Both benchmarks' arguments {shapes, GEMM threads, agent}: DI and cartpole at one and two
+// threads for the paper's agent, and the reduced one (cartpole at one thread only), in ms.
+void ShapesThreadsAgents(benchmark::internal::Benchmark* b) {
+  for (int agent = 0; agent < 2; ++agent) {
+    for (int shapes = 0; shapes < 2; ++shapes) {
+      for (int threads = 1; threads <= 2; ++threads) {
+        if (agent == 1 && shapes == 1 && threads == 2) continue;
+        b->Args({shapes, threads, agent});
+      }
+    }
+  }
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
 // The agent of state.range(2): 0 the paper's, 1 the reduced preset.
 absl::StatusOr<std::unique_ptr<AmagoAgent>> MakeAgent(const benchmark::State& state,
                                                       const Shapes& shapes) {
@@ -114,16 +128,7 @@ void BM_AmagoUpdate(benchmark::State& state) {
   tensor::SetGemmCounters(state, flops_before);
   tensor::SetGemmThreads(1);
 }
-BENCHMARK(BM_AmagoUpdate)
-    ->Args({0, 1, 0})
-    ->Args({0, 2, 0})
-    ->Args({1, 1, 0})
-    ->Args({1, 2, 0})
-    ->Args({0, 1, 1})
-    ->Args({0, 2, 1})
-    ->Args({1, 1, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_AmagoUpdate)->Apply(ShapesThreadsAgents);
 
 // One stochastic acting step of the 20 training envs (the backbone over K + 1 steps); the
 // arguments as BM_AmagoUpdate's.
@@ -145,16 +150,7 @@ void BM_AmagoAct(benchmark::State& state) {
   state.SetLabel(shapes.env);
   tensor::SetGemmThreads(1);
 }
-BENCHMARK(BM_AmagoAct)
-    ->Args({0, 1, 0})
-    ->Args({0, 2, 0})
-    ->Args({1, 1, 0})
-    ->Args({1, 2, 0})
-    ->Args({0, 1, 1})
-    ->Args({0, 2, 1})
-    ->Args({1, 1, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_AmagoAct)->Apply(ShapesThreadsAgents);
 
 }  // namespace
 }  // namespace ctxrl::rl::amago
