@@ -57,6 +57,35 @@ cc_library(
     ],
 )
 
+cc_library(
+    name = "named_step",
+    hdrs = ["named_step.h"],
+    visibility = ["//visibility:public"],
+    deps = [
+        ":adam",
+        ":loss_step",
+        "//autodiff:var",
+        "//tensor",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "named_step_test",
+    size = "small",
+    srcs = ["named_step_test.cc"],
+    deps = [
+        ":adam",
+        ":named_step",
+        "//autodiff/ops",
+        "//autodiff:var",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 cc_test(
     name = "loss_step_test",
     size = "small",

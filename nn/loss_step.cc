@@ -1,6 +1,7 @@
 #include "nn/loss_step.h"
 
 #include <limits>
+#include <unordered_set>
 #include <utility>
 
 #include "base/check.h"
@@ -8,9 +9,8 @@
 namespace ctxrl::nn {
 namespace {
 
-// What Evaluate reports of output i: its element if it has one (the loss must), else NaN.
-double Value(int i, const tensor::Tensor& out) {
-  CTXRL_CHECK(i > 0 || out.size() == 1) << "LossStep loss (output 0) is " << out.ShapeString();
+// What Evaluate reports of an output: its element if it has one, else NaN.
+double Value(const tensor::Tensor& out) {
   return out.size() == 1 ? static_cast<double>(out[0]) : std::numeric_limits<double>::quiet_NaN();
 }
 
@@ -27,7 +27,7 @@ absl::Span<const double> LossStep::Evaluate(absl::Span<const tensor::Tensor> inp
     const absl::Status status = last_graph_->Forward(inputs);
     CTXRL_CHECK(status.ok()) << status.message();  // For() matched the shapes
     for (int i = 0; i < last_graph_->num_outputs(); ++i) {
-      values.push_back(Value(i, last_graph_->output(i)));
+      values.push_back(Value(last_graph_->output(i)));
     }
     return values;
   }
@@ -38,7 +38,7 @@ absl::Span<const double> LossStep::Evaluate(absl::Span<const tensor::Tensor> inp
   output_values_.clear();
   for (size_t i = 0; i < last_outputs_.size(); ++i) {
     output_values_.push_back(last_outputs_[i].value());
-    values.push_back(Value(static_cast<int>(i), output_values_.back()));
+    values.push_back(Value(output_values_.back()));
   }
   return values;
 }
@@ -59,16 +59,39 @@ void LossStep::Apply(Adam& optimizer) {
 }
 
 void LossStep::Apply(absl::Span<Adam* const> optimizers) {
-  if (compiled_) {
-    CTXRL_CHECK(last_graph_ != nullptr) << "LossStep::Apply before Evaluate";
-    last_graph_->Backward();  // overwrites the gradients: no ZeroGrad
-  } else {
-    CTXRL_CHECK(!last_outputs_.empty()) << "LossStep::Apply before Evaluate";
+  BackwardPass([&] {
     for (Adam* optimizer : optimizers) optimizer->ZeroGrad();
-    last_outputs_[0].Backward();
-    last_outputs_.clear();
-  }
+  });
   for (Adam* optimizer : optimizers) optimizer->Step();
+}
+
+void LossStep::Backward(absl::Span<const autodiff::Var> parameters) {
+  BackwardPass([&] {
+    for (const autodiff::Var& p : parameters) p.ZeroGrad();
+  });
+  if (!compiled_) return;
+  // what the graph does not read gets no gradient, as in eager mode
+  std::unordered_set<const void*> read;
+  for (const autodiff::Var& p : last_graph_->parameters()) read.insert(p.node());
+  for (const autodiff::Var& p : parameters) {
+    if (read.count(p.node()) == 0) p.ZeroGrad();
+  }
+}
+
+void LossStep::BackwardPass(const std::function<void()>& zero) {
+  if (compiled_) {
+    CTXRL_CHECK(last_graph_ != nullptr) << "LossStep: a backward pass before Evaluate";
+    CTXRL_CHECK(last_graph_->output(0).size() == 1)
+        << "LossStep loss (output 0) is " << last_graph_->output(0).ShapeString();
+    last_graph_->Backward();  // overwrites the gradients: no ZeroGrad
+    return;
+  }
+  CTXRL_CHECK(!last_outputs_.empty()) << "LossStep: a backward pass before Evaluate";
+  CTXRL_CHECK(last_outputs_[0].value().size() == 1)
+      << "LossStep loss (output 0) is " << last_outputs_[0].ShapeString();
+  zero();
+  last_outputs_[0].Backward();
+  last_outputs_.clear();
 }
 
 }  // namespace ctxrl::nn

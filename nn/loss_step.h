@@ -1,10 +1,11 @@
 // File: nn/loss_step.h
 //
-// One optimisation step of a loss written once, as a function of Vars, and run either eagerly
-// or through the compiled path (autodiff/compiled_graph.h): traced on the first call for the
-// inputs' shapes, then replayed into preallocated buffers. Both modes give bit-identical
-// values and gradients, so a learner can switch with a config flag. Every method's update
-// (SAC's critic, actor and temperature steps, a dynamics model) is a LossStep.
+// A function of Vars written once (a loss, or what a loss needs without a gradient) and run
+// either eagerly or through the compiled path (autodiff/compiled_graph.h): traced on the first
+// call for the inputs' shapes, then replayed into preallocated buffers. Both modes give
+// bit-identical values and gradients, so a learner can switch with a config flag. Every
+// update's graph (SAC's critic, actor and temperature steps, a dynamics model, Amago's value
+// and loss graphs) is a LossStep; nn/named_step.h gives it inputs and outputs by name.
 //
 //   LossStep critic([&](const std::vector<Var>& in) { return {Mse(q.Forward(in[0]), in[1])}; },
 //                   /*compiled=*/true);
@@ -18,6 +19,7 @@
 #ifndef CTXRL_NN_LOSS_STEP_H_
 #define CTXRL_NN_LOSS_STEP_H_
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -34,12 +36,13 @@ class LossStep {
   using Function = autodiff::CompiledGraph::Function;
 
   // `fn` returns the loss (one element) as output 0, then any metrics: scalars, or tensors of
-  // any shape that the caller reads after Evaluate (a dynamics model's z, say).
+  // any shape that the caller reads after Evaluate (a dynamics model's z, say). A function
+  // that is only evaluated (never Applied nor back-propagated) may return any output 0.
   LossStep(Function fn, bool compiled);
 
   // Runs `fn` on `inputs` and returns its outputs' values (valid until the next Evaluate): a
   // one-element output's element, NaN for a larger one (read it with output()). Compiled, a
-  // call on already-traced shapes allocates nothing. REQUIRES: output 0 has one element.
+  // call on already-traced shapes allocates nothing.
   absl::Span<const double> Evaluate(absl::Span<const tensor::Tensor> inputs);
   // Output i of the last Evaluate, valid until the next Evaluate (Apply keeps it).
   const tensor::Tensor& output(int i) const;
@@ -49,12 +52,19 @@ class LossStep {
   // The same for a loss that trains the parameters of several optimizers (one backward pass,
   // then each optimizer's step; e.g. an encoder and a dynamics model with their own rates).
   void Apply(absl::Span<Adam* const> optimizers);
+  // After Evaluate, without an optimizer step: leaves d output0 / d p in the gradient of every
+  // p of `parameters` (replacing what was there; zero for a parameter the function does not
+  // reach), for a caller that clips or averages between the backward pass and its step.
+  void Backward(absl::Span<const autodiff::Var> parameters);
 
   bool compiled() const { return compiled_; }
   // Traces made so far (compiled mode): one per distinct list of input shapes.
   int num_traces() const { return graphs_.size(); }
 
  private:
+  // Back-propagates output 0 of the last Evaluate; eagerly, `zero` first clears the gradients
+  // it would accumulate into.
+  void BackwardPass(const std::function<void()>& zero);
 
   Function fn_;
   bool compiled_;

@@ -1,6 +1,7 @@
 #include "autodiff/ops/arithmetic.h"
 
 #include "autodiff/op.h"
+#include "base/check.h"
 #include "tensor/broadcast.h"
 
 namespace ctxrl::autodiff {
@@ -13,6 +14,7 @@ CTXRL_AUTODIFF_ELEMENTWISE_OP(kAdd, "add");
 CTXRL_AUTODIFF_ELEMENTWISE_OP(kSub, "sub");
 CTXRL_AUTODIFF_ELEMENTWISE_OP(kMul, "mul");
 CTXRL_AUTODIFF_ELEMENTWISE_OP(kDiv, "div");
+CTXRL_AUTODIFF_ELEMENTWISE_OP(kMinimum, "minimum");
 CTXRL_AUTODIFF_ELEMENTWISE_OP(kNeg, "neg");
 CTXRL_AUTODIFF_ELEMENTWISE_OP(kAddScalar, "add_scalar");
 CTXRL_AUTODIFF_ELEMENTWISE_OP(kMulScalar, "mul_scalar");
@@ -101,6 +103,25 @@ BasicVar<T> Div(const BasicVar<T>& a, const BasicVar<T>& b) {
 }
 
 template <typename T>
+BasicVar<T> Minimum(const BasicVar<T>& a, const BasicVar<T>& b) {
+  CTXRL_CHECK(a.shape() == b.shape())
+      << "Minimum of " << a.ShapeString() << " and " << b.ShapeString();
+  return MakeOp<T>(
+      kMinimum, a.shape(), {a, b},
+      [](const OpInputs<T>& in, const tensor::BasicTensor<T>& y) {
+        y.array() = in.value(0).array().min(in.value(1).array());
+      },
+      [](const OpInputs<T>& in, const tensor::BasicTensor<T>& y, const tensor::BasicTensor<T>& gy,
+         GradSink<T>& sink) {
+        // dy reaches the smaller operand (both on a tie)
+        for (int i = 0; i < 2; ++i) {
+          if (!sink.needs(i)) continue;
+          sink.grad(i).array() += (in.value(i).array() == y.array()).select(gy.array(), T(0));
+        }
+      });
+}
+
+template <typename T>
 BasicVar<T> Neg(const BasicVar<T>& x) {
   return MakeOp<T>(
       kNeg, x.shape(), {x},
@@ -146,6 +167,7 @@ BasicVar<T> MulScalar(const BasicVar<T>& x, double s) {
   template BasicVar<T> Sub<T>(const BasicVar<T>&, const BasicVar<T>&);           \
   template BasicVar<T> Mul<T>(const BasicVar<T>&, const BasicVar<T>&);           \
   template BasicVar<T> Div<T>(const BasicVar<T>&, const BasicVar<T>&);           \
+  template BasicVar<T> Minimum<T>(const BasicVar<T>&, const BasicVar<T>&);       \
   template BasicVar<T> Neg<T>(const BasicVar<T>&);                               \
   template BasicVar<T> AddScalar<T>(const BasicVar<T>&, double);                 \
   template BasicVar<T> MulScalar<T>(const BasicVar<T>&, double);

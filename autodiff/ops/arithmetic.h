@@ -18,6 +18,10 @@ template <typename T>
 BasicVar<T> Mul(const BasicVar<T>& a, const BasicVar<T>& b);
 template <typename T>
 BasicVar<T> Div(const BasicVar<T>& a, const BasicVar<T>& b);
+// min(a, b) elementwise, for a and b of one shape (CHECKed, naming both). Ties share the
+// gradient as Max's do: both receive dy.
+template <typename T>
+BasicVar<T> Minimum(const BasicVar<T>& a, const BasicVar<T>& b);
 // -x
 template <typename T>
 BasicVar<T> Neg(const BasicVar<T>& x);

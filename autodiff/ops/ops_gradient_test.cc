@@ -62,6 +62,7 @@ std::vector<OpCase> AllCases() {
       {"div_broadcast", {Shape({3, 4}), Shape({4})}, [](V v) { return v[0] / v[1]; },
        Domain::kPositive},
       {"neg", {Shape({3, 2})}, [](V v) { return -v[0]; }},
+      {"minimum", {Shape({3, 4}), Shape({3, 4})}, [](V v) { return Minimum(v[0], v[1]); }},
       {"scalar_ops", {Shape({3, 2})}, [](V v) { return 3.0 * (v[0] + 2.0) - 1.0; }},
       {"relu", {Shape({4, 5})}, [](V v) { return Relu(v[0]); }, Domain::kAwayFromZero},
       {"leaky_relu", {Shape({4, 5})}, [](V v) { return LeakyRelu(v[0], 0.1); },
