@@ -12,6 +12,41 @@ cc_proto_library(
 )
 
 cc_library(
+    name = "check_finite",
+    hdrs = ["check_finite.h"],
+    visibility = ["//visibility:public"],
+    deps = [
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_library(
+    name = "tanh_gaussian",
+    srcs = ["tanh_gaussian.cc"],
+    hdrs = ["tanh_gaussian.h"],
+    visibility = ["//visibility:public"],
+    deps = [
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:check",
+        "//tensor",
+    ],
+)
+
+cc_test(
+    name = "tanh_gaussian_test",
+    size = "small",
+    srcs = ["tanh_gaussian_test.cc"],
+    deps = [
+        ":tanh_gaussian",
+        "//autodiff:var",
+        "//tensor",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "replay_buffer",
     srcs = ["replay_buffer.cc"],
     hdrs = ["replay_buffer.h"],

@@ -203,6 +203,7 @@ cc_library(
         "//base:rng",
         "//nn:mlp",
         "//nn:parameter_set",
+        "//rl:tanh_gaussian",
         "//tensor",
     ],
 )
@@ -247,7 +248,6 @@ cc_test(
     deps = [
         ":amago_config_cc_proto",
         ":critic_ensemble",
-        ":graph_step",
         ":td_target",
         ":two_hot",
         "//autodiff:gradient_check",
@@ -255,6 +255,7 @@ cc_test(
         "//autodiff/ops",
         "//base:rng",
         "//nn:adam",
+        "//nn:loss_step",
         "//nn:polyak",
         "//tensor",
         "//tensor:random",
@@ -337,34 +338,6 @@ cc_test(
 )
 
 cc_library(
-    name = "graph_step",
-    srcs = ["graph_step.cc"],
-    hdrs = ["graph_step.h"],
-    deps = [
-        "//autodiff:compiled_graph",
-        "//autodiff:var",
-        "//base:check",
-        "//tensor",
-        "@com_google_absl//absl/types:span",
-    ],
-)
-
-cc_test(
-    name = "graph_step_test",
-    size = "small",
-    srcs = ["graph_step_test.cc"],
-    deps = [
-        ":graph_step",
-        "//autodiff:var",
-        "//autodiff/ops",
-        "//base:rng",
-        "//tensor",
-        "//tensor:random",
-        "@com_google_googletest//:gtest_main",
-    ],
-)
-
-cc_library(
     name = "amago_losses",
     srcs = ["amago_losses.cc"],
     hdrs = ["amago_losses.h"],
@@ -393,7 +366,6 @@ cc_library(
         ":backbone",
         ":critic_ensemble",
         ":exploration",
-        ":graph_step",
         ":input_norm",
         ":popart",
         ":sequence_inputs",
@@ -406,8 +378,10 @@ cc_library(
         "//nn:adam",
         "//nn:checkpoint",
         "//nn:grad_clip",
+        "//nn:named_step",
         "//nn:parameter_set",
         "//nn:polyak",
+        "//rl:check_finite",
         "//rl:agent",
         "//rl:replay_buffer",
         "//tensor",

@@ -7,14 +7,9 @@
 #include "autodiff/ops/ops.h"
 #include "base/check.h"
 #include "rl/amago/amago_config.h"
+#include "rl/tanh_gaussian.h"
 
 namespace ctxrl::rl::amago {
-namespace {
-
-constexpr double kHalfLog2Pi = 0.91893853320467274178;  // log(2 pi) / 2
-
-}  // namespace
-
 template <typename T>
 GaussianHeads<T> SplitGaussianHeads(const autodiff::BasicVar<T>& raw, int64_t num_gammas,
                                     int64_t action_dim, double log_std_low, double log_std_high) {
@@ -25,11 +20,9 @@ GaussianHeads<T> SplitGaussianHeads(const autodiff::BasicVar<T>& raw, int64_t nu
   // "b (g f) -> b g f", then chunk(2) along f: mean first
   const std::vector<autodiff::BasicVar<T>> parts = autodiff::Split(
       autodiff::Reshape(raw, {r, num_gammas, 2 * action_dim}), 2, {action_dim, action_dim});
-  const double half_range = 0.5 * (log_std_high - log_std_low);
   GaussianHeads<T> heads;
   heads.mean = parts[0];
-  heads.log_std = autodiff::AddScalar(autodiff::MulScalar(autodiff::Tanh(parts[1]), half_range),
-                                      log_std_low + half_range);
+  heads.log_std = SquashLogStd(parts[1], log_std_low, log_std_high);
   return heads;
 }
 
@@ -61,9 +54,7 @@ autodiff::BasicVar<T> TanhGaussianLogProb(const GaussianHeads<T>& heads,
   using V = autodiff::BasicVar<T>;
   // log N(u; mean, std) = -((u - mean) / std)^2 / 2 - log std - log(2 pi) / 2
   const V z = (pre_tanh - heads.mean) * autodiff::Exp(autodiff::Neg(heads.log_std));
-  const V log_normal =
-      autodiff::AddScalar(autodiff::MulScalar(autodiff::Square(z), -0.5), -kHalfLog2Pi) -
-      heads.log_std;
+  const V log_normal = GaussianLogDensity(z, heads.log_std);
   const V log_prob = autodiff::Sum(log_normal, 2, /*keep_dims=*/true) - log_jacobian;
   return autodiff::Clamp(log_prob, -1e3, 1e3);
 }

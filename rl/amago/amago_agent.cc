@@ -13,17 +13,13 @@
 #include "nn/polyak.h"
 #include "rl/amago/amago_config.h"
 #include "rl/amago/td_target.h"
+#include "rl/check_finite.h"
 
 namespace ctxrl::rl::amago {
 namespace {
 
 using autodiff::Var;
 using tensor::Tensor;
-
-absl::Status CheckFinite(const char* what, double value, int64_t update) {
-  if (std::isfinite(value)) return absl::OkStatus();
-  return absl::InternalError(absl::StrCat(what, " is ", value, " at update ", update));
-}
 
 // A [G, 1] column of per-discount values.
 Tensor Column(int g, const std::function<double(int)>& value) {
@@ -131,14 +127,14 @@ AmagoAgent::AmagoAgent(const AmagoConfig& config, const AgentEnvironment& enviro
 
   const AmagoNetworks* networks = &networks_;
   const AmagoConfig* cfg = &config_;
-  value_step_ = std::make_unique<GraphStep>(
-      [networks, cfg](const std::vector<Var>& in) { return ValueGraph(*networks, *cfg, in); },
+  value_step_ = std::make_unique<ValueStep>(
+      [networks, cfg](const ValueInputs<Var>& in) { return ValueGraph(*networks, *cfg, in); },
       config.compiled());
-  loss_step_ = std::make_unique<GraphStep>(
-      [networks, cfg](const std::vector<Var>& in) { return LossGraph(*networks, *cfg, in); },
+  loss_step_ = std::make_unique<LossStep>(
+      [networks, cfg](const LossInputs<Var>& in) { return LossGraph(*networks, *cfg, in); },
       config.compiled());
-  acting_step_ = std::make_unique<GraphStep>(
-      [networks](const std::vector<Var>& in) { return ActingGraph(*networks, in); },
+  acting_step_ = std::make_unique<ActingStep>(
+      [networks](const ActingInputs<Var>& in) { return ActingGraph(*networks, in); },
       config.compiled());
 }
 
@@ -190,12 +186,11 @@ absl::StatusOr<AmagoMetrics> AmagoAgent::UpdateWithMetrics(const TransitionBatch
   const Tensor target_noise = Tensor::Empty({r, kt, g, a});
   FillNormal(update_rng_, value_noise);
   FillNormal(update_rng_, target_noise);
-  std::vector<Tensor> inputs;
-  ValueInputs<Tensor>{x, seq.keep, actions, value_noise, target_noise}.Flatten(inputs);
-  const std::vector<Tensor>& values = value_step_->Run(inputs);
-  const Tensor q_buffer = values[0].Clone();  // [C, R, G]
-  const Tensor value = values[1].Clone();     // [R, G]
-  Tensor q_next = values[2].Clone();          // [C, R, G]
+  const ValueOutputs<Tensor>& values =
+      value_step_->Run({x, seq.keep, actions, value_noise, target_noise});
+  const Tensor q_buffer = values.q_buffer.Clone();
+  const Tensor value = values.value.Clone();
+  Tensor q_next = values.q_next.Clone();
 
   // (2) TD targets over a drawn subset of the ensemble, in raw units
   const bool two_hot = config_.critic_kind() == CRITIC_KIND_TWO_HOT;
@@ -252,26 +247,26 @@ absl::StatusOr<AmagoMetrics> AmagoAgent::UpdateWithMetrics(const TransitionBatch
 
   // (3) one step of actor + critic_loss_weight * critic through the shared backbone
   const BufferActionTerms terms = MakeBufferActionTerms(seq.actions);
-  LossInputs<Tensor>{x,
-                     seq.keep,
-                     actions,
-                     terms.pre_tanh,
-                     terms.log_jacobian,
-                     actor_weights,
-                     critic_targets,
-                     critic_weights,
-                     popart_->w_column(),
-                     popart_->b_column(),
-                     Column(g, [&](int i) { return popart_->mu(i); }),
-                     Column(g, [&](int i) { return popart_->sigma(i); }),
-                     value_noise,
-                     dpg_weights}
-      .Flatten(inputs);
-  const std::vector<Tensor>& losses = loss_step_->Run(inputs);
-  metrics.loss = losses[0][0];
-  metrics.actor_loss = losses[1][0];
-  metrics.critic_loss = losses[2][0];
-  if (losses.size() > 3) metrics.dpg_loss = losses[3][0];
+  LossInputs<Tensor> loss_inputs;
+  loss_inputs.inputs = x;
+  loss_inputs.keep = seq.keep;
+  loss_inputs.actions = actions;
+  loss_inputs.pre_tanh = terms.pre_tanh;
+  loss_inputs.log_jacobian = terms.log_jacobian;
+  loss_inputs.actor_weights = actor_weights;
+  loss_inputs.critic_targets = critic_targets;
+  loss_inputs.critic_weights = critic_weights;
+  loss_inputs.popart_w = popart_->w_column();
+  loss_inputs.popart_b = popart_->b_column();
+  loss_inputs.popart_mu = Column(g, [&](int i) { return popart_->mu(i); });
+  loss_inputs.popart_sigma = Column(g, [&](int i) { return popart_->sigma(i); });
+  loss_inputs.dpg_noise = value_noise;
+  loss_inputs.dpg_weights = dpg_weights;
+  const LossOutputs<Tensor>& losses = loss_step_->Run(loss_inputs);
+  metrics.loss = losses.total[0];
+  metrics.actor_loss = losses.actor[0];
+  metrics.critic_loss = losses.critic[0];
+  if (config_.online_coeff() > 0) metrics.dpg_loss = losses.dpg[0];
   CTXRL_RETURN_IF_ERROR(CheckFinite("Amago loss", metrics.loss, updates_));
   loss_step_->Backward(trainable_vars_);
   metrics.gradient_norm = nn::ClipGradientNorm(trainable_vars_, config_.grad_clip());
@@ -291,13 +286,13 @@ Tensor AmagoAgent::Act(const TransitionBatch& inputs, bool deterministic) {
       << "AmagoAgent::Act observations " << inputs.observations.ShapeString();
   const ActingSequences seq = MakeActingSequences(inputs, scaling_);
   const Tensor x = input_norm_->Normalize(seq.inputs);
-  const std::vector<Tensor> in = {x, seq.keep};
-  const std::vector<Tensor>& heads = acting_step_->Run(in);
+  const ActingOutputs<Tensor>& heads = acting_step_->Run({x, seq.keep});
   const int64_t n = inputs.observations.dim(0), a = action_dim_;
   Tensor actions = Tensor::Empty({n, a});
   for (int64_t i = 0; i < n * a; ++i) {
-    const double u = deterministic ? heads[0][i]
-                                   : heads[0][i] + std::exp(heads[1][i]) * act_rng_.Normal();
+    const double u = deterministic
+                         ? heads.mean[i]
+                         : heads.mean[i] + std::exp(heads.log_std[i]) * act_rng_.Normal();
     actions[i] = static_cast<float>(std::tanh(u));
   }
   if (!deterministic) exploration_->Apply(seq.starts, actions);

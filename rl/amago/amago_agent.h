@@ -40,6 +40,7 @@
 #include "base/rng.h"
 #include "nn/adam.h"
 #include "nn/checkpoint.h"
+#include "nn/named_step.h"
 #include "nn/parameter_set.h"
 #include "rl/agent.h"
 #include "rl/amago/actor.h"
@@ -48,7 +49,6 @@
 #include "rl/amago/backbone.h"
 #include "rl/amago/critic_ensemble.h"
 #include "rl/amago/exploration.h"
-#include "rl/amago/graph_step.h"
 #include "rl/amago/input_norm.h"
 #include "rl/amago/popart.h"
 #include "rl/amago/sequence_inputs.h"
@@ -144,7 +144,12 @@ class AmagoAgent final : public Agent {
   nn::ParameterSet checkpoint_;
   std::vector<autodiff::Var> trainable_vars_;
   std::unique_ptr<nn::Adam> optimizer_;
-  std::unique_ptr<GraphStep> value_step_, loss_step_, acting_step_;
+  using ValueStep = nn::NamedStep<ValueInputs, ValueOutputs>;
+  using LossStep = nn::NamedStep<LossInputs, LossOutputs>;
+  using ActingStep = nn::NamedStep<ActingInputs, ActingOutputs>;
+  std::unique_ptr<ValueStep> value_step_;
+  std::unique_ptr<LossStep> loss_step_;
+  std::unique_ptr<ActingStep> acting_step_;
   std::unique_ptr<EpsilonGreedy> exploration_;
   // What SaveState saves, by pointer (SaveState only reads through them).
   nn::CheckpointContents Contents();

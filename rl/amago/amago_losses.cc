@@ -42,9 +42,8 @@ Var MeanOverSamples(const Var& values, int64_t k) {
 
 }  // namespace
 
-std::vector<Var> ValueGraph(const AmagoNetworks& networks, const AmagoConfig& config,
-                            const std::vector<Var>& in) {
-  const ValueInputs<Var> v = ValueInputs<Var>::Unflatten(in);
+ValueOutputs<Var> ValueGraph(const AmagoNetworks& networks, const AmagoConfig& config,
+                             const ValueInputs<Var>& v) {
   autodiff::NoGradScope no_grad;
   const Var s = networks.backbone->Forward(v.inputs, v.keep);
   const Var current = Transitions(s, 0), next = Transitions(s, 1);
@@ -67,9 +66,8 @@ std::vector<Var> ValueGraph(const AmagoNetworks& networks, const AmagoConfig& co
   return {q_buffer, value, q_next};
 }
 
-std::vector<Var> LossGraph(const AmagoNetworks& networks, const AmagoConfig& config,
-                           const std::vector<Var>& in) {
-  const LossInputs<Var> v = LossInputs<Var>::Unflatten(in);
+LossOutputs<Var> LossGraph(const AmagoNetworks& networks, const AmagoConfig& config,
+                           const LossInputs<Var>& v) {
   const Var s = networks.backbone->Forward(v.inputs, v.keep);
   const Var current = Transitions(s, 0);
   const GaussianHeads<float> heads = networks.actor->Forward(current);
@@ -109,13 +107,12 @@ std::vector<Var> LossGraph(const AmagoNetworks& networks, const AmagoConfig& con
     const Var dpg = autodiff::Neg(autodiff::Sum(v.dpg_weights * normalised));
     return {total + dpg, actor, critic, dpg};
   }
-  return {total, actor, critic};
+  return {total, actor, critic, Var::Constant(tensor::Tensor::Zeros(tensor::Shape()))};
 }
 
-std::vector<Var> ActingGraph(const AmagoNetworks& networks, const std::vector<Var>& in) {
-  CTXRL_CHECK_EQ(in.size(), 2u) << "ActingGraph takes inputs and keep";
+ActingOutputs<Var> ActingGraph(const AmagoNetworks& networks, const ActingInputs<Var>& in) {
   autodiff::NoGradScope no_grad;
-  const Var s = networks.backbone->ForwardLast(in[0], in[1]);
+  const Var s = networks.backbone->ForwardLast(in.inputs, in.keep);
   const GaussianHeads<float> heads = networks.actor->Forward(s);
   const int64_t n = s.dim(0), g = heads.mean.dim(1), a = heads.mean.dim(2);
   return {autodiff::Reshape(autodiff::Slice(heads.mean, 1, g - 1, 1), {n, a}),

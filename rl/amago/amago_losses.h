@@ -23,7 +23,7 @@
 #ifndef CTXRL_RL_AMAGO_AMAGO_LOSSES_H_
 #define CTXRL_RL_AMAGO_AMAGO_LOSSES_H_
 
-#include <vector>
+#include <tuple>
 
 #include "autodiff/var.h"
 #include "rl/amago/actor.h"
@@ -47,7 +47,7 @@ struct AmagoNetworks {
   tensor::Tensor bin_centres;
 };
 
-// ValueGraph's inputs, in Flatten order.
+// ValueGraph's inputs.
 template <typename T>
 struct ValueInputs {
   T inputs;        // [B, T, in], normalised
@@ -56,19 +56,23 @@ struct ValueInputs {
   T value_noise;   // [R, K_value, G, A], N(0, 1)
   T target_noise;  // [R, K_target, G, A], N(0, 1)
 
-  void Flatten(std::vector<T>& out) const {
-    out.assign({inputs, keep, actions, value_noise, target_noise});
-  }
-  static ValueInputs Unflatten(const std::vector<T>& in) {
-    return {in[0], in[1], in[2], in[3], in[4]};
-  }
+  auto Fields() { return std::tie(inputs, keep, actions, value_noise, target_noise); }
 };
 
-// Outputs {q_buffer [C, R, G], value [R, G], q_next [C, R, G]}, none with a gradient.
-std::vector<autodiff::Var> ValueGraph(const AmagoNetworks& networks, const AmagoConfig& config,
-                                      const std::vector<autodiff::Var>& in);
+// ValueGraph's outputs, none with a gradient.
+template <typename T>
+struct ValueOutputs {
+  T q_buffer;  // [C, R, G]
+  T value;     // [R, G]
+  T q_next;    // [C, R, G]
 
-// LossGraph's inputs, in Flatten order.
+  auto Fields() { return std::tie(q_buffer, value, q_next); }
+};
+
+ValueOutputs<autodiff::Var> ValueGraph(const AmagoNetworks& networks, const AmagoConfig& config,
+                                       const ValueInputs<autodiff::Var>& in);
+
+// LossGraph's inputs.
 template <typename T>
 struct LossInputs {
   T inputs;          // [B, T, in], normalised
@@ -86,26 +90,47 @@ struct LossInputs {
   T dpg_noise;       // [R, K_value, G, A]
   T dpg_weights;     // [R, G, 1]
 
-  void Flatten(std::vector<T>& out) const {
-    out.assign({inputs, keep, actions, pre_tanh, log_jacobian, actor_weights, critic_targets,
-                critic_weights, popart_w, popart_b, popart_mu, popart_sigma, dpg_noise,
-                dpg_weights});
-  }
-  static LossInputs Unflatten(const std::vector<T>& in) {
-    return {in[0], in[1], in[2],  in[3],  in[4],  in[5],  in[6],
-            in[7], in[8], in[9], in[10], in[11], in[12], in[13]};
+  auto Fields() {
+    return std::tie(inputs, keep, actions, pre_tanh, log_jacobian, actor_weights, critic_targets,
+                    critic_weights, popart_w, popart_b, popart_mu, popart_sigma, dpg_noise,
+                    dpg_weights);
   }
 };
 
-// Outputs {total (scalar), filtered-BC actor loss, critic loss (unweighted)}, then the DPG loss
-// when online_coeff > 0.
-std::vector<autodiff::Var> LossGraph(const AmagoNetworks& networks, const AmagoConfig& config,
-                                     const std::vector<autodiff::Var>& in);
+// LossGraph's outputs, scalars.
+template <typename T>
+struct LossOutputs {
+  T total;   // what the step trains on
+  T actor;   // the filtered-BC actor loss
+  T critic;  // the critic loss (unweighted)
+  T dpg;     // the DPG loss (0 when online_coeff is 0)
 
-// The acting policy's head on the last step: inputs [N, T, in], keep [N, T, 1] ->
-// {mean [N, A], log_std [N, A]} of the acting discount (the last head), no gradient.
-std::vector<autodiff::Var> ActingGraph(const AmagoNetworks& networks,
-                                       const std::vector<autodiff::Var>& in);
+  auto Fields() { return std::tie(total, actor, critic, dpg); }
+};
+
+LossOutputs<autodiff::Var> LossGraph(const AmagoNetworks& networks, const AmagoConfig& config,
+                                     const LossInputs<autodiff::Var>& in);
+
+// ActingGraph's inputs and outputs.
+template <typename T>
+struct ActingInputs {
+  T inputs;  // [N, T, in], normalised
+  T keep;    // [N, T, 1]
+
+  auto Fields() { return std::tie(inputs, keep); }
+};
+template <typename T>
+struct ActingOutputs {
+  T mean;     // [N, A]
+  T log_std;  // [N, A]
+
+  auto Fields() { return std::tie(mean, log_std); }
+};
+
+// The acting policy's head on the last step, of the acting discount (the last head), no
+// gradient.
+ActingOutputs<autodiff::Var> ActingGraph(const AmagoNetworks& networks,
+                                         const ActingInputs<autodiff::Var>& in);
 
 }  // namespace ctxrl::rl::amago
 

@@ -11,9 +11,9 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nn/adam.h"
+#include "nn/loss_step.h"
 #include "nn/polyak.h"
 #include "rl/amago/amago_config.pb.h"
-#include "rl/amago/graph_step.h"
 #include "rl/amago/td_target.h"
 #include "rl/amago/two_hot.h"
 #include "tensor/random.h"
@@ -181,7 +181,7 @@ TEST(CriticEnsembleTest, MultiGammaHeadsConvergeToTheirOwnDiscountedSums) {
         .value()
         .Reshape({2, kStates, g});
   };
-  GraphStep loss(
+  nn::LossStep loss(
       [&](const std::vector<Var>& in) {
         const Var logits = critics.Forward(in[0], in[1], Var::Constant(features));
         return std::vector<Var>{autodiff::Mean(TwoHotCrossEntropy(logits, in[2]))};
@@ -199,7 +199,7 @@ TEST(CriticEnsembleTest, MultiGammaHeadsConvergeToTheirOwnDiscountedSums) {
     Tensor labels = Tensor::Empty({kStates, g, config.num_bins()});
     for (int i = 0; i < kStates * g; ++i) bins.Encode(y[i], labels.data() + i * config.num_bins());
     const std::vector<Tensor> in = {states, actions, labels};
-    loss.Run(in);
+    loss.Evaluate(in);
     loss.Backward(critics.parameters().vars());
     adam.Step();
     nn::PolyakUpdate(critics.parameters(), target.parameters(), 0.05);
