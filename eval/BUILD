@@ -103,6 +103,7 @@ cc_library(
     hdrs = ["report.h"],
     copts = EIGEN_COPTS,
     deps = [
+        ":method_order",
         ":report_config",
         ":report_csv",
         ":report_diagnostics",
@@ -122,6 +123,24 @@ cc_library(
         "@com_google_absl//absl/strings:str_format",
         "@com_google_absl//absl/types:span",
         "@eigen",
+    ],
+)
+
+# The order of methods in every table (the paper's Table 2 order, then the rest).
+cc_library(
+    name = "method_order",
+    srcs = ["method_order.cc"],
+    hdrs = ["method_order.h"],
+    deps = ["@com_google_absl//absl/strings"],
+)
+
+cc_test(
+    name = "method_order_test",
+    size = "small",
+    srcs = ["method_order_test.cc"],
+    deps = [
+        ":method_order",
+        "@com_google_googletest//:gtest_main",
     ],
 )
 

@@ -23,6 +23,7 @@
 #include "absl/types/span.h"
 #include "base/rng.h"
 #include "base/status_macros.h"
+#include "eval/method_order.h"
 #include "eval/report_csv.h"
 #include "eval/report_index.h"
 #include "eval/representation.h"
@@ -38,9 +39,6 @@ using results::AverageEpisodicReturn;
 using results::ContextSetName;
 using results::PaperContextSets;
 using results::RunScore;
-
-constexpr const char* kPaperMethods[] = {"DR",  "Amago",     "Concat", "DA",
-                                         "DMA", "DMA-Pearl", "DMA*",   "DMA*-SH"};
 
 // The seed of one interval: a stable hash (FNV-1a) of what it is for, so an interval
 // does not change when other methods are added to the results.
@@ -311,16 +309,6 @@ IndexContents IndexFor(const Report& report, const ReportSources& sources,
 }
 
 }  // namespace
-
-std::vector<std::string> OrderMethods(std::vector<std::string> methods) {
-  std::set<std::string> unique(methods.begin(), methods.end());
-  std::vector<std::string> ordered;
-  for (const char* known : kPaperMethods) {
-    if (unique.erase(known) > 0) ordered.emplace_back(known);
-  }
-  ordered.insert(ordered.end(), unique.begin(), unique.end());
-  return ordered;
-}
 
 absl::StatusOr<Report> BuildReport(absl::Span<const results::RunResult> runs,
                                    const ReportOptions& options) {

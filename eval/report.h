@@ -33,6 +33,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/types/span.h"
+#include "eval/method_order.h"  // OrderMethods: the order of Report::methods
 #include "eval/report_config.h"
 #include "eval/report_diagnostics.h"
 #include "eval/report_heatmap.h"
@@ -41,10 +42,6 @@
 #include "results/results.pb.h"
 
 namespace ctxrl::eval {
-
-// Methods in the paper's Table 2 order first (DR, Amago, Concat, DA, DMA, DMA-Pearl,
-// DMA*, DMA*-SH), any others after them in name order. Duplicates are removed.
-std::vector<std::string> OrderMethods(std::vector<std::string> methods);
 
 struct ReportOptions {
   // Bootstrap settings for the IQM and POI intervals.
