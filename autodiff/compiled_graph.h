@@ -63,10 +63,9 @@ class BasicCompiledGraph {
   using Function = std::function<std::vector<BasicVar<T>>(const std::vector<BasicVar<T>>&)>;
 
   struct Options {
-    // Fuse chains of elementwise ops (see the file comment). Off by default: it measured no
-    // gain here — the SAC update 1-2 % slower fused (every tensor fits in L2 and a block's
-    // dispatch costs about what it saves), an MLP step at batch 240 or 4096 unchanged
-    // (docs/benchmarks_log.md). Elementwise ops are ~6 % of a compiled SAC update on this CPU.
+    // Fuse chains of elementwise ops (see the file comment). Off by default: where every tensor
+    // fits in L2, a block's dispatch costs about what it saves (the measurements:
+    // docs/benchmarks_log.md, "Eager and compiled MLP training step").
     bool fuse_elementwise = false;
   };
 

@@ -168,14 +168,32 @@ cc_test(
 )
 
 cc_library(
+    name = "sac_losses",
+    srcs = ["sac_losses.cc"],
+    hdrs = ["sac_losses.h"],
+    deps = [
+        ":context_method",
+        ":tanh_gaussian",
+        "//autodiff:var",
+        "//autodiff/ops",
+        "//base:check",
+        "//nn:adapted_mlp",
+        "//tensor",
+    ],
+)
+
+cc_library(
     name = "sac",
     srcs = ["sac.cc"],
     hdrs = ["sac.h"],
     deps = [
+        ":check_finite",
         ":context_method",
         ":replay_buffer",
         ":sac_config",
         ":sac_config_cc_proto",
+        ":sac_losses",
+        ":tanh_gaussian",
         "//autodiff/ops",
         "//autodiff:var",
         "//base:check",
@@ -184,7 +202,7 @@ cc_library(
         "//nn:adam",
         "//nn:adapted_mlp",
         "//nn:checkpoint",
-        "//nn:loss_step",
+        "//nn:named_step",
         "//nn:parameter_set",
         "//nn:polyak",
         "//tensor",

@@ -83,7 +83,7 @@ struct MethodUpdate {
   bool step_pending = false;
   // Whether conditioning_inputs are buffers the method keeps, at the same addresses, from one
   // update to the next (a compiled step's outputs), unchanged until its next Update: SAC's RL
-  // steps then read them in place rather than copying them (DMA*-SH: 16 MB per update).
+  // steps then read them in place rather than copying them.
   bool conditioning_kept = false;
 };
 

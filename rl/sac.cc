@@ -10,7 +10,8 @@
 #include "base/check.h"
 #include "base/status_macros.h"
 #include "nn/checkpoint.h"
-#include "nn/loss_step.h"
+#include "nn/named_step.h"
+#include "rl/check_finite.h"
 #include "nn/polyak.h"
 #include "rl/sac_config.h"
 #include "tensor/gemm.h"
@@ -21,142 +22,7 @@ namespace {
 using autodiff::Var;
 using tensor::Tensor;
 
-constexpr double kHalfLog2Pi = 0.91893853320467274178;  // log(2 pi) / 2
-
-// min(a, b) elementwise for [B, 1] columns, as -max(-a, -b).
-Var MinimumColumns(const Var& a, const Var& b) {
-  return autodiff::Neg(
-      autodiff::Max(autodiff::Concat(std::vector<Var>{autodiff::Neg(a), autodiff::Neg(b)}, 1), 1,
-                    /*keep_dims=*/true));
-}
-
-absl::Status CheckFinite(const char* loss, double value, int64_t update) {
-  if (std::isfinite(value)) return absl::OkStatus();
-  return absl::InternalError(absl::StrCat(loss, " loss is ", value, " at update ", update));
-}
-
-Var ConcatDefined(std::vector<Var> parts) {
-  std::vector<Var> defined;
-  for (Var& part : parts) {
-    if (part.defined()) defined.push_back(std::move(part));
-  }
-  return defined.size() == 1 ? defined.front() : autodiff::Concat(defined, 1);
-}
-
 }  // namespace
-
-// The critic loss's inputs by name. Flatten() gives the order the traced function receives
-// them in and Unflatten() reads them back. (The method's conditioning is not among them: the
-// losses read it from the learner's conditioning buffers, shared by all three.)
-struct SacLearner::CriticLossInputs {
-  template <typename T>
-  struct Named {
-    T observations, actions, rewards, discounts, next_observations, next_noise;
-
-    void Flatten(std::vector<T>& out) const {
-      out.assign({observations, actions, rewards, discounts, next_observations, next_noise});
-    }
-    static Named Unflatten(const std::vector<T>& in) {
-      return {in[0], in[1], in[2], in[3], in[4], in[5]};
-    }
-  };
-};
-
-// The TD target's three steps' inputs (a' ~ pi(s'); a target critic's Q(s', a'); y from
-// both), and one critic's loss inputs (the target y given), by name, as CriticLossInputs: the
-// critic step side by side (CriticStepsSideBySide).
-struct SacLearner::NextActionInputs {
-  template <typename T>
-  struct Named {
-    T next_observations, next_noise;
-
-    void Flatten(std::vector<T>& out) const { out.assign({next_observations, next_noise}); }
-    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1]}; }
-  };
-};
-struct SacLearner::TargetQInputs {
-  template <typename T>
-  struct Named {
-    T next_observations, next_actions;
-
-    void Flatten(std::vector<T>& out) const { out.assign({next_observations, next_actions}); }
-    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1]}; }
-  };
-};
-struct SacLearner::SoftTargetInputs {
-  template <typename T>
-  struct Named {
-    T rewards, discounts, q1, q2, next_log_prob;
-
-    void Flatten(std::vector<T>& out) const {
-      out.assign({rewards, discounts, q1, q2, next_log_prob});
-    }
-    static Named Unflatten(const std::vector<T>& in) {
-      return {in[0], in[1], in[2], in[3], in[4]};
-    }
-  };
-};
-struct SacLearner::OneCriticLossInputs {
-  template <typename T>
-  struct Named {
-    T observations, actions, targets;
-
-    void Flatten(std::vector<T>& out) const { out.assign({observations, actions, targets}); }
-    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1], in[2]}; }
-  };
-};
-
-// The actor and log-probability losses' inputs by name, as CriticLossInputs.
-struct SacLearner::PolicyLossInputs {
-  template <typename T>
-  struct Named {
-    T observations, noise;
-
-    void Flatten(std::vector<T>& out) const { out.assign({observations, noise}); }
-    static Named Unflatten(const std::vector<T>& in) { return {in[0], in[1]}; }
-  };
-};
-
-Var SquashLogStd(const Var& raw, double log_std_min, double log_std_max) {
-  const double half_range = 0.5 * (log_std_max - log_std_min);
-  return autodiff::AddScalar(autodiff::MulScalar(autodiff::Tanh(raw), half_range),
-                             log_std_min + half_range);
-}
-
-SquashedGaussianSample SampleSquashedGaussian(const Var& mean, const Var& log_std, const Var& noise,
-                                              const std::vector<float>& scale,
-                                              const std::vector<float>& bias) {
-  CTXRL_CHECK(mean.shape() == log_std.shape() && mean.shape() == noise.shape())
-      << "SampleSquashedGaussian: mean " << mean.ShapeString() << " log_std "
-      << log_std.ShapeString() << " noise " << noise.ShapeString();
-  const int64_t a = mean.dim(1);
-  CTXRL_CHECK(static_cast<int64_t>(scale.size()) == a && static_cast<int64_t>(bias.size()) == a)
-      << "action scale/bias sizes " << scale.size() << "/" << bias.size() << " for A = " << a;
-  bool unit = true;
-  for (int64_t j = 0; j < a; ++j) unit = unit && scale[j] == 1.0f && bias[j] == 0.0f;
-
-  // reparameterisation: u = mean + std * eps
-  const Var& eps = noise;
-  const Var u = mean + autodiff::Exp(log_std) * eps;
-  const Var y = autodiff::Tanh(u);
-  // log N(u; mean, std) = -eps^2 / 2 - log std - log(2 pi) / 2, with eps an input
-  const Var log_normal =
-      autodiff::AddScalar(autodiff::MulScalar(autodiff::Square(eps), -0.5), -kHalfLog2Pi) - log_std;
-  // change of variables a = tanh(u) * scale + bias: |da/du| = scale (1 - tanh(u)^2)
-  Var one_minus_y2 = autodiff::AddScalar(autodiff::Neg(autodiff::Square(y)), 1.0);
-  SquashedGaussianSample sample;
-  if (unit) {
-    sample.action = y;
-  } else {
-    const Var s = Var::Constant(Tensor::FromVector({a}, scale));
-    const Var b = Var::Constant(Tensor::FromVector({a}, bias));
-    sample.action = y * s + b;
-    one_minus_y2 = one_minus_y2 * s;
-  }
-  const Var log_jacobian = autodiff::Log(autodiff::AddScalar(one_minus_y2, 1e-6));
-  sample.log_prob = autodiff::Sum(log_normal - log_jacobian, 1, /*keep_dims=*/true);
-  return sample;
-}
 
 SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, ContextMethod* method,
                        uint64_t seed)
@@ -235,13 +101,30 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   alpha_optimizer_ = std::make_unique<nn::Adam>(std::vector<Var>{log_alpha_}, options);
 
   MakeLossSteps();
-  // alpha loss = exp(log alpha) * c, c = -(mean log pi + target entropy) an input
   temperature_input_ = Tensor::Zeros({1});
-  temperature_step_ = std::make_unique<nn::LossStep>(
-      [this](const std::vector<Var>& in) {
-        return std::vector<Var>{autodiff::Sum(autodiff::Exp(log_alpha_) * in[0])};
-      },
+  temperature_step_ = std::make_unique<nn::NamedStep<TemperatureInputs, TemperatureOutputs>>(
+      [this](const TemperatureInputs<Var>& in) { return TemperatureLoss(log_alpha_, in); },
       config.compiled_updates());
+}
+
+SacModel SacLearner::Model(const std::vector<Var>* conditioning) const {
+  SacModel model;
+  model.actor = actor_.get();
+  model.critics[0] = q1_.get();
+  model.critics[1] = q2_.get();
+  model.target_critics[0] = q1_target_.get();
+  model.target_critics[1] = q2_target_.get();
+  model.method = method_;
+  model.conditioning = conditioning != nullptr ? conditioning : &conditioning_vars_;
+  model.action_scale = &action_scale_;
+  model.action_bias = &action_bias_;
+  model.log_std_min = config_.log_std_min();
+  model.log_std_max = config_.log_std_max();
+  model.discount = config_.discount();
+  model.log_alpha = log_alpha_;
+  model.autotune_alpha = config_.autotune_alpha();
+  model.fixed_alpha = config_.fixed_alpha();
+  return model;
 }
 
 void SacLearner::MakeLossSteps() {
@@ -250,52 +133,28 @@ void SacLearner::MakeLossSteps() {
   next_action_step_.reset();
   soft_target_step_.reset();
   for (auto& step : target_q_steps_) step.reset();
-  for (auto& step : one_critic_steps_) step.reset();
-  if (CriticsShareAdapter()) {
-    critic_step_ = std::make_unique<nn::LossStep>(
-        [this](const std::vector<Var>& in) { return CriticLossGraph(in); }, compiled);
+  for (auto& step : critic_term_steps_) step.reset();
+  if (CriticsShareAdapter(Model())) {
+    critic_step_ = std::make_unique<nn::NamedStep<CriticInputs, CriticOutputs>>(
+        [this](const CriticInputs<Var>& in) { return CriticLoss(Model(), in); }, compiled);
   } else {
-    // TdTargetGraph in three steps, so that the two target critics can run side by side (they
-    // share no adapter weights either: a method's target critics are its critics' copies)
-    next_action_step_ = std::make_unique<nn::LossStep>(
-        [this](const std::vector<Var>& in) {
-          const auto named = NextActionInputs::Named<Var>::Unflatten(in);
-          const SquashedGaussianSample next =
-              NextActionGraph(named.next_observations, named.next_noise, conditioning_vars_);
-          return std::vector<Var>{autodiff::Mean(next.log_prob), next.action, next.log_prob};
-        },
+    next_action_step_ = std::make_unique<nn::NamedStep<NextActionInputs, NextActionOutputs>>(
+        [this](const NextActionInputs<Var>& in) { return NextAction(Model(), in); }, compiled);
+    soft_target_step_ = std::make_unique<nn::NamedStep<SoftTdTargetInputs, SoftTdTargetOutputs>>(
+        [this](const SoftTdTargetInputs<Var>& in) { return SoftTdTarget(Model(), in); },
         compiled);
     for (int i = 0; i < 2; ++i) {
-      target_q_steps_[i] = std::make_unique<nn::LossStep>(
-          [this, i](const std::vector<Var>& in) {
-            const auto named = TargetQInputs::Named<Var>::Unflatten(in);
-            autodiff::NoGradScope no_grad;
-            const Var q = CriticForward(
-                i == 0 ? *q1_target_ : *q2_target_, named.next_observations, named.next_actions,
-                Condition(i == 0 ? SacNetwork::kTargetCritic1 : SacNetwork::kTargetCritic2,
-                          conditioning_vars_, true),
-                false);
-            return std::vector<Var>{autodiff::Mean(q), q};
-          },
+      target_q_steps_[i] = std::make_unique<nn::NamedStep<TargetQInputs, TargetQOutputs>>(
+          [this, i](const TargetQInputs<Var>& in) { return TargetQ(Model(), i, in); }, compiled);
+      critic_term_steps_[i] = std::make_unique<nn::NamedStep<CriticTermInputs, CriticTermOutputs>>(
+          [this, i](const CriticTermInputs<Var>& in) { return CriticTerm(Model(), i, in); },
           compiled);
     }
-    soft_target_step_ = std::make_unique<nn::LossStep>(
-        [this](const std::vector<Var>& in) {
-          const auto named = SoftTargetInputs::Named<Var>::Unflatten(in);
-          const Var y = SoftTdTargetGraph(named.rewards, named.discounts, named.q1, named.q2,
-                                          named.next_log_prob);
-          return std::vector<Var>{autodiff::Mean(y), y};
-        },
-        compiled);
-    for (int i = 0; i < 2; ++i) {
-      one_critic_steps_[i] = std::make_unique<nn::LossStep>(
-          [this, i](const std::vector<Var>& in) { return OneCriticLossGraph(i, in); }, compiled);
-    }
   }
-  actor_step_ = std::make_unique<nn::LossStep>(
-      [this](const std::vector<Var>& in) { return ActorLossGraph(in); }, compiled);
-  log_prob_step_ = std::make_unique<nn::LossStep>(
-      [this](const std::vector<Var>& in) { return LogProbGraph(in); }, compiled);
+  actor_step_ = std::make_unique<nn::NamedStep<PolicyInputs, ActorOutputs>>(
+      [this](const PolicyInputs<Var>& in) { return ActorLoss(Model(), in); }, compiled);
+  log_prob_step_ = std::make_unique<nn::NamedStep<PolicyInputs, LogProbOutputs>>(
+      [this](const PolicyInputs<Var>& in) { return MeanLogProb(Model(), in); }, compiled);
 }
 
 void SacLearner::SetConditioning(const std::vector<Tensor>& inputs, bool kept) {
@@ -369,152 +228,10 @@ double SacLearner::alpha() const {
                                   : config_.fixed_alpha();
 }
 
-Conditioning SacLearner::Condition(SacNetwork network, absl::Span<const Var> inputs,
-                                   bool no_grad) const {
-  if (!no_grad) return method_->Condition(network, inputs);
-  autodiff::NoGradScope scope;
-  return method_->Condition(network, inputs);
-}
-
-SacLearner::ActorOutput SacLearner::ActorForward(const Var& observations,
-                                                 const Conditioning& c) const {
-  const std::vector<Var> out =
-      actor_->Forward(ConcatDefined({observations, c.features}), c.adapter);
-  return {out[0], SquashLogStd(out[1], config_.log_std_min(), config_.log_std_max())};
-}
-
-Var SacLearner::CriticForward(const nn::AdaptedMlp& critic, const Var& observations,
-                              const Var& actions, const Conditioning& c, bool frozen) {
-  return critic.Forward(ConcatDefined({observations, actions, c.features}), c.adapter, frozen)[0];
-}
-
-const nn::GeneratedWeights<float>* SacLearner::SharedAdapterWeights(const Conditioning& a,
-                                                                    const Conditioning& b) {
-  const auto* wa = std::get_if<nn::GeneratedWeights<float>>(&a.adapter);
-  const auto* wb = std::get_if<nn::GeneratedWeights<float>>(&b.adapter);
-  if (wa == nullptr || wb == nullptr || wa->tensors.size() != wb->tensors.size()) return nullptr;
-  for (size_t i = 0; i < wa->tensors.size(); ++i) {
-    if (wa->tensors[i].node() != wb->tensors[i].node()) return nullptr;
-  }
-  return wa;
-}
-
-bool SacLearner::CriticsShareAdapter() const {
-  // none yet (the constructor's steps; a method that conditions on inputs gets new steps
-  // with its first ones)
-  if (conditioning_vars_.empty()) return false;
-  return SharedAdapterWeights(Condition(SacNetwork::kCritic1, conditioning_vars_, true),
-                              Condition(SacNetwork::kCritic2, conditioning_vars_, true)) !=
-         nullptr;
-}
-
-std::pair<Var, Var> SacLearner::CriticPair(const nn::AdaptedMlp& a, const nn::AdaptedMlp& b,
-                                           const Var& observations, const Var& actions,
-                                           const Conditioning& ca, const Conditioning& cb,
-                                           bool frozen) {
-  // one set of adapter weights for both (DMA*-SH's shared ones): read it once for the pair
-  const nn::GeneratedWeights<float>* shared = SharedAdapterWeights(ca, cb);
-  if (shared == nullptr) {
-    return {CriticForward(a, observations, actions, ca, frozen),
-            CriticForward(b, observations, actions, cb, frozen)};
-  }
-  const std::vector<std::vector<Var>> q =
-      nn::AdaptedMlp::ForwardSharingAdapter({&a, &b},
-                                            {ConcatDefined({observations, actions, ca.features}),
-                                             ConcatDefined({observations, actions, cb.features})},
-                                            *shared, {frozen, frozen});
-  return {q[0][0], q[1][0]};
-}
-
 Tensor SacLearner::DrawNoise(int64_t rows, Rng& rng) const {
   Tensor noise = Tensor::Empty({rows, dims_.action_dim});
   rng.FillNormal(absl::MakeSpan(noise.data(), noise.size()), 0.0f, 1.0f);
   return noise;
-}
-
-SquashedGaussianSample SacLearner::SamplePolicy(const Var& observations, const Conditioning& c,
-                                                const Var& noise) const {
-  const ActorOutput out = ActorForward(observations, c);
-  return SampleSquashedGaussian(out.mean, out.log_std, noise, action_scale_, action_bias_);
-}
-
-Var SacLearner::AlphaVar() const {
-  if (!config_.autotune_alpha()) {
-    return Var::Constant(Tensor::Full({1}, static_cast<float>(config_.fixed_alpha())));
-  }
-  return autodiff::Exp(autodiff::Detach(log_alpha_));  // read at every replay, no gradient
-}
-
-SquashedGaussianSample SacLearner::NextActionGraph(const Var& next_observations,
-                                                   const Var& next_noise,
-                                                   absl::Span<const Var> conditioning) const {
-  autodiff::NoGradScope no_grad;
-  // the context of s' is that of s (one episode, one context)
-  return SamplePolicy(next_observations, Condition(SacNetwork::kActor, conditioning, true),
-                      next_noise);
-}
-
-Var SacLearner::SoftTdTargetGraph(const Var& rewards, const Var& discounts, const Var& q1,
-                                  const Var& q2, const Var& next_log_prob) const {
-  autodiff::NoGradScope no_grad;
-  const Var q = MinimumColumns(q1, q2);
-  const Var soft_value = q - next_log_prob * AlphaVar();
-  // the env discount: 0 ends the target at a terminal state, 1 bootstraps a truncation
-  return rewards + autodiff::MulScalar(discounts * soft_value, config_.discount());
-}
-
-Var SacLearner::TdTargetGraph(const Var& rewards, const Var& discounts,
-                              const Var& next_observations, const Var& next_noise,
-                              absl::Span<const Var> conditioning) const {
-  autodiff::NoGradScope no_grad;
-  // (Eq. 3) a' ~ pi(.|s'), soft value min_j Q'_j(s', a') - alpha log pi(a'|s')
-  const SquashedGaussianSample next = NextActionGraph(next_observations, next_noise, conditioning);
-  const auto [q1, q2] =
-      CriticPair(*q1_target_, *q2_target_, next_observations, next.action,
-                 Condition(SacNetwork::kTargetCritic1, conditioning, true),
-                 Condition(SacNetwork::kTargetCritic2, conditioning, true), false);
-  return SoftTdTargetGraph(rewards, discounts, q1, q2, next.log_prob);
-}
-
-std::vector<Var> SacLearner::CriticLossGraph(const std::vector<Var>& flat) const {
-  const auto in = CriticLossInputs::Named<Var>::Unflatten(flat);
-  const Var y = TdTargetGraph(in.rewards, in.discounts, in.next_observations, in.next_noise,
-                              conditioning_vars_);
-  const auto [q1, q2] =
-      CriticPair(*q1_, *q2_, in.observations, in.actions,
-                 Condition(SacNetwork::kCritic1, conditioning_vars_, false),
-                 Condition(SacNetwork::kCritic2, conditioning_vars_, false), false);
-  return {autodiff::Mse(q1, y) + autodiff::Mse(q2, y), autodiff::Mean(q1), autodiff::Mean(y)};
-}
-
-std::vector<Var> SacLearner::OneCriticLossGraph(int i, const std::vector<Var>& flat) const {
-  const auto in = OneCriticLossInputs::Named<Var>::Unflatten(flat);
-  const Var q = CriticForward(
-      i == 0 ? *q1_ : *q2_, in.observations, in.actions,
-      Condition(i == 0 ? SacNetwork::kCritic1 : SacNetwork::kCritic2, conditioning_vars_, false),
-      false);
-  return {autodiff::Mse(q, in.targets), autodiff::Mean(q)};
-}
-
-std::vector<Var> SacLearner::ActorLossGraph(const std::vector<Var>& flat) const {
-  const auto in = PolicyLossInputs::Named<Var>::Unflatten(flat);
-  const SquashedGaussianSample pi = SamplePolicy(
-      in.observations, Condition(SacNetwork::kActor, conditioning_vars_, false), in.noise);
-  // the critics as constants: the actor loss trains the actor (and the method's actor part)
-  const auto [q1, q2] = CriticPair(*q1_, *q2_, in.observations, pi.action,
-                                   Condition(SacNetwork::kCritic1, conditioning_vars_, true),
-                                   Condition(SacNetwork::kCritic2, conditioning_vars_, true), true);
-  const Var q = MinimumColumns(q1, q2);
-  return {autodiff::Mean(pi.log_prob * AlphaVar() - q), autodiff::Mean(pi.log_prob)};
-}
-
-std::vector<Var> SacLearner::LogProbGraph(const std::vector<Var>& flat) const {
-  autodiff::NoGradScope no_grad;
-  const auto in = PolicyLossInputs::Named<Var>::Unflatten(flat);
-  return {
-      autodiff::Mean(SamplePolicy(in.observations,
-                                  Condition(SacNetwork::kActor, conditioning_vars_, true), in.noise)
-                         .log_prob)};
 }
 
 Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
@@ -523,27 +240,20 @@ Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
   autodiff::NoGradScope no_grad;
   std::vector<Var> conditioning_vars;
   for (const Tensor& t : conditioning) conditioning_vars.push_back(Var::Constant(t));
-  return TdTargetGraph(Var::Constant(batch.rewards), Var::Constant(batch.discounts),
-                       Var::Constant(batch.next_observations), Var::Constant(noise),
-                       conditioning_vars)
-      .value();
+  CriticInputs<Var> in;
+  in.rewards = Var::Constant(batch.rewards);
+  in.discounts = Var::Constant(batch.discounts);
+  in.next_observations = Var::Constant(batch.next_observations);
+  in.next_noise = Var::Constant(noise);
+  return rl::TdTarget(Model(&conditioning_vars), in).value();
 }
 
 std::map<std::string, std::vector<std::string>> SacLearner::LossReach(
     const TransitionBatch& batch) {
   SetConditioning(method_->ConditioningInputs(batch, /*training=*/true), /*kept=*/false);
   Rng noise_rng(0, 0);  // the learner's own streams stay untouched
-  const Tensor noise = DrawNoise(batch.size(), noise_rng);
-  std::vector<Tensor> critic_inputs, policy_inputs;
-  CriticLossInputs::Named<Tensor>{batch.observations, batch.actions,           batch.rewards,
-                                  batch.discounts,    batch.next_observations, noise}
-      .Flatten(critic_inputs);
-  PolicyLossInputs::Named<Tensor>{batch.observations, noise}.Flatten(policy_inputs);
-  const auto constants = [](const std::vector<Tensor>& tensors) {
-    std::vector<Var> vars;
-    for (const Tensor& t : tensors) vars.push_back(Var::Constant(t));
-    return vars;
-  };
+  const Var noise = Var::Constant(DrawNoise(batch.size(), noise_rng));
+  const Var observations = Var::Constant(batch.observations);
   const auto reach = [&](const Var& loss) {
     checkpoint_parameters_.ZeroGrad();
     loss.Backward();
@@ -552,11 +262,15 @@ std::map<std::string, std::vector<std::string>> SacLearner::LossReach(
     return names;
   };
   std::map<std::string, std::vector<std::string>> reached;
-  reached["critic"] = reach(CriticLossGraph(constants(critic_inputs))[0]);
-  reached["actor"] = reach(ActorLossGraph(constants(policy_inputs))[0]);
+  reached["critic"] =
+      reach(CriticLoss(Model(), {observations, Var::Constant(batch.actions),
+                                 Var::Constant(batch.rewards), Var::Constant(batch.discounts),
+                                 Var::Constant(batch.next_observations), noise})
+                .loss);
+  reached["actor"] = reach(ActorLoss(Model(), {observations, noise}).loss);
   temperature_input_[0] = 1.0f;
   reached["temperature"] =
-      reach(autodiff::Sum(autodiff::Exp(log_alpha_) * Var::Constant(temperature_input_)));
+      reach(TemperatureLoss(log_alpha_, {Var::Constant(temperature_input_)}).loss);
   for (const std::string& name : method_->OwnLossReach(batch)) {
     reached["method"].push_back(absl::StrCat("method.", name));
   }
@@ -581,7 +295,7 @@ absl::StatusOr<SacMetrics> SacLearner::Update(const TransitionBatch& batch) {
   // inputs of this update's RL steps (constants: RL losses never reach what made them)
   CTXRL_ASSIGN_OR_RETURN(const MethodUpdate method, method_->Update(batch));
   metrics.context_loss = method.loss;
-  CTXRL_RETURN_IF_ERROR(CheckFinite("context", metrics.context_loss, updates_));
+  CTXRL_RETURN_IF_ERROR(CheckFinite("context loss", metrics.context_loss, updates_));
   SetConditioning(method.conditioning_inputs, method.conditioning_kept);
 
   // (1)-(4) the RL steps; the method's backward half and optimizer steps meanwhile on the
@@ -616,14 +330,13 @@ absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metri
   // (1) + (2) critic step on both critics, towards the soft TD target of a' ~ pi(s')
   fill_noise(next_noise_);
   if (critic_step_ != nullptr) {
-    CriticLossInputs::Named<Tensor>{batch.observations, batch.actions,           batch.rewards,
-                                    batch.discounts,    batch.next_observations, next_noise_}
-        .Flatten(critic_inputs_);
-    const absl::Span<const double> critic = critic_step_->Evaluate(critic_inputs_);
-    metrics.critic_loss = critic[0];
-    CTXRL_RETURN_IF_ERROR(CheckFinite("critic", metrics.critic_loss, updates_));
-    metrics.q1 = critic[1];
-    metrics.target = critic[2];
+    const CriticOutputs<Tensor>& critic =
+        critic_step_->Run({batch.observations, batch.actions, batch.rewards, batch.discounts,
+                           batch.next_observations, next_noise_});
+    metrics.critic_loss = critic.loss[0];
+    CTXRL_RETURN_IF_ERROR(CheckFinite("critic loss", metrics.critic_loss, updates_));
+    metrics.q1 = critic.mean_q1[0];
+    metrics.target = critic.mean_target[0];
     nn::Adam* const both[] = {critic_optimizers_[0].get(), critic_optimizers_[1].get()};
     critic_step_->Apply(both);
   } else {
@@ -633,22 +346,22 @@ absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metri
   // (3) delayed policy update, compensated by policy_frequency actor steps (CleanRL)
   if (updates_ % config_.policy_frequency() == 0) {
     metrics.actor_updated = true;
-    PolicyLossInputs::Named<Tensor>{batch.observations, policy_noise_}.Flatten(policy_inputs_);
+    const PolicyInputs<Tensor> policy_inputs{batch.observations, policy_noise_};
     for (int i = 0; i < config_.policy_frequency(); ++i) {
       fill_noise(policy_noise_);
-      const absl::Span<const double> actor = actor_step_->Evaluate(policy_inputs_);
-      metrics.actor_loss = actor[0];
-      CTXRL_RETURN_IF_ERROR(CheckFinite("actor", metrics.actor_loss, updates_));
-      metrics.entropy = -actor[1];
+      const ActorOutputs<Tensor>& actor = actor_step_->Run(policy_inputs);
+      metrics.actor_loss = actor.loss[0];
+      CTXRL_RETURN_IF_ERROR(CheckFinite("actor loss", metrics.actor_loss, updates_));
+      metrics.entropy = -actor.mean_log_prob[0];
       actor_step_->Apply(*actor_optimizer_);
 
       if (config_.autotune_alpha()) {
-        // temperature step on a fresh no-grad sample: -mean(alpha (log pi + target entropy))
+        // temperature step on a fresh no-grad sample
         fill_noise(policy_noise_);
-        const double mean_log_prob = log_prob_step_->Evaluate(policy_inputs_)[0];
+        const double mean_log_prob = log_prob_step_->Run(policy_inputs).mean_log_prob[0];
         temperature_input_[0] = static_cast<float>(-(mean_log_prob + target_entropy_));
-        metrics.alpha_loss = temperature_step_->Evaluate({&temperature_input_, 1})[0];
-        CTXRL_RETURN_IF_ERROR(CheckFinite("temperature", metrics.alpha_loss, updates_));
+        metrics.alpha_loss = temperature_step_->Run({temperature_input_}).loss[0];
+        CTXRL_RETURN_IF_ERROR(CheckFinite("temperature loss", metrics.alpha_loss, updates_));
         temperature_step_->Apply(*alpha_optimizer_);
       }
     }
@@ -664,41 +377,36 @@ absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metri
 
 absl::Status SacLearner::CriticStepsSideBySide(const TransitionBatch& batch,
                                                SacMetrics& metrics) {
-  // y once, without a gradient: a' ~ pi(s'), then the two target critics on their own GEMM
-  // threads (in turn on one), then y from both; then each critic's loss, backward and Adam
-  // step on its own thread. Each step computes what TdTargetGraph and the two-critic loss
-  // compute for it.
-  NextActionInputs::Named<Tensor>{batch.next_observations, next_noise_}.Flatten(
-      next_action_inputs_);
-  next_action_step_->Evaluate(next_action_inputs_);
-  TargetQInputs::Named<Tensor>{batch.next_observations, next_action_step_->output(1)}.Flatten(
-      target_q_inputs_);
+  // y once, without a gradient: a' ~ pi(s'), the two target critics on their own GEMM threads
+  // (in turn on one), y from both; then each critic's term, backward and Adam step on its own
+  const NextActionOutputs<Tensor>& next =
+      next_action_step_->Run({batch.next_observations, next_noise_});
+  const TargetQOutputs<Tensor>* q_next[2];
   tensor::ParallelOnGemmThreads([&](int part, int parts) {
-    for (int i = part; i < 2; i += parts) target_q_steps_[i]->Evaluate(target_q_inputs_);
+    for (int i = part; i < 2; i += parts) {
+      q_next[i] = &target_q_steps_[i]->Run({batch.next_observations, next.next_actions});
+    }
   });
-  SoftTargetInputs::Named<Tensor>{batch.rewards, batch.discounts, target_q_steps_[0]->output(1),
-                                  target_q_steps_[1]->output(1), next_action_step_->output(2)}
-      .Flatten(soft_target_inputs_);
-  metrics.target = soft_target_step_->Evaluate(soft_target_inputs_)[0];
-  OneCriticLossInputs::Named<Tensor>{batch.observations, batch.actions,
-                                     soft_target_step_->output(1)}
-      .Flatten(one_critic_inputs_);
+  const SoftTdTargetOutputs<Tensor>& y = soft_target_step_->Run(
+      {batch.rewards, batch.discounts, q_next[0]->q, q_next[1]->q, next.next_log_prob});
+  metrics.target = y.mean_target[0];
   double loss[2], mean_q[2];
   tensor::ParallelOnGemmThreads([&](int part, int parts) {
     for (int i = part; i < 2; i += parts) {
-      const absl::Span<const double> values = one_critic_steps_[i]->Evaluate(one_critic_inputs_);
-      loss[i] = values[0];
-      mean_q[i] = values[1];
+      const CriticTermOutputs<Tensor>& term =
+          critic_term_steps_[i]->Run({batch.observations, batch.actions, y.target});
+      loss[i] = term.loss[0];
+      mean_q[i] = term.mean_q[0];
     }
   });
-  // the sum in float, as the two-critic loss adds them
+  // the sum in float, as CriticLoss adds them
   metrics.critic_loss = static_cast<float>(loss[0]) + static_cast<float>(loss[1]);
   metrics.critic1_loss = loss[0];
   metrics.critic2_loss = loss[1];
-  CTXRL_RETURN_IF_ERROR(CheckFinite("critic", metrics.critic_loss, updates_));
+  CTXRL_RETURN_IF_ERROR(CheckFinite("critic loss", metrics.critic_loss, updates_));
   metrics.q1 = mean_q[0];
   tensor::ParallelOnGemmThreads([&](int part, int parts) {
-    for (int i = part; i < 2; i += parts) one_critic_steps_[i]->Apply(*critic_optimizers_[i]);
+    for (int i = part; i < 2; i += parts) critic_term_steps_[i]->Apply(*critic_optimizers_[i]);
   });
   return absl::OkStatus();
 }
@@ -713,14 +421,13 @@ Tensor SacLearner::Act(const TransitionBatch& inputs, bool deterministic) {
   autodiff::NoGradScope no_grad;
   std::vector<Var> conditioning_vars;
   for (const Tensor& t : conditioning) conditioning_vars.push_back(Var::Constant(t));
-  const Conditioning c = method_->Condition(SacNetwork::kActor, conditioning_vars);
+  const SacModel model = Model(&conditioning_vars);
   const Var observations = Var::Constant(inputs.observations);
   if (!deterministic) {
     const Var noise = Var::Constant(DrawNoise(inputs.observations.dim(0), act_rng_));
-    return SamplePolicy(observations, c, noise).action.value();
+    return SamplePolicy(model, observations, noise, /*no_grad=*/true).action.value();
   }
-  const ActorOutput out = ActorForward(observations, c);
-  Tensor action = autodiff::Tanh(out.mean).value().Clone();
+  Tensor action = autodiff::Tanh(PolicyMean(model, observations)).value().Clone();
   const int64_t a = dims_.action_dim;
   for (int64_t i = 0; i < action.size(); ++i) {
     action[i] = action[i] * action_scale_[i % a] + action_bias_[i % a];

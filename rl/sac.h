@@ -3,28 +3,22 @@
 // Soft Actor-Critic (Haarnoja et al. 2018) as CleanRL's sac_continuous_action.py
 // (docs/methods.md, "SAC"), for the contextual setting: a ContextMethod (rl/context_method.h)
 // conditions every network with features f appended to its input and/or the weights of an
-// adapter after its trunk (DR: neither).
+// adapter after its trunk (DR: neither). What the losses compute is in rl/sac_losses.h; this
+// learner owns the networks, the optimizers and the order of the steps.
 //
 // Networks (nn/adapted_mlp.h; hidden sizes from the config, 2 x 256 by default, ReLU, PyTorch
 // default init; with the method's adapter, h <- ReLU(h + A(h)) after the trunk):
-//   actor     trunk(s, f) [-> adapter] -> mean head, log_std head;
-//             log_std = min + (max - min) (tanh(raw) + 1) / 2   (in [-5, 2])
-//             u = mean + exp(log_std) * eps, eps ~ N(0, I);  a = tanh(u) * scale + bias
-//             log pi(a|s) = sum_j [log N(u_j; mean_j, std_j) - log(scale_j (1 - tanh(u_j)^2) +
-//             1e-6)]
+//   actor     trunk(s, f) [-> adapter] -> mean head, log_std head (rl/tanh_gaussian.h)
 //   critics   Q1, Q2 (s, a, f) [-> adapter] -> 1, with Polyak-averaged targets Q1', Q2' (and
 //             Polyak copies of the method's critic parameters, e.g. DA's hypernetworks).
 //   alpha     exp(log alpha), learned towards the target entropy -|A| (or fixed).
 // Update(batch), CleanRL's loop body:
 //   (0) the method's own losses, and what this update's RL steps condition on
-//   (1) y = r + gamma * discount * (min_j Q'_j(s', a') - alpha log pi(a'|s')),  a' ~ pi(s')
-//   (2) critic step on MSE(Q1, y) + MSE(Q2, y); with two GEMM threads, the two critics' parts
-//       side by side (unless they share adapter weights, DMA*-SH's, read once for both)
-//   (3) every policy_frequency-th update, policy_frequency times: actor step on
-//       mean(alpha log pi(a|s) - min_j Q_j(s, a)), then temperature step on
-//       -mean(alpha (log pi(a|s) + target_entropy))
+//   (1) + (2) a critic step on CriticLoss; with two GEMM threads, the two critics' terms side
+//       by side (unless they share adapter weights, DMA*-SH's, read once for both)
+//   (3) every policy_frequency-th update, policy_frequency times: an actor step on ActorLoss,
+//       then a temperature step on TemperatureLoss
 //   (4) every target_network_frequency-th update: Q'_j <- tau Q_j + (1 - tau) Q'_j
-// `discount` is the stored one: 0 at a terminal state, 1 otherwise (truncation bootstraps).
 //
 // Reproducible: the same config, dimensions, seed and batches give bit-identical updates.
 #ifndef CTXRL_RL_SAC_H_
@@ -46,41 +40,24 @@
 #include "nn/adapted_mlp.h"
 #include "nn/checkpoint.h"
 #include "nn/linear.h"
-#include "nn/loss_step.h"
+#include "nn/named_step.h"
 #include "nn/mlp.h"
 #include "nn/parameter_set.h"
 #include "rl/context_method.h"
 #include "rl/replay_buffer.h"
 #include "rl/sac_config.pb.h"
+#include "rl/sac_losses.h"
+#include "rl/tanh_gaussian.h"
 #include "tensor/tensor.h"
 
 namespace ctxrl::rl {
-
-// log_std = min + (max - min) * (tanh(raw) + 1) / 2, elementwise; any shape.
-autodiff::Var SquashLogStd(const autodiff::Var& raw, double log_std_min, double log_std_max);
-
-// A reparameterised tanh-Gaussian sample and its log-density.
-struct SquashedGaussianSample {
-  autodiff::Var action;    // [B, A], tanh(u) * scale + bias
-  autodiff::Var log_prob;  // [B, 1], log pi(action) (density w.r.t. the action, summed over A)
-};
-
-// u = mean + exp(log_std) * noise, action = tanh(u) * scale + bias, with the log-density
-// CleanRL computes (the 1e-6 keeps the log finite at |tanh(u)| = 1). mean, log_std: [B, A];
-// noise: [B, A] standard-normal draws (a constant, or an input of a traced loss); scale, bias:
-// [A] (action bounds (max - min) / 2 and (max + min) / 2). Gradients flow to mean and log_std.
-SquashedGaussianSample SampleSquashedGaussian(const autodiff::Var& mean,
-                                              const autodiff::Var& log_std,
-                                              const autodiff::Var& noise,
-                                              const std::vector<float>& scale,
-                                              const std::vector<float>& bias);
 
 // What one update measured (means over the batch).
 struct SacMetrics {
   int64_t update = 0;        // index of this update, from 0
   double critic_loss = 0.0;  // MSE(Q1, y) + MSE(Q2, y)
-  // each term, where the two critics step apart (CriticStepsSideBySide); NaN where one graph
-  // steps both (a shared adapter)
+  // each term, where the two critics step apart (side by side); NaN where one graph steps both
+  // (a shared adapter)
   double critic1_loss = std::numeric_limits<double>::quiet_NaN();
   double critic2_loss = std::numeric_limits<double>::quiet_NaN();
   double q1 = 0.0;           // mean Q1(s, a)
@@ -159,74 +136,15 @@ class SacLearner {
   const autodiff::Var& log_alpha() const { return log_alpha_; }
 
  private:
-  struct CriticLossInputs;
-  struct NextActionInputs;
-  struct TargetQInputs;
-  struct SoftTargetInputs;
-  struct OneCriticLossInputs;
-  struct PolicyLossInputs;
-  struct ActorOutput {
-    autodiff::Var mean;     // [B, A]
-    autodiff::Var log_std;  // [B, A]
-  };
-  // The method's conditioning of `network` from the traced conditioning inputs; with
-  // `no_grad`, computed as constants (critics inside the actor loss).
-  Conditioning Condition(SacNetwork network, absl::Span<const autodiff::Var> inputs,
-                         bool no_grad) const;
-  ActorOutput ActorForward(const autodiff::Var& observations, const Conditioning& c) const;
-  // Q(s, a) of one critic, [B, 1]. `frozen` uses its weights as constants (no gradient to the
-  // critic, for the actor loss).
-  static autodiff::Var CriticForward(const nn::AdaptedMlp& critic,
-                                     const autodiff::Var& observations,
-                                     const autodiff::Var& actions, const Conditioning& c,
-                                     bool frozen);
-  // {Q_a(s, a), Q_b(s, a)}: CriticForward of each, or, when their conditionings hold the same
-  // adapter weights, both through one adapter application (nn::AdaptedMlp::
-  // ForwardSharingAdapter: the weights are read once for the pair).
-  static std::pair<autodiff::Var, autodiff::Var> CriticPair(
-      const nn::AdaptedMlp& a, const nn::AdaptedMlp& b, const autodiff::Var& observations,
-      const autodiff::Var& actions, const Conditioning& ca, const Conditioning& cb, bool frozen);
-  // The adapter weights both conditionings hold, if they hold the same ones (DMA*-SH's), else
-  // null.
-  static const nn::GeneratedWeights<float>* SharedAdapterWeights(const Conditioning& a,
-                                                                 const Conditioning& b);
-  // Whether the critics' conditioning on the current conditioning inputs shares adapter
-  // weights: then one critic loss over both reads them once (CriticLossGraph); else each
-  // critic gets a loss step of its own, and the two run side by side (CriticStepsSideBySide).
-  bool CriticsShareAdapter() const;
+  // What the losses read: the networks, and `conditioning` (the learner's own by default).
+  SacModel Model(const std::vector<autodiff::Var>* conditioning = nullptr) const;
   // What SaveState saves, by pointer (the const overload only reads through them).
   nn::CheckpointContents Contents();
   // [rows, action_dim] standard-normal draws from `rng`.
   tensor::Tensor DrawNoise(int64_t rows, Rng& rng) const;
-  SquashedGaussianSample SamplePolicy(const autodiff::Var& observations, const Conditioning& c,
-                                      const autodiff::Var& noise) const;
-  // exp(log alpha) without a gradient (or the fixed alpha), [1].
-  autodiff::Var AlphaVar() const;
-  // a' ~ pi(.|s') with log pi(a'|s'), without a gradient.
-  SquashedGaussianSample NextActionGraph(const autodiff::Var& next_observations,
-                                         const autodiff::Var& next_noise,
-                                         absl::Span<const autodiff::Var> conditioning) const;
-  // y = r + gamma·d·(min(Q'_1, Q'_2) - alpha log pi(a'|s')), [B, 1], without a gradient.
-  autodiff::Var SoftTdTargetGraph(const autodiff::Var& rewards, const autodiff::Var& discounts,
-                                  const autodiff::Var& q1, const autodiff::Var& q2,
-                                  const autodiff::Var& next_log_prob) const;
-  // y of (1), [B, 1], without a gradient: the two above around the target critics.
-  autodiff::Var TdTargetGraph(const autodiff::Var& rewards, const autodiff::Var& discounts,
-                              const autodiff::Var& next_observations,
-                              const autodiff::Var& next_noise,
-                              absl::Span<const autodiff::Var> conditioning) const;
-  // The three losses as functions of their named inputs (CriticLossInputs, PolicyLossInputs
-  // in sac.cc), written once for the eager and the compiled update: {critic loss, mean Q1,
-  // mean y}; {actor loss, mean log pi}; {mean log pi} of a fresh sample, without a gradient
-  // (for the temperature step).
-  std::vector<autodiff::Var> CriticLossGraph(const std::vector<autodiff::Var>& in) const;
-  // Critic i's part of the critic loss, the target given (OneCriticLossInputs): {MSE(Q_i, y),
-  // mean Q_i}.
-  std::vector<autodiff::Var> OneCriticLossGraph(int i, const std::vector<autodiff::Var>& in) const;
-  std::vector<autodiff::Var> ActorLossGraph(const std::vector<autodiff::Var>& in) const;
-  std::vector<autodiff::Var> LogProbGraph(const std::vector<autodiff::Var>& in) const;
-  // (Re)creates the critic, actor and log-probability LossSteps (their traces capture the
-  // conditioning buffers).
+  // (Re)creates the loss steps (their traces capture the conditioning buffers): one critic
+  // step on CriticLoss when the critics share adapter weights, else its pieces, to run side
+  // by side.
   void MakeLossSteps();
   // Points conditioning_ at the method's conditioning inputs if it keeps them
   // (MethodUpdate::conditioning_kept), else copies them into buffers of its own; new loss steps
@@ -234,9 +152,9 @@ class SacLearner {
   void SetConditioning(const std::vector<tensor::Tensor>& inputs, bool kept);
   // Update's steps (1)-(4): critics, actor and temperature, targets; `metrics` filled in.
   absl::Status RlSteps(const TransitionBatch& batch, SacMetrics& metrics);
-  // Steps (1) + (2) with a loss step per critic: y (its two target critics at once on two GEMM
-  // threads), then both critics at once, each with its own optimizer (one after the other on
-  // one thread); the same numbers.
+  // Steps (1) + (2) through CriticLoss's pieces: y (the two target critics at once on two GEMM
+  // threads), then each critic's term, backward and Adam step at once (one after the other on
+  // one thread); CriticLoss's numbers.
   absl::Status CriticStepsSideBySide(const TransitionBatch& batch, SacMetrics& metrics);
   // Every optimizer with its checkpoint name.
   std::vector<std::pair<std::string, nn::Adam*>> Optimizers() const;
@@ -262,20 +180,15 @@ class SacLearner {
   std::unique_ptr<nn::Adam> actor_optimizer_;
   std::unique_ptr<nn::Adam> critic_optimizers_[2];  // of online_critic_[i]
   std::unique_ptr<nn::Adam> alpha_optimizer_;
-  // the critic step: one loss over both critics when they share adapter weights (critic_step_),
-  // else the TD target in three steps (a', each target critic's Q, y) and a loss per critic
-  std::unique_ptr<nn::LossStep> critic_step_;
-  std::unique_ptr<nn::LossStep> next_action_step_;
-  std::unique_ptr<nn::LossStep> target_q_steps_[2];
-  std::unique_ptr<nn::LossStep> soft_target_step_;
-  std::unique_ptr<nn::LossStep> one_critic_steps_[2];
-  std::unique_ptr<nn::LossStep> actor_step_;
-  std::unique_ptr<nn::LossStep> log_prob_step_;
-  std::unique_ptr<nn::LossStep> temperature_step_;
-  // the losses' inputs (CriticLossInputs, PolicyLossInputs flattened), reused across updates
-  std::vector<tensor::Tensor> critic_inputs_, policy_inputs_;
-  std::vector<tensor::Tensor> next_action_inputs_, target_q_inputs_, soft_target_inputs_;
-  std::vector<tensor::Tensor> one_critic_inputs_;
+  // the critic step: CriticLoss whole (critic_step_), or its pieces side by side
+  std::unique_ptr<nn::NamedStep<CriticInputs, CriticOutputs>> critic_step_;
+  std::unique_ptr<nn::NamedStep<NextActionInputs, NextActionOutputs>> next_action_step_;
+  std::unique_ptr<nn::NamedStep<TargetQInputs, TargetQOutputs>> target_q_steps_[2];
+  std::unique_ptr<nn::NamedStep<SoftTdTargetInputs, SoftTdTargetOutputs>> soft_target_step_;
+  std::unique_ptr<nn::NamedStep<CriticTermInputs, CriticTermOutputs>> critic_term_steps_[2];
+  std::unique_ptr<nn::NamedStep<PolicyInputs, ActorOutputs>> actor_step_;
+  std::unique_ptr<nn::NamedStep<PolicyInputs, LogProbOutputs>> log_prob_step_;
+  std::unique_ptr<nn::NamedStep<TemperatureInputs, TemperatureOutputs>> temperature_step_;
   // This update's conditioning inputs, one copy that the three losses read in place (a compiled
   // loss captures conditioning_vars_, which alias these buffers), and the Vars.
   std::vector<tensor::Tensor> conditioning_;
