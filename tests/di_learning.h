@@ -5,12 +5,12 @@
 // paper's 20 training contexts and batch (12 per context = 240), 2 000 random vector steps
 // (paper 5 000) and 30 000 training steps (paper 100 000), one update each; the reference
 // code's learning rates (critic and temperature 1e-3, actor 3e-4), with which SAC finds DI's
-// sparse goal within this budget (Table 3's 3e-4 needs ~40 000 steps); networks narrowed to
-// 64 (kCiNetworkWidth below; Table 3: 256), where the method still learns; a deterministic
+// sparse goal within this budget (Table 3's 3e-4 does not); networks narrowed to 64
+// (kCiNetworkWidth below; Table 3: 256), where the method still learns; a deterministic
 // evaluation of all three sets every 5 000 steps, 2 episodes per context (paper 10), and a run
 // scored as the protocol scores it: the better of its last two evaluations (docs/protocol.md),
-// since at this learning rate a policy that has solved DI can dip in one evaluation (DMA* with
-// 256-wide networks, seed 0: 76.2 at 25 000 steps, 47.5 at 30 000, 73.9 at 35 000).
+// since at this learning rate a policy that has solved DI can dip in one evaluation.
+// The measurements behind these choices: docs/learning_tests.md.
 //
 // What "learned" means. A policy that sees neither the context nor any history (DR) acts the
 // same in mirrored contexts, so it can reach the goal in the contexts of one action-factor
@@ -43,9 +43,8 @@ inline constexpr int kLearningSeeds = 3;
 
 // The learning tests' networks: actor, critics and dynamics model of two hidden layers of 64
 // (Table 3: 256), adapters of bottleneck 64 / 8 = 8 (the paper's ratio, 256 / 32); hypernetworks
-// and context encoder keep the paper's sizes. DR's test then ran 11 times as fast, and DA and
-// DMA* still learn DI within the budget (Concat and DMA*-SH did not: their tests say what they
-// use).
+// and context encoder keep the paper's sizes. The tests then fit CI, and DA and DMA* still learn
+// DI within the budget (Concat and DMA*-SH did not: their tests say what they use).
 inline constexpr int kCiNetworkWidth = 64;
 
 // The budget above; tests that check something other than learning shorten it.

@@ -1,15 +1,11 @@
 // Learning test: DMA*-SH on DI, with a context it infers from the transitions before each step and
-// is never told, clearly beats DR at the same budget (tests/di_learning.h: the paper's 20 training
-// contexts, 30 000 steps).
-//
-// Networks 128 wide (Table 3: 256; the other DI tests: 64), the adapter 128 → 16 → 128 (the
-// paper's ratio), whose 4 240 weights the shared hypernetwork of the paper's size (z → 64 → 64)
-// generates; the full-size method is run at the full budget (docs/benchmarks_log.md). Why 128: at
-// 64 the policy had found the goal under one actuator sign only (AER 43.7 at 50 000 steps, seed 0).
-// Measured (the same on any x86-64 CPU with AVX-512, docs/architecture.md; scores, train /
-// eval-in / eval-out): seed 0 75.9 / 76.5 / 71.0, both signs found by 20 000 steps (79.4); DR at
-// this budget: tests/dr_cannot_solve_di_test. Why one seed: a seed costs ~15 minutes on a
-// 2.6 GHz Intel Xeon with another run on the second core, and CI has to fit there.
+// is never told, goes beyond what any context-unaware memoryless policy (DR) can reach at the
+// budget of tests/di_learning.h, seed 0 alone (CI cannot fit a majority of seeds at this width).
+// Networks 128 wide (Table 3: 256; the other DI tests: 64), since at 64 it found the goal under one
+// actuator sign only; the adapter 128 → 16 → 128 (the paper's ratio), whose 4 240 weights the
+// shared hypernetwork of the paper's size (z → 64 → 64) generates. The full-size method is run at
+// the full budget (docs/benchmarks_log.md).
+// Measurements and the history of its budget: docs/learning_tests.md
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"
 #include "results/results.pb.h"

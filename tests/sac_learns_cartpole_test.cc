@@ -1,18 +1,11 @@
 // Learning test: SAC (DR, i.e. no context input) learns cartpole balance under one fixed
 // context (the default pole, length 0.5, actuator factor +1) within a bounded budget.
-//
-// Schedule, reduced from the paper's (20 contexts, 5000 random vector steps, 100 000 steps)
-// to fit CI on a loaded 2-core machine: one env, 1000 random steps, then 20 000 training steps
-// with one update each at batch 256 (batch_per_context 256 for the single context), two
-// deterministic evaluation episodes at step 0 and at the end. Everything else is the paper's
-// default (Table 3 learning rates 3e-4, 2 x 256 networks, autotuned alpha, tau 0.005); the
-// reference's critic rate 1e-3 did no better here (581 at 10 000 steps vs 686 with 3e-4).
-//
-// Measured (seed 0, the CPU-independent build of docs/architecture.md): 731 at 20 000 steps,
-// 74 s under `bazel test`. At 15 000 steps it scored 649, then 501 after one rounding change (in
-// Adam's square root): a single seed there was too close to the bound, so the budget grew.
-// (Earlier builds: 776 at 15 000 steps; an -O2 build 671, and 686 / 614 / 718 at 10 000 /
-// 12 500 / 15 000 with 1 episode.)
+// Budget, the paper's schedule reduced to fit CI on a loaded 2-core machine: one env, 1000 random
+// steps, then 20 000 training steps of one update at batch 256, two deterministic evaluation
+// episodes at step 0 and at the end, seed 0; 20 000 because at 15 000 one seed was too close to
+// the bound. Everything else is the paper's default (Table 3 learning rates 3e-4, 2 x 256
+// networks, autotuned alpha, tau 0.005).
+// Measurements and the history of its budget: docs/learning_tests.md
 #include <cstdio>
 #include <string>
 

@@ -1,17 +1,10 @@
-// Learning test: SAC (DR) on DI-friction, training on contexts of the paper's training set.
-//
-// Schedule: the paper's 20 training contexts and batch (12 per context = 240), reduced to fit CI
-// on a loaded 2-core machine: 2000 random vector steps (paper 5000) and 25 000 training steps
-// (paper 100 000), one update each; deterministic evaluation of the 20 training contexts at
-// step 0 and at the end, 2 episodes each (paper 10).
-//
-// Learning rates: the reference code's (critic and temperature 1e-3, actor 3e-4), not Table 3's
-// 3e-4 default: with 3e-4 SAC had not yet found the goal after 30 000 steps (AER 0.65 at seed
-// 0), with 1e-3 it reached 80 by 25 000 (paper's DR row at 100 000 steps: 61).
-//
-// Measured (seed 0): AER 80.2 on the training contexts at step 25 000 (80.1 with an -O2
-// build); 156 s under `bazel test` beside the cartpole test, ~5 min on a loaded machine. The
-// full 100 000-step budget gives 82.4 (train) / 82.4 (eval_in) / 68.6 (eval_out).
+// Learning test: SAC (DR) on DI-friction reaches the goal on the paper's 20 training contexts.
+// Budget, the paper's reduced to fit CI on a loaded 2-core machine: batch 12 per context (240),
+// 2000 random vector steps (paper 5000) and 25 000 training steps (paper 100 000), one update
+// each; evaluation of the training contexts at step 0 and at the end, 2 episodes each (paper 10).
+// The reference code's learning rates (critic and temperature 1e-3, actor 3e-4), since with
+// Table 3's 3e-4 SAC does not find the goal within the budget.
+// Measurements and the history of its budget: docs/learning_tests.md
 #include <cstdio>
 #include <string>
 
