@@ -144,8 +144,9 @@ cc_test(
     ],
 )
 
-# The report's pieces (eval/report.h composes them): cell formatting, what produced the runs,
-# per-context returns, performance profiles, training diagnostics, index.md.
+# The report's pieces (eval/report.h composes them): cell formatting, tables as CSV and
+# Markdown, what produced the runs, per-context returns, performance profiles, training
+# diagnostics, index.md.
 cc_library(
     name = "report_csv",
     srcs = ["report_csv.cc"],
@@ -153,6 +154,27 @@ cc_library(
     deps = [
         "@com_google_absl//absl/strings",
         "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+cc_library(
+    name = "report_table",
+    srcs = ["report_table.cc"],
+    hdrs = ["report_table.h"],
+    deps = [
+        ":report_csv",
+        "//base:check",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "report_table_test",
+    size = "small",
+    srcs = ["report_table_test.cc"],
+    deps = [
+        ":report_table",
+        "@com_google_googletest//:gtest_main",
     ],
 )
 
