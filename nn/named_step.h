@@ -23,13 +23,17 @@
 //   const RegressionOutputs<Tensor>& out = step.Run({x, y});
 //   step.Apply(adam);
 //
-// The positional lists that compiled graphs take are made here, once, from Fields().
+// The positional lists that compiled graphs take are made here, once, from Fields(). The last
+// field may be a std::vector<T> of any length (an encoder's inputs, a method's conditioning
+// tensors): it holds the rest of the list.
 #ifndef CTXRL_NN_NAMED_STEP_H_
 #define CTXRL_NN_NAMED_STEP_H_
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -41,19 +45,50 @@
 
 namespace ctxrl::nn {
 
-// The fields of `named` in Fields() order, appended to `out` (cleared first).
+namespace named_step_internal {
+
+template <typename Field, typename T>
+constexpr bool kIsList = std::is_same_v<std::decay_t<Field>, std::vector<T>>;
+
+}  // namespace named_step_internal
+
+// The fields of `named` in Fields() order (a list field's elements in turn) in `out`.
 template <typename Named, typename T>
 void FlattenFields(Named named, std::vector<T>& out) {
   out.clear();
-  std::apply([&](auto&... field) { (out.push_back(field), ...); }, named.Fields());
+  std::apply(
+      [&](auto&... field) {
+        const auto append = [&](auto& f) {
+          if constexpr (named_step_internal::kIsList<decltype(f), T>) {
+            out.insert(out.end(), f.begin(), f.end());
+          } else {
+            out.push_back(f);
+          }
+        };
+        (append(field), ...);
+      },
+      named.Fields());
 }
 
-// A Named whose fields are `flat`'s elements from `offset` on, in Fields() order. REQUIRES: at
-// least as many elements as fields.
+// A Named whose fields are `flat`'s elements from `offset` on, in Fields() order; a list field
+// (the last) takes the rest. REQUIRES: at least one element per single field.
 template <typename Named, typename T>
 Named UnflattenFields(const std::vector<T>& flat, size_t offset = 0) {
   Named named;
-  std::apply([&](auto&... field) { ((field = flat.at(offset++)), ...); }, named.Fields());
+  std::apply(
+      [&](auto&... field) {
+        const auto take = [&](auto& f) {
+          if constexpr (named_step_internal::kIsList<decltype(f), T>) {
+            f.assign(flat.begin() + static_cast<std::ptrdiff_t>(std::min(offset, flat.size())),
+                     flat.end());
+            offset = flat.size();
+          } else {
+            f = flat.at(offset++);
+          }
+        };
+        (take(field), ...);
+      },
+      named.Fields());
   return named;
 }
 
@@ -74,10 +109,10 @@ class NamedStep {
   // Runs the function on `inputs`; its outputs' values by name, valid until the next Run.
   const Outputs<tensor::Tensor>& Run(const Inputs<tensor::Tensor>& inputs) {
     FlattenFields(inputs, flat_inputs_);
-    step_.Evaluate(flat_inputs_);
+    const size_t num_outputs = step_.Evaluate(flat_inputs_).size();
     flat_outputs_.clear();
-    for (int i = 0; i < NumFields<Outputs<tensor::Tensor>>(); ++i) {
-      flat_outputs_.push_back(step_.output(i));
+    for (size_t i = 0; i < num_outputs; ++i) {
+      flat_outputs_.push_back(step_.output(static_cast<int>(i)));
     }
     outputs_ = UnflattenFields<Outputs<tensor::Tensor>>(flat_outputs_);
     return outputs_;
@@ -92,11 +127,6 @@ class NamedStep {
   int num_traces() const { return step_.num_traces(); }
 
  private:
-  template <typename Named>
-  static constexpr int NumFields() {
-    return static_cast<int>(std::tuple_size_v<decltype(std::declval<Named&>().Fields())>);
-  }
-
   LossStep step_;
   std::vector<tensor::Tensor> flat_inputs_, flat_outputs_;  // reused: a replay allocates nothing
   Outputs<tensor::Tensor> outputs_;

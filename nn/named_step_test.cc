@@ -38,6 +38,23 @@ TEST(NamedFieldsTest, FlattenAndUnflattenKeepFieldsOrder) {
   EXPECT_EQ(back.target, 4);
 }
 
+template <typename T>
+struct WithList {
+  T first;
+  std::vector<T> rest;
+  auto Fields() { return std::tie(first, rest); }
+};
+
+TEST(NamedFieldsTest, ALastListFieldTakesTheRest) {
+  std::vector<int> flat;
+  FlattenFields(WithList<int>{1, {2, 3, 4}}, flat);
+  EXPECT_EQ(flat, (std::vector<int>{1, 2, 3, 4}));
+  const WithList<int> back = UnflattenFields<WithList<int>>(std::vector<int>{5, 6, 7});
+  EXPECT_EQ(back.first, 5);
+  EXPECT_EQ(back.rest, (std::vector<int>{6, 7}));
+  EXPECT_TRUE(UnflattenFields<WithList<int>>(std::vector<int>{5}).rest.empty());
+}
+
 // Both modes give the same named outputs and gradients; Backward leaves no gradient on a
 // parameter the function does not read.
 TEST(NamedStepTest, CompiledEqualsEagerByNameAndBackwardZeroesUnreadParameters) {

@@ -65,6 +65,7 @@ cc_library(
     deps = [
         "//autodiff/ops",
         "//base:rng",
+        "//base:status_macros",
         "//contextual:context_encoder",
         "//contextual:dynamics_model",
         "//contextual:method_config",
@@ -73,8 +74,9 @@ cc_library(
         "//nn:adam",
         "//nn:adapter",
         "//nn:hypernetwork",
-        "//nn:loss_step",
+        "//nn:named_step",
         "//nn:polyak",
+        "//rl:check_finite",
         "//rl:context_method",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",

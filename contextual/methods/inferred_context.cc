@@ -4,10 +4,12 @@
 
 #include "absl/strings/str_cat.h"
 #include "autodiff/ops/ops.h"
+#include "base/status_macros.h"
 #include "contextual/method_config.h"
 #include "envs/context_sets.h"
 #include "nn/adapter.h"
 #include "nn/polyak.h"
+#include "rl/check_finite.h"
 
 namespace ctxrl::contextual {
 namespace {
@@ -84,8 +86,8 @@ InferredContextMethod::InferredContextMethod(const MethodConfig& config,
   encoder_optimizer_ = std::make_unique<nn::Adam>(encoder_->parameters().vars(), options);
   options.learning_rate = config.dynamics().learning_rate();
   dynamics_optimizer_ = std::make_unique<nn::Adam>(dynamics_->parameters().vars(), options);
-  dynamics_step_ = std::make_unique<nn::LossStep>(
-      [this](const std::vector<Var>& in) { return DynamicsLossGraph(in); },
+  dynamics_step_ = std::make_unique<nn::NamedStep<DynamicsLossInputs, DynamicsLossOutputs>>(
+      [this](const DynamicsLossInputs<Var>& in) { return DynamicsLoss(in); },
       environment.sac.compiled_updates());
 }
 
@@ -111,60 +113,52 @@ std::vector<Var> InferredContextMethod::ConditioningOf(const Var& z) const {
   return nn::FormAdapterWeights(consumer_hypernetwork().Factored(z)).tensors;
 }
 
-std::vector<Tensor> InferredContextMethod::DynamicsInputs(const rl::TransitionBatch& batch,
-                                                          Rng& rng) const {
-  std::vector<Tensor> inputs = encoder_->Inputs(batch, /*training=*/true, rng);
-  Tensor delta = Tensor::Empty(batch.observations.shape());
-  for (int64_t i = 0; i < delta.size(); ++i) {
-    delta[i] = batch.next_observations[i] - batch.observations[i];
+InferredContextMethod::DynamicsLossInputs<Tensor> InferredContextMethod::MakeDynamicsInputs(
+    const rl::TransitionBatch& batch, Rng& rng) const {
+  DynamicsLossInputs<Tensor> in;
+  in.encoder_inputs = encoder_->Inputs(batch, /*training=*/true, rng);
+  in.deltas = Tensor::Empty(batch.observations.shape());
+  for (int64_t i = 0; i < in.deltas.size(); ++i) {
+    in.deltas[i] = batch.next_observations[i] - batch.observations[i];
   }
-  inputs.push_back(batch.observations);
-  inputs.push_back(batch.actions);
-  inputs.push_back(delta);
-  return inputs;
+  in.observations = batch.observations;
+  in.actions = batch.actions;
+  return in;
 }
 
-std::vector<Var> InferredContextMethod::DynamicsLossGraph(const std::vector<Var>& in) const {
-  const size_t n = in.size() - 3;  // the encoder's inputs come first
-  const Var& s = in[n];
-  const Var& a = in[n + 1];
-  const Var& delta = in[n + 2];
-  const ContextEncoder::Encoding encoding =
-      encoder_->Forward(absl::MakeConstSpan(in).subspan(0, n), /*training=*/true);
+InferredContextMethod::DynamicsLossOutputs<Var> InferredContextMethod::DynamicsLoss(
+    const DynamicsLossInputs<Var>& in) const {
+  const ContextEncoder::Encoding encoding = encoder_->Forward(in.encoder_inputs, /*training=*/true);
   // the RL networks' conditioning, formed first: with the shared hypernetwork the dynamics
   // model's adapter reads the same formed weights in its forward (DynamicsModel::Predict),
   // unless they are the slow copy's
-  const std::vector<Var> conditioning = ConditioningOf(encoding.z);
+  DynamicsLossOutputs<Var> out;
+  out.conditioning = ConditioningOf(encoding.z);
   nn::GeneratedWeights<float> formed;
   if (dynamics_->shared() && slow_hypernetwork_ == nullptr) {
     formed.names = nn::FormedAdapterNames();
-    formed.tensors = conditioning;
+    formed.tensors = out.conditioning;
   }
-  const Var mse = dynamics_->Loss(s, a, encoding.z, delta, formed);
-  Var loss = mse, kl = Var::Constant(Tensor::Zeros({1}));
+  out.mse = dynamics_->Loss(in.observations, in.actions, encoding.z, in.deltas, formed);
+  out.loss = out.mse;
+  out.kl = Var::Constant(Tensor::Zeros({1}));
   if (encoder_->probabilistic()) {
     // the KL enters multiplicatively, L · (1 + β·KL) (the reference's form)
-    kl = GaussianKlToStandardNormal(encoding.mean, encoding.variance);
-    loss = mse * autodiff::AddScalar(autodiff::MulScalar(kl, config_.encoder().kl_weight()), 1.0);
+    out.kl = GaussianKlToStandardNormal(encoding.mean, encoding.variance);
+    out.loss = out.mse * autodiff::AddScalar(
+                             autodiff::MulScalar(out.kl, config_.encoder().kl_weight()), 1.0);
   }
-  std::vector<Var> outputs = {loss, mse, kl};
-  for (const Var& c : conditioning) outputs.push_back(c);
-  return outputs;
+  return out;
 }
 
 absl::StatusOr<rl::MethodUpdate> InferredContextMethod::Update(const rl::TransitionBatch& batch) {
-  const std::vector<Tensor> inputs = DynamicsInputs(batch, rng_);
-  const absl::Span<const double> values = dynamics_step_->Evaluate(inputs);
-  if (!std::isfinite(values[0])) {
-    return absl::InternalError(
-        absl::StrCat("dynamics loss is ", values[0], " at update ", updates_));
-  }
+  const DynamicsLossOutputs<Tensor>& out = dynamics_step_->Run(MakeDynamicsInputs(batch, rng_));
+  const double loss = out.loss[0];
+  CTXRL_RETURN_IF_ERROR(rl::CheckFinite("dynamics loss", loss, updates_));
   rl::MethodUpdate update;
-  update.loss = values[0];
-  // the conditioning outputs stay valid until the next Evaluate, after this update's RL steps
-  for (size_t i = 3; i < values.size(); ++i) {
-    update.conditioning_inputs.push_back(dynamics_step_->output(static_cast<int>(i)));
-  }
+  update.loss = loss;
+  // the conditioning outputs stay valid until the next Run, after this update's RL steps
+  update.conditioning_inputs = out.conditioning;
   update.step_pending = true;
   update.conditioning_kept = dynamics_step_->compiled();
   ++updates_;
@@ -172,7 +166,7 @@ absl::StatusOr<rl::MethodUpdate> InferredContextMethod::Update(const rl::Transit
 }
 
 void InferredContextMethod::ApplyUpdate() {
-  // LossStep::Apply keeps the outputs, so the conditioning inputs stay valid meanwhile
+  // Apply keeps the outputs, so the conditioning inputs stay valid meanwhile
   nn::Adam* const optimizers[] = {encoder_optimizer_.get(), dynamics_optimizer_.get()};
   dynamics_step_->Apply(optimizers);
   if (slow_hypernetwork_ != nullptr) {
@@ -205,7 +199,13 @@ std::vector<std::pair<std::string, nn::Adam*>> InferredContextMethod::OwnOptimiz
 
 std::vector<std::string> InferredContextMethod::OwnLossReach(const rl::TransitionBatch& batch) {
   Rng rng(0, 0);  // the method's own stream stays untouched
-  const Var loss = DynamicsLossGraph(Constants(DynamicsInputs(batch, rng)))[0];
+  const DynamicsLossInputs<Tensor> inputs = MakeDynamicsInputs(batch, rng);
+  DynamicsLossInputs<Var> constants;
+  constants.observations = Var::Constant(inputs.observations);
+  constants.actions = Var::Constant(inputs.actions);
+  constants.deltas = Var::Constant(inputs.deltas);
+  constants.encoder_inputs = Constants(inputs.encoder_inputs);
+  const Var loss = DynamicsLoss(constants).loss;
   parameters_.ZeroGrad();
   loss.Backward();
   const std::vector<std::string> names = parameters_.NamesWithGradient();

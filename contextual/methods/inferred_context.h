@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -38,7 +39,7 @@
 #include "contextual/dynamics_model.h"
 #include "contextual/method_config.pb.h"
 #include "nn/adam.h"
-#include "nn/loss_step.h"
+#include "nn/named_step.h"
 #include "rl/context_method.h"
 
 namespace ctxrl::contextual {
@@ -81,11 +82,29 @@ class InferredContextMethod final : public rl::ContextMethod {
  private:
   InferredContextMethod(const MethodConfig& config, const rl::MethodEnvironment& environment,
                         int64_t window, std::string paper_name);
-  // The dynamics loss and what this update conditions on, as functions of the inputs
-  // [encoder inputs…, s, a, Δs]: {loss, MSE, KL (0 unless probabilistic), conditioning…}.
-  std::vector<autodiff::Var> DynamicsLossGraph(const std::vector<autodiff::Var>& in) const;
-  // [encoder inputs…, s, a, Δs] of `batch`, drawing the encoder's randomness from `rng`.
-  std::vector<tensor::Tensor> DynamicsInputs(const rl::TransitionBatch& batch, Rng& rng) const;
+  template <typename T>
+  struct DynamicsLossInputs {
+    T observations;               // s [B, O]
+    T actions;                    // a [B, A]
+    T deltas;                     // s' - s [B, O]
+    std::vector<T> encoder_inputs;  // ContextEncoder::Inputs
+
+    auto Fields() { return std::tie(observations, actions, deltas, encoder_inputs); }
+  };
+  template <typename T>
+  struct DynamicsLossOutputs {
+    T loss;
+    T mse;
+    T kl;                         // 0 unless probabilistic
+    std::vector<T> conditioning;  // what this update's RL steps condition on
+
+    auto Fields() { return std::tie(loss, mse, kl, conditioning); }
+  };
+  // The dynamics loss and what this update conditions on.
+  DynamicsLossOutputs<autodiff::Var> DynamicsLoss(const DynamicsLossInputs<autodiff::Var>& in) const;
+  // DynamicsLoss's inputs for `batch`, drawing the encoder's randomness from `rng`.
+  DynamicsLossInputs<tensor::Tensor> MakeDynamicsInputs(const rl::TransitionBatch& batch,
+                                                        Rng& rng) const;
   // The conditioning tensors for z (shared: the weights formed for it), without a gradient.
   std::vector<autodiff::Var> ConditioningOf(const autodiff::Var& z) const;
 
@@ -98,7 +117,7 @@ class InferredContextMethod final : public rl::ContextMethod {
   std::unique_ptr<nn::HyperNetwork> slow_hypernetwork_;
   nn::ParameterSet parameters_;  // "encoder.…", "dynamics.…"[, "consumer_hypernetwork.…"]
   std::unique_ptr<nn::Adam> encoder_optimizer_, dynamics_optimizer_;
-  std::unique_ptr<nn::LossStep> dynamics_step_;
+  std::unique_ptr<nn::NamedStep<DynamicsLossInputs, DynamicsLossOutputs>> dynamics_step_;
   int64_t updates_ = 0;
 };
 
