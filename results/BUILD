@@ -87,6 +87,29 @@ cc_test(
     ],
 )
 
+cc_library(
+    name = "run_printing",
+    srcs = ["run_printing.cc"],
+    hdrs = ["run_printing.h"],
+    deps = [
+        ":results_cc_proto",
+        ":scoring",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
+    ],
+)
+
+cc_test(
+    name = "run_printing_test",
+    size = "small",
+    srcs = ["run_printing_test.cc"],
+    deps = [
+        ":results_cc_proto",
+        ":run_printing",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 # A RunResult file as text: bazel run //results:show -- FILE (tests/show_test.sh).
 cc_binary(
     name = "show",

@@ -348,7 +348,7 @@ cc_library(
         "//envs:registry",
         "//envs:vector_env",
         "//results:results_cc_proto",
-        "//results:scoring",
+        "//results:run_printing",
         "//tensor",
         "//tensor:gemm",
         "@com_google_absl//absl/status",

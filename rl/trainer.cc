@@ -22,7 +22,7 @@
 #include "envs/context_sets.h"
 #include "envs/registry.h"
 #include "envs/vector_env.h"
-#include "results/scoring.h"
+#include "results/run_printing.h"
 #include "rl/acting_windows.h"
 #include "rl/diagnostics_csv.h"
 #include "rl/replay_buffer.h"
@@ -419,7 +419,6 @@ void Trainer::RecordCurve(int64_t step, results::RunResult& result) {
 absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
   results::Evaluation* evaluation = result.add_evaluations();
   evaluation->set_step(step);
-  std::string summary = absl::StrCat("@", step);
   const int episodes = config_.eval_episodes();
   const int resets = ResetsPerEpisode();
   for (EvalEnv& eval : eval_) {
@@ -476,12 +475,10 @@ absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
     }
     eval.episodes_started += int64_t{resets} * episodes;
     if (representation.z_size() > 0) *result.add_representations() = std::move(representation);
-    absl::StrAppendFormat(&summary, " %s %.1f", results::ContextSetName(eval.set),
-                          results::SetAverageReturn(*set_result));
   }
-  last_eval_ = summary;
+  last_eval_ = results::EvaluationSummary(*evaluation);
   progress_note_ = absl::StrCat(last_eval_, last_diagnostics_);
-  progress_.Log(absl::StrCat("evaluation ", summary));
+  progress_.Log(absl::StrCat("evaluation ", last_eval_));
   return absl::OkStatus();
 }
 
@@ -777,33 +774,6 @@ results::ContextSet ResultContextSet(envs::ContextSetKind kind) {
 
 double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation) {
   return truncated && terminal_on_truncation ? 0.0 : env_discount;
-}
-
-std::string ResultTable(const results::RunResult& result) {
-  std::string out = absl::StrFormat("%s / %s / seed %d\n%10s", result.env(), result.method(),
-                                    result.seed(), "step");
-  if (result.evaluations_size() == 0) return out + "\n(no evaluations)\n";
-  const results::Evaluation& first = result.evaluations(0);
-  for (const results::SetEvaluation& set : first.sets()) {
-    absl::StrAppendFormat(&out, " %10s", results::ContextSetName(set.set()));
-  }
-  out += "\n";
-  // each set's AER per evaluation, by the set's position in the first evaluation
-  std::vector<std::vector<double>> aer(static_cast<size_t>(first.sets_size()));
-  for (const results::Evaluation& evaluation : result.evaluations()) {
-    absl::StrAppendFormat(&out, "%10d", evaluation.step());
-    for (int s = 0; s < evaluation.sets_size(); ++s) {
-      const double value = results::SetAverageReturn(evaluation.sets(s));
-      if (s < first.sets_size()) aer[static_cast<size_t>(s)].push_back(value);
-      absl::StrAppendFormat(&out, " %10.2f", value);
-    }
-    out += "\n";
-  }
-  absl::StrAppendFormat(&out, "%10s", "score");
-  for (const std::vector<double>& per_evaluation : aer) {
-    absl::StrAppendFormat(&out, " %10.2f", results::RunScore(per_evaluation));
-  }
-  return out + "\n";
 }
 
 absl::Status RemoveRunState(const std::string& state_path) {

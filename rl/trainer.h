@@ -40,6 +40,7 @@
 #include "envs/context_sets.h"
 #include "envs/env.h"
 #include "results/results.pb.h"
+#include "results/run_printing.h"
 #include "rl/agent.h"
 #include "rl/context_method.h"
 #include "rl/sac_config.pb.h"
@@ -125,9 +126,8 @@ uint64_t EvaluationSeed(uint64_t run_seed);
 // A context set's name in results (train, eval_in, eval_out).
 results::ContextSet ResultContextSet(envs::ContextSetKind kind);
 
-// A table, one row per evaluation: step, then the AER of each evaluated set; the last line
-// gives the run score (results/scoring.h: max of the last two evaluations).
-std::string ResultTable(const results::RunResult& result);
+// The table a run's callers print at its end (results/run_printing.h), under its old name.
+using ::ctxrl::results::ResultTable;
 
 }  // namespace ctxrl::rl
 
