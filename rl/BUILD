@@ -323,12 +323,99 @@ cc_test(
 )
 
 cc_library(
+    name = "acting_env",
+    srcs = ["acting_env.cc"],
+    hdrs = ["acting_env.h"],
+    deps = [
+        ":acting_windows",
+        ":agent",
+        ":replay_buffer",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:context_sets",
+        "//envs:env",
+        "//envs:vector_env",
+        "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "acting_env_test",
+    size = "small",
+    srcs = ["acting_env_test.cc"],
+    deps = [
+        ":acting_env",
+        ":agent",
+        ":replay_buffer",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:builtin_envs",
+        "//envs:context_sets",
+        "//envs:vector_env",
+        "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "evaluator",
+    srcs = ["evaluator.cc"],
+    hdrs = ["evaluator.h"],
+    deps = [
+        ":acting_env",
+        ":agent",
+        ":replay_buffer",
+        ":sac_config_cc_proto",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:context_sets",
+        "//envs:env",
+        "//envs:vector_env",
+        "//results:results_cc_proto",
+        "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+    ],
+)
+
+cc_test(
+    name = "evaluator_test",
+    size = "small",
+    srcs = ["evaluator_test.cc"],
+    deps = [
+        ":agent",
+        ":evaluator",
+        ":replay_buffer",
+        ":sac_config_cc_proto",
+        "//base:status_matchers",
+        "//envs:builtin_envs",
+        "//envs:context_sets",
+        "//envs:env",
+        "//envs:registry",
+        "//results:results_cc_proto",
+        "//tensor",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
     name = "trainer",
     srcs = ["trainer.cc"],
     hdrs = ["trainer.h"],
     deps = [
+        ":acting_env",
         ":acting_windows",
         ":agent",
+        ":evaluator",
         ":diagnostics_csv",
         ":context_method",
         ":replay_buffer",

@@ -1,10 +1,8 @@
 #include "rl/trainer.h"
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -20,11 +18,11 @@
 #include "base/rng.h"
 #include "base/status_macros.h"
 #include "envs/context_sets.h"
-#include "envs/registry.h"
 #include "envs/vector_env.h"
 #include "results/run_printing.h"
-#include "rl/acting_windows.h"
+#include "rl/acting_env.h"
 #include "rl/diagnostics_csv.h"
+#include "rl/evaluator.h"
 #include "rl/replay_buffer.h"
 #include "rl/run_state.pb.h"
 #include "rl/sac_agent.h"
@@ -39,37 +37,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr char kRunStateFormat[] = "ctxrl.rl.RunState/1";
 
-// A vector env the policy acts in, with the acting windows and true contexts of its instances.
-struct ActingEnv {
-  std::unique_ptr<envs::VectorEnv> env;
-  std::unique_ptr<ActingWindows> windows;
-  tensor::Tensor contexts;  // [num_envs, context_dim]; undefined without an explicit context
-  std::vector<char> at_start;  // [num_envs]: the next step is the first after a reset
-};
-
-// An evaluation set, its episodes of every context run `copies` = num_envs / num_contexts at
-// a time: in round r, instance j = c·num_contexts + i holds context i's episode
-// e = r·copies + c, so that one vector step acts for `copies` episodes of every context. Each
-// episode is seeded as if each context ran its episodes one after another (one VectorEnv
-// instance per context, e counting its resets), so the episodes do not depend on `copies`.
-struct EvalEnv {
-  results::ContextSet set;
-  ActingEnv acting;
-  int num_contexts = 0;
-  uint64_t stream = 0;             // the set's EpisodeSeed stream
-  int64_t episodes_started = 0;    // resets of one context so far, over all evaluations
-};
-
-// How actions are chosen.
-enum class ActMode { kRandom, kStochastic, kDeterministic };
-
-// Resets the instances of an acting env for an episode: reset(0) first, reset(1) after the
-// warm-up rollout.
-using EpisodeReset = std::function<absl::Status(int)>;
-
-// Called for every instance's transition of a vector step: (instance, transition, truncated).
-using TransitionSink = std::function<void(int, const TransitionView&, bool)>;
-
 class Trainer {
  public:
   explicit Trainer(const TrainerOptions& options)
@@ -79,36 +46,12 @@ class Trainer {
 
  private:
   absl::Status Setup();
-  absl::StatusOr<ActingEnv> MakeActingEnv(std::unique_ptr<envs::VectorEnv> env) const;
-  // The evaluation env of `set`: EvalSideBySide() copies of each of `contexts`.
-  absl::StatusOr<EvalEnv> MakeEvalEnv(results::ContextSet set,
-                                      const std::vector<envs::Context>& contexts,
-                                      uint64_t stream,
-                                      const envs::VectorEnvOptions& options) const;
-  // SacConfig.eval_side_by_side, 0 resolved for the env.
-  int EvalSideBySide() const;
-  // Resets per episode: 2 with a warm-up rollout, else 1.
-  int ResetsPerEpisode() const;
-  // What the policy and the method read for the current step of `acting`: observations, true
-  // contexts, windows.
-  TransitionBatch ActingInputs(const ActingEnv& acting) const;
-  // Actions [num_envs * action_dim] for the current observations of `acting`.
-  std::vector<double> Actions(const ActingEnv& acting, ActMode mode);
-  // Appends the method's evaluation z of the first `rows` instances of `acting` (if it infers
-  // one) to `samples`, with each instance's index and true context.
-  void RecordRepresentation(const ActingEnv& acting, int rows,
-                            results::RepresentationSamples& samples);
-  // The one act / step / push-window loop: a vector step of `acting` in `mode`, each
-  // instance's transition pushed into its window and handed to `sink` (if any).
-  absl::Status Step(ActingEnv& acting, ActMode mode, const TransitionSink& sink);
-  // Resets `acting` by `reset` and, with a window, pads it or fills it by a K-step warm-up
-  // rollout followed by another reset (docs/protocol.md).
-  absl::Status BeginEpisodes(ActingEnv& acting, ActMode mode, const EpisodeReset& reset);
   // BeginEpisodes for the training env, and the replay buffer's episode starts.
   absl::Status BeginTrainingEpisodes(ActMode mode);
   // One vector step of the training env; stores the transitions and restarts the episodes
   // when they end.
   absl::Status TrainingStep(ActMode mode);
+  // The evaluator's evaluation at `step`, and its summary into the progress log.
   absl::Status Evaluate(int64_t step, results::RunResult& result);
   void RecordCurve(int64_t step, results::RunResult& result);
   // Identifies the run whose state a file holds: env, method, seed and the whole config.
@@ -131,13 +74,12 @@ class Trainer {
   std::unique_ptr<Agent> agent_;
   std::vector<envs::ContextRange> context_ranges_;
   ActingEnv train_;
-  uint64_t eval_seed_ = 0;
-  std::vector<EvalEnv> eval_;
+  std::optional<ActingLoop> loop_;  // the agent's, with random_actions_
+  std::unique_ptr<Evaluator> evaluator_;
   Rng random_actions_{0};
   Rng sampler_{0};
   double wall_offset_ = 0.0;  // seconds the run had taken before it was resumed
   std::unique_ptr<MultiContextReplayBuffer> buffer_;
-  int obs_dim_ = 0, act_dim_ = 0;
   std::vector<double> episode_returns_;  // [num_envs], running
   double curve_sum_ = 0.0;
   int64_t curve_count_ = 0;
@@ -148,51 +90,6 @@ class Trainer {
   Clock::time_point diagnostics_time_;  // of the previous row (or the training phase's start)
   int64_t diagnostics_update_ = 0;      // its update
 };
-
-absl::StatusOr<ActingEnv> Trainer::MakeActingEnv(std::unique_ptr<envs::VectorEnv> env) const {
-  ActingEnv acting;
-  const int n = env->num_envs();
-  acting.windows = std::make_unique<ActingWindows>(n, agent_->window(), obs_dim_, act_dim_);
-  if (!context_ranges_.empty()) {
-    const int64_t c = static_cast<int64_t>(context_ranges_.size());
-    acting.contexts = tensor::Tensor::Empty({n, c});
-    for (int i = 0; i < n; ++i) {
-      const std::vector<double> values = envs::ContextVector(context_ranges_, env->contexts()[i]);
-      for (int64_t j = 0; j < c; ++j) acting.contexts[i * c + j] = static_cast<float>(values[j]);
-    }
-  }
-  acting.env = std::move(env);
-  return acting;
-}
-
-absl::StatusOr<EvalEnv> Trainer::MakeEvalEnv(results::ContextSet set,
-                                             const std::vector<envs::Context>& contexts,
-                                             uint64_t stream,
-                                             const envs::VectorEnvOptions& options) const {
-  const int side_by_side = EvalSideBySide();
-  std::vector<envs::Context> copies;
-  for (int c = 0; c < side_by_side; ++c) {
-    copies.insert(copies.end(), contexts.begin(), contexts.end());
-  }
-  CTXRL_ASSIGN_OR_RETURN(
-      std::unique_ptr<envs::VectorEnv> env,
-      envs::VectorEnv::Create(options_.env, std::move(copies), eval_seed_, stream, options));
-  EvalEnv eval;
-  eval.set = set;
-  CTXRL_ASSIGN_OR_RETURN(eval.acting, MakeActingEnv(std::move(env)));
-  eval.num_contexts = static_cast<int>(contexts.size());
-  eval.stream = stream;
-  return eval;
-}
-
-int Trainer::EvalSideBySide() const {
-  if (config_.eval_side_by_side() > 0) return config_.eval_side_by_side();
-  return envs::IsMujocoEnv(options_.env) ? 1 : config_.eval_episodes();
-}
-
-int Trainer::ResetsPerEpisode() const {
-  return agent_->window() > 0 && config_.context_warm_up() ? 2 : 1;
-}
 
 absl::Status Trainer::Setup() {
   CTXRL_RETURN_IF_ERROR(ValidateSacConfig(config_));
@@ -213,8 +110,8 @@ absl::Status Trainer::Setup() {
                          envs::VectorEnv::Create(options_.env, contexts, options_.seed,
                                                  /*set_stream=*/0, env_options));
   const envs::EnvSpec& spec = train_env->spec();
-  obs_dim_ = spec.observation.dim;
-  act_dim_ = spec.action.dim;
+  const int obs_dim = spec.observation.dim;
+  const int act_dim = spec.action.dim;
   // the explicit context, for the envs of the paper's Table 1 (none for others)
   absl::StatusOr<std::vector<envs::ContextRange>> ranges = envs::ContextRanges(options_.env);
   if (ranges.ok()) context_ranges_ = *std::move(ranges);
@@ -222,8 +119,8 @@ absl::Status Trainer::Setup() {
   // the agent (SAC and its method, or another agent), built for this env and these networks
   AgentEnvironment environment;
   environment.env = options_.env;
-  environment.observation_dim = obs_dim_;
-  environment.action_dim = act_dim_;
+  environment.observation_dim = obs_dim;
+  environment.action_dim = act_dim;
   environment.context = context_ranges_;
   environment.sac = config_;
   environment.sac.clear_hidden_sizes();
@@ -236,35 +133,27 @@ absl::Status Trainer::Setup() {
   const AgentFactory make_agent =
       options_.make_agent ? options_.make_agent : SacAgentFactory(options_.make_method);
   CTXRL_ASSIGN_OR_RETURN(agent_, make_agent(environment));
-  CTXRL_ASSIGN_OR_RETURN(train_, MakeActingEnv(std::move(train_env)));
+  train_ = MakeActingEnv(std::move(train_env), agent_->window(), context_ranges_);
+  loop_.emplace(agent_.get(), &random_actions_, config_.context_warm_up());
 
-  // evaluation envs: a derived seed, so that no evaluation episode replays a training one;
-  // each set's stream is its kind's (envs::VectorEnv::CreateForContextSet)
-  eval_seed_ = EvaluationSeed(options_.seed);
-  std::vector<envs::ContextSetKind> eval_kinds = {envs::ContextSetKind::kTrain};
-  if (options_.evaluate_eval_sets) {
-    eval_kinds.push_back(envs::ContextSetKind::kEvalIn);
-    eval_kinds.push_back(envs::ContextSetKind::kEvalOut);
-  }
-  for (envs::ContextSetKind kind : eval_kinds) {
-    std::vector<envs::Context> set_contexts;
-    if (kind == envs::ContextSetKind::kTrain && !options_.train_contexts.empty()) {
-      set_contexts = contexts;
-    } else {
-      CTXRL_ASSIGN_OR_RETURN(set_contexts, envs::MakeContextSet(options_.env, kind, 20));
-    }
-    CTXRL_ASSIGN_OR_RETURN(EvalEnv eval, MakeEvalEnv(ResultContextSet(kind), set_contexts,
-                                                     static_cast<uint64_t>(kind), env_options));
-    eval_.push_back(std::move(eval));
-  }
+  // the evaluation envs (rl/evaluator.h): seeded apart from the training ones
+  EvaluatorOptions eval_options;
+  eval_options.env = options_.env;
+  eval_options.config = config_;
+  eval_options.run_seed = options_.seed;
+  eval_options.train_contexts = options_.train_contexts;
+  eval_options.evaluate_eval_sets = options_.evaluate_eval_sets;
+  eval_options.context_ranges = context_ranges_;
+  eval_options.env_options = env_options;
+  CTXRL_ASSIGN_OR_RETURN(evaluator_, Evaluator::Create(eval_options, agent_.get()));
 
   const int n = train_.env->num_envs();
   const int window = agent_->window();
   ReplayBufferOptions buffer_options;
   buffer_options.num_contexts = n;
   buffer_options.capacity_per_context = config_.buffer_capacity() / n;
-  buffer_options.observation_dim = obs_dim_;
-  buffer_options.action_dim = act_dim_;
+  buffer_options.observation_dim = obs_dim;
+  buffer_options.action_dim = act_dim;
   buffer_options.window = window;
   for (int i = 0; i < n && !context_ranges_.empty(); ++i) {
     buffer_options.contexts.push_back(
@@ -292,91 +181,9 @@ absl::Status Trainer::Setup() {
   return absl::OkStatus();
 }
 
-std::vector<double> Trainer::Actions(const ActingEnv& acting, ActMode mode) {
-  const int n = acting.env->num_envs();
-  std::vector<double> actions(static_cast<size_t>(n) * act_dim_);
-  if (mode == ActMode::kRandom) {
-    // uniformly random actions before learning starts
-    const envs::BoundedSpec& bounds = acting.env->spec().action;
-    for (size_t k = 0; k < actions.size(); ++k) {
-      const int j = static_cast<int>(k % act_dim_);
-      actions[k] = random_actions_.Uniform(bounds.minimum[j], bounds.maximum[j]);
-    }
-    return actions;
-  }
-  const tensor::Tensor a = agent_->Act(ActingInputs(acting), mode == ActMode::kDeterministic);
-  for (int64_t k = 0; k < a.size(); ++k) actions[k] = a[k];
-  return actions;
-}
-
-TransitionBatch Trainer::ActingInputs(const ActingEnv& acting) const {
-  TransitionBatch inputs;
-  const envs::VectorTimeStep& ts = acting.env->timestep();
-  inputs.observations = tensor::Tensor::Empty({ts.num_envs, ts.observation_dim});
-  for (int64_t i = 0; i < inputs.observations.size(); ++i) {
-    inputs.observations[i] = static_cast<float>(ts.observations[i]);
-  }
-  inputs.context_indices.resize(ts.num_envs);
-  for (int i = 0; i < ts.num_envs; ++i) inputs.context_indices[i] = i;
-  inputs.contexts = acting.contexts;
-  acting.windows->Fill(inputs);
-  return inputs;
-}
-
-void Trainer::RecordRepresentation(const ActingEnv& acting, int rows,
-                                   results::RepresentationSamples& samples) {
-  const tensor::Tensor z = agent_->Representation(ActingInputs(acting));
-  if (!z.defined()) return;
-  samples.set_z_dim(static_cast<int32_t>(z.dim(1)));
-  samples.mutable_z()->Add(z.data(), z.data() + rows * z.dim(1));
-  for (int i = 0; i < rows; ++i) {
-    samples.add_context_index(i);
-    for (double v : envs::ContextVector(context_ranges_, acting.env->contexts()[i])) {
-      samples.add_context_values(v);
-    }
-  }
-}
-
-absl::Status Trainer::Step(ActingEnv& acting, ActMode mode, const TransitionSink& sink) {
-  const std::vector<double> actions = Actions(acting, mode);
-  // the observations before the step: copy, the env overwrites its timestep
-  const std::vector<double> observations = acting.env->timestep().observations;
-  CTXRL_RETURN_IF_ERROR(acting.env->Step(actions));
-  const envs::VectorTimeStep& ts = acting.env->timestep();
-  for (int i = 0; i < acting.env->num_envs(); ++i) {
-    TransitionView transition;
-    transition.observation = absl::MakeConstSpan(&observations[i * obs_dim_], obs_dim_);
-    transition.action = absl::MakeConstSpan(&actions[i * act_dim_], act_dim_);
-    transition.reward = ts.rewards[i];
-    transition.next_observation = ts.observation(i);
-    transition.discount = ts.discounts[i];
-    transition.first = acting.at_start[static_cast<size_t>(i)] != 0;
-    acting.at_start[static_cast<size_t>(i)] = 0;
-    acting.windows->Push(i, transition);
-    if (sink) sink(i, transition, ts.truncated[i] != 0);
-  }
-  return absl::OkStatus();
-}
-
-absl::Status Trainer::BeginEpisodes(ActingEnv& acting, ActMode mode, const EpisodeReset& reset) {
-  CTXRL_RETURN_IF_ERROR(reset(0));
-  acting.at_start.assign(static_cast<size_t>(acting.env->num_envs()), 1);
-  if (acting.windows->window() == 0) return absl::OkStatus();
-  for (int i = 0; i < acting.env->num_envs(); ++i) {
-    acting.windows->Pad(i, acting.env->timestep().observation(i));
-  }
-  if (!config_.context_warm_up()) return absl::OkStatus();
-  // warm-up: K steps in the same contexts fill the window, then the real episode starts
-  for (int k = 0; k < acting.windows->window() && !acting.env->timestep().last(); ++k) {
-    CTXRL_RETURN_IF_ERROR(Step(acting, mode, nullptr));
-  }
-  CTXRL_RETURN_IF_ERROR(reset(1));
-  acting.at_start.assign(static_cast<size_t>(acting.env->num_envs()), 1);
-  return absl::OkStatus();
-}
-
 absl::Status Trainer::BeginTrainingEpisodes(ActMode mode) {
-  CTXRL_RETURN_IF_ERROR(BeginEpisodes(train_, mode, [&](int) { return train_.env->Reset(); }));
+  CTXRL_RETURN_IF_ERROR(
+      loop_->BeginEpisodes(train_, mode, [&](int) { return train_.env->Reset(); }));
   for (int i = 0; i < train_.env->num_envs(); ++i) {
     if (train_.windows->window() > 0 && config_.context_warm_up()) {
       buffer_->StartEpisode(i, train_.windows->Views(i));
@@ -389,7 +196,7 @@ absl::Status Trainer::BeginTrainingEpisodes(ActMode mode) {
 
 absl::Status Trainer::TrainingStep(ActMode mode) {
   CTXRL_RETURN_IF_ERROR(
-      Step(train_, mode, [&](int i, const TransitionView& transition, bool truncated) {
+      loop_->Step(train_, mode, [&](int i, const TransitionView& transition, bool truncated) {
         TransitionView stored = transition;
         stored.discount =
             StoredDiscount(transition.discount, truncated, config_.terminal_on_truncation());
@@ -417,66 +224,8 @@ void Trainer::RecordCurve(int64_t step, results::RunResult& result) {
 }
 
 absl::Status Trainer::Evaluate(int64_t step, results::RunResult& result) {
-  results::Evaluation* evaluation = result.add_evaluations();
-  evaluation->set_step(step);
-  const int episodes = config_.eval_episodes();
-  const int resets = ResetsPerEpisode();
-  for (EvalEnv& eval : eval_) {
-    ActingEnv& acting = eval.acting;
-    const int n = eval.num_contexts;
-    results::SetEvaluation* set_result = evaluation->add_sets();
-    set_result->set_set(eval.set);
-    for (int i = 0; i < n; ++i) {
-      results::ContextReturns* context = set_result->add_contexts();
-      context->set_context_index(i);
-      for (const auto& [name, value] : acting.env->contexts()[i].values) {
-        results::ContextValue* v = context->add_values();
-        v->set_name(name);
-        v->set_value(value);
-      }
-    }
-    results::RepresentationSamples representation;
-    representation.set_step(step);
-    representation.set_set(eval.set);
-    for (const envs::ContextRange& range : context_ranges_) {
-      representation.add_context_names(range.name);
-    }
-    // round r's episodes, e = r·copies + c, each reset k with the seed it would have, had
-    // context i's episodes run one after another; a last round's copies past eval_episodes
-    // run too, but their returns are dropped
-    const int stride = config_.representation_stride();
-    const int instances = acting.env->num_envs();
-    std::vector<uint64_t> seeds(static_cast<size_t>(instances));
-    std::vector<double> returns(static_cast<size_t>(instances));
-    for (int first = 0; first < episodes; first += instances / n) {
-      const EpisodeReset reset = [&](int k) {
-        for (int j = 0; j < instances; ++j) {
-          const int64_t e = first + j / n;
-          seeds[static_cast<size_t>(j)] = envs::EpisodeSeed(
-              eval_seed_, eval.stream, j % n, eval.episodes_started + resets * e + k);
-        }
-        return acting.env->ResetWithSeeds(seeds);
-      };
-      CTXRL_RETURN_IF_ERROR(BeginEpisodes(acting, ActMode::kDeterministic, reset));
-      std::fill(returns.begin(), returns.end(), 0.0);
-      for (int64_t t = 0; !acting.env->timestep().last(); ++t) {
-        // z of each context's first episode
-        if (first == 0 && stride > 0 && t % stride == 0) {
-          RecordRepresentation(acting, n, representation);
-        }
-        CTXRL_RETURN_IF_ERROR(Step(acting, ActMode::kDeterministic,
-                                   [&](int j, const TransitionView& transition, bool) {
-                                     returns[static_cast<size_t>(j)] += transition.reward;
-                                   }));
-      }
-      for (int j = 0; j < instances && first + j / n < episodes; ++j) {
-        set_result->mutable_contexts(j % n)->add_episode_returns(returns[static_cast<size_t>(j)]);
-      }
-    }
-    eval.episodes_started += int64_t{resets} * episodes;
-    if (representation.z_size() > 0) *result.add_representations() = std::move(representation);
-  }
-  last_eval_ = results::EvaluationSummary(*evaluation);
+  CTXRL_RETURN_IF_ERROR(evaluator_->Evaluate(step, result));
+  last_eval_ = results::EvaluationSummary(result.evaluations(result.evaluations_size() - 1));
   progress_note_ = absl::StrCat(last_eval_, last_diagnostics_);
   progress_.Log(absl::StrCat("evaluation ", last_eval_));
   return absl::OkStatus();
@@ -543,8 +292,8 @@ absl::Status Trainer::SaveRunState(int64_t next_step, const results::RunResult& 
   env_state->mutable_actions()->Add(env.actions.begin(), env.actions.end());
   train_.windows->SaveState(state.mutable_train()->mutable_windows());
   state.mutable_train()->set_at_start(train_.at_start.data(), train_.at_start.size());
-  for (const EvalEnv& eval : eval_) {
-    state.add_evaluation_episodes_started(eval.episodes_started);
+  for (int64_t started : *evaluator_->mutable_episodes_started()) {
+    state.add_evaluation_episodes_started(started);
   }
   *state.mutable_sampler() = ToProto(sampler_);
   *state.mutable_random_actions() = ToProto(random_actions_);
@@ -589,17 +338,17 @@ absl::Status Trainer::RestoreRunState(const RunState& state) {
   const int n = train_.env->num_envs();
   if (state.train().at_start().size() != static_cast<size_t>(n) ||
       state.episode_returns_size() != n ||
-      state.evaluation_episodes_started_size() != static_cast<int>(eval_.size())) {
+      state.evaluation_episodes_started_size() !=
+          static_cast<int>(evaluator_->mutable_episodes_started()->size())) {
     return absl::InvalidArgumentError(absl::StrCat(
         "the run state has ", state.train().at_start().size(), " episode flags, ",
         state.episode_returns_size(), " running returns and ",
         state.evaluation_episodes_started_size(), " evaluation envs; this run has ", n, ", ", n,
-        " and ", eval_.size()));
+        " and ", evaluator_->mutable_episodes_started()->size()));
   }
   train_.at_start.assign(state.train().at_start().begin(), state.train().at_start().end());
-  for (size_t i = 0; i < eval_.size(); ++i) {
-    eval_[i].episodes_started = state.evaluation_episodes_started(static_cast<int>(i));
-  }
+  evaluator_->mutable_episodes_started()->assign(state.evaluation_episodes_started().begin(),
+                                                 state.evaluation_episodes_started().end());
   sampler_ = Rng::FromState(state.sampler().key(), state.sampler().counter());
   random_actions_ = Rng::FromState(state.random_actions().key(), state.random_actions().counter());
   episode_returns_.assign(state.episode_returns().begin(), state.episode_returns().end());
@@ -755,22 +504,6 @@ absl::Status Trainer::Run(results::RunResult& result) {
 }
 
 }  // namespace
-
-uint64_t EvaluationSeed(uint64_t run_seed) {
-  return MixBits(run_seed ^ 0x6576616c5f736565ULL);  // "eval_see"
-}
-
-results::ContextSet ResultContextSet(envs::ContextSetKind kind) {
-  switch (kind) {
-    case envs::ContextSetKind::kTrain:
-      return results::CONTEXT_SET_TRAIN;
-    case envs::ContextSetKind::kEvalIn:
-      return results::CONTEXT_SET_EVAL_IN;
-    case envs::ContextSetKind::kEvalOut:
-      return results::CONTEXT_SET_EVAL_OUT;
-  }
-  return results::CONTEXT_SET_UNSPECIFIED;
-}
 
 double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation) {
   return truncated && terminal_on_truncation ? 0.0 : env_discount;

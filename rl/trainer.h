@@ -43,6 +43,7 @@
 #include "results/run_printing.h"
 #include "rl/agent.h"
 #include "rl/context_method.h"
+#include "rl/evaluator.h"
 #include "rl/sac_config.pb.h"
 
 namespace ctxrl::rl {
@@ -117,14 +118,6 @@ absl::Status RemoveRunState(const std::string& state_path);
 // The discount stored for a transition: the env's, or 0 on truncation when
 // terminal_on_truncation.
 double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation);
-
-// The seed of run `run_seed`'s evaluation episodes: each reset of an evaluation env is seeded
-// envs::EpisodeSeed(EvaluationSeed(run_seed), set, context, reset count) (docs/protocol.md,
-// "Seeding"); eval/oracle replays the same episodes with it.
-uint64_t EvaluationSeed(uint64_t run_seed);
-
-// A context set's name in results (train, eval_in, eval_out).
-results::ContextSet ResultContextSet(envs::ContextSetKind kind);
 
 // The table a run's callers print at its end (results/run_printing.h), under its old name.
 using ::ctxrl::results::ResultTable;

@@ -257,24 +257,6 @@ MethodFactory WindowChecking(WindowCounts* counts) {
   };
 }
 
-TEST(TrainerTest, ActingWindowsAreThePreviousTransitionsOrTheWarmUp) {
-  TrainerOptions options = TinyOptions();
-  WindowCounts counts;
-  options.make_method = WindowChecking(&counts);
-  ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));
-  EXPECT_EQ(result.method(), "window_check");
-  // no training episode starts after the random phase (30 steps < 100); 3 evaluations x
-  // 3 sets x 1 episode of 20 contexts start with a warm-up window
-  EXPECT_EQ(counts.first_steps, 3 * 3 * 20);
-  EXPECT_EQ(counts.warm_up_windows, 3 * 3 * 20);
-
-  options.config.set_context_warm_up(false);
-  WindowCounts padded;
-  options.make_method = WindowChecking(&padded);
-  ASSERT_OK(Train(options).status());
-  EXPECT_EQ(padded.first_steps, 0);  // padding ends with the first observation itself
-}
-
 // Records the true contexts the method is given: when acting (by `training`, i.e. collecting
 // or evaluating) and in replay batches (with each row's ring).
 struct SeenContexts {
@@ -348,50 +330,6 @@ TEST(TrainerTest, EveryActingAndReplayedRowCarriesItsTrueContext) {
   EXPECT_EQ(replayed, seen.acting_training);
 }
 
-// A method whose "inferred context" is the true one: its representation samples must come back
-// with the contexts they were taken in.
-class TrueContextRepresentation : public ContextMethod {
- public:
-  std::string name() const override { return "true_context"; }
-  ConditioningSpec spec() const override { return {}; }
-  std::vector<tensor::Tensor> ConditioningInputs(const TransitionBatch&, bool) override {
-    return {};
-  }
-  absl::StatusOr<MethodUpdate> Update(const TransitionBatch&) override { return MethodUpdate(); }
-  Conditioning Condition(SacNetwork, absl::Span<const autodiff::Var>) const override {
-    return {};
-  }
-  tensor::Tensor Representation(const TransitionBatch& batch) override {
-    return batch.contexts.Clone();
-  }
-};
-
-TEST(TrainerTest, RepresentationSamplesAreTakenInTheFirstEpisodeOfEverySetAndEvaluation) {
-  TrainerOptions options = TinyOptions();  // 3 evaluations of 3 sets, 1 episode of 100 steps
-  options.config.set_representation_stride(25);
-  options.make_method =
-      [](const MethodEnvironment&) -> absl::StatusOr<std::unique_ptr<ContextMethod>> {
-    return std::make_unique<TrueContextRepresentation>();
-  };
-  ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));
-  ASSERT_EQ(result.representations_size(), 3 * 3);
-  for (const results::RepresentationSamples& samples : result.representations()) {
-    EXPECT_EQ(samples.z_dim(), 2);
-    EXPECT_EQ(samples.context_names_size(), 2);
-    ASSERT_EQ(samples.context_index_size(), 4 * 20);  // steps 0, 25, 50, 75 of 20 contexts
-    for (int i = 0; i < samples.context_index_size(); ++i) {
-      EXPECT_EQ(samples.z(2 * i), static_cast<float>(samples.context_values(2 * i)));
-      EXPECT_EQ(samples.z(2 * i + 1), static_cast<float>(samples.context_values(2 * i + 1)));
-    }
-  }
-  EXPECT_EQ(result.representations(8).step(), 20);
-  EXPECT_EQ(result.representations(8).set(), results::CONTEXT_SET_EVAL_OUT);
-  // methods without a representation record none
-  options.make_method = nullptr;
-  ASSERT_OK_AND_ASSIGN(results::RunResult dr, Train(options));
-  EXPECT_EQ(dr.representations_size(), 0);
-}
-
 TEST(TrainerTest, StoredDiscountBootstrapsTruncationUnlessThePresetSaysTerminal) {
   EXPECT_EQ(StoredDiscount(1.0, /*truncated=*/true, /*terminal_on_truncation=*/false), 1.0);
   EXPECT_EQ(StoredDiscount(1.0, true, true), 0.0);
@@ -399,9 +337,9 @@ TEST(TrainerTest, StoredDiscountBootstrapsTruncationUnlessThePresetSaysTerminal)
   EXPECT_EQ(StoredDiscount(1.0, false, true), 1.0);   // mid-episode
 }
 
-TEST(TrainerTest, EvaluationEpisodesSideBySideAreTheEpisodesRunOneAfterAnother) {
-  // ODE: dense rewards, so the returns tell the episodes apart; 5 episodes, run one, two
-  // (rounds of 2, 2 and 1) or all five at a time, with a window (warm-up resets) and without
+// How the evaluation runs its episodes (rl/evaluator_test.cc checks that they are the same
+// episodes) does not touch training.
+TEST(TrainerTest, EvaluationSideBySideLeavesTrainingUntouched) {
   const auto run = [](int side_by_side, bool with_window) {
     TrainerOptions options = TinyOptions();
     options.env = "ode";
@@ -416,35 +354,16 @@ TEST(TrainerTest, EvaluationEpisodesSideBySideAreTheEpisodesRunOneAfterAnother) 
   for (const bool with_window : {false, true}) {
     const results::RunResult one = run(1, with_window);
     ASSERT_EQ(one.evaluations_size(), 3);
-    std::set<double> distinct;
     for (const int side_by_side : {2, 5}) {
       const results::RunResult batched = run(side_by_side, with_window);
       EXPECT_EQ(batched.learning_curve_size(), one.learning_curve_size());
-      for (int c = 0; c < one.learning_curve_size(); ++c) {  // training is untouched
+      for (int c = 0; c < one.learning_curve_size(); ++c) {
         EXPECT_EQ(batched.learning_curve(c).mean_episode_return(),
-                  one.learning_curve(c).mean_episode_return());
+                  one.learning_curve(c).mean_episode_return())
+            << "side by side " << side_by_side << (with_window ? ", window" : "");
       }
       ASSERT_EQ(batched.evaluations_size(), 3);
-      for (int e = 0; e < 3; ++e) {
-        for (int s = 0; s < 3; ++s) {
-          const results::SetEvaluation& a = one.evaluations(e).sets(s);
-          const results::SetEvaluation& b = batched.evaluations(e).sets(s);
-          ASSERT_EQ(a.contexts_size(), b.contexts_size());
-          for (int i = 0; i < a.contexts_size(); ++i) {
-            ASSERT_EQ(b.contexts(i).episode_returns_size(), 5);
-            for (int k = 0; k < 5; ++k) {
-              const double expected = a.contexts(i).episode_returns(k);
-              distinct.insert(expected);
-              // equal up to rounding (docs/protocol.md, "Evaluation")
-              EXPECT_NEAR(b.contexts(i).episode_returns(k), expected, 1e-6 * (1 + expected))
-                  << "evaluation " << e << " set " << s << " context " << i << " episode " << k
-                  << " side by side " << side_by_side << (with_window ? ", window" : "");
-            }
-          }
-        }
-      }
     }
-    EXPECT_GT(distinct.size(), 20u);  // the episodes differ: each has its own seed
   }
 }
 
