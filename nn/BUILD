@@ -438,8 +438,10 @@ cc_test(
     srcs = ["gru_test.cc"],
     deps = [
         ":gru",
+        "//autodiff:compiled_graph",
         "//autodiff:gradient_check",
         "//autodiff:var",
+        "//autodiff/ops",
         "//autodiff/ops:shape",
         "//base:rng",
         "//tensor",

@@ -14,10 +14,18 @@
 namespace ctxrl::nn {
 
 template <typename T>
+autodiff::BasicVar<T> KeepFromReset(const tensor::BasicTensor<T>& reset) {
+  CTXRL_CHECK_EQ(reset.rank(), 2) << "GRU reset mask " << reset.ShapeString();
+  tensor::BasicTensor<T> keep = tensor::BasicTensor<T>::Empty({reset.dim(0), reset.dim(1), 1});
+  for (int64_t i = 0; i < reset.size(); ++i) keep[i] = reset[i] != T(0) ? T(0) : T(1);
+  return autodiff::BasicVar<T>::Constant(keep);
+}
+
+template <typename T>
 GruOutput<T> GruForward(const std::vector<GruLayerWeights<T>>& layers,
                         const autodiff::BasicVar<T>& x,
                         const std::vector<autodiff::BasicVar<T>>& initial,
-                        const tensor::BasicTensor<T>* reset) {
+                        const autodiff::BasicVar<T>& keep) {
   using V = autodiff::BasicVar<T>;
   CTXRL_CHECK(!layers.empty()) << "GruForward with no layers";
   CTXRL_CHECK(x.rank() == 3 && x.dim(1) >= 1)
@@ -25,19 +33,16 @@ GruOutput<T> GruForward(const std::vector<GruLayerWeights<T>>& layers,
   CTXRL_CHECK(initial.empty() || initial.size() == layers.size())
       << "GRU initial state has " << initial.size() << " layers, the stack " << layers.size();
   const int64_t batch = x.dim(0), time = x.dim(1);
-  // keep[t] = 1 − reset[:, t] as a [batch, 1] constant, or undefined where nothing resets
-  std::vector<V> keep(static_cast<size_t>(time));
-  if (reset != nullptr) {
-    CTXRL_CHECK(reset->rank() == 2 && reset->dim(0) == batch && reset->dim(1) == time)
-        << "GRU reset mask " << reset->ShapeString() << " for input " << x.ShapeString();
-    for (int64_t t = 0; t < time; ++t) {
-      tensor::BasicTensor<T> k = tensor::BasicTensor<T>::Empty({batch, 1});
-      bool any = false;
-      for (int64_t b = 0; b < batch; ++b) {
-        k[b] = (*reset)[b * time + t] != T(0) ? T(0) : T(1);
-        any |= k[b] == T(0);
-      }
-      if (any) keep[static_cast<size_t>(t)] = V::Constant(k);
+  bool carried = false;  // whether any layer starts from a state (else step 0 starts from zero)
+  for (const V& h : initial) carried = carried || h.defined();
+  // keep_t as [batch, 1], shared by the layers, where a state is there to multiply
+  std::vector<V> keeps(static_cast<size_t>(time));
+  if (keep.defined()) {
+    CTXRL_CHECK(keep.shape() == tensor::Shape({batch, time, 1}))
+        << "GRU keep mask " << keep.ShapeString() << " for input " << x.ShapeString();
+    for (int64_t t = carried ? 0 : 1; t < time; ++t) {
+      keeps[static_cast<size_t>(t)] =
+          autodiff::Reshape(autodiff::Slice(keep, 1, t, 1), {batch, 1});
     }
   }
   GruOutput<T> out;
@@ -57,11 +62,11 @@ GruOutput<T> GruForward(const std::vector<GruLayerWeights<T>>& layers,
     std::vector<V> hs;
     hs.reserve(static_cast<size_t>(time));
     for (int64_t t = 0; t < time; ++t) {
-      if (h.defined() && keep[static_cast<size_t>(t)].defined()) {
-        h = h * keep[static_cast<size_t>(t)];
-      }
       const V xt = autodiff::Reshape(autodiff::Slice(projected, 1, t, 1), {batch, 3 * hidden});
       const std::vector<V> xg = autodiff::Split(xt, 1, {2 * hidden, hidden});
+      if (h.defined() && keeps[static_cast<size_t>(t)].defined()) {
+        h = h * keeps[static_cast<size_t>(t)];
+      }
       // recurrent part: h·W_hhᵀ + b_hh, or just b_hh from a zero state
       V hg;
       if (h.defined()) {
@@ -80,7 +85,7 @@ GruOutput<T> GruForward(const std::vector<GruLayerWeights<T>>& layers,
       const V& r = gates[0];
       const V& z = gates[1];
       const V n = autodiff::Tanh(hn.defined() ? xg[1] + r * hn : xg[1]);
-      // h' = n + z·(h − n)
+      // h' = (1 - z) n + z h = n + z·(h − n); from zero: n - z n
       h = h.defined() ? n + z * (h - n) : n - z * n;
       hs.push_back(h);
     }
@@ -91,14 +96,16 @@ GruOutput<T> GruForward(const std::vector<GruLayerWeights<T>>& layers,
   return out;
 }
 
+template autodiff::BasicVar<float> KeepFromReset(const tensor::BasicTensor<float>&);
+template autodiff::BasicVar<double> KeepFromReset(const tensor::BasicTensor<double>&);
 template GruOutput<float> GruForward(const std::vector<GruLayerWeights<float>>&,
                                      const autodiff::BasicVar<float>&,
                                      const std::vector<autodiff::BasicVar<float>>&,
-                                     const tensor::BasicTensor<float>*);
+                                     const autodiff::BasicVar<float>&);
 template GruOutput<double> GruForward(const std::vector<GruLayerWeights<double>>&,
                                       const autodiff::BasicVar<double>&,
                                       const std::vector<autodiff::BasicVar<double>>&,
-                                      const tensor::BasicTensor<double>*);
+                                      const autodiff::BasicVar<double>&);
 
 Gru::Gru(int64_t input, int64_t hidden, int layers, Rng& rng) : input_(input), hidden_(hidden) {
   CTXRL_CHECK(input > 0 && hidden > 0 && layers > 0)
@@ -117,7 +124,11 @@ Gru::Gru(int64_t input, int64_t hidden, int layers, Rng& rng) : input_(input), h
 
 GruOutput<float> Gru::Forward(const autodiff::Var& x, const std::vector<autodiff::Var>& state,
                               const tensor::Tensor* reset) const {
-  return GruForward(weights_, x, state, reset);
+  if (reset == nullptr) return GruForward(weights_, x, state);
+  CTXRL_CHECK(reset->rank() == 2 && reset->dim(0) == x.dim(0) && x.rank() == 3 &&
+              reset->dim(1) == x.dim(1))
+      << "GRU reset mask " << reset->ShapeString() << " for input " << x.ShapeString();
+  return GruForward(weights_, x, state, KeepFromReset(*reset));
 }
 
 std::vector<autodiff::Var> Gru::Step(const autodiff::Var& x,
@@ -129,7 +140,7 @@ std::vector<autodiff::Var> Gru::Step(const autodiff::Var& x,
   CTXRL_CHECK(done->rank() == 1 && done->dim(0) == x.dim(0))
       << "Gru::Step done mask " << done->ShapeString() << " for input " << x.ShapeString();
   const tensor::Tensor reset = done->Reshape({x.dim(0), 1});
-  return GruForward(weights_, x3, state, &reset).h;
+  return GruForward(weights_, x3, state, KeepFromReset(reset)).h;
 }
 
 }  // namespace ctxrl::nn

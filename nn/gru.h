@@ -10,13 +10,15 @@
 // Initialisation is PyTorch's: U(±1/sqrt(hidden)) for everything.
 //
 // The hidden state is carried across calls by the caller (pass the returned `h` back in;
-// Detach it to truncate back-propagation) and reset per sample by a `reset` mask
-// [batch, time]: reset[b, t] = 1 zeroes sample b's state of every layer *before* step t
-// (step t is the first of a new episode), as AMAGO zeroes the hidden state on done.
+// Detach it to truncate back-propagation) and cut per sample at episode starts by a `keep`
+// mask [batch, time, 1]: sample b's state of every layer is multiplied by keep[b, t] before
+// step t, so keep[b, t] = 0 makes step t the first of a new episode (as AMAGO zeroes the hidden
+// state on done) and 1 carries the state. `keep` is a Var, so a traced (compiled) graph reads
+// each batch's episode starts rather than freezing those of the trace.
 //
 //   Gru gru(/*input=*/obs_dim + act_dim + 1, /*hidden=*/256, /*layers=*/2, rng);
-//   GruOutput<float> out = gru.Forward(x, state, &reset);   // x [batch, time, input]
-//   state = out.h;                                          // carried to the next call
+//   GruOutput<float> out = GruForward(gru.weights(), x, state, keep);  // x [batch, time, input]
+//   state = out.h;                                                     // carried to the next call
 #ifndef CTXRL_NN_GRU_H_
 #define CTXRL_NN_GRU_H_
 
@@ -47,13 +49,18 @@ struct GruOutput {
 };
 
 // Runs the stack over x [batch, time, in] from `initial` (per layer [batch, hidden]; empty
-// or undefined entries mean zeros). `reset`, if given, is a 0/1 tensor [batch, time] (see the
-// file comment). CHECK-fails naming the shapes when they do not fit.
+// or undefined entries mean zeros). `keep`, if defined, is [batch, time, 1] (see the file
+// comment; any values act as multipliers). CHECK-fails naming the shapes when they do not fit.
 template <typename T>
 GruOutput<T> GruForward(const std::vector<GruLayerWeights<T>>& layers,
                         const autodiff::BasicVar<T>& x,
                         const std::vector<autodiff::BasicVar<T>>& initial = {},
-                        const tensor::BasicTensor<T>* reset = nullptr);
+                        const autodiff::BasicVar<T>& keep = {});
+
+// The keep mask of a 0/1 reset tensor [batch, time] (reset[b, t] = 1: step t starts an
+// episode), as a constant [batch, time, 1].
+template <typename T>
+autodiff::BasicVar<T> KeepFromReset(const tensor::BasicTensor<T>& reset);
 
 class Gru {
  public:

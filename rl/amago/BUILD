@@ -118,48 +118,12 @@ cc_test(
 )
 
 cc_library(
-    name = "masked_gru",
-    srcs = ["masked_gru.cc"],
-    hdrs = ["masked_gru.h"],
-    deps = [
-        "//autodiff:var",
-        "//autodiff/ops:activation",
-        "//autodiff/ops:arithmetic",
-        "//autodiff/ops:matmul",
-        "//autodiff/ops:shape",
-        "//base:check",
-        "//nn:gru",
-        "//nn:linear",
-        "//nn:lstm",
-    ],
-)
-
-cc_test(
-    name = "masked_gru_test",
-    size = "small",
-    srcs = ["masked_gru_test.cc"],
-    deps = [
-        ":masked_gru",
-        "//autodiff:compiled_graph",
-        "//autodiff:gradient_check",
-        "//autodiff:var",
-        "//autodiff/ops",
-        "//base:rng",
-        "//nn:gru",
-        "//tensor",
-        "//tensor:random",
-        "@com_google_googletest//:gtest_main",
-    ],
-)
-
-cc_library(
     name = "backbone",
     srcs = ["backbone.cc"],
     hdrs = ["backbone.h"],
     deps = [
         ":amago_config",
         ":amago_config_cc_proto",
-        ":masked_gru",
         "//autodiff:var",
         "//autodiff/ops:activation",
         "//autodiff/ops:arithmetic",

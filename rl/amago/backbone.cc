@@ -7,7 +7,6 @@
 #include "autodiff/ops/shape.h"
 #include "base/check.h"
 #include "rl/amago/amago_config.h"
-#include "rl/amago/masked_gru.h"
 
 namespace ctxrl::rl::amago {
 
@@ -58,7 +57,7 @@ autodiff::Var Backbone::Forward(const autodiff::Var& x, const autodiff::Var& kee
   CTXRL_CHECK(x.rank() == 3 && x.dim(2) == input_dim_)
       << "Backbone input " << x.ShapeString() << " for input_dim " << input_dim_;
   const autodiff::Var e = Timestep(x);
-  const autodiff::Var h = gru_ != nullptr ? MaskedGruForward(gru_->weights(), e, keep)
+  const autodiff::Var h = gru_ != nullptr ? nn::GruForward(gru_->weights(), e, {}, keep).sequence
                                           : FeedForward(e);
   return out_norm_->Forward(out_->Forward(h));
 }
@@ -69,7 +68,7 @@ autodiff::Var Backbone::ForwardLast(const autodiff::Var& x, const autodiff::Var&
   const int64_t b = x.dim(0), t = x.dim(1);
   autodiff::Var h;
   if (gru_ != nullptr) {
-    const autodiff::Var sequence = MaskedGruForward(gru_->weights(), Timestep(x), keep);
+    const autodiff::Var sequence = nn::GruForward(gru_->weights(), Timestep(x), {}, keep).sequence;
     h = autodiff::Reshape(autodiff::Slice(sequence, 1, t - 1, 1), {b, sequence.dim(2)});
   } else {
     // memoryless: only the last step's input matters
