@@ -39,8 +39,7 @@ std::string ResultTable(const RunResult& result) {
 std::string EvaluationSummary(const Evaluation& evaluation) {
   std::string summary = absl::StrCat("@", evaluation.step());
   for (const SetEvaluation& set : evaluation.sets()) {
-    absl::StrAppendFormat(&summary, " %s %.1f", ContextSetName(set.set()),
-                          SetAverageReturn(set));
+    absl::StrAppendFormat(&summary, " %s %.1f", ContextSetName(set.set()), SetAverageReturn(set));
   }
   return summary;
 }

@@ -50,8 +50,7 @@ TEST(ResultTableTest, ARunWithoutEvaluationsSaysSo) {
 }
 
 TEST(EvaluationSummaryTest, GivesTheStepAndEachSetsAerToOneDecimal) {
-  EXPECT_EQ(EvaluationSummary(MakeEvaluation(1000, 12.34, 0.06)),
-            "@1000 train 12.3 eval_out 0.1");
+  EXPECT_EQ(EvaluationSummary(MakeEvaluation(1000, 12.34, 0.06)), "@1000 train 12.3 eval_out 0.1");
 }
 
 TEST(EvaluationSummaryTest, AveragesOverTheContextsOfTheSet) {

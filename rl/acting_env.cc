@@ -82,8 +82,7 @@ absl::Status ActingLoop::Step(ActingEnv& acting, ActMode mode, const TransitionS
   return absl::OkStatus();
 }
 
-absl::Status ActingLoop::BeginEpisodes(ActingEnv& acting, ActMode mode,
-                                       const EpisodeReset& reset) {
+absl::Status ActingLoop::BeginEpisodes(ActingEnv& acting, ActMode mode, const EpisodeReset& reset) {
   CTXRL_RETURN_IF_ERROR(reset(0));
   acting.at_start.assign(static_cast<size_t>(acting.env->num_envs()), 1);
   if (acting.windows->window() == 0) return absl::OkStatus();

@@ -41,9 +41,7 @@ class WindowCheckingAgent : public Agent {
     return tensor::Tensor::Full({batch.size(), 2}, 0.25f);
   }
   absl::StatusOr<std::string> SaveState() const override { return std::string(); }
-  absl::Status LoadState(absl::string_view, absl::string_view) override {
-    return absl::OkStatus();
-  }
+  absl::Status LoadState(absl::string_view, absl::string_view) override { return absl::OkStatus(); }
 
  private:
   void CheckWindows(const TransitionBatch& batch) {
@@ -158,19 +156,18 @@ TEST(ActingEnvTest, StepHandsEveryInstancesTransitionToTheSinkFirstOnlyAfterARes
   }
   int transitions = 0, firsts = 0, truncated_ones = 0;
   for (int t = 0; !acting.env->timestep().last(); ++t) {
-    ASSERT_OK(loop.Step(acting, ActMode::kStochastic,
-                        [&](int i, const TransitionView& transition, bool truncated) {
-                          ++transitions;
-                          firsts += transition.first;
-                          EXPECT_EQ(transition.first, t == 0);
-                          truncated_ones += truncated;
-                          // the observation the step began in, and the action taken
-                          EXPECT_THAT(transition.observation,
-                                      ::testing::ElementsAreArray(previous[i]));
-                          EXPECT_THAT(transition.action, ::testing::Each(0.25));
-                          previous[i].assign(transition.next_observation.begin(),
-                                             transition.next_observation.end());
-                        }));
+    ASSERT_OK(loop.Step(
+        acting, ActMode::kStochastic, [&](int i, const TransitionView& transition, bool truncated) {
+          ++transitions;
+          firsts += transition.first;
+          EXPECT_EQ(transition.first, t == 0);
+          truncated_ones += truncated;
+          // the observation the step began in, and the action taken
+          EXPECT_THAT(transition.observation, ::testing::ElementsAreArray(previous[i]));
+          EXPECT_THAT(transition.action, ::testing::Each(0.25));
+          previous[i].assign(transition.next_observation.begin(),
+                             transition.next_observation.end());
+        }));
   }
   EXPECT_EQ(transitions, 2 * 100);  // DI: 100-step episodes
   EXPECT_EQ(firsts, 2);

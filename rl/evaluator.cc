@@ -132,8 +132,8 @@ absl::Status Evaluator::Evaluate(int64_t step, results::RunResult& result) {
       const EpisodeReset reset = [&](int k) {
         for (int j = 0; j < instances; ++j) {
           const int64_t e = first + j / n;
-          seeds[static_cast<size_t>(j)] = envs::EpisodeSeed(eval_seed_, eval.stream, j % n,
-                                                            episodes_started + resets * e + k);
+          seeds[static_cast<size_t>(j)] =
+              envs::EpisodeSeed(eval_seed_, eval.stream, j % n, episodes_started + resets * e + k);
         }
         return acting.env->ResetWithSeeds(seeds);
       };

@@ -56,9 +56,7 @@ class FakeAgent : public Agent {
     return representation_ ? inputs.contexts.Clone() : tensor::Tensor();
   }
   absl::StatusOr<std::string> SaveState() const override { return std::string(); }
-  absl::Status LoadState(absl::string_view, absl::string_view) override {
-    return absl::OkStatus();
-  }
+  absl::Status LoadState(absl::string_view, absl::string_view) override { return absl::OkStatus(); }
 
  private:
   void CountWindows(const TransitionBatch& batch) {
@@ -66,9 +64,8 @@ class FakeAgent : public Agent {
     for (int64_t i = 0; i < batch.size(); ++i) {
       bool chained = true, padding = true;
       for (int64_t j = 0; j < o; ++j) {
-        chained = chained &&
-                  batch.window_next_observations[(i * k + k - 1) * o + j] ==
-                      batch.observations.at(i, j);
+        chained = chained && batch.window_next_observations[(i * k + k - 1) * o + j] ==
+                                 batch.observations.at(i, j);
       }
       for (int64_t t = 0; t < k * a; ++t) {
         padding = padding && batch.window_actions[i * k * a + t] == 0;
@@ -245,8 +242,7 @@ TEST(EvaluatorTest, EpisodesStartedCountEveryResetOfEachSetsContexts) {
   options.config.set_eval_episodes(2);
   options.config.set_context_warm_up(true);
   FakeAgent agent(ActionDim("di"), /*window=*/3, false);
-  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Evaluator> evaluator,
-                       Evaluator::Create(options, &agent));
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Evaluator> evaluator, Evaluator::Create(options, &agent));
   EXPECT_THAT(*evaluator->mutable_episodes_started(), ::testing::ElementsAre(0, 0, 0));
   results::RunResult result;
   ASSERT_OK(evaluator->Evaluate(0, result));

@@ -5,19 +5,19 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 #include <utility>
+#include <vector>
 
-#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "base/check.h"
-#include "base/checksummed_file.h"
 #include "base/file_io.h"
-#include "base/file_lock.h"
 #include "base/progress.h"
 #include "base/rng.h"
 #include "base/status_macros.h"
 #include "envs/context_sets.h"
+#include "envs/env.h"
 #include "envs/vector_env.h"
 #include "results/run_printing.h"
 #include "rl/acting_env.h"
@@ -25,6 +25,7 @@
 #include "rl/evaluator.h"
 #include "rl/replay_buffer.h"
 #include "rl/run_state.pb.h"
+#include "rl/run_state_store.h"
 #include "rl/sac_agent.h"
 #include "rl/sac_config.h"
 #include "tensor/gemm.h"
@@ -34,8 +35,6 @@ namespace ctxrl::rl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-constexpr char kRunStateFormat[] = "ctxrl.rl.RunState/1";
 
 class Trainer {
  public:
@@ -54,19 +53,17 @@ class Trainer {
   // The evaluator's evaluation at `step`, and its summary into the progress log.
   absl::Status Evaluate(int64_t step, results::RunResult& result);
   void RecordCurve(int64_t step, results::RunResult& result);
-  // Identifies the run whose state a file holds: env, method, seed and the whole config.
-  std::string RunKey(const results::RunResult& result) const;
-  // Writes the run's state (the next training step is `next_step`) to options_.state_path,
-  // keeping the previous one at ".prev".
-  absl::Status SaveRunState(int64_t next_step, const results::RunResult& result);
-  // Continues from the newest undamaged state file, if any: sets `result` and `*next_step`
-  // and returns true; false when there is none.
-  absl::StatusOr<bool> Resume(results::RunResult& result, int64_t* next_step);
+  // The pieces of this run that its state holds.
+  RunStateFields StateFields();
+  // Writes the run's state (the next training step is `next_step`) into `store`.
+  absl::Status SaveRunState(RunStateStore& store, int64_t next_step,
+                            const results::RunResult& result);
+  // Continues from the newest undamaged state in `store`, if any: sets `result` and
+  // `*next_step` and returns true; false when there is none.
+  absl::StatusOr<bool> Resume(RunStateStore& store, results::RunResult& result, int64_t* next_step);
   // The agent's diagnostics after `updates` updates, into the result and the CSV (if any); the
   // latest critic loss and alpha into the progress line.
-  absl::Status RecordDiagnostics(int64_t updates, double wall_seconds,
-                                 results::RunResult& result);
-  absl::Status RestoreRunState(const RunState& state);
+  absl::Status RecordDiagnostics(int64_t updates, double wall_seconds, results::RunResult& result);
 
   TrainerOptions options_;
   SacConfig config_;
@@ -85,7 +82,7 @@ class Trainer {
   int64_t curve_count_ = 0;
   std::string last_eval_;
   std::string last_diagnostics_;  // the latest critic loss and alpha
-  std::string progress_note_;     // the progress line's note: the two above, formed when they change
+  std::string progress_note_;     // the progress line's note: the two above, formed on change
   std::optional<DiagnosticsCsv> diagnostics_csv_;
   Clock::time_point diagnostics_time_;  // of the previous row (or the training phase's start)
   int64_t diagnostics_update_ = 0;      // its update
@@ -265,154 +262,46 @@ absl::Status Trainer::RecordDiagnostics(int64_t updates, double wall_seconds,
   return diagnostics_csv_->Append(timing, values);
 }
 
-std::string Trainer::RunKey(const results::RunResult& result) const {
-  return absl::StrCat(result.env(), " / ", result.method(), " / seed ", result.seed(), "\n",
-                      result.config_text());
+RunStateFields Trainer::StateFields() {
+  RunStateFields fields;
+  fields.agent = agent_.get();
+  fields.replay = buffer_.get();
+  fields.train = &train_;
+  fields.evaluation_episodes_started = evaluator_->mutable_episodes_started();
+  fields.sampler = &sampler_;
+  fields.random_actions = &random_actions_;
+  fields.episode_returns = &episode_returns_;
+  fields.curve_sum = &curve_sum_;
+  fields.curve_count = &curve_count_;
+  return fields;
 }
 
-nn::StreamState ToProto(const Rng& rng) {
-  nn::StreamState state;
-  state.set_key(rng.key());
-  state.set_counter(rng.counter());
-  return state;
-}
-
-absl::Status Trainer::SaveRunState(int64_t next_step, const results::RunResult& result) {
+absl::Status Trainer::SaveRunState(RunStateStore& store, int64_t next_step,
+                                   const results::RunResult& result) {
   const Clock::time_point start = Clock::now();
-  RunState state;
-  state.set_run_key(RunKey(result));
-  state.set_next_step(next_step);
-  CTXRL_ASSIGN_OR_RETURN(*state.mutable_agent(), agent_->SaveState());
-  buffer_->SaveState(state.mutable_replay());
-  const envs::VectorEnvState env = train_.env->State();
-  VectorEnvStateProto* env_state = state.mutable_train()->mutable_env();
-  env_state->set_episodes_started(env.episodes_started);
-  env_state->set_reset(env.reset);
-  env_state->mutable_reset_seeds()->Add(env.reset_seeds.begin(), env.reset_seeds.end());
-  env_state->mutable_actions()->Add(env.actions.begin(), env.actions.end());
-  train_.windows->SaveState(state.mutable_train()->mutable_windows());
-  state.mutable_train()->set_at_start(train_.at_start.data(), train_.at_start.size());
-  for (int64_t started : *evaluator_->mutable_episodes_started()) {
-    state.add_evaluation_episodes_started(started);
-  }
-  *state.mutable_sampler() = ToProto(sampler_);
-  *state.mutable_random_actions() = ToProto(random_actions_);
-  state.mutable_episode_returns()->Add(episode_returns_.begin(), episode_returns_.end());
-  state.set_curve_sum(curve_sum_);
-  state.set_curve_count(curve_count_);
-  *state.mutable_result() = result;
-  std::string bytes;
-  if (!state.SerializeToString(&bytes)) {
-    return absl::InternalError(absl::StrCat("cannot serialise the run state for '",
-                                            options_.state_path, "'"));
-  }
-  // keep the previous state until the new one is on disk: a kill between the two renames
-  // leaves only ".prev", which Resume falls back to
-  const std::string& path = options_.state_path;
-  if (std::filesystem::exists(path)) {
-    std::error_code error;
-    std::filesystem::rename(path, path + ".prev", error);
-    if (error) {
-      return absl::InternalError(absl::StrCat("cannot move '", path, "' to '", path,
-                                              ".prev': ", error.message()));
-    }
-  }
-  CTXRL_RETURN_IF_ERROR(WriteChecksummedFile(path, kRunStateFormat, bytes));
-  progress_.Log(absl::StrFormat(
-      "run state: %.1f MB saved in %.2f s", static_cast<double>(bytes.size()) / 1e6,
-      std::chrono::duration<double>(Clock::now() - start).count()));
+  CTXRL_ASSIGN_OR_RETURN(const RunState state, CaptureRunState(StateFields(), next_step, result));
+  CTXRL_ASSIGN_OR_RETURN(const size_t bytes, store.Save(state));
+  progress_.Log(absl::StrFormat("run state: %.1f MB saved in %.2f s",
+                                static_cast<double>(bytes) / 1e6,
+                                std::chrono::duration<double>(Clock::now() - start).count()));
   return absl::OkStatus();
 }
 
-absl::Status Trainer::RestoreRunState(const RunState& state) {
-  CTXRL_RETURN_IF_ERROR(agent_->LoadState(state.agent(), "the run state's agent"));
-  CTXRL_RETURN_IF_ERROR(buffer_->RestoreState(state.replay()));
-  const VectorEnvStateProto& env_state = state.train().env();
-  envs::VectorEnvState env;
-  env.episodes_started = env_state.episodes_started();
-  env.reset = env_state.reset();
-  env.reset_seeds.assign(env_state.reset_seeds().begin(), env_state.reset_seeds().end());
-  env.actions.assign(env_state.actions().begin(), env_state.actions().end());
-  CTXRL_RETURN_IF_ERROR(train_.env->Restore(env));
-  CTXRL_RETURN_IF_ERROR(train_.windows->RestoreState(state.train().windows()));
-  const int n = train_.env->num_envs();
-  if (state.train().at_start().size() != static_cast<size_t>(n) ||
-      state.episode_returns_size() != n ||
-      state.evaluation_episodes_started_size() !=
-          static_cast<int>(evaluator_->mutable_episodes_started()->size())) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "the run state has ", state.train().at_start().size(), " episode flags, ",
-        state.episode_returns_size(), " running returns and ",
-        state.evaluation_episodes_started_size(), " evaluation envs; this run has ", n, ", ", n,
-        " and ", evaluator_->mutable_episodes_started()->size()));
+absl::StatusOr<bool> Trainer::Resume(RunStateStore& store, results::RunResult& result,
+                                     int64_t* next_step) {
+  CTXRL_ASSIGN_OR_RETURN(std::optional<StoredRunState> stored, store.LoadNewest(RunKey(result)));
+  if (!stored.has_value()) return false;
+  const absl::Status restored = RestoreRunState(stored->state, StateFields());
+  if (!restored.ok()) {
+    return absl::Status(restored.code(), absl::StrCat("cannot resume from '", stored->path,
+                                                      "': ", restored.message()));
   }
-  train_.at_start.assign(state.train().at_start().begin(), state.train().at_start().end());
-  evaluator_->mutable_episodes_started()->assign(state.evaluation_episodes_started().begin(),
-                                                 state.evaluation_episodes_started().end());
-  sampler_ = Rng::FromState(state.sampler().key(), state.sampler().counter());
-  random_actions_ = Rng::FromState(state.random_actions().key(), state.random_actions().counter());
-  episode_returns_.assign(state.episode_returns().begin(), state.episode_returns().end());
-  curve_sum_ = state.curve_sum();
-  curve_count_ = state.curve_count();
-  return absl::OkStatus();
-}
-
-absl::StatusOr<bool> Trainer::Resume(results::RunResult& result, int64_t* next_step) {
-  const std::string& newest = options_.state_path;
-  for (const std::string& path : {newest, newest + ".prev"}) {
-    if (!std::filesystem::exists(path)) continue;
-    absl::StatusOr<std::string> bytes = ReadChecksummedFile(path, kRunStateFormat);
-    RunState state;
-    if (bytes.ok() && !state.ParseFromString(*bytes)) {
-      bytes = absl::DataLossError(absl::StrCat("'", path, "' does not parse as a run state"));
-    }
-    if (!bytes.ok()) {
-      if (bytes.status().code() != absl::StatusCode::kDataLoss) return bytes.status();
-      // always said, progress bar or not: the run loses the work since the previous state
-      std::fprintf(stderr, "passing over a damaged run state: %s\n",
-                   std::string(bytes.status().message()).c_str());
-      // gone, so that the next save does not rotate it over the good previous state
-      std::error_code ignored;
-      std::filesystem::remove(path, ignored);
-      continue;
-    }
-    // the key as saved (its whole config); execution fields may differ (another
-    // gemm_threads, say): they never change the numbers
-    if (WithoutExecutionFields(state.run_key()) != WithoutExecutionFields(RunKey(result))) {
-      const std::string theirs = state.run_key().substr(0, state.run_key().find('\n'));
-      return absl::FailedPreconditionError(absl::StrCat(
-          "'", path, "' holds the state of another run (", theirs,
-          theirs == RunKey(result).substr(0, RunKey(result).find('\n')) ? ", another config"
-                                                                         : "",
-          "); remove it, or write this run elsewhere"));
-    }
-    const absl::Status restored = RestoreRunState(state);
-    if (!restored.ok()) {
-      return absl::Status(restored.code(), absl::StrCat("cannot resume from '", path,
-                                                        "': ", restored.message()));
-    }
-    result = state.result();
-    *next_step = state.next_step();
-    wall_offset_ = result.wall_time_seconds();
-    std::fprintf(stderr, "resumed from '%s' at training step %lld\n", path.c_str(),
-                 static_cast<long long>(*next_step));
-    return true;
-  }
-  return false;
-}
-
-// Removes the temporaries a write of `path` killed midway left (base/file_io.h names them
-// path + ".tmp.<pid>.<n>").
-void RemoveStaleTemporaries(const std::string& path) {
-  const std::filesystem::path p(path);
-  const std::string prefix = p.filename().string() + ".tmp.";
-  std::error_code error;
-  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : ".";
-  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
-    if (absl::StartsWith(entry.path().filename().string(), prefix)) {
-      std::filesystem::remove(entry.path(), error);
-    }
-  }
+  result = stored->state.result();
+  *next_step = stored->state.next_step();
+  wall_offset_ = result.wall_time_seconds();
+  std::fprintf(stderr, "resumed from '%s' at training step %lld\n", stored->path.c_str(),
+               static_cast<long long>(*next_step));
+  return true;
 }
 
 absl::Status Trainer::Run(results::RunResult& result) {
@@ -433,19 +322,16 @@ absl::Status Trainer::Run(results::RunResult& result) {
   for (const std::string* path :
        {&options_.checkpoint_path, &options_.state_path, &options_.diagnostics_path}) {
     if (path->empty()) continue;
-    CTXRL_RETURN_IF_ERROR(
-        MakeDirectories(std::filesystem::path(*path).parent_path().string()));
+    CTXRL_RETURN_IF_ERROR(MakeDirectories(std::filesystem::path(*path).parent_path().string()));
   }
-  std::optional<FileLock> lock;
+  // held (with the run's lock) until the run returns
+  std::optional<RunStateStore> store;
   int64_t first_step = 0;
   bool resumed = false;
   if (!options_.state_path.empty()) {
-    CTXRL_ASSIGN_OR_RETURN(
-        lock, FileLock::Acquire(options_.state_path + ".lock",
-                                absl::StrCat("the run state '", options_.state_path, "'")));
-    RemoveStaleTemporaries(options_.state_path);
+    CTXRL_ASSIGN_OR_RETURN(store, RunStateStore::Open(options_.state_path));
     if (options_.resume) {
-      CTXRL_ASSIGN_OR_RETURN(resumed, Resume(result, &first_step));
+      CTXRL_ASSIGN_OR_RETURN(resumed, Resume(*store, result, &first_step));
     }
   }
 
@@ -478,7 +364,7 @@ absl::Status Trainer::Run(results::RunResult& result) {
       if (!options_.checkpoint_path.empty()) {
         CTXRL_RETURN_IF_ERROR(agent_->SaveCheckpoint(options_.checkpoint_path));
       }
-      if (!options_.state_path.empty()) CTXRL_RETURN_IF_ERROR(SaveRunState(step, result));
+      if (store.has_value()) CTXRL_RETURN_IF_ERROR(SaveRunState(*store, step, result));
       if (step == options_.pause_at_step) {
         return absl::CancelledError(absl::StrCat("paused at training step ", step,
                                                  "; resume from '", options_.state_path, "'"));
@@ -507,19 +393,6 @@ absl::Status Trainer::Run(results::RunResult& result) {
 
 double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation) {
   return truncated && terminal_on_truncation ? 0.0 : env_discount;
-}
-
-absl::Status RemoveRunState(const std::string& state_path) {
-  RemoveStaleTemporaries(state_path);
-  for (const std::string& path :
-       {state_path, state_path + ".prev", state_path + ".lock"}) {
-    std::error_code error;
-    std::filesystem::remove(path, error);
-    if (error) {
-      return absl::InternalError(absl::StrCat("cannot remove '", path, "': ", error.message()));
-    }
-  }
-  return absl::OkStatus();
 }
 
 absl::StatusOr<results::RunResult> Train(const TrainerOptions& options,

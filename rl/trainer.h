@@ -28,6 +28,10 @@
 // the evaluation envs use a seed derived from it, so evaluation episodes never replay training
 // episodes; the learner, the random-action stream and the replay sampler get their own
 // streams. The same options give the same RunResult (except wall_time_seconds).
+//
+// The loop is this file's; its parts have their own: rl/acting_env.h (the act / step /
+// push-window loop and the warm-up), rl/evaluator.h (the evaluation), rl/run_state_store.h (the
+// state a run resumes from) and results/run_printing.h (the table and the progress summary).
 #ifndef CTXRL_RL_TRAINER_H_
 #define CTXRL_RL_TRAINER_H_
 
@@ -44,6 +48,7 @@
 #include "rl/agent.h"
 #include "rl/context_method.h"
 #include "rl/evaluator.h"
+#include "rl/run_state_store.h"
 #include "rl/sac_config.pb.h"
 
 namespace ctxrl::rl {
@@ -110,17 +115,15 @@ struct TrainerOptions {
 absl::StatusOr<results::RunResult> Train(const TrainerOptions& options,
                                          results::RunResult* partial = nullptr);
 
-// Removes a finished run's state files (state_path, its ".prev", ".lock" and temporaries
-// that a killed write left). Call it once the RunResult is safely stored. Errors from errno,
-// naming the file.
-absl::Status RemoveRunState(const std::string& state_path);
-
 // The discount stored for a transition: the env's, or 0 on truncation when
 // terminal_on_truncation.
 double StoredDiscount(double env_discount, bool truncated, bool terminal_on_truncation);
 
 // The table a run's callers print at its end (results/run_printing.h), under its old name.
 using ::ctxrl::results::ResultTable;
+
+// Also declared through this header: EvaluationSeed and ResultContextSet (rl/evaluator.h), and
+// RemoveRunState, which removes a finished run's state files (rl/run_state_store.h).
 
 }  // namespace ctxrl::rl
 

@@ -1,7 +1,6 @@
 #include "rl/trainer.h"
 
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -441,30 +440,6 @@ TEST(TrainerTest, APausedAndResumedRunGivesTheUninterruptedResultBitForBit) {
   }
 }
 
-TEST(TrainerTest, ADamagedStateIsPassedOverForThePreviousOneOrAFreshStart) {
-  TrainerOptions options = ResumableOptions("damaged");
-  const std::string expected = Uninterrupted(options);
-  Pause(options, 120);  // states at 0, 60, 120: ".prev" holds 60's
-  ASSERT_OK_AND_ASSIGN(std::string bytes, ReadFile(options.state_path));
-  bytes[bytes.size() / 2] ^= 0x20;
-  ASSERT_OK(WriteFileAtomically(options.state_path, bytes));
-  EXPECT_TRUE(Resumed(options) == expected) << "from the previous state";
-
-  // killed between moving the newest state to ".prev" and writing the new one
-  ASSERT_OK(RemoveRunState(options.state_path));
-  Pause(options, 120);
-  ASSERT_EQ(std::remove(options.state_path.c_str()), 0);
-  EXPECT_TRUE(Resumed(options) == expected) << "with only the previous state";
-
-  // both damaged (a torn newest, garbage as the previous): a fresh start, never garbage
-  ASSERT_OK(RemoveRunState(options.state_path));
-  Pause(options, 120);
-  ASSERT_OK_AND_ASSIGN(bytes, ReadFile(options.state_path));
-  ASSERT_OK(WriteFileAtomically(options.state_path, bytes.substr(0, bytes.size() / 3)));
-  ASSERT_OK(WriteFileAtomically(options.state_path + ".prev", "not a run state"));
-  EXPECT_TRUE(Resumed(options) == expected) << "afresh";
-}
-
 TEST(TrainerTest, ARunResumesUnderOtherExecutionFieldsWithTheUninterruptedResult) {
   TrainerOptions options = ResumableOptions("execution");
   const std::string expected = Uninterrupted(options);
@@ -475,6 +450,8 @@ TEST(TrainerTest, ARunResumesUnderOtherExecutionFieldsWithTheUninterruptedResult
   EXPECT_TRUE(Resumed(options) == expected);
 }
 
+// rl/run_state_store_test.cc tests the store itself (rotation, damaged states, keys, the lock);
+// the two below check that Train keys its state by its run and holds the lock.
 TEST(TrainerTest, AStateOfAnotherRunIsRefused) {
   TrainerOptions options = ResumableOptions("another");
   Pause(options, 60);
