@@ -136,6 +136,36 @@ genrule(
           "done > $@",
 )
 
+# The registration API the methods of contextual/methods/ register themselves with
+cc_library(
+    name = "method_registry",
+    srcs = ["method_registry.cc"],
+    hdrs = ["method_registry.h"],
+    deps = [
+        ":method_config_cc_proto",
+        "//base:check",
+        "//rl:agent",
+        "//rl:context_method",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "method_registry_test",
+    size = "small",
+    srcs = ["method_registry_test.cc"],
+    deps = [
+        ":method_config_cc_proto",
+        ":method_registry",
+        "//rl:agent",
+        "//rl:context_method",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+# The methods by name, with their presets; links every method (contextual/methods:all_methods)
 cc_library(
     name = "registry",
     srcs = [
@@ -146,15 +176,12 @@ cc_library(
     deps = [
         ":method_config",
         ":method_config_cc_proto",
+        ":method_registry",
         "//base:status_macros",
-        "//contextual/methods:concat",
-        "//contextual/methods:decision_adapter",
-        "//contextual/methods:inferred_context",
+        "//contextual/methods:all_methods",
         "//rl:agent",
         "//rl:context_method",
         "//rl:sac_agent",
-        "//rl/amago:amago_agent",
-        "//rl/amago:amago_config",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
     ],
@@ -202,6 +229,30 @@ cc_binary(
     ],
 )
 
+# A method defined in the test alone registers itself, is listed, and trains through rl::Train
+cc_test(
+    name = "toy_method_test",
+    size = "small",
+    srcs = ["toy_method_test.cc"],
+    deps = [
+        ":method_config_cc_proto",
+        ":method_registry",
+        ":registry",
+        "//autodiff:var",
+        "//base:status_matchers",
+        "//envs:builtin_envs",
+        "//envs:context_sets",
+        "//results:results_cc_proto",
+        "//rl:context_method",
+        "//rl:replay_buffer",
+        "//rl:trainer",
+        "//tensor",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/types:span",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 cc_test(
     name = "method_contract_test",
     size = "small",
@@ -240,7 +291,7 @@ cc_binary(
         "//tensor:gemm",
         "//tensor:gemm_counters",
         "//tensor:random",
-        "@com_github_google_benchmark//:benchmark_main",
+        "@com_github_google_benchmark//:benchmark",
     ],
 )
 

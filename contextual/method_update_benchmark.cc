@@ -58,7 +58,7 @@ rl::TransitionBatch DiBatch(Rng& rng) {
 }
 
 // state.range(0): GEMM threads.
-void BM_MethodUpdate(benchmark::State& state, const char* name) {
+void BM_MethodUpdate(benchmark::State& state, const std::string& name) {
   tensor::SetGemmThreads(static_cast<int>(state.range(0)));
   const RunConfig preset = *MethodPreset(name);
   rl::SacConfig config = preset.sac();
@@ -102,20 +102,23 @@ void BM_MethodUpdate(benchmark::State& state, const char* name) {
   tensor::SetGemmThreads(1);
 }
 
-#define CTXRL_METHOD_UPDATE(NAME)                   \
-  BENCHMARK_CAPTURE(BM_MethodUpdate, NAME, #NAME)   \
-      ->Arg(1)                                      \
-      ->Arg(2)                                      \
-      ->Unit(benchmark::kMillisecond)               \
-      ->UseRealTime()
-CTXRL_METHOD_UPDATE(dr);
-CTXRL_METHOD_UPDATE(concat);
-CTXRL_METHOD_UPDATE(da);
-CTXRL_METHOD_UPDATE(dma);
-CTXRL_METHOD_UPDATE(dma_pearl);
-CTXRL_METHOD_UPDATE(dma_star);
-CTXRL_METHOD_UPDATE(dma_star_sh);
-#undef CTXRL_METHOD_UPDATE
-
 }  // namespace
 }  // namespace ctxrl::contextual
+
+// BM_MethodUpdate/<name>/<threads>/real_time for every registered context method
+int main(int argc, char** argv) {
+  for (const std::string& name : ctxrl::contextual::KnownMethods()) {
+    benchmark::RegisterBenchmark(
+        ("BM_MethodUpdate/" + name).c_str(),
+        [name](benchmark::State& state) { ctxrl::contextual::BM_MethodUpdate(state, name); })
+        ->Arg(1)
+        ->Arg(2)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -43,11 +43,21 @@
 #include "rl/sac_config.h"
 #include "rl/trainer.h"
 
+namespace ctxrl::contextual {
+namespace {
+
+// --method's help, every registered method named: absl asks for it when it prints the help,
+// after static initialisation has registered them all
+std::string MethodFlagHelp() {
+  return absl::StrCat("method: ", KnownAgentsList(), " (docs/methods.md)");
+}
+
+}  // namespace
+}  // namespace ctxrl::contextual
+
 ABSL_FLAG(std::string, env, "di",
           "environment: di, di_friction, ode, cartpole, ball_in_cup, walker");
-ABSL_FLAG(std::string, method, "dr",
-          "method: dr, concat, da, dma, dma_pearl, dma_star, dma_star_sh, amago, amago_reduced "
-          "(docs/methods.md)");
+ABSL_FLAG(std::string, method, "dr", ctxrl::contextual::MethodFlagHelp());
 ABSL_FLAG(int64_t, steps, -1,
           "training vector steps after learning_starts (-1: the config's total_steps)");
 ABSL_FLAG(int64_t, seed, 0, "run seed, >= 0");

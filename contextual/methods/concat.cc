@@ -1,8 +1,10 @@
 #include "contextual/methods/concat.h"
 
+#include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "contextual/method_registry.h"
 
 namespace ctxrl::contextual {
 
@@ -36,4 +38,15 @@ rl::Conditioning ConcatMethod::Condition(rl::SacNetwork /*network*/,
   return {inputs[0], {}};
 }
 
+namespace {
+
+absl::StatusOr<std::unique_ptr<rl::ContextMethod>> MakeConcat(
+    const MethodConfig& config, const rl::MethodEnvironment& environment,
+    const std::string& /*paper_name*/) {
+  return ConcatMethod::Create(config, environment);
+}
+
+const MethodRegistration kConcat("concat", "Concat", /*table_column=*/3, &MakeConcat);
+
+}  // namespace
 }  // namespace ctxrl::contextual

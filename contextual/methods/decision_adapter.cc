@@ -1,10 +1,12 @@
 #include "contextual/methods/decision_adapter.h"
 
+#include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "base/rng.h"
 #include "contextual/method_config.h"
+#include "contextual/method_registry.h"
 #include "nn/adapter.h"
 
 namespace ctxrl::contextual {
@@ -67,4 +69,15 @@ const nn::ParameterSet& DecisionAdapterMethod::RlParameters(rl::SacNetwork netwo
   return Hypernetwork(network).parameters();
 }
 
+namespace {
+
+absl::StatusOr<std::unique_ptr<rl::ContextMethod>> MakeDecisionAdapter(
+    const MethodConfig& config, const rl::MethodEnvironment& environment,
+    const std::string& /*paper_name*/) {
+  return DecisionAdapterMethod::Create(config, environment);
+}
+
+const MethodRegistration kDecisionAdapter("da", "DA", /*table_column=*/4, &MakeDecisionAdapter);
+
+}  // namespace
 }  // namespace ctxrl::contextual

@@ -6,6 +6,7 @@
 #include "autodiff/ops/ops.h"
 #include "base/status_macros.h"
 #include "contextual/method_config.h"
+#include "contextual/method_registry.h"
 #include "envs/context_sets.h"
 #include "nn/adapter.h"
 #include "nn/polyak.h"
@@ -219,4 +220,19 @@ Tensor InferredContextMethod::Representation(const rl::TransitionBatch& batch) {
       .z.value();
 }
 
+namespace {
+
+absl::StatusOr<std::unique_ptr<rl::ContextMethod>> MakeInferred(
+    const MethodConfig& config, const rl::MethodEnvironment& environment,
+    const std::string& paper_name) {
+  return InferredContextMethod::Create(config, environment, paper_name);
+}
+
+// one class for the family: each name's preset (contextual/presets/<name>.pbtxt) sets its variant
+const MethodRegistration kDma("dma", "DMA", /*table_column=*/5, &MakeInferred);
+const MethodRegistration kDmaPearl("dma_pearl", "DMA-Pearl", /*table_column=*/6, &MakeInferred);
+const MethodRegistration kDmaStar("dma_star", "DMA*", /*table_column=*/7, &MakeInferred);
+const MethodRegistration kDmaStarSh("dma_star_sh", "DMA*-SH", /*table_column=*/8, &MakeInferred);
+
+}  // namespace
 }  // namespace ctxrl::contextual
