@@ -1,8 +1,12 @@
 #include "contextual/registry.h"
 
+#include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "absl/strings/str_join.h"
 #include "base/file_io.h"
 #include "base/status_matchers.h"
 #include "envs/context_sets.h"
@@ -17,6 +21,7 @@ namespace ctxrl::contextual {
 namespace {
 
 using ::ctxrl::testing::StatusIs;
+using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 rl::MethodEnvironment DiEnvironment() {
@@ -31,9 +36,23 @@ rl::MethodEnvironment DiEnvironment() {
   return environment;
 }
 
+// The paper's methods lead, in its Table 2 order: the context methods of SAC, then the agents of
+// their own. A method the paper does not have comes after the paper's of its kind, so adding one
+// needs no edit here.
+TEST(RegistryTest, ThePapersMethodsLeadInItsOrderThenTheAgentsOfTheirOwn) {
+  std::vector<std::string> methods = KnownMethods();
+  const std::vector<std::string> agents = KnownAgents();
+  ASSERT_GE(agents.size(), methods.size() + 2);
+  EXPECT_TRUE(std::equal(methods.begin(), methods.end(), agents.begin()));
+  EXPECT_EQ(agents[methods.size()], "amago");
+  EXPECT_EQ(agents[methods.size() + 1], "amago_reduced");
+  methods.resize(std::min<size_t>(methods.size(), 7));
+  EXPECT_THAT(methods,
+              ElementsAre("dr", "concat", "da", "dma", "dma_pearl", "dma_star", "dma_star_sh"));
+  EXPECT_EQ(KnownAgentsList(), absl::StrJoin(agents, ", "));
+}
+
 TEST(RegistryTest, EveryMethodHasAPresetNamingItThatBuildsForDi) {
-  EXPECT_EQ(KnownMethods(), (std::vector<std::string>{"dr", "concat", "da", "dma", "dma_pearl",
-                                                     "dma_star", "dma_star_sh"}));
   for (const std::string& name : KnownMethods()) {
     ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
     EXPECT_EQ(preset.method().name(), name);
@@ -53,9 +72,6 @@ rl::AgentEnvironment DiAgentEnvironment() {
 }
 
 TEST(RegistryTest, EveryNameBuildsItsAgentForDiUnderItsPaperName) {
-  EXPECT_EQ(KnownAgents(), (std::vector<std::string>{"dr", "concat", "da", "dma", "dma_pearl",
-                                                    "dma_star", "dma_star_sh", "amago",
-                                                    "amago_reduced"}));
   for (const std::string& name : KnownAgents()) {
     ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
     EXPECT_EQ(preset.method().name(), name);
@@ -95,15 +111,28 @@ TEST(RegistryTest, TheReducedAmagoIsTheAmagoPresetAtTheSizesOfItsAmagoConfigOver
 }
 
 TEST(RegistryTest, UnknownNamesListTheKnownOnes) {
-  EXPECT_THAT(
-      MethodPreset("dma_strar").status(),
-      StatusIs(absl::StatusCode::kNotFound,
-               HasSubstr("unknown method 'dma_strar'; known: dr, concat, da, dma, dma_pearl, "
-                         "dma_star, dma_star_sh, amago, amago_reduced")));
+  const absl::Status unknown = MethodPreset("dma_strar").status();
+  EXPECT_EQ(unknown.code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(unknown.message(), "unknown method 'dma_strar'; known: " + KnownAgentsList());
+  EXPECT_THAT(std::string(unknown.message()),
+              HasSubstr("; known: dr, concat, da, dma, dma_pearl, dma_star, dma_star_sh, "));
+  EXPECT_THAT(std::string(unknown.message()), HasSubstr(", amago, amago_reduced"));
   MethodConfig config;
   config.set_name("conact");
   EXPECT_THAT(MakeMethodFactory(config).status(),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("known: dr, concat, da")));
+}
+
+// contextual/presets/ holds no stray file: each preset is a registered method's (a preset whose
+// method is gone, or misspelt, would otherwise sit unused in the binary)
+TEST(RegistryTest, EveryPresetFileIsARegisteredMethods) {
+  int presets = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("contextual/presets")) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    ++presets;
+    EXPECT_OK(PaperName(entry.path().stem().string()).status()) << entry.path();
+  }
+  EXPECT_GT(presets, 0);
 }
 
 TEST(RegistryTest, AwareMethodsRefuseAnEnvWithoutAnExplicitContext) {

@@ -2,6 +2,7 @@
 // every network. It registers itself as a real method does (contextual/method_registry.h), and
 // nothing in contextual/ names it; the registry then finds it by name, lists it where it lists
 // the others, and the trainer trains it like any of them.
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -93,20 +94,27 @@ TEST(ToyMethodTest, TheRegistryFindsItByNameUnderItsPaperName) {
   EXPECT_EQ(method->spec().feature_dim, 1);
 }
 
+// The position of `name` in `names`, or -1.
+int IndexOf(const std::vector<std::string>& names, const std::string& name) {
+  auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
 TEST(ToyMethodTest, ItIsListedAfterThePapersContextMethodsAndBeforeTheAgents) {
-  EXPECT_THAT(KnownMethods(), ElementsAre("dr", "concat", "da", "dma", "dma_pearl", "dma_star",
-                                          "dma_star_sh", "constant_feature"));
-  EXPECT_THAT(KnownAgents(),
-              ElementsAre("dr", "concat", "da", "dma", "dma_pearl", "dma_star", "dma_star_sh",
-                          "constant_feature", "amago", "amago_reduced"));
+  // not in the paper: after its last context method; a context method: before the agents
+  const std::vector<std::string> methods = KnownMethods();
+  EXPECT_GT(IndexOf(methods, "constant_feature"), IndexOf(methods, "dma_star_sh"));
+  const std::vector<std::string> agents = KnownAgents();
+  EXPECT_GT(IndexOf(agents, "constant_feature"), IndexOf(agents, "dma_star_sh"));
+  EXPECT_LT(IndexOf(agents, "constant_feature"), IndexOf(agents, "amago"));
   // what --method's help and the unknown-name errors list
-  EXPECT_EQ(KnownAgentsList(),
-            "dr, concat, da, dma, dma_pearl, dma_star, dma_star_sh, constant_feature, amago, "
-            "amago_reduced");
+  EXPECT_THAT(KnownAgentsList(), HasSubstr(", constant_feature, "));
   EXPECT_THAT(PaperName("constant_featur").status(),
               StatusIs(absl::StatusCode::kNotFound,
                        HasSubstr("unknown method 'constant_featur'; known: dr, concat, da, dma, "
-                                 "dma_pearl, dma_star, dma_star_sh, constant_feature, amago")));
+                                 "dma_pearl, dma_star, dma_star_sh, ")));
+  EXPECT_THAT(std::string(PaperName("constant_featur").status().message()),
+              HasSubstr(", constant_feature, "));
 }
 
 TEST(ToyMethodTest, ItsPresetIsItsFileInContextualPresetsWhichItLacks) {
