@@ -110,6 +110,7 @@ cc_library(
         ":report_heatmap",
         ":report_index",
         ":report_profiles",
+        ":report_table",
         ":representation",
         ":statistics",
         "//base:rng",
