@@ -105,23 +105,21 @@ cc_library(
     deps = [
         ":method_order",
         ":report_config",
-        ":report_csv",
         ":report_diagnostics",
+        ":report_files",
+        ":report_grid",
         ":report_heatmap",
-        ":report_index",
         ":report_profiles",
-        ":report_table",
+        ":report_rows",
         ":representation",
         ":statistics",
         "//base:rng",
         "//base:status_macros",
         "//results:results_cc_proto",
-        "//results:results_io",
         "//results:scoring",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
-        "@com_google_absl//absl/strings:str_format",
         "@com_google_absl//absl/types:span",
         "@eigen",
     ],
@@ -176,6 +174,76 @@ cc_test(
     deps = [
         ":report_table",
         "@com_google_googletest//:gtest_main",
+    ],
+)
+
+# What BuildReport computes (header only).
+cc_library(
+    name = "report_rows",
+    hdrs = ["report_rows.h"],
+    copts = EIGEN_COPTS,
+    deps = [
+        ":report_config",
+        ":report_diagnostics",
+        ":report_heatmap",
+        ":report_profiles",
+        ":statistics",
+    ],
+)
+
+cc_library(
+    name = "report_grid",
+    srcs = ["report_grid.cc"],
+    hdrs = ["report_grid.h"],
+    copts = EIGEN_COPTS,
+    deps = [
+        ":method_order",
+        ":statistics",
+        "//base:status_macros",
+        "//results:results_cc_proto",
+        "//results:scoring",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "report_grid_test",
+    size = "small",
+    srcs = ["report_grid_test.cc"],
+    deps = [
+        ":report_grid",
+        "//base:status_matchers",
+        "//results:results_cc_proto",
+        "@com_google_absl//absl/status",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "report_files",
+    srcs = ["report_files.cc"],
+    hdrs = ["report_files.h"],
+    copts = EIGEN_COPTS,
+    deps = [
+        ":report_config",
+        ":report_csv",
+        ":report_diagnostics",
+        ":report_heatmap",
+        ":report_index",
+        ":report_profiles",
+        ":report_rows",
+        ":report_table",
+        ":statistics",
+        "//base:file_io",
+        "//base:status_macros",
+        "//results:results_cc_proto",
+        "//results:scoring",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/strings:str_format",
     ],
 )
 

@@ -92,6 +92,16 @@ double TrimMean(absl::Span<const double> values, double proportion) {
   return MeanOf(absl::MakeConstSpan(sorted).subspan(cut, n - 2 * cut));
 }
 
+std::pair<double, double> MeanAndStd(absl::Span<const double> values) {
+  CTXRL_CHECK(!values.empty()) << "mean and std of no values";
+  double mean = 0.0;
+  for (double v : values) mean += v;
+  mean /= static_cast<double>(values.size());
+  double var = 0.0;
+  for (double v : values) var += (v - mean) * (v - mean);
+  return {mean, std::sqrt(var / static_cast<double>(values.size()))};
+}
+
 double Iqm(const ScoreMatrix& scores) {
   CTXRL_CHECK_GT(scores.size(), 0) << "IQM of an empty score matrix";
   return TrimMean(absl::MakeConstSpan(scores.data(), static_cast<size_t>(scores.size())), 0.25);

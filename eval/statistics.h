@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "Eigen/Core"
@@ -83,6 +84,10 @@ double Mean(const ScoreMatrix& scores);
 // aggregate_optimality_gap; the paper's normalised scores use gamma = 1).
 // REQUIRES: scores.size() > 0.
 double OptimalityGap(const ScoreMatrix& scores, double gamma = 1.0);
+
+// numpy's mean and std with ddof = 0, as {mean, std}: how the reference states a score's
+// spread over seeds. REQUIRES: non-empty.
+std::pair<double, double> MeanAndStd(absl::Span<const double> values);
 
 // Linear-interpolation percentile, as numpy.percentile's default method:
 // position p/100 * (n - 1) in the sorted values. REQUIRES: non-empty; 0 <= p <= 100.

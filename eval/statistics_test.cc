@@ -1,6 +1,8 @@
 #include "eval/statistics.h"
 
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -52,6 +54,14 @@ TEST(NormalizationTest, UnknownEnvNamesKnownOnes) {
 
 // Expected values below are worked by hand from scipy's rule: sort, drop
 // floor(0.25 * n) from each end, average the rest.
+TEST(MeanAndStdTest, IsNumpysMeanAndPopulationStd) {
+  // numpy: mean 4.0, std (ddof = 0) sqrt(((2-4)^2 + (4-4)^2 + (6-4)^2) / 3) = sqrt(8 / 3)
+  const auto [mean, stddev] = MeanAndStd({2.0, 4.0, 6.0});
+  EXPECT_DOUBLE_EQ(mean, 4.0);
+  EXPECT_DOUBLE_EQ(stddev, std::sqrt(8.0 / 3.0));
+  EXPECT_EQ(MeanAndStd({7.5}), std::make_pair(7.5, 0.0));
+}
+
 TEST(TrimMeanTest, DropsQuarterFromEachEnd) {
   // n = 10: floor(2.5) = 2 cut per side, keeps 3..8
   EXPECT_DOUBLE_EQ(TrimMean({1, 2, 3, 4, 5, 6, 7, 8, 9, 1000}, 0.25), 5.5);
