@@ -252,7 +252,7 @@ cc_library(
     srcs = ["report_config.cc"],
     hdrs = ["report_config.h"],
     deps = [
-        ":report_csv",
+        ":report_table",
         "//base:text_proto",
         "//contextual:method_config_cc_proto",
         "//results:results_cc_proto",
@@ -271,6 +271,7 @@ cc_library(
     hdrs = ["report_heatmap.h"],
     deps = [
         ":report_csv",
+        ":report_table",
         "//base:check",
         "//results:results_cc_proto",
         "//results:scoring",
@@ -285,6 +286,7 @@ cc_library(
     copts = EIGEN_COPTS,
     deps = [
         ":report_csv",
+        ":report_table",
         ":statistics",
         "//base:check",
         "@com_google_absl//absl/strings",
@@ -298,6 +300,7 @@ cc_library(
     hdrs = ["report_diagnostics.h"],
     deps = [
         ":report_csv",
+        ":report_table",
         "//results:results_cc_proto",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",

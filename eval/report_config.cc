@@ -17,7 +17,7 @@
 #include "absl/types/span.h"
 #include "base/text_proto.h"
 #include "contextual/method_config.pb.h"
-#include "eval/report_csv.h"
+#include "eval/report_table.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/message.h"
 #include "google/protobuf/text_format.h"
@@ -418,15 +418,13 @@ std::string SetupMarkdown(const ReportSetup& setup) {
   for (const RunSetup& run : setup.runs) {
     if (!run.parsed_as.empty()) budgets.insert(run.budget);
   }
-  const auto& row = MarkdownRow;
-  const auto& header = MarkdownHeader;
   if (budgets.size() == 1) {
     absl::StrAppend(&md, "Every run whose config parsed: ", BudgetText(*budgets.begin()),
                     " (vector steps: random-action steps, then training steps with one update "
                     "each; evaluated every eval_every steps on eval_episodes episodes per "
                     "context).\n");
   } else if (budgets.size() > 1) {
-    md += header({"Env", "Method", "Budget", "Seeds"});
+    ReportTable table({"Env", "Method", "Budget", "Seeds"});
     std::map<std::tuple<std::string, std::string, RunBudget>, std::vector<int64_t>> seeds;
     std::vector<std::tuple<std::string, std::string, RunBudget>> order;
     for (const RunSetup& run : setup.runs) {
@@ -436,9 +434,10 @@ std::string SetupMarkdown(const ReportSetup& setup) {
       seeds[key].push_back(run.seed);
     }
     for (const auto& key : order) {
-      md += row({std::get<0>(key), std::get<1>(key), BudgetText(std::get<2>(key)),
-                 SeedsText(seeds[key])});
+      table.AddRow({std::get<0>(key), std::get<1>(key), BudgetText(std::get<2>(key)),
+                    SeedsText(seeds[key])});
     }
+    md += table.Markdown();
   }
   std::vector<const RunSetup*> unparsed;
   for (const RunSetup& run : setup.runs) {
@@ -462,14 +461,15 @@ std::string SetupMarkdown(const ReportSetup& setup) {
           "SAC settings (rl/sac_config.proto) that a method runs away from the default, or "
           "that differ between methods (the budget aside; the execution fields, such as "
           "gemm_threads, never change the numbers and are left out):\n\n";
-      std::vector<std::string> cells = {"Setting", "Default"};
-      cells.insert(cells.end(), setup.methods.begin(), setup.methods.end());
-      md += header(cells);
+      std::vector<std::string> header = {"Setting", "Default"};
+      header.insert(header.end(), setup.methods.begin(), setup.methods.end());
+      ReportTable table(header);
       for (const SettingRow& setting : setup.settings) {
         std::vector<std::string> line = {setting.field, setting.default_value};
         line.insert(line.end(), setting.values.begin(), setting.values.end());
-        md += row(line);
+        table.AddRow(line);
       }
+      md += table.Markdown();
     }
     md +=
         "\nEach method's part (contextual/method_config.proto: its name, then the fields set to "
@@ -483,9 +483,9 @@ std::string SetupMarkdown(const ReportSetup& setup) {
   }
 
   md += "\n## Seeds\n\nSeeds of the complete runs of each env × method.\n\n";
-  std::vector<std::string> cells = {"Env"};
-  cells.insert(cells.end(), setup.methods.begin(), setup.methods.end());
-  md += header(cells);
+  std::vector<std::string> header = {"Env"};
+  header.insert(header.end(), setup.methods.begin(), setup.methods.end());
+  ReportTable table(header);
   for (const std::string& env : setup.envs) {
     std::vector<std::string> line = {env};
     for (const std::string& method : setup.methods) {
@@ -495,9 +495,9 @@ std::string SetupMarkdown(const ReportSetup& setup) {
       }
       line.push_back(seeds.empty() ? "–" : absl::StrCat(seeds.size(), " (", SeedsText(seeds), ")"));
     }
-    md += row(line);
+    table.AddRow(line);
   }
-  return md;
+  return md + table.Markdown();
 }
 
 }  // namespace ctxrl::eval

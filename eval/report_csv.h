@@ -1,11 +1,11 @@
 // File: eval/report_csv.h
 //
-// The cell formatting every report table shares: CSV fields and numbers, Markdown rows.
+// The cell formatting every report table shares: CSV fields and numbers. Tables are laid out
+// by eval/report_table.h.
 #ifndef CTXRL_EVAL_REPORT_CSV_H_
 #define CTXRL_EVAL_REPORT_CSV_H_
 
 #include <string>
-#include <vector>
 
 #include "absl/strings/string_view.h"
 
@@ -16,10 +16,6 @@ std::string CsvField(absl::string_view s);
 
 // A number as the CSV files write it: %.10g ("0.1", "1e-05", "nan", "inf").
 std::string CsvNumber(double v);
-
-// "| a | b |\n", and a header row followed by its "| --- | --- |" rule.
-std::string MarkdownRow(const std::vector<std::string>& cells);
-std::string MarkdownHeader(const std::vector<std::string>& cells);
 
 }  // namespace ctxrl::eval
 

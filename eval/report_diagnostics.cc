@@ -9,6 +9,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "eval/report_csv.h"
+#include "eval/report_table.h"
 #include "results/results.pb.h"
 
 namespace ctxrl::eval {
@@ -36,19 +37,18 @@ absl::StatusOr<bool> ReadDiagnostics(const results::RunResult& run,
 }
 
 std::string DiagnosticsCsv(const std::vector<DiagnosticsSeries>& series) {
-  std::string csv = "env,method,seed,update,name,value\n";
+  ReportTable table({"env", "method", "seed", "update", "name", "value"});
   for (const DiagnosticsSeries& s : series) {
-    const std::string prefix = absl::StrCat(CsvField(s.env), ",", CsvField(s.method), ",", s.seed);
-    std::vector<std::string> names;
-    for (const std::string& name : s.names) names.push_back(CsvField(name));
+    const std::string seed = absl::StrCat(s.seed);
     for (size_t row = 0; row < s.updates.size(); ++row) {
-      for (size_t column = 0; column < names.size(); ++column) {
-        absl::StrAppend(&csv, prefix, ",", s.updates[row], ",", names[column], ",",
-                        CsvNumber(s.values[row * names.size() + column]), "\n");
+      const std::string update = absl::StrCat(s.updates[row]);
+      for (size_t column = 0; column < s.names.size(); ++column) {
+        table.AddRow({s.env, s.method, seed, update, s.names[column],
+                      CsvNumber(s.values[row * s.names.size() + column])});
       }
     }
   }
-  return csv;
+  return table.Csv();
 }
 
 }  // namespace ctxrl::eval

@@ -13,6 +13,7 @@
 #include "absl/strings/str_join.h"
 #include "base/check.h"
 #include "eval/report_csv.h"
+#include "eval/report_table.h"
 #include "results/results.pb.h"
 #include "results/scoring.h"
 
@@ -82,22 +83,21 @@ std::vector<HeatmapRow> ContextHeatmap(const std::vector<const results::RunResul
 }
 
 std::string HeatmapCsv(const std::vector<HeatmapRow>& rows) {
-  std::string csv =
-      "env,method,set,context_index,context,param_x,x,param_y,y,step,mean_return,std_return,"
-      "num_seeds\n";
+  ReportTable table({"env", "method", "set", "context_index", "context", "param_x", "x", "param_y",
+                     "y", "step", "mean_return", "std_return", "num_seeds"});
   for (const HeatmapRow& r : rows) {
     std::vector<std::string> parameters;
     for (size_t i = 0; i < r.names.size(); ++i) {
       parameters.push_back(absl::StrCat(r.names[i], "=", CsvNumber(r.values[i])));
     }
-    auto name = [&](size_t i) { return i < r.names.size() ? CsvField(r.names[i]) : ""; };
+    auto name = [&](size_t i) { return i < r.names.size() ? r.names[i] : std::string(); };
     auto value = [&](size_t i) { return i < r.values.size() ? CsvNumber(r.values[i]) : ""; };
-    absl::StrAppend(&csv, CsvField(r.env), ",", CsvField(r.method), ",", r.set, ",",
-                    r.context_index, ",", CsvField(absl::StrJoin(parameters, ";")), ",", name(0),
-                    ",", value(0), ",", name(1), ",", value(1), ",", r.step, ",",
-                    CsvNumber(r.mean_return), ",", CsvNumber(r.std_return), ",", r.num_seeds, "\n");
+    table.AddRow({r.env, r.method, r.set, absl::StrCat(r.context_index),
+                  absl::StrJoin(parameters, ";"), name(0), value(0), name(1), value(1),
+                  absl::StrCat(r.step), CsvNumber(r.mean_return), CsvNumber(r.std_return),
+                  absl::StrCat(r.num_seeds)});
   }
-  return csv;
+  return table.Csv();
 }
 
 }  // namespace ctxrl::eval

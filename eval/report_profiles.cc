@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/check.h"
 #include "eval/report_csv.h"
+#include "eval/report_table.h"
 #include "eval/statistics.h"
 
 namespace ctxrl::eval {
@@ -76,13 +77,12 @@ std::vector<ProfileRow> PerformanceProfile(const std::string& set, const std::st
 }
 
 std::string ProfilesCsv(const std::vector<ProfileRow>& rows) {
-  std::string csv = "set,method,tau,fraction,lower,upper,num_runs,num_envs\n";
+  ReportTable table({"set", "method", "tau", "fraction", "lower", "upper", "num_runs", "num_envs"});
   for (const ProfileRow& r : rows) {
-    absl::StrAppend(&csv, r.set, ",", CsvField(r.method), ",", CsvNumber(r.tau), ",",
-                    CsvNumber(r.fraction), ",", CsvNumber(r.lower), ",", CsvNumber(r.upper), ",",
-                    r.num_runs, ",", r.num_envs, "\n");
+    table.AddRow({r.set, r.method, CsvNumber(r.tau), CsvNumber(r.fraction), CsvNumber(r.lower),
+                  CsvNumber(r.upper), absl::StrCat(r.num_runs), absl::StrCat(r.num_envs)});
   }
-  return csv;
+  return table.Csv();
 }
 
 }  // namespace ctxrl::eval
