@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_replace.h"
 #include "base/check.h"
 #include "eval/report_csv.h"
 
@@ -20,8 +21,13 @@ std::string CsvLine(const std::vector<std::string>& cells) {
   return line + "\n";
 }
 
+// a bare '|' would end the cell early; GitHub's tables read "\|" as the character
 std::string MarkdownLine(const std::vector<std::string>& cells) {
-  return absl::StrCat("| ", absl::StrJoin(cells, " | "), " |\n");
+  std::vector<std::string> escaped;
+  for (const std::string& cell : cells) {
+    escaped.push_back(absl::StrReplaceAll(cell, {{"|", "\\|"}}));
+  }
+  return absl::StrCat("| ", absl::StrJoin(escaped, " | "), " |\n");
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ class ReportTable {
   std::string Csv() const;
 
   // The header row, its "| --- |" rule (one per column: the renderer's default alignment),
-  // then one "| a | b |" line per row, each line ending in "\n".
+  // then one "| a | b |" line per row, each line ending in "\n". A '|' in a cell is written
+  // "\|", so that it stays in its cell.
   std::string Markdown() const;
 
  private:

@@ -26,6 +26,17 @@ TEST(ReportTableTest, MarkdownHasARuleOfOneDefaultAlignedCellPerColumn) {
             "| ode |  |\n");
 }
 
+TEST(ReportTableTest, MarkdownEscapesABarSoTheCellStaysWhole) {
+  ReportTable table({"Method", "a|b"});
+  table.AddRow({"x|y", "|"});
+  EXPECT_EQ(table.Markdown(),
+            "| Method | a\\|b |\n"
+            "| --- | --- |\n"
+            "| x\\|y | \\| |\n");
+  // CSV needs no escape for it
+  EXPECT_EQ(table.Csv(), "Method,a|b\nx|y,|\n");
+}
+
 TEST(ReportTableTest, TableWithoutRowsIsItsHeader) {
   const ReportTable table({"set", "method"});
   EXPECT_TRUE(table.rows().empty());
