@@ -8,10 +8,7 @@ package(default_visibility = ["//:__subpackages__"])
 proto_library(
     name = "method_config_proto",
     srcs = ["method_config.proto"],
-    deps = [
-        "//rl:sac_config_proto",
-        "//rl/amago:amago_config_proto",
-    ],
+    deps = ["//rl:sac_config_proto"],
 )
 
 cc_proto_library(
@@ -31,6 +28,94 @@ cc_library(
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
+    ],
+)
+
+proto_library(
+    name = "run_config_proto",
+    srcs = ["run_config.proto"],
+    deps = [
+        ":method_config_proto",
+        "//rl:trainer_config_proto",
+        "//rl/amago:amago_config_proto",
+    ],
+)
+
+cc_proto_library(
+    name = "run_config_cc_proto",
+    deps = [":run_config_proto"],
+)
+
+proto_library(
+    name = "legacy_run_config_proto",
+    srcs = ["legacy_run_config.proto"],
+    deps = [
+        ":method_config_proto",
+        "//rl/amago:amago_config_proto",
+    ],
+)
+
+cc_proto_library(
+    name = "legacy_run_config_cc_proto",
+    deps = [":legacy_run_config_proto"],
+)
+
+cc_library(
+    name = "legacy_run_config",
+    srcs = ["legacy_run_config.cc"],
+    hdrs = ["legacy_run_config.h"],
+    # the readers of config texts: contextual/run_config.h, and eval/sweep.h for old sweeps
+    visibility = [
+        ":__pkg__",
+        "//eval:__pkg__",
+    ],
+    deps = [
+        ":legacy_run_config_cc_proto",
+        ":run_config_cc_proto",
+        "//base:check",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_protobuf//:protobuf",
+    ],
+)
+
+cc_library(
+    name = "run_config",
+    srcs = ["run_config.cc"],
+    hdrs = ["run_config.h"],
+    deps = [
+        ":legacy_run_config",
+        ":method_config",
+        ":run_config_cc_proto",
+        "//base:status_macros",
+        "//base:text_proto",
+        "//rl:trainer_config",
+        "//rl:trainer_config_cc_proto",
+        "//rl/amago:amago_config",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_protobuf//:protobuf",
+    ],
+)
+
+cc_test(
+    name = "run_config_test",
+    size = "small",
+    srcs = ["run_config_test.cc"],
+    data = glob([
+        "presets/**/*.pbtxt",
+        "fuzz/run_config/*.textproto",
+    ]),
+    deps = [
+        ":legacy_run_config",
+        ":legacy_run_config_cc_proto",
+        ":run_config",
+        "//base:file_io",
+        "//base:status_matchers",
+        "//base:text_proto",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
     ],
 )
 
@@ -142,6 +227,7 @@ cc_library(
     srcs = ["method_registry.cc"],
     hdrs = ["method_registry.h"],
     deps = [
+        ":run_config_cc_proto",
         ":method_config_cc_proto",
         "//base:check",
         "//rl:agent",
@@ -156,6 +242,7 @@ cc_test(
     size = "small",
     srcs = ["method_registry_test.cc"],
     deps = [
+        ":run_config_cc_proto",
         ":method_config_cc_proto",
         ":method_registry",
         "//rl:agent",
@@ -174,6 +261,7 @@ cc_library(
     ],
     hdrs = ["registry.h"],
     deps = [
+        ":run_config",
         ":method_config",
         ":method_config_cc_proto",
         ":method_registry",
@@ -208,11 +296,11 @@ cc_test(
 cc_binary(
     name = "train",
     srcs = ["train_main.cc"],
-    data = ["//rl:presets"] + glob(["presets/reference_code/*.pbtxt"]),
+    data = glob(["presets/reference_code/*.pbtxt"]),
     deps = [
-        ":method_config",
-        ":method_config_cc_proto",
         ":registry",
+        ":run_config",
+        ":run_config_cc_proto",
         "//base:command_line",
         "//base:file_io",
         "//base:status_macros",
@@ -235,6 +323,7 @@ cc_test(
     size = "small",
     srcs = ["toy_method_test.cc"],
     deps = [
+        ":run_config_cc_proto",
         ":method_config_cc_proto",
         ":method_registry",
         ":registry",
@@ -301,7 +390,7 @@ ctxrl_fuzz_test(
     srcs = ["run_config_fuzz_test.cc"],
     corpus = "fuzz/run_config",
     deps = [
-        ":method_config",
+        ":run_config",
         ":registry",
         "//base:check",
         "//base:text_proto",

@@ -55,7 +55,7 @@ absl::Status ValidateEncoderConfig(const EncoderConfig& e) {
 }  // namespace
 
 absl::Status ValidateMethodConfig(const MethodConfig& c) {
-  if (c.name().empty()) return Bad("name", "\"\"", "a method name");
+  CTXRL_RETURN_IF_ERROR(rl::ValidateSacConfig(c.sac()));
   if (c.context_scaling() == CONTEXT_SCALING_UNSPECIFIED) {
     return Bad("context_scaling", ContextScaling_Name(c.context_scaling()),
                "CONTEXT_SCALING_MIN_MAX or CONTEXT_SCALING_RAW");
@@ -94,31 +94,6 @@ absl::StatusOr<MethodConfig> ParseMethodConfig(absl::string_view text) {
   MethodConfig config;
   CTXRL_RETURN_IF_ERROR(ParseTextProto(text, "MethodConfig", &config));
   CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(config));
-  return config;
-}
-
-absl::StatusOr<RunConfig> ParseRunConfig(absl::string_view text) {
-  RunConfig config;
-  CTXRL_RETURN_IF_ERROR(ParseTextProto(text, "RunConfig", &config));
-  CTXRL_RETURN_IF_ERROR(rl::ValidateSacConfig(config.sac()));
-  CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(config.method()));
-  return config;
-}
-
-absl::StatusOr<RunConfig> ParseConfigFile(absl::string_view text) {
-  absl::StatusOr<RunConfig> run_config = ParseRunConfig(text);
-  if (run_config.ok()) return run_config;
-  RunConfig probe;
-  if (ParseTextProto(text, "RunConfig", &probe).ok()) return run_config;  // parses, invalid
-  absl::StatusOr<rl::SacConfig> sac = rl::ParseSacConfig(text);
-  if (!sac.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("neither a RunConfig (",
-                                                   run_config.status().message(),
-                                                   ") nor a SacConfig (", sac.status().message(),
-                                                   ")"));
-  }
-  RunConfig config;
-  *config.mutable_sac() = *std::move(sac);
   return config;
 }
 

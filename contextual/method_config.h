@@ -1,9 +1,9 @@
 // File: contextual/method_config.h
 //
-// Validation and text format of MethodConfig and RunConfig (contextual/method_config.proto).
+// Validation and text format of MethodConfig (contextual/method_config.proto), the config of
+// SAC with a context method inside a RunConfig (contextual/run_config.h).
 //
-//   CTXRL_ASSIGN_OR_RETURN(RunConfig preset, ParseRunConfig(text));
-//   CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(preset.method()));
+//   CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(run_config.method()));
 #ifndef CTXRL_CONTEXTUAL_METHOD_CONFIG_H_
 #define CTXRL_CONTEXTUAL_METHOD_CONFIG_H_
 
@@ -17,21 +17,14 @@
 
 namespace ctxrl::contextual {
 
-// OK if every field is in the range its comment states; otherwise InvalidArgument naming the
-// first offending field and its value ("MethodConfig.adapter.bottleneck = 0; expected > 0").
+// OK if every field is in the range its comment states, its SacConfig's too (ValidateSacConfig);
+// otherwise InvalidArgument naming the first offending field and its value
+// ("MethodConfig.adapter.bottleneck = 0; expected > 0").
 // Whether the method exists and fits the env is the registry's to say (contextual/registry.h).
 absl::Status ValidateMethodConfig(const MethodConfig& config);
 
-// Text format (unknown fields rejected, with line and column), then validation: the
-// MethodConfig's, and for a RunConfig its SacConfig's too.
+// Text format (unknown fields rejected, with line and column), then validation.
 absl::StatusOr<MethodConfig> ParseMethodConfig(absl::string_view text);
-absl::StatusOr<RunConfig> ParseRunConfig(absl::string_view text);
-
-// A config file's text, as --config_file takes it: a RunConfig (`sac { ... } method { ... }`,
-// as contextual/presets/reference_code/ writes them), or a bare SacConfig (as
-// rl/presets/reference_code.pbtxt), which becomes the RunConfig's sac. Both validated; when the
-// text is neither, InvalidArgument with both parsers' messages.
-absl::StatusOr<RunConfig> ParseConfigFile(absl::string_view text);
 
 // dynamics.hidden_sizes, or [256, 256] when empty.
 std::vector<int64_t> DynamicsHiddenSizes(const DynamicsConfig& config);

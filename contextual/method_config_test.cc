@@ -24,7 +24,7 @@ TEST(MethodConfigTest, DefaultsAreTheReferenceAdapterAndMinMaxScaling) {
 }
 
 TEST(MethodConfigTest, BadValuesNameTheField) {
-  EXPECT_THAT(ParseMethodConfig("name: 'da' adapter { bottleneck: 0 }").status(),
+  EXPECT_THAT(ParseMethodConfig("adapter { bottleneck: 0 }").status(),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        HasSubstr("MethodConfig.adapter.bottleneck = 0; expected > 0")));
   EXPECT_THAT(
@@ -64,52 +64,11 @@ TEST(MethodConfigTest, EncoderValuesOutOfRangeNameTheField) {
   EXPECT_OK(ParseMethodConfig("encoder { z_dim: 6 output_norm: NORM_AVG_L1 }").status());
 }
 
-TEST(MethodConfigTest, RunConfigsValidateTheirSacConfigToo) {
-  ASSERT_OK_AND_ASSIGN(RunConfig config,
-                       ParseRunConfig("sac { critic_learning_rate: 1e-3 } method { name: 'da' }"));
+TEST(MethodConfigTest, ItsSacConfigIsValidatedToo) {
+  ASSERT_OK_AND_ASSIGN(MethodConfig config, ParseMethodConfig("sac { critic_learning_rate: 1e-3 }"));
   EXPECT_EQ(config.sac().critic_learning_rate(), 1e-3);
-  EXPECT_EQ(config.method().name(), "da");
-  EXPECT_THAT(ParseRunConfig("sac { tau: 3 }").status(),
+  EXPECT_THAT(ParseMethodConfig("sac { tau: 3 }").status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("SacConfig.tau = 3")));
-}
-
-TEST(MethodConfigTest, AConfigFileIsARunConfigOrABareSacConfig) {
-  ASSERT_OK_AND_ASSIGN(RunConfig run, ParseConfigFile("sac { tau: 0.01 } method { encoder { "
-                                                      "mask_rate: 0.4 } }"));
-  EXPECT_EQ(run.sac().tau(), 0.01);
-  EXPECT_EQ(run.method().encoder().mask_rate(), 0.4);
-  ASSERT_OK_AND_ASSIGN(RunConfig bare, ParseConfigFile("tau: 0.01"));
-  EXPECT_EQ(bare.sac().tau(), 0.01);
-  EXPECT_FALSE(bare.has_method());
-  // a RunConfig that parses but does not validate says why, not that it is no SacConfig
-  EXPECT_THAT(ParseConfigFile("sac { tau: 3 }").status(),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("SacConfig.tau = 3")));
-  EXPECT_THAT(ParseConfigFile("bogus_field: 1").status(),
-              StatusIs(absl::StatusCode::kInvalidArgument,
-                       AllOf(HasSubstr("neither a RunConfig"), HasSubstr("bogus_field"))));
-}
-
-TEST(MethodConfigTest, TheReferenceCodePresetsHoldTheReferencesValues) {
-  struct Preset {
-    const char* file;
-    double mask_rate;  // 0: no encoder
-  };
-  for (const Preset& preset :
-       {Preset{"dr", 0.0}, Preset{"dma_star", 0.2}, Preset{"dma_star_sh", 0.4}}) {
-    ASSERT_OK_AND_ASSIGN(std::string text,
-                         ReadFile(absl::StrCat("contextual/presets/reference_code/",
-                                               preset.file, ".pbtxt")));
-    ASSERT_OK_AND_ASSIGN(RunConfig config, ParseConfigFile(text));
-    EXPECT_EQ(config.sac().critic_learning_rate(), 1e-3) << preset.file;
-    EXPECT_EQ(config.sac().alpha_learning_rate(), 1e-3) << preset.file;
-    EXPECT_TRUE(config.sac().terminal_on_truncation()) << preset.file;
-    EXPECT_EQ(config.sac().eval_episodes(), 5) << preset.file;
-    EXPECT_EQ(config.method().has_encoder(), preset.mask_rate > 0) << preset.file;
-    if (preset.mask_rate > 0) {
-      EXPECT_EQ(config.method().encoder().mask_rate(), preset.mask_rate) << preset.file;
-      EXPECT_EQ(config.method().encoder().lstm_summary(), LSTM_SUMMARY_HIDDEN) << preset.file;
-    }
-  }
 }
 
 }  // namespace

@@ -40,10 +40,9 @@ struct Fixture {
     method.mutable_dynamics()->clear_hidden_sizes();
     method.mutable_dynamics()->add_hidden_sizes(16);
     method.mutable_dynamics()->add_hidden_sizes(16);
-    config = preset.sac();
+    config = preset.method().sac();
     config.add_hidden_sizes(16);
     config.add_hidden_sizes(16);
-    config.set_compiled_updates(compiled);
     rl::MethodEnvironment environment;
     environment.env = "di";
     environment.observation_dim = kObs;
@@ -51,13 +50,15 @@ struct Fixture {
     environment.context = *envs::ContextRanges("di");
     environment.sac = config;
     environment.seed = seed;
-    context_method = (*MakeMethodFactory(method))(environment).value();
+    environment.compiled_updates = compiled;
+    context_method = (*MakeMethodFactory(name, method))(environment).value();
     rl::SacDimensions dims;
     dims.observation_dim = kObs;
     dims.action_dim = kAct;
     dims.action_minimum.assign(kAct, -1.0);
     dims.action_maximum.assign(kAct, 1.0);
-    learner = std::make_unique<rl::SacLearner>(config, dims, context_method.get(), seed);
+    learner =
+        std::make_unique<rl::SacLearner>(config, dims, context_method.get(), seed, compiled);
   }
   rl::SacConfig config;
   std::unique_ptr<rl::ContextMethod> context_method;

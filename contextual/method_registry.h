@@ -25,27 +25,28 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "contextual/method_config.pb.h"
+#include "contextual/run_config.pb.h"
 #include "rl/agent.h"
 #include "rl/context_method.h"
 
 namespace ctxrl::contextual {
 
-// Builds a context method of SAC for a run's env from a validated `config` (config.name() is
-// the registered name); `paper_name` is the registration's, what the method's name() returns.
+// Builds a context method of SAC for a run's env from a validated `config`; `paper_name` is the registration's, what the method's name() returns.
 // Errors: the method's (e.g. FailedPrecondition for an aware method on an env without an
 // explicit context, InvalidArgument naming a field that contradicts the env or SAC).
 using ContextMethodMaker = absl::StatusOr<std::unique_ptr<rl::ContextMethod>> (*)(
     const MethodConfig& config, const rl::MethodEnvironment& environment,
     const std::string& paper_name);
 
-// Builds the factory of an agent of its own from a validated `config`, its agents named
-// `paper_name`. Errors: InvalidArgument naming the field of the agent's own config.
-using AgentMaker = absl::StatusOr<rl::AgentFactory> (*)(const MethodConfig& config,
+// Builds the factory of an agent of its own from a validated `config` (its agent's message, e.g.
+// config.amago()), its agents named `paper_name`. Errors: InvalidArgument naming the field of
+// the agent's own config.
+using AgentMaker = absl::StatusOr<rl::AgentFactory> (*)(const RunConfig& config,
                                                         const std::string& paper_name);
 
 // One registered method. Exactly one of the makers is set.
 struct RegisteredMethod {
-  std::string name;        // what --method and MethodConfig.name say: "concat", "dma_star_sh"
+  std::string name;        // what --method and RunConfig.name say: "concat", "dma_star_sh"
   std::string paper_name;  // what the paper and RunResult.method say: "Concat", "DMA*-SH"
   // The method's column in the paper's Table 2, 1-based (DR 1, Amago 2, Concat 3, DA 4, DMA 5,
   // DMA-Pearl 6, DMA* 7, DMA*-SH 8); 0 for a method the paper does not have.

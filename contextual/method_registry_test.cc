@@ -8,6 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "contextual/method_config.pb.h"
+#include "contextual/run_config.pb.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "rl/agent.h"
@@ -24,7 +25,7 @@ absl::StatusOr<std::unique_ptr<rl::ContextMethod>> MakeNoContext(const MethodCon
   return std::make_unique<rl::NoContextMethod>();
 }
 
-absl::StatusOr<rl::AgentFactory> MakeNoAgent(const MethodConfig&, const std::string&) {
+absl::StatusOr<rl::AgentFactory> MakeNoAgent(const RunConfig&, const std::string&) {
   return rl::AgentFactory();
 }
 

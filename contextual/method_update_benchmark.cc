@@ -61,7 +61,7 @@ rl::TransitionBatch DiBatch(Rng& rng) {
 void BM_MethodUpdate(benchmark::State& state, const std::string& name) {
   tensor::SetGemmThreads(static_cast<int>(state.range(0)));
   const RunConfig preset = *MethodPreset(name);
-  rl::SacConfig config = preset.sac();
+  rl::SacConfig config = preset.method().sac();
   rl::MethodEnvironment environment;
   environment.env = "di";
   environment.observation_dim = kObs;
@@ -71,7 +71,7 @@ void BM_MethodUpdate(benchmark::State& state, const std::string& name) {
   environment.sac.add_hidden_sizes(256);
   environment.sac.add_hidden_sizes(256);
   absl::StatusOr<std::unique_ptr<rl::ContextMethod>> method =
-      (*MakeMethodFactory(preset.method()))(environment);
+      (*MakeMethodFactory(name, preset.method()))(environment);
   if (!method.ok()) {
     state.SkipWithError(std::string(method.status().message()).c_str());
     return;

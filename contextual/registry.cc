@@ -7,6 +7,7 @@
 #include "base/status_macros.h"
 #include "contextual/method_config.h"
 #include "contextual/method_registry.h"
+#include "contextual/run_config.h"
 #include "rl/sac_agent.h"
 
 namespace ctxrl::contextual {
@@ -73,12 +74,13 @@ absl::StatusOr<RunConfig> MethodPreset(absl::string_view name) {
                                           name, ".pbtxt is not built in"));
 }
 
-absl::StatusOr<rl::MethodFactory> MakeMethodFactory(const MethodConfig& config) {
+absl::StatusOr<rl::MethodFactory> MakeMethodFactory(absl::string_view name,
+                                                    const MethodConfig& config) {
   CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(config));
-  CTXRL_ASSIGN_OR_RETURN(const RegisteredMethod* method, Find(config.name()));
+  CTXRL_ASSIGN_OR_RETURN(const RegisteredMethod* method, Find(name));
   if (method->make_method == nullptr) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "method '", config.name(),
+        "method '", name,
         "' is an agent of its own, not a context method of SAC; build it with MakeAgentFactory"));
   }
   const ContextMethodMaker make = method->make_method;
@@ -88,14 +90,25 @@ absl::StatusOr<rl::MethodFactory> MakeMethodFactory(const MethodConfig& config) 
   });
 }
 
-absl::StatusOr<rl::AgentFactory> MakeAgentFactory(const MethodConfig& config) {
-  const RegisteredMethod* method = FindRegisteredMethod(config.name());
-  if (method != nullptr && method->make_agent != nullptr) {
-    CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(config));
+absl::StatusOr<rl::AgentFactory> MakeAgentFactory(const RunConfig& config) {
+  CTXRL_ASSIGN_OR_RETURN(const RegisteredMethod* method, Find(config.name()));
+  CTXRL_RETURN_IF_ERROR(ValidateRunConfig(config));
+  if (method->make_agent != nullptr) {
+    if (config.has_method()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "method '", config.name(), "' is an agent of its own, not SAC with a context method: "
+          "its config is the agent's own (`amago { ... }` for Amago), not `method { ... }`"));
+    }
     return method->make_agent(config, method->paper_name);
   }
-  CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make_method, MakeMethodFactory(config));
-  return rl::SacAgentFactory(std::move(make_method));
+  if (config.has_amago()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "method '", config.name(), "' is SAC with a context method: its config is "
+        "`method { ... }`, not `amago { ... }`"));
+  }
+  CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make_method,
+                         MakeMethodFactory(config.name(), config.method()));
+  return rl::SacAgentFactory(config.method().sac(), std::move(make_method));
 }
 
 }  // namespace ctxrl::contextual

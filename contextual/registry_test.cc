@@ -55,8 +55,8 @@ TEST(RegistryTest, ThePapersMethodsLeadInItsOrderThenTheAgentsOfTheirOwn) {
 TEST(RegistryTest, EveryMethodHasAPresetNamingItThatBuildsForDi) {
   for (const std::string& name : KnownMethods()) {
     ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
-    EXPECT_EQ(preset.method().name(), name);
-    ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory(preset.method()));
+    EXPECT_EQ(preset.name(), name);
+    ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory(name, preset.method()));
     ASSERT_OK_AND_ASSIGN(std::unique_ptr<rl::ContextMethod> method, make(DiEnvironment()));
     ASSERT_OK_AND_ASSIGN(std::string paper_name, PaperName(name));
     EXPECT_EQ(method->name(), paper_name);
@@ -65,7 +65,7 @@ TEST(RegistryTest, EveryMethodHasAPresetNamingItThatBuildsForDi) {
 
 rl::AgentEnvironment DiAgentEnvironment() {
   rl::AgentEnvironment environment;
-  static_cast<rl::MethodEnvironment&>(environment) = DiEnvironment();
+  static_cast<rl::RunEnvironment&>(environment) = DiEnvironment();
   environment.action_minimum.assign(2, -1.0);
   environment.action_maximum.assign(2, 1.0);
   return environment;
@@ -74,8 +74,8 @@ rl::AgentEnvironment DiAgentEnvironment() {
 TEST(RegistryTest, EveryNameBuildsItsAgentForDiUnderItsPaperName) {
   for (const std::string& name : KnownAgents()) {
     ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
-    EXPECT_EQ(preset.method().name(), name);
-    ASSERT_OK_AND_ASSIGN(rl::AgentFactory make, MakeAgentFactory(preset.method()));
+    EXPECT_EQ(preset.name(), name);
+    ASSERT_OK_AND_ASSIGN(rl::AgentFactory make, MakeAgentFactory(preset));
     ASSERT_OK_AND_ASSIGN(std::unique_ptr<rl::Agent> agent, make(DiAgentEnvironment()));
     ASSERT_OK_AND_ASSIGN(std::string paper_name, PaperName(name));
     EXPECT_EQ(agent->name(), paper_name);
@@ -86,13 +86,24 @@ TEST(RegistryTest, EveryNameBuildsItsAgentForDiUnderItsPaperName) {
 
 TEST(RegistryTest, AmagoIsAnAgentNotAContextMethodAndItsConfigIsValidated) {
   ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset("amago"));
-  EXPECT_EQ(preset.sac().batch_per_context(), 1);
-  EXPECT_THAT(MakeMethodFactory(preset.method()).status(),
+  EXPECT_EQ(preset.schedule().batch_per_context(), 1);
+  EXPECT_THAT(MakeMethodFactory("amago", preset.method()).status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("MakeAgentFactory")));
-  preset.mutable_method()->mutable_amago()->set_num_critics(2);
-  preset.mutable_method()->mutable_amago()->set_num_critics_td(3);
+  // a SAC method's config is refused, as is Amago's for a SAC method
+  RunConfig wrong_kind = preset;
+  wrong_kind.mutable_method();
+  EXPECT_THAT(MakeAgentFactory(wrong_kind).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("'amago' is an agent of its own, not SAC with a context method")));
+  ASSERT_OK_AND_ASSIGN(RunConfig dr, MethodPreset("dr"));
+  dr.mutable_amago();
+  EXPECT_THAT(MakeAgentFactory(dr).status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("its config is `method { ... }`, not `amago { ... }`")));
+  preset.mutable_amago()->set_num_critics(2);
+  preset.mutable_amago()->set_num_critics_td(3);
   EXPECT_THAT(
-      MakeAgentFactory(preset.method()).status(),
+      MakeAgentFactory(preset).status(),
       StatusIs(absl::StatusCode::kInvalidArgument,
                HasSubstr("AmagoConfig.num_critics_td = 3; expected in [1, num_critics = 2]")));
 }
@@ -100,12 +111,12 @@ TEST(RegistryTest, AmagoIsAnAgentNotAContextMethodAndItsConfigIsValidated) {
 TEST(RegistryTest, TheReducedAmagoIsTheAmagoPresetAtTheSizesOfItsAmagoConfigOverrides) {
   ASSERT_OK_AND_ASSIGN(RunConfig paper_sized, MethodPreset("amago"));
   ASSERT_OK_AND_ASSIGN(RunConfig reduced, MethodPreset("amago_reduced"));
-  EXPECT_EQ(reduced.sac().SerializeAsString(), paper_sized.sac().SerializeAsString());
+  EXPECT_EQ(reduced.schedule().SerializeAsString(), paper_sized.schedule().SerializeAsString());
   ASSERT_OK_AND_ASSIGN(std::string text, ReadFile("rl/amago/presets/amago2_reduced.pbtxt"));
   ASSERT_OK_AND_ASSIGN(rl::amago::AmagoConfig overrides, rl::amago::ParseAmagoConfig(text));
-  EXPECT_EQ(reduced.method().amago().SerializeAsString(), overrides.SerializeAsString());
-  EXPECT_EQ(reduced.method().amago().num_critics(), 2);
-  EXPECT_EQ(reduced.method().amago().critic_kind(), rl::amago::CRITIC_KIND_TWO_HOT);
+  EXPECT_EQ(reduced.amago().SerializeAsString(), overrides.SerializeAsString());
+  EXPECT_EQ(reduced.amago().num_critics(), 2);
+  EXPECT_EQ(reduced.amago().critic_kind(), rl::amago::CRITIC_KIND_TWO_HOT);
   ASSERT_OK_AND_ASSIGN(std::string paper_name, PaperName("amago_reduced"));
   EXPECT_EQ(paper_name, "Amago (reduced)");
 }
@@ -117,9 +128,7 @@ TEST(RegistryTest, UnknownNamesListTheKnownOnes) {
   EXPECT_THAT(std::string(unknown.message()),
               HasSubstr("; known: dr, concat, da, dma, dma_pearl, dma_star, dma_star_sh, "));
   EXPECT_THAT(std::string(unknown.message()), HasSubstr(", amago, amago_reduced"));
-  MethodConfig config;
-  config.set_name("conact");
-  EXPECT_THAT(MakeMethodFactory(config).status(),
+  EXPECT_THAT(MakeMethodFactory("conact", MethodConfig()).status(),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("known: dr, concat, da")));
 }
 
@@ -141,7 +150,7 @@ TEST(RegistryTest, AwareMethodsRefuseAnEnvWithoutAnExplicitContext) {
   environment.context.clear();
   for (const char* name : {"concat", "da"}) {
     ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset(name));
-    ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory(preset.method()));
+    ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory(name, preset.method()));
     EXPECT_THAT(make(environment).status(),
                 StatusIs(absl::StatusCode::kFailedPrecondition,
                          HasSubstr("needs an explicit context; env 'fake' has none")));
@@ -151,7 +160,7 @@ TEST(RegistryTest, AwareMethodsRefuseAnEnvWithoutAnExplicitContext) {
 TEST(RegistryTest, AnAdapterWiderThanTheTrunkIsRefusedBeforeTraining) {
   ASSERT_OK_AND_ASSIGN(RunConfig preset, MethodPreset("da"));
   preset.mutable_method()->mutable_adapter()->set_bottleneck(512);
-  ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory(preset.method()));
+  ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory("da", preset.method()));
   EXPECT_THAT(make(DiEnvironment()).status(),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        HasSubstr("MethodConfig.adapter.bottleneck = 512; expected <= the trunk "

@@ -1,6 +1,6 @@
-// Fuzzes the config text of the training CLI (--config_file, --config, --method_config, the
-// presets; base/fuzzing.bzl): ParseRunConfig (text format, then ValidateSacConfig and
-// ValidateMethodConfig), then MakeAgentFactory. Properties: every error has a message; a
+// Fuzzes the config text of the training CLI (--config_file, --config, the presets, old-format
+// texts; base/fuzzing.bzl): ParseRunConfig (either format, then ValidateRunConfig), then
+// MakeAgentFactory. Properties: every error has a message; a
 // config that validates prints (TextProtoString) to text that parses back to the same config,
 // and its agent factory is built or refused with a message.
 #include <cstdint>
@@ -9,7 +9,7 @@
 #include "absl/status/status.h"
 #include "base/check.h"
 #include "base/text_proto.h"
-#include "contextual/method_config.h"
+#include "contextual/run_config.h"
 #include "contextual/registry.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                              << "\n" << printed;
   CTXRL_CHECK(reparsed->SerializeAsString() == config->SerializeAsString())
       << "the printed config reads back differently:\n" << printed;
-  const auto factory = ctxrl::contextual::MakeAgentFactory(config->method());
+  const auto factory = ctxrl::contextual::MakeAgentFactory(*config);
   if (!factory.ok()) {
     CTXRL_CHECK(!factory.status().message().empty()) << "an error without a message";
   }

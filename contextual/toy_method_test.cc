@@ -14,6 +14,7 @@
 #include "autodiff/var.h"
 #include "base/status_matchers.h"
 #include "contextual/method_config.pb.h"
+#include "contextual/run_config.pb.h"
 #include "contextual/method_registry.h"
 #include "contextual/registry.h"
 #include "envs/context_sets.h"
@@ -73,8 +74,8 @@ absl::StatusOr<std::unique_ptr<rl::ContextMethod>> MakeConstantFeature(
 const MethodRegistration kConstantFeature("constant_feature", "Constant feature",
                                           /*table_column=*/0, &MakeConstantFeature);
 
-MethodConfig ToyConfig() {
-  MethodConfig config;
+RunConfig ToyConfig() {
+  RunConfig config;
   config.set_name("constant_feature");
   return config;
 }
@@ -82,7 +83,7 @@ MethodConfig ToyConfig() {
 TEST(ToyMethodTest, TheRegistryFindsItByNameUnderItsPaperName) {
   ASSERT_OK_AND_ASSIGN(std::string paper_name, PaperName("constant_feature"));
   EXPECT_EQ(paper_name, "Constant feature");
-  ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory(ToyConfig()));
+  ASSERT_OK_AND_ASSIGN(rl::MethodFactory make, MakeMethodFactory("constant_feature", MethodConfig()));
   rl::MethodEnvironment environment;
   environment.env = "di";
   environment.observation_dim = 4;
@@ -128,11 +129,11 @@ TEST(ToyMethodTest, TheTrainerTrainsItAsAnyMethod) {
   // DI, 4 training contexts, 300 random vector steps then 40 updates, evaluated at 0, 20 and 40
   rl::TrainerOptions options;
   options.env = "di";
-  options.config.set_num_train_envs(4);
-  options.config.set_learning_starts(300);
-  options.config.set_total_steps(40);
-  options.config.set_eval_every(20);
-  options.config.set_eval_episodes(1);
+  options.schedule.set_num_train_envs(4);
+  options.schedule.set_learning_starts(300);
+  options.schedule.set_total_steps(40);
+  options.evaluation.set_every(20);
+  options.evaluation.set_episodes(1);
   options.evaluate_eval_sets = false;
   options.show_progress = false;
   ASSERT_OK_AND_ASSIGN(options.make_agent, MakeAgentFactory(ToyConfig()));

@@ -3,14 +3,15 @@
 // and writes the RunResult atomically.
 //
 //   bazel run //rl:train -- --env=di --method=concat --steps=20000 --seed=0 --out=/tmp/runs
-//   bazel run //rl:train -- --env=cartpole --method=da --config='critic_learning_rate: 1e-3'
-//   bazel run //rl:train -- --env=di --method=amago --method_config='amago { window: 16 }'
+//   bazel run //rl:train -- --env=cartpole --method=da --config='method { sac { critic_learning_rate: 1e-3 } }'
+//   bazel run //rl:train -- --env=di --method=dma_star_sh --config='method { encoder { mask_rate: 0.4 } }'
+//   bazel run //rl:train -- --env=di --method=amago --config='amago { window: 16 }'
 //
-// The run's config is the method's preset (contextual/presets/<method>.pbtxt), then
-// --config_file and --config (SacConfig text, rl/sac_config.proto) over its SacConfig and
-// --method_config (MethodConfig text, contextual/method_config.proto) over its MethodConfig;
-// the flags below override those when set. A field given replaces the one below it, a list
-// replaces the whole list.
+// The run's config is a RunConfig (contextual/run_config.proto; docs/experiments.md, "Config
+// format"): the method's preset (contextual/presets/<method>.pbtxt), then --config_file over
+// it, then --config; the flags below override those when set. A field given replaces the one
+// below it, a list replaces the whole list. Texts in the format before the split (a SacConfig
+// beside a MethodConfig) still read, converted.
 // --out is created if missing. At every evaluation the learner is checkpointed to
 // OUT/checkpoints/<env>__<method>__seed<N>.checkpoint and the run's whole state written beside
 // it (.state). A run started again on the same OUT — after a crash, kill -9 or a node
@@ -35,12 +36,11 @@
 #include "base/file_io.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
-#include "contextual/method_config.h"
-#include "contextual/method_config.pb.h"
 #include "contextual/registry.h"
+#include "contextual/run_config.h"
+#include "contextual/run_config.pb.h"
 #include "envs/env.h"
 #include "results/results_io.h"
-#include "rl/sac_config.h"
 #include "rl/trainer.h"
 
 namespace ctxrl::contextual {
@@ -80,14 +80,14 @@ ABSL_FLAG(std::string, train_context, "",
           "train on this one fixed context instead of the training set, e.g. "
           "length=0.5,action_factor=1 (evaluation then uses it alone)");
 ABSL_FLAG(std::string, config_file, "",
-          "config file applied over the method's preset: a RunConfig (sac { ... } method { ... }, "
-          "e.g. contextual/presets/reference_code/dma_star_sh.pbtxt) or a SacConfig (e.g. "
-          "rl/presets/reference_code.pbtxt)");
+          "RunConfig file applied over the method's preset, e.g. "
+          "contextual/presets/reference_code/dma_star_sh.pbtxt");
 ABSL_FLAG(std::string, config, "",
-          "SacConfig in protobuf text format, applied over --config_file (a field given here "
-          "replaces the file's, hidden_sizes included)");
+          "RunConfig in protobuf text format, applied over --config_file (a field given here "
+          "replaces the file's, a list the whole list), e.g. "
+          "'schedule { total_steps: 20000 } method { encoder { mask_rate: 0.4 } }'");
 ABSL_FLAG(std::string, method_config, "",
-          "MethodConfig in protobuf text format, applied over the method's preset");
+          "gone: a MethodConfig is now part of --config, as 'method { ... }'");
 ABSL_FLAG(bool, progress, true, "show a progress line on stderr");
 ABSL_FLAG(std::string, label, "",
           "the result's method name, e.g. 'DMA*-SH [mask 0.4]' for a variant (default: the "
@@ -96,45 +96,35 @@ ABSL_FLAG(std::string, label, "",
 namespace ctxrl::contextual {
 namespace {
 
-using rl::SacConfig;
-
-// Text of `what` (a flag) parsed as T and validated; errors name the flag.
-template <typename T>
-absl::StatusOr<T> ParseFlag(absl::string_view what, absl::string_view text,
-                            absl::StatusOr<T> (*parse)(absl::string_view)) {
-  absl::StatusOr<T> parsed = parse(text);
-  if (!parsed.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(what, ": ", parsed.status().message()));
+// Text of `what` (a flag) read as a RunConfig override (any format, docs/experiments.md);
+// errors name the flag. The method is the one --method names, whatever the text says.
+absl::StatusOr<RunConfig> ReadOverride(absl::string_view what, absl::string_view text) {
+  absl::StatusOr<RunConfig> overrides = ReadRunConfig(text);
+  if (!overrides.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(what, ": ", overrides.status().message()));
   }
-  return parsed;
+  overrides->clear_name();
+  return overrides;
 }
 
-// The method's preset, then --config_file over it, --config over its SacConfig and
-// --method_config over its MethodConfig.
+// The method's preset, then --config_file over it, then --config over that.
 absl::StatusOr<RunConfig> LoadConfig(const std::string& method) {
+  if (!absl::GetFlag(FLAGS_method_config).empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--method_config is gone: pass its text inside --config, as --config='method { ",
+        absl::GetFlag(FLAGS_method_config), " }' (docs/experiments.md, \"Config format\")"));
+  }
   CTXRL_ASSIGN_OR_RETURN(RunConfig config, MethodPreset(method));
   const std::string file = absl::GetFlag(FLAGS_config_file);
   if (!file.empty()) {
     CTXRL_ASSIGN_OR_RETURN(std::string contents, ReadFile(file));
     CTXRL_ASSIGN_OR_RETURN(RunConfig from_file,
-                           ParseFlag<RunConfig>(absl::StrCat("--config_file=", file), contents,
-                                                &ParseConfigFile));
-    MergeOverrides(from_file.sac(), config.mutable_sac());
-    // the method is the one --method names, whatever the file says
-    from_file.mutable_method()->clear_name();
-    MergeOverrides(from_file.method(), config.mutable_method());
+                           ReadOverride(absl::StrCat("--config_file=", file), contents));
+    MergeOverrides(from_file, &config);
   }
-  CTXRL_ASSIGN_OR_RETURN(
-      SacConfig overrides,
-      ParseFlag<SacConfig>("--config", absl::GetFlag(FLAGS_config), &rl::ParseSacConfig));
-  MergeOverrides(overrides, config.mutable_sac());
-  CTXRL_ASSIGN_OR_RETURN(MethodConfig method_overrides,
-                         ParseFlag<MethodConfig>("--method_config",
-                                                 absl::GetFlag(FLAGS_method_config),
-                                                 &ParseMethodConfig));
-  // the method is the one --method names, whatever --method_config says
-  method_overrides.clear_name();
-  MergeOverrides(method_overrides, config.mutable_method());
+  CTXRL_ASSIGN_OR_RETURN(RunConfig overrides,
+                         ReadOverride("--config", absl::GetFlag(FLAGS_config)));
+  MergeOverrides(overrides, &config);
   return config;
 }
 
@@ -143,10 +133,11 @@ absl::StatusOr<RunConfig> LoadConfig(const std::string& method) {
 // not what was meant.
 std::string RunBanner(const rl::TrainerOptions& options, const std::string& method,
                       const std::string& paper_name, const std::string& out) {
-  const SacConfig& config = options.config;
+  const rl::ScheduleConfig& schedule = options.schedule;
+  const rl::EvaluationConfig& evaluation = options.evaluation;
   const std::string contexts =
       options.train_contexts.empty()
-          ? absl::StrCat(config.num_train_envs(), " training contexts")
+          ? absl::StrCat(schedule.num_train_envs(), " training contexts")
           : absl::StrCat("the one context ", absl::GetFlag(FLAGS_train_context));
   const std::string where =
       out.empty()
@@ -155,13 +146,14 @@ std::string RunBanner(const rl::TrainerOptions& options, const std::string& meth
                          results::RunFileStem(options.env, paper_name,
                                               static_cast<int64_t>(options.seed)),
                          results::kRunResultSuffix, ", checkpoints to ", options.checkpoint_path);
-  const std::string episodes = absl::StrCat(config.eval_episodes(),
-                                            config.eval_episodes() == 1 ? " episode" : " episodes");
+  const std::string episodes = absl::StrCat(
+      evaluation.episodes(), evaluation.episodes() == 1 ? " episode" : " episodes");
   return absl::StrCat("run ", options.env, " / ", paper_name, " (", method, ") / seed ",
-                      options.seed, ": ", config.learning_starts(), " random + ",
-                      config.total_steps(), " training vector steps on ", contexts,
-                      ", evaluated every ", config.eval_every(), " steps on ", episodes,
-                      " per context; gemm_threads ", config.gemm_threads(), "; ", where, "\n");
+                      options.seed, ": ", schedule.learning_starts(), " random + ",
+                      schedule.total_steps(), " training vector steps on ", contexts,
+                      ", evaluated every ", evaluation.every(), " steps on ", episodes,
+                      " per context; gemm_threads ", options.execution.gemm_threads(), "; ",
+                      where, "\n");
 }
 
 absl::Status Run() {
@@ -173,27 +165,30 @@ absl::Status Run() {
   CTXRL_ASSIGN_OR_RETURN(std::string paper_name, PaperName(method));
   if (!absl::GetFlag(FLAGS_label).empty()) paper_name = absl::GetFlag(FLAGS_label);
   CTXRL_ASSIGN_OR_RETURN(RunConfig run_config, LoadConfig(method));
-  SacConfig& config = *run_config.mutable_sac();
-  if (absl::GetFlag(FLAGS_steps) >= 0) config.set_total_steps(absl::GetFlag(FLAGS_steps));
-  if (absl::GetFlag(FLAGS_eval_every) >= 0) config.set_eval_every(absl::GetFlag(FLAGS_eval_every));
+  rl::ScheduleConfig& schedule = *run_config.mutable_schedule();
+  rl::EvaluationConfig& evaluation = *run_config.mutable_evaluation();
+  if (absl::GetFlag(FLAGS_steps) >= 0) schedule.set_total_steps(absl::GetFlag(FLAGS_steps));
+  if (absl::GetFlag(FLAGS_eval_every) >= 0) evaluation.set_every(absl::GetFlag(FLAGS_eval_every));
   if (absl::GetFlag(FLAGS_eval_episodes) >= 0) {
-    config.set_eval_episodes(absl::GetFlag(FLAGS_eval_episodes));
+    evaluation.set_episodes(absl::GetFlag(FLAGS_eval_episodes));
   }
   if (absl::GetFlag(FLAGS_learning_starts) >= 0) {
-    config.set_learning_starts(absl::GetFlag(FLAGS_learning_starts));
+    schedule.set_learning_starts(absl::GetFlag(FLAGS_learning_starts));
   }
   if (absl::GetFlag(FLAGS_num_train_envs) >= 0) {
-    config.set_num_train_envs(absl::GetFlag(FLAGS_num_train_envs));
+    schedule.set_num_train_envs(absl::GetFlag(FLAGS_num_train_envs));
   }
-  CTXRL_RETURN_IF_ERROR(rl::ValidateSacConfig(config));
-  CTXRL_RETURN_IF_ERROR(ValidateMethodConfig(run_config.method()));
-  CTXRL_ASSIGN_OR_RETURN(rl::AgentFactory make_agent, MakeAgentFactory(run_config.method()));
+  CTXRL_RETURN_IF_ERROR(ValidateRunConfig(run_config));
+  CTXRL_ASSIGN_OR_RETURN(rl::AgentFactory make_agent, MakeAgentFactory(run_config));
 
   rl::TrainerOptions options;
   options.env = absl::GetFlag(FLAGS_env);
-  options.config = config;
+  options.schedule = run_config.schedule();
+  options.evaluation = run_config.evaluation();
+  options.execution = run_config.execution();
   options.make_agent = make_agent;
   options.config_text = TextProtoString(run_config);
+  options.config_key = &RunConfigKey;
   options.method_label = absl::GetFlag(FLAGS_label);
   options.seed = static_cast<uint64_t>(absl::GetFlag(FLAGS_seed));
   options.show_progress = absl::GetFlag(FLAGS_progress);
@@ -259,6 +254,6 @@ int main(int argc, char** argv) {
   return ctxrl::RunMain(argc, argv, "train",
                         "trains a method on an env's training contexts and scores it zero-shot on "
                         "train, eval_in and eval_out; usage: train [--env=di] [--method=dr] "
-                        "[--steps=N] [--seed=S] [--out=DIR] [--config='FIELD: VALUE ...']",
+                        "[--steps=N] [--seed=S] [--out=DIR] [--config='schedule { total_steps: N } ...']",
                         ctxrl::contextual::Run);
 }

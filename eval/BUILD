@@ -254,10 +254,9 @@ cc_library(
     deps = [
         ":report_table",
         "//base:text_proto",
-        "//contextual:method_config_cc_proto",
+        "//contextual:run_config_cc_proto",
         "//results:results_cc_proto",
-        "//rl:sac_config",
-        "//rl:sac_config_cc_proto",
+        "//contextual:run_config",
         "@com_google_absl//absl/status",
         "@com_google_absl//absl/strings",
         "@com_google_absl//absl/types:span",
@@ -449,7 +448,7 @@ cc_binary(
         "//base:file_io",
         "//base:status_macros",
         "//base:text_proto",
-        "//contextual:method_config_cc_proto",
+        "//contextual:run_config_cc_proto",
         "//contextual:registry",
         "//envs/mujoco:all_envs",
         "//envs:env",
@@ -466,7 +465,18 @@ cc_binary(
 proto_library(
     name = "sweep_proto",
     srcs = ["sweep.proto"],
-    deps = ["//contextual:method_config_proto"],
+    deps = ["//contextual:run_config_proto"],
+)
+
+proto_library(
+    name = "legacy_sweep_proto",
+    srcs = ["legacy_sweep.proto"],
+    deps = ["//contextual:legacy_run_config_proto"],
+)
+
+cc_proto_library(
+    name = "legacy_sweep_cc_proto",
+    deps = [":legacy_sweep_proto"],
 )
 
 cc_proto_library(
@@ -482,12 +492,13 @@ cc_library(
         ":sweep_cc_proto",
         "//base:status_macros",
         "//base:text_proto",
-        "//contextual:method_config",
-        "//contextual:method_config_cc_proto",
+        ":legacy_sweep_cc_proto",
+        "//contextual:legacy_run_config",
         "//contextual:registry",
+        "//contextual:run_config",
+        "//contextual:run_config_cc_proto",
         "//envs:context_sets",
         "//results:results_cc_proto",
-        "//rl:sac_config",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",
     ],
@@ -572,7 +583,7 @@ cc_binary(
         "//base:status_macros",
         "//base:text_proto",
         "//results:results_io",
-        "//rl:sac_config",
+        "//contextual:run_config",
         "@bazel_tools//tools/cpp/runfiles",
         "@com_google_absl//absl/flags:flag",
         "@com_google_absl//absl/status",
@@ -605,8 +616,7 @@ ctxrl_fuzz_test(
     deps = [
         ":sweep",
         "//base:check",
-        "//contextual:method_config",
-        "//rl:sac_config",
+        "//contextual:registry",
     ],
 )
 

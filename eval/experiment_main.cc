@@ -36,12 +36,12 @@
 #include "base/progress.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
+#include "contextual/run_config.h"
 #include "eval/figures.h"
 #include "eval/report.h"
 #include "eval/run_launcher.h"
 #include "eval/slurm_backend.h"
 #include "eval/sweep.h"
-#include "rl/sac_config.h"
 #include "results/results_io.h"
 #include "tools/cpp/runfiles/runfiles.h"
 
@@ -125,8 +125,8 @@ absl::StatusOr<std::vector<PlannedRun>> Remaining(const std::vector<PlannedRun>&
       remaining.push_back(run);
       continue;
     }
-    if (rl::WithoutExecutionFields(it->second->config_text()) !=
-            rl::WithoutExecutionFields(TextProtoString(run.config)) &&
+    if (contextual::RunConfigKey(it->second->config_text()) !=
+            contextual::RunConfigKey(TextProtoString(run.config)) &&
         !absl::GetFlag(FLAGS_allow_mixed)) {
       return absl::FailedPreconditionError(absl::StrCat(
           "'", out, "' holds ", run.env, " / ", run.label, " / seed ", run.seed,

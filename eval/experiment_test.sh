@@ -17,8 +17,8 @@ cat > "${sweep}" <<'PB'
 envs: ["di", "ode"]
 methods: ["dr", "concat", "dma_star"]
 seeds: [0, 1]
-common { sac { learning_starts: 100 total_steps: 600 eval_every: 100 eval_episodes: 1
-               representation_stride: 50 } }
+common { schedule { learning_starts: 100 total_steps: 600 }
+         evaluation { every: 100 episodes: 1 representation_stride: 50 } }
 PB
 
 # the uninterrupted sweep

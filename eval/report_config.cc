@@ -16,14 +16,13 @@
 #include "absl/strings/str_replace.h"
 #include "absl/types/span.h"
 #include "base/text_proto.h"
-#include "contextual/method_config.pb.h"
+#include "contextual/run_config.h"
+#include "contextual/run_config.pb.h"
 #include "eval/report_table.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/message.h"
 #include "google/protobuf/text_format.h"
 #include "results/results.pb.h"
-#include "rl/sac_config.h"
-#include "rl/sac_config.pb.h"
 
 namespace ctxrl::eval {
 namespace {
@@ -31,13 +30,26 @@ namespace {
 using google::protobuf::FieldDescriptor;
 using google::protobuf::Message;
 
-// the budget is reported on its own; the execution fields never change a run's numbers
-// (rl::WithoutExecutionFields strips the same four)
-const std::set<std::string>& NotSettings() {
-  static const auto* names = new std::set<std::string>{
-      "learning_starts", "total_steps", "eval_every",       "eval_episodes",
-      "gemm_threads",    "env_threads", "compiled_updates", "diagnostics_every"};
-  return *names;
+// The parts of a RunConfig whose fields are the settings table's rows: the SAC learner's by
+// their own names, the schedule's and the evaluation's prefixed. The budget is reported on its
+// own, and the execution fields never change a run's numbers (contextual::RunConfigKey drops
+// them too).
+struct SettingsPart {
+  const Message* (*get)(const contextual::RunConfig& config);
+  const char* prefix;
+};
+constexpr SettingsPart kSettingsParts[] = {
+    {[](const contextual::RunConfig& c) -> const Message* { return &c.method().sac(); }, ""},
+    {[](const contextual::RunConfig& c) -> const Message* { return &c.schedule(); }, "schedule."},
+    {[](const contextual::RunConfig& c) -> const Message* { return &c.evaluation(); },
+     "evaluation."},
+};
+
+const std::set<std::string>& BudgetPaths() {
+  static const auto* paths = new std::set<std::string>{
+      "schedule.learning_starts", "schedule.total_steps", "evaluation.every",
+      "evaluation.episodes"};
+  return *paths;
 }
 
 std::string ValueText(const Message& message, const FieldDescriptor* field) {
@@ -69,7 +81,7 @@ void NonDefaultFields(const Message& message, const std::string& prefix,
   message.GetReflection()->ListFields(message, &fields);
   const std::unique_ptr<Message> blank(message.New());
   for (const FieldDescriptor* field : fields) {
-    if (prefix.empty() && field->name() == "name") continue;
+    if (prefix.empty() && field->name() == "sac") continue;  // the settings table's
     const std::string path = absl::StrCat(prefix, field->name());
     if (field->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !field->is_repeated()) {
       NonDefaultFields(message.GetReflection()->GetMessage(message, field), path + ".", out);
@@ -85,30 +97,31 @@ RunSetup ReadSetup(const results::RunResult& run) {
   setup.env = run.env();
   setup.method = run.method();
   setup.seed = run.seed();
-  setup.config_key = rl::WithoutExecutionFields(run.config_text());
-  rl::SacConfig sac;
-  contextual::RunConfig config;
+  setup.config_key = contextual::RunConfigKey(run.config_text());
   if (run.config_text().empty()) {
     setup.parse_error = "config_text is empty";
     return setup;
   }
-  const absl::Status status = ParseTextProto(run.config_text(), "RunConfig", &config);
-  if (status.ok()) {
-    setup.parsed_as = "contextual.RunConfig";
-    sac = config.sac();
-    setup.method_name = config.method().name();
-    NonDefaultFields(config.method(), "", setup.method_fields);
-  } else if (ParseTextProto(run.config_text(), "SacConfig", &sac).ok()) {
-    setup.parsed_as = "rl.SacConfig";
-  } else {
-    setup.parse_error = std::string(status.message());
+  // any format (contextual/run_config.h): older runs' texts are converted
+  const absl::StatusOr<contextual::RunConfig> config = contextual::ReadRunConfig(run.config_text());
+  if (!config.ok()) {
+    setup.parse_error = std::string(config.status().message());
     return setup;
   }
-  setup.budget = {sac.learning_starts(), sac.total_steps(), sac.eval_every(), sac.eval_episodes()};
-  const google::protobuf::Descriptor* descriptor = sac.GetDescriptor();
-  for (int i = 0; i < descriptor->field_count(); ++i) {
-    const FieldDescriptor* field = descriptor->field(i);
-    if (NotSettings().count(field->name()) == 0) setup.sac[field->name()] = ValueText(sac, field);
+  setup.parsed_as = "contextual.RunConfig";
+  setup.method_name = config->name();
+  NonDefaultFields(config->method(), "", setup.method_fields);
+  NonDefaultFields(config->amago(), "amago.", setup.method_fields);
+  setup.budget = {config->schedule().learning_starts(), config->schedule().total_steps(),
+                  config->evaluation().every(), config->evaluation().episodes()};
+  for (const SettingsPart& part : kSettingsParts) {
+    const Message& message = *part.get(*config);
+    const google::protobuf::Descriptor* descriptor = message.GetDescriptor();
+    for (int i = 0; i < descriptor->field_count(); ++i) {
+      const FieldDescriptor* field = descriptor->field(i);
+      const std::string path = absl::StrCat(part.prefix, field->name());
+      if (BudgetPaths().count(path) == 0) setup.sac[path] = ValueText(message, field);
+    }
   }
   return setup;
 }
@@ -252,14 +265,16 @@ ReportSetup DescribeSetup(absl::Span<const results::RunResult> runs,
            std::make_tuple(rank(envs, b.env), rank(methods, b.method), b.seed);
   });
 
-  // SAC settings: per method, the values its runs use
-  const rl::SacConfig& defaults = rl::SacConfig::default_instance();
+  // SAC and schedule settings: per method, the values its runs use
+  for (const SettingsPart& part : kSettingsParts) {
+  const Message& defaults = *part.get(contextual::RunConfig::default_instance());
   const google::protobuf::Descriptor* descriptor = defaults.GetDescriptor();
   for (int i = 0; i < descriptor->field_count(); ++i) {
     const FieldDescriptor* field = descriptor->field(i);
-    if (NotSettings().count(field->name()) > 0) continue;
+    const std::string path = absl::StrCat(part.prefix, field->name());
+    if (BudgetPaths().count(path) > 0) continue;
     SettingRow row;
-    row.field = field->name();
+    row.field = path;
     row.default_value = ValueText(defaults, field);
     bool away_from_default = false;
     for (const std::string& method : methods) {
@@ -272,6 +287,7 @@ ReportSetup DescribeSetup(absl::Span<const results::RunResult> runs,
       row.values.push_back(JoinValues(values));
     }
     if (away_from_default) setup.settings.push_back(std::move(row));
+  }
   }
 
   // method parts: name and the fields away from their defaults
@@ -472,7 +488,7 @@ std::string SetupMarkdown(const ReportSetup& setup) {
       md += table.Markdown();
     }
     md +=
-        "\nEach method's part (contextual/method_config.proto: its name, then the fields set to "
+        "\nEach method's part (contextual/run_config.proto: its name, then the fields set to "
         "other than the proto's default; a list is shown whenever it is set, though an empty "
         "one may mean the same):\n\n";
     for (size_t m = 0; m < setup.methods.size(); ++m) {

@@ -50,16 +50,17 @@ struct RunSetup {
   std::string parsed_as;
   std::string parse_error;
   RunBudget budget;
-  // The method part's registry name (method.name; "" for a bare SacConfig).
+  // The method's registry name (RunConfig.name; "" for a text that names none).
   std::string method_name;
-  // The effective value of every SacConfig field (its default when unset) but the budget's four
-  // and the execution fields rl::WithoutExecutionFields strips, as text format prints it
-  // ("0.001", "true", "[256, 256]"), by field name.
+  // The effective value (its default when unset) of every field of the SAC learner (by field
+  // name) and of the schedule and evaluation ("schedule.batch_per_context"), the budget's four
+  // excepted, as text format prints it ("0.001", "true", "[256, 256]"). Execution fields never
+  // change the numbers and are left out.
   std::map<std::string, std::string> sac;
-  // The method part's fields that differ from their defaults, by path ("encoder.mask_rate"),
-  // name excepted.
+  // The agent's other fields that differ from their defaults, by path ("encoder.mask_rate",
+  // "amago.gru_layers").
   std::map<std::string, std::string> method_fields;
-  // rl::WithoutExecutionFields(config_text): equal exactly for runs of one configuration.
+  // contextual::RunConfigKey(config_text): equal exactly for runs of one configuration.
   std::string config_key;
 };
 
@@ -82,7 +83,7 @@ struct ReportSetup {
   std::vector<std::string> method_settings;
   // What the reader must know, each naming the runs: runs of one env that differ in budget
   // (they share a row of Table 2 and a column of the IQM); runs of one env x method that differ
-  // in configuration beyond the budget (rl::WithoutExecutionFields texts unequal); configs that
+  // in configuration beyond the budget (contextual::RunConfigKey unequal); configs that
   // parse as neither message.
   std::vector<std::string> warnings;
 };

@@ -28,7 +28,8 @@
 #include "base/file_io.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
-#include "contextual/method_config.pb.h"
+#include "contextual/run_config.h"
+#include "contextual/run_config.pb.h"
 #include "contextual/registry.h"
 #include "envs/env.h"
 #include "eval/figures.h"
@@ -67,17 +68,19 @@ absl::StatusOr<std::vector<envs::Context>> HandcraftedContexts() {
 absl::StatusOr<rl::TrainerOptions> Options(const std::string& method,
                                            const std::vector<envs::Context>& contexts) {
   CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig config, contextual::MethodPreset(method));
-  rl::SacConfig& sac = *config.mutable_sac();
-  sac.set_total_steps(absl::GetFlag(FLAGS_steps));
-  sac.set_eval_every(absl::GetFlag(FLAGS_steps));
-  sac.set_eval_episodes(1);
-  sac.set_representation_stride(1);
-  CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make, contextual::MakeMethodFactory(config.method()));
+  config.mutable_schedule()->set_total_steps(absl::GetFlag(FLAGS_steps));
+  config.mutable_evaluation()->set_every(absl::GetFlag(FLAGS_steps));
+  config.mutable_evaluation()->set_episodes(1);
+  config.mutable_evaluation()->set_representation_stride(1);
+  CTXRL_ASSIGN_OR_RETURN(rl::AgentFactory make, contextual::MakeAgentFactory(config));
   rl::TrainerOptions options;
   options.env = "cartpole";
-  options.config = sac;
-  options.make_method = make;
+  options.schedule = config.schedule();
+  options.evaluation = config.evaluation();
+  options.execution = config.execution();
+  options.make_agent = make;
   options.config_text = TextProtoString(config);
+  options.config_key = &contextual::RunConfigKey;
   options.seed = static_cast<uint64_t>(absl::GetFlag(FLAGS_seed));
   options.train_contexts = contexts;
   options.evaluate_eval_sets = true;

@@ -22,8 +22,7 @@ std::vector<std::string> TrainCommand(const std::string& train_binary, const Pla
           absl::StrCat("--seed=", run.seed),
           absl::StrCat("--label=", run.label),
           absl::StrCat("--out=", results_dir),
-          absl::StrCat("--config=", TextProtoString(run.overrides.sac())),
-          absl::StrCat("--method_config=", TextProtoString(run.overrides.method())),
+          absl::StrCat("--config=", TextProtoString(run.overrides)),
           "--progress=false"};
 }
 

@@ -18,7 +18,7 @@
 namespace ctxrl::eval {
 
 // The command line of `run`: `train_binary` --env --method --seed --label --out=results_dir
-// --config --method_config (the run's overrides as text) --progress=false.
+// --config (the run's overrides as text) --progress=false.
 std::vector<std::string> TrainCommand(const std::string& train_binary, const PlannedRun& run,
                                       const std::string& results_dir);
 

@@ -521,7 +521,7 @@ absl::StatusOr<SlurmSubmission> SubmitToSlurm(const std::vector<PlannedRun>& run
     // an array's tasks share one limit: its dearest run's
     int& limit = limit_minutes[run.env];
     limit = std::max(limit,
-                     TaskTimeLimitMinutes(run.env, run.method, run.config.sac().total_steps()));
+                     TaskTimeLimitMinutes(run.env, run.method, run.config.schedule().total_steps()));
   }
   const bool own_time = SetsTimeLimit(options.extra_args);
   for (const std::string& env : envs) {

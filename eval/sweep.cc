@@ -8,10 +8,11 @@
 #include "absl/strings/str_join.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
-#include "contextual/method_config.h"
+#include "contextual/legacy_run_config.h"
+#include "contextual/run_config.h"
 #include "contextual/registry.h"
 #include "envs/context_sets.h"
-#include "rl/sac_config.h"
+#include "eval/legacy_sweep.pb.h"
 
 namespace ctxrl::eval {
 namespace {
@@ -70,11 +71,11 @@ contextual::RunConfig RunOverrides(const Sweep& sweep, const std::string& env,
                                    const Variant& variant) {
   contextual::RunConfig overrides;
   if (sweep.reference_budgets() && (env == "ball_in_cup" || env == "walker")) {
-    overrides.mutable_sac()->set_total_steps(200000);
+    overrides.mutable_schedule()->set_total_steps(200000);
   }
   MergeOverrides(sweep.common(), &overrides);
   MergeOverrides(variant.config(), &overrides);
-  overrides.mutable_method()->clear_name();  // the method is the sweep's
+  overrides.clear_name();  // the method is the sweep's
   return overrides;
 }
 
@@ -96,9 +97,9 @@ absl::Status ValidateRunConfigs(const Sweep& sweep,
       for (int i = 0; i < static_cast<int>(variants.size()); ++i) {
         contextual::RunConfig config = preset;
         MergeOverrides(RunOverrides(sweep, env, variants[i]), &config);
-        for (const absl::Status& status : {rl::ValidateSacConfig(config.sac()),
-                                           contextual::ValidateMethodConfig(config.method())}) {
-          if (status.ok()) continue;
+        // the registry checks the agent too: a variant's `method { }` over amago is refused
+        const absl::Status status = contextual::MakeAgentFactory(config).status();
+        if (!status.ok()) {
           const std::string where =
               sweep.variants().empty()
                   ? absl::StrCat(Where(locations, sweep, "common", -1), "common config")
@@ -114,12 +115,45 @@ absl::Status ValidateRunConfigs(const Sweep& sweep,
   return absl::OkStatus();
 }
 
+// `legacy` with each of its configs converted (contextual/legacy_run_config.h); the locations of
+// its entries are the same.
+absl::StatusOr<Sweep> ConvertLegacySweep(const LegacySweep& legacy) {
+  Sweep sweep;
+  sweep.mutable_envs()->CopyFrom(legacy.envs());
+  sweep.mutable_methods()->CopyFrom(legacy.methods());
+  sweep.mutable_seeds()->CopyFrom(legacy.seeds());
+  if (legacy.has_reference_budgets()) sweep.set_reference_budgets(legacy.reference_budgets());
+  if (legacy.has_common()) {
+    CTXRL_ASSIGN_OR_RETURN(*sweep.mutable_common(),
+                           contextual::ConvertLegacyRunConfig(legacy.common()));
+  }
+  for (const LegacyVariant& old : legacy.variants()) {
+    Variant* variant = sweep.add_variants();
+    if (old.has_name()) variant->set_name(old.name());
+    if (old.has_config()) {
+      CTXRL_ASSIGN_OR_RETURN(*variant->mutable_config(),
+                             contextual::ConvertLegacyRunConfig(old.config()));
+    }
+  }
+  return sweep;
+}
+
 }  // namespace
 
 absl::StatusOr<Sweep> ParseSweep(absl::string_view text) {
   Sweep sweep;
   google::protobuf::TextFormat::ParseInfoTree locations;
-  CTXRL_RETURN_IF_ERROR(ParseTextProto(text, "sweep", &sweep, &locations));
+  const absl::Status current = ParseTextProto(text, "sweep", &sweep, &locations);
+  if (!current.ok()) {
+    // a sweep written before the run config was split (contextual/run_config.h)
+    LegacySweep legacy;
+    if (!ParseTextProto(text, "sweep", &legacy, &locations).ok()) {
+      const std::string hint = contextual::MovedFieldHint(current.message());
+      if (hint.empty()) return current;
+      return absl::InvalidArgumentError(absl::StrCat(current.message(), " ", hint));
+    }
+    CTXRL_ASSIGN_OR_RETURN(sweep, ConvertLegacySweep(legacy));
+  }
   CTXRL_RETURN_IF_ERROR(Validate(sweep, &locations));
   CTXRL_RETURN_IF_ERROR(ValidateRunConfigs(sweep, &locations));
   return sweep;

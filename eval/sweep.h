@@ -15,7 +15,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "contextual/method_config.pb.h"
+#include "contextual/run_config.pb.h"
 #include "eval/sweep.pb.h"
 #include "results/results.pb.h"
 
@@ -30,7 +30,7 @@ struct PlannedRun {
   std::string label;
   int64_t seed = 0;
   // What the run changes of its method's preset (the sweep's common part, the budget, the
-  // variant): //rl:train's --config and --method_config.
+  // variant): //rl:train's --config.
   contextual::RunConfig overrides;
   // The preset with the overrides applied: the config the run's result will record.
   contextual::RunConfig config;

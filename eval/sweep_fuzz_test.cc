@@ -6,9 +6,8 @@
 #include <vector>
 
 #include "base/check.h"
-#include "contextual/method_config.h"
+#include "contextual/registry.h"
 #include "eval/sweep.h"
-#include "rl/sac_config.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -20,8 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const absl::StatusOr<std::vector<ctxrl::eval::PlannedRun>> runs = ctxrl::eval::PlanSweep(*sweep);
   CTXRL_CHECK(runs.ok()) << "a sweep that parses does not plan: " << runs.status();
   for (const ctxrl::eval::PlannedRun& run : *runs) {
-    CTXRL_CHECK(ctxrl::rl::ValidateSacConfig(run.config.sac()).ok());
-    CTXRL_CHECK(ctxrl::contextual::ValidateMethodConfig(run.config.method()).ok());
+    CTXRL_CHECK(ctxrl::contextual::MakeAgentFactory(run.config).ok());
   }
   return 0;
 }

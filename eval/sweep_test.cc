@@ -22,7 +22,7 @@ constexpr char kSweep[] = R"pb(
   methods: "dr"
   methods: "dma_star_sh"
   seeds: [0, 1]
-  common { sac { eval_episodes: 5 } }
+  common { evaluation { episodes: 5 } }
   variants { name: "" }
   variants {
     name: "mask 0.4"
@@ -39,17 +39,32 @@ TEST(SweepTest, PlansEveryEnvMethodSeedAndVariantWithItsLabelAndConfig) {
   EXPECT_EQ(masked.method, "dma_star_sh");
   EXPECT_EQ(masked.label, "DMA*-SH [mask 0.4]");
   EXPECT_EQ(masked.seed, 1);
-  EXPECT_EQ(masked.config.method().name(), "dma_star_sh");
+  EXPECT_EQ(masked.config.name(), "dma_star_sh");
   EXPECT_EQ(masked.config.method().encoder().mask_rate(), 0.4);
   // the rest of the preset is kept, and the common part applies
   EXPECT_EQ(masked.config.method().context_use(), contextual::CONTEXT_USE_SHARED_HYPERNETWORK);
-  EXPECT_EQ(masked.config.sac().eval_episodes(), 5);
-  EXPECT_FALSE(masked.overrides.method().has_name());
+  EXPECT_EQ(masked.config.evaluation().episodes(), 5);
+  EXPECT_FALSE(masked.overrides.has_name());
   EXPECT_EQ(runs[6].label, "DMA*-SH");
   // the reference's longer budget for walker, the paper's for DI
   EXPECT_EQ(runs[8].env, "walker");
-  EXPECT_EQ(runs[8].config.sac().total_steps(), 200000);
-  EXPECT_EQ(runs[0].config.sac().total_steps(), 100000);
+  EXPECT_EQ(runs[8].config.schedule().total_steps(), 200000);
+  EXPECT_EQ(runs[0].config.schedule().total_steps(), 100000);
+}
+
+TEST(SweepTest, ASweepInTheOldConfigFormatPlansTheSameRuns) {
+  std::string old = kSweep;
+  const std::string common = "common { evaluation { episodes: 5 } }";
+  old.replace(old.find(common), common.size(), "common { sac { eval_episodes: 5 } }");
+  ASSERT_OK_AND_ASSIGN(Sweep converted, ParseSweep(old));
+  ASSERT_OK_AND_ASSIGN(Sweep current, ParseSweep(kSweep));
+  EXPECT_EQ(converted.SerializeAsString(), current.SerializeAsString());
+  // a field of the old format inside a new-format sweep says where it went
+  EXPECT_THAT(ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: 0\n"
+                         "common { schedule { } sac { eval_episodes: 2 } }")
+                  .status(),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("`sac { ... }` is the old format")));
 }
 
 TEST(SweepTest, MissingRunsAreThoseWithoutAResultByEnvLabelAndSeed) {
@@ -94,7 +109,7 @@ TEST(SweepTest, BadEntriesNameTheirLine) {
                          "MethodConfig.encoder.mask_rate = 2")));
   // found by //eval:sweep_fuzz_test: a common part that no run can use, without variants
   EXPECT_THAT(ParseSweep("envs: 'di'\nmethods: 'dr'\nseeds: 0\n"
-                         "common { sac { eval_episodes: 0 } }")
+                         "common { evaluation { episodes: 0 } }")
                   .status(),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        HasSubstr("line 4: common config over the dr preset on di: ")));

@@ -88,10 +88,10 @@ results::RunResult MakeSyntheticRun(const std::string& env, int method_index, in
   run.set_seed(seed);
   const int64_t total_steps = int64_t{5000} * options.evaluations;
   // a RunConfig as contextual/train_main.cc writes it: one field per line
-  run.set_config_text(absl::StrCat("sac {\n  learning_starts: ", options.learning_starts,
-                                   "\n  total_steps: ", total_steps, "\n  eval_every: 5000\n",
-                                   "  eval_episodes: ", options.episodes, "\n}\nmethod {\n",
-                                   "  name: \"", RegistryName(run.method()), "\"\n}\n"));
+  run.set_config_text(absl::StrCat("name: \"", RegistryName(run.method()),
+                                   "\"\nschedule {\n  learning_starts: ", options.learning_starts,
+                                   "\n  total_steps: ", total_steps, "\n}\nevaluation {\n",
+                                   "  every: 5000\n  episodes: ", options.episodes, "\n}\n"));
   const results::ContextSet sets[] = {results::CONTEXT_SET_TRAIN, results::CONTEXT_SET_EVAL_IN,
                                       results::CONTEXT_SET_EVAL_OUT};
   const double set_penalty[] = {0.0, 0.1, 0.2};

@@ -110,14 +110,46 @@ cc_library(
     ],
 )
 
+proto_library(
+    name = "trainer_config_proto",
+    srcs = ["trainer_config.proto"],
+)
+
+cc_proto_library(
+    name = "trainer_config_cc_proto",
+    deps = [":trainer_config_proto"],
+)
+
+cc_library(
+    name = "trainer_config",
+    srcs = ["trainer_config.cc"],
+    hdrs = ["trainer_config.h"],
+    deps = [
+        ":trainer_config_cc_proto",
+        "//base:text_proto",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+cc_test(
+    name = "trainer_config_test",
+    size = "small",
+    srcs = ["trainer_config_test.cc"],
+    deps = [
+        ":trainer_config",
+        "//base:status_matchers",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 cc_test(
     name = "sac_config_test",
     size = "small",
     srcs = ["sac_config_test.cc"],
-    data = glob(["presets/*.pbtxt"]),
     deps = [
         ":sac_config",
-        "//base:file_io",
+        "//base:text_proto",
         "//base:status_matchers",
         "@com_google_googletest//:gtest_main",
     ],
@@ -276,6 +308,7 @@ cc_library(
         ":agent",
         ":context_method",
         ":sac",
+        ":sac_config",
         "//base:status_macros",
     ],
 )
@@ -371,7 +404,7 @@ cc_library(
         ":acting_env",
         ":agent",
         ":replay_buffer",
-        ":sac_config_cc_proto",
+        ":trainer_config_cc_proto",
         "//base:rng",
         "//base:status_macros",
         "//envs:context_sets",
@@ -392,7 +425,7 @@ cc_test(
         ":agent",
         ":evaluator",
         ":replay_buffer",
-        ":sac_config_cc_proto",
+        ":trainer_config_cc_proto",
         "//base:status_matchers",
         "//envs:builtin_envs",
         "//envs:context_sets",
@@ -416,7 +449,6 @@ cc_library(
         ":agent",
         ":replay_buffer",
         ":run_state_cc_proto",
-        ":sac_config",
         "//base:checksummed_file",
         "//base:file_lock",
         "//base:rng",
@@ -439,8 +471,7 @@ cc_test(
         ":replay_buffer",
         ":run_state_cc_proto",
         ":run_state_store",
-        ":sac_config",
-        ":sac_config_cc_proto",
+        ":trainer_config",
         "//base:file_io",
         "//base:file_lock",
         "//base:rng",
@@ -472,6 +503,8 @@ cc_library(
         ":run_state_store",
         ":sac_agent",
         ":sac_config",
+        ":trainer_config",
+        ":trainer_config_cc_proto",
         ":sac_config_cc_proto",
         "//base:check",
         "//base:file_io",
@@ -509,11 +542,6 @@ cc_test(
         "//results:results_cc_proto",
         "@com_google_googletest//:gtest_main",
     ],
-)
-
-filegroup(
-    name = "presets",
-    srcs = glob(["presets/*.pbtxt"]),
 )
 
 # The training CLI names methods, so it sits above contextual/ (docs/architecture.md); this

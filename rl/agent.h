@@ -22,8 +22,8 @@
 
 namespace ctxrl::rl {
 
-// The run an agent is built for: MethodEnvironment's facts and the action bounds.
-struct AgentEnvironment : MethodEnvironment {
+// The run an agent is built for, and its action bounds.
+struct AgentEnvironment : RunEnvironment {
   std::vector<double> action_minimum;  // [action_dim], finite
   std::vector<double> action_maximum;  // [action_dim], finite, > minimum
 };

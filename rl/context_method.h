@@ -87,17 +87,22 @@ struct MethodUpdate {
   bool conditioning_kept = false;
 };
 
-// What a method is built for: the run's env, its dimensions and explicit context, SAC's
-// networks, and the seed its randomness derives from.
-struct MethodEnvironment {
+// What any agent of a run is built for: the run's env, its dimensions and explicit context,
+// the seed its randomness derives from, and whether its losses run compiled.
+struct RunEnvironment {
   std::string env;  // registered env name ("di", "cartpole", ...)
   int observation_dim = 0;
   int action_dim = 0;
   // The parameters of the explicit context, in the order of TransitionBatch::contexts'
   // columns (Table 1's order), with their training ranges.
   std::vector<envs::ContextRange> context;
-  SacConfig sac;  // validated; hidden_sizes resolved (never empty)
   uint64_t seed = 0;
+  bool compiled_updates = true;  // ExecutionConfig.compiled_updates
+};
+
+// What a context method is built for: the run, and the SAC learner it conditions.
+struct MethodEnvironment : RunEnvironment {
+  SacConfig sac;  // validated; hidden_sizes resolved (never empty)
 };
 
 class ContextMethod {

@@ -27,7 +27,7 @@ results::ContextSet ResultContextSet(envs::ContextSetKind kind) {
 Evaluator::Evaluator(const EvaluatorOptions& options, Agent* agent)
     : options_(options),
       agent_(agent),
-      loop_(agent, /*random_actions=*/nullptr, options.config.context_warm_up()),
+      loop_(agent, /*random_actions=*/nullptr, options.schedule.context_warm_up()),
       eval_seed_(EvaluationSeed(options.run_seed)) {}
 
 absl::StatusOr<std::unique_ptr<Evaluator>> Evaluator::Create(const EvaluatorOptions& options,
@@ -73,12 +73,12 @@ absl::StatusOr<Evaluator::EvalEnv> Evaluator::MakeEvalEnv(
 }
 
 int Evaluator::EvalSideBySide() const {
-  if (options_.config.eval_side_by_side() > 0) return options_.config.eval_side_by_side();
-  return envs::IsMujocoEnv(options_.env) ? 1 : options_.config.eval_episodes();
+  if (options_.evaluation.side_by_side() > 0) return options_.evaluation.side_by_side();
+  return envs::IsMujocoEnv(options_.env) ? 1 : options_.evaluation.episodes();
 }
 
 int Evaluator::ResetsPerEpisode() const {
-  return agent_->window() > 0 && options_.config.context_warm_up() ? 2 : 1;
+  return agent_->window() > 0 && options_.schedule.context_warm_up() ? 2 : 1;
 }
 
 void Evaluator::RecordRepresentation(const ActingEnv& acting, int rows,
@@ -98,7 +98,7 @@ void Evaluator::RecordRepresentation(const ActingEnv& acting, int rows,
 absl::Status Evaluator::Evaluate(int64_t step, results::RunResult& result) {
   results::Evaluation* evaluation = result.add_evaluations();
   evaluation->set_step(step);
-  const int episodes = options_.config.eval_episodes();
+  const int episodes = options_.evaluation.episodes();
   const int resets = ResetsPerEpisode();
   for (size_t s = 0; s < sets_.size(); ++s) {
     EvalEnv& eval = sets_[s];
@@ -124,7 +124,7 @@ absl::Status Evaluator::Evaluate(int64_t step, results::RunResult& result) {
     }
     // round r's episodes, e = r·copies + c, each reset k with the seed it would have, had
     // context i's episodes run one after another
-    const int stride = options_.config.representation_stride();
+    const int stride = options_.evaluation.representation_stride();
     const int instances = acting.env->num_envs();
     std::vector<uint64_t> seeds(static_cast<size_t>(instances));
     std::vector<double> returns(static_cast<size_t>(instances));

@@ -5,7 +5,7 @@
 // turned off) with the deterministic policy, every episode's return recorded, and the
 // method's inferred context z sampled along each context's first episode.
 //
-// A set's episodes run side by side: its VectorEnv holds `copies` = SacConfig.eval_side_by_side
+// A set's episodes run side by side: its VectorEnv holds `copies` = EvaluationConfig.side_by_side
 // (0: 1 for MuJoCo envs, eval_episodes for DI / ODE) copies of its contexts, and in round r,
 // instance j = c·num_contexts + i plays context i's episode e = r·copies + c. Each episode is
 // seeded as if each context ran its episodes one after another (one instance per context, e
@@ -32,7 +32,7 @@
 #include "results/results.pb.h"
 #include "rl/acting_env.h"
 #include "rl/agent.h"
-#include "rl/sac_config.pb.h"
+#include "rl/trainer_config.pb.h"
 
 namespace ctxrl::rl {
 
@@ -49,7 +49,8 @@ struct EvaluatorOptions {
   // A registered environment name; its library must be linked.
   std::string env;
   // Reads eval_episodes, eval_side_by_side, representation_stride and context_warm_up.
-  SacConfig config;
+  ScheduleConfig schedule;  // context_warm_up
+  EvaluationConfig evaluation;
   // The run's seed; the envs are seeded EvaluationSeed(run_seed).
   uint64_t run_seed = 0;
   // The "train" set's contexts; empty: the env's 20 training contexts.
@@ -96,7 +97,7 @@ class Evaluator {
   absl::StatusOr<EvalEnv> MakeEvalEnv(results::ContextSet set,
                                       const std::vector<envs::Context>& contexts,
                                       uint64_t stream) const;
-  // SacConfig.eval_side_by_side, 0 resolved for the env.
+  // EvaluationConfig.side_by_side, 0 resolved for the env.
   int EvalSideBySide() const;
   // Resets per episode: 2 with a warm-up rollout, else 1.
   int ResetsPerEpisode() const;

@@ -95,7 +95,7 @@ int ActionDim(const std::string& env) {
 EvaluatorOptions TinyOptions(const std::string& env = "di") {
   EvaluatorOptions options;
   options.env = env;
-  options.config.set_eval_episodes(1);
+  options.evaluation.set_episodes(1);
   options.run_seed = 3;
   absl::StatusOr<std::vector<envs::ContextRange>> ranges = envs::ContextRanges(env);
   EXPECT_OK(ranges.status());
@@ -115,7 +115,7 @@ results::RunResult EvaluateThrice(const EvaluatorOptions& options, Agent& agent)
 
 TEST(EvaluatorTest, RecordsEveryEpisodeOfEveryContextOfTheThreeSets) {
   EvaluatorOptions options = TinyOptions();
-  options.config.set_eval_episodes(2);
+  options.evaluation.set_episodes(2);
   FakeAgent agent(ActionDim("di"), /*window=*/0, /*representation=*/false);
   const results::RunResult result = EvaluateThrice(options, agent);
   ASSERT_EQ(result.evaluations_size(), 3);
@@ -158,7 +158,7 @@ TEST(EvaluatorTest, TheTrainSetIsTheGivenContextsAndTheEvalSetsCanBeLeftOut) {
 
 TEST(EvaluatorTest, EveryEvaluationEpisodeStartsWithAWarmUpWindowOrPadding) {
   EvaluatorOptions options = TinyOptions();
-  options.config.set_context_warm_up(true);
+  options.schedule.set_context_warm_up(true);
   WindowCounts counts;
   FakeAgent agent(ActionDim("di"), /*window=*/3, false, &counts);
   EvaluateThrice(options, agent);
@@ -166,7 +166,7 @@ TEST(EvaluatorTest, EveryEvaluationEpisodeStartsWithAWarmUpWindowOrPadding) {
   EXPECT_EQ(counts.first_steps, 3 * 3 * 20);
   EXPECT_EQ(counts.warm_up_windows, 3 * 3 * 20);
 
-  options.config.set_context_warm_up(false);
+  options.schedule.set_context_warm_up(false);
   WindowCounts padded;
   FakeAgent padded_agent(ActionDim("di"), 3, false, &padded);
   EvaluateThrice(options, padded_agent);
@@ -175,7 +175,7 @@ TEST(EvaluatorTest, EveryEvaluationEpisodeStartsWithAWarmUpWindowOrPadding) {
 
 TEST(EvaluatorTest, RepresentationSamplesAreTakenInTheFirstEpisodeOfEverySetAndEvaluation) {
   EvaluatorOptions options = TinyOptions();  // 3 evaluations of 3 sets, 1 episode of 100 steps
-  options.config.set_representation_stride(25);
+  options.evaluation.set_representation_stride(25);
   FakeAgent agent(ActionDim("di"), 0, /*representation=*/true);
   const results::RunResult result = EvaluateThrice(options, agent);
   ASSERT_EQ(result.representations_size(), 3 * 3);
@@ -201,9 +201,9 @@ TEST(EvaluatorTest, EvaluationEpisodesSideBySideAreTheEpisodesRunOneAfterAnother
   // three evaluations, so that each continues the seeds of the one before
   const auto run = [](int side_by_side, bool with_window) {
     EvaluatorOptions options = TinyOptions("ode");
-    options.config.set_eval_episodes(5);
-    options.config.set_eval_side_by_side(side_by_side);
-    options.config.set_context_warm_up(true);
+    options.evaluation.set_episodes(5);
+    options.evaluation.set_side_by_side(side_by_side);
+    options.schedule.set_context_warm_up(true);
     FakeAgent agent(ActionDim("ode"), with_window ? 3 : 0, false);
     return EvaluateThrice(options, agent);
   };
@@ -239,8 +239,8 @@ TEST(EvaluatorTest, EvaluationEpisodesSideBySideAreTheEpisodesRunOneAfterAnother
 
 TEST(EvaluatorTest, EpisodesStartedCountEveryResetOfEachSetsContexts) {
   EvaluatorOptions options = TinyOptions();
-  options.config.set_eval_episodes(2);
-  options.config.set_context_warm_up(true);
+  options.evaluation.set_episodes(2);
+  options.schedule.set_context_warm_up(true);
   FakeAgent agent(ActionDim("di"), /*window=*/3, false);
   ASSERT_OK_AND_ASSIGN(std::unique_ptr<Evaluator> evaluator, Evaluator::Create(options, &agent));
   EXPECT_THAT(*evaluator->mutable_episodes_started(), ::testing::ElementsAre(0, 0, 0));

@@ -1,15 +1,18 @@
 #include "rl/run_state_store.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
 #include "base/checksummed_file.h"
 #include "base/status_macros.h"
 #include "envs/vector_env.h"
-#include "rl/sac_config.h"
 
 namespace ctxrl::rl {
 namespace {
@@ -37,7 +40,28 @@ void RemoveStaleTemporaries(const std::string& path) {
   }
 }
 
+// A run key's first line (env, method, seed) and its config text.
+std::pair<absl::string_view, absl::string_view> SplitRunKey(absl::string_view key) {
+  const size_t newline = std::min(key.find('\n'), key.size());
+  return {key.substr(0, newline), key.substr(std::min(newline + 1, key.size()))};
+}
+
 }  // namespace
+
+std::string WithoutExecutionBlock(absl::string_view config_text) {
+  std::vector<absl::string_view> kept;
+  bool in_block = false;
+  for (absl::string_view line : absl::StrSplit(config_text, '\n')) {
+    if (!in_block && line == "execution {") {
+      in_block = true;
+    } else if (in_block) {
+      in_block = line != "}";
+    } else {
+      kept.push_back(line);
+    }
+  }
+  return absl::StrJoin(kept, "\n");
+}
 
 std::string RunKey(const results::RunResult& result) {
   return absl::StrCat(result.env(), " / ", result.method(), " / seed ", result.seed(), "\n",
@@ -136,7 +160,7 @@ absl::StatusOr<size_t> RunStateStore::Save(const RunState& state) {
 }
 
 absl::StatusOr<std::optional<StoredRunState>> RunStateStore::LoadNewest(
-    const std::string& run_key) {
+    const std::string& run_key, const ConfigKey& config_key) {
   for (const std::string& path : {path_, path_ + ".prev"}) {
     if (!std::filesystem::exists(path)) continue;
     absl::StatusOr<std::string> bytes = ReadChecksummedFile(path, kRunStateFormat);
@@ -155,13 +179,13 @@ absl::StatusOr<std::optional<StoredRunState>> RunStateStore::LoadNewest(
       continue;
     }
     // the key as saved (its whole config); execution fields may differ (another
-    // gemm_threads, say): they never change the numbers
-    const std::string& saved_key = stored.state.run_key();
-    if (WithoutExecutionFields(saved_key) != WithoutExecutionFields(run_key)) {
-      const std::string theirs = saved_key.substr(0, saved_key.find('\n'));
+    // gemm_threads, say), and an older binary wrote its config in an older format
+    const auto [theirs, their_config] = SplitRunKey(stored.state.run_key());
+    const auto [ours, our_config] = SplitRunKey(run_key);
+    if (theirs != ours || config_key(their_config) != config_key(our_config)) {
       return absl::FailedPreconditionError(
           absl::StrCat("'", path, "' holds the state of another run (", theirs,
-                       theirs == run_key.substr(0, run_key.find('\n')) ? ", another config" : "",
+                       theirs == ours ? ", another config" : "",
                        "); remove it, or write this run elsewhere"));
     }
     stored.path = path;

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,6 +42,14 @@ namespace ctxrl::rl {
 // Identifies the run whose state a file holds: "<env> / <method> / seed <N>", a newline, then
 // the result's whole config_text.
 std::string RunKey(const results::RunResult& result);
+
+// What of a config_text makes a run: two texts with equal keys are configs of the same run.
+using ConfigKey = std::function<std::string(absl::string_view config_text)>;
+
+// A RunConfig text (rl/trainer_config.h's TrainerConfigText, or contextual's) without its
+// top-level `execution { ... }` block: the execution fields never change the numbers
+// (docs/protocol.md, "Seeding").
+std::string WithoutExecutionBlock(absl::string_view config_text);
 
 // The pieces of a run that its RunState holds, owned by the trainer. All non-null.
 struct RunStateFields {
@@ -94,11 +103,12 @@ class RunStateStore {
 
   // The state in path(), or else in ".prev", of the run `run_key`; nullopt when neither exists.
   // A damaged file (torn, corrupted, not a run state) is reported on stderr, removed (so that
-  // the next Save does not rotate it over a good ".prev") and passed over. The key is compared
-  // without execution fields (WithoutExecutionFields: they never change the numbers).
-  // FailedPrecondition naming the file when it holds another run's state; read errors other
-  // than DataLoss.
-  absl::StatusOr<std::optional<StoredRunState>> LoadNewest(const std::string& run_key);
+  // the next Save does not rotate it over a good ".prev") and passed over. The saved key is
+  // this run's when its first line is run_key's and `config_key` maps the configs after it to
+  // the same key. FailedPrecondition naming the file when it holds another run's state; read
+  // errors other than DataLoss.
+  absl::StatusOr<std::optional<StoredRunState>> LoadNewest(const std::string& run_key,
+                                                           const ConfigKey& config_key);
 
  private:
   RunStateStore(std::string path, FileLock lock) : path_(std::move(path)), lock_(std::move(lock)) {}

@@ -22,8 +22,7 @@
 #include "rl/agent.h"
 #include "rl/replay_buffer.h"
 #include "rl/run_state.pb.h"
-#include "rl/sac_config.h"
-#include "rl/sac_config.pb.h"
+#include "rl/trainer_config.h"
 #include "tensor/tensor.h"
 
 namespace ctxrl::rl {
@@ -41,15 +40,19 @@ std::string StatePath(const std::string& name) {
   return dir + "/run.state";
 }
 
-// The result of run `seed` of DR on ODE under `config`.
-results::RunResult ResultOf(uint64_t seed, const SacConfig& config = SacConfig()) {
+// The result of run `seed` of DR on ODE under the config of `schedule` and `execution`.
+results::RunResult ResultOf(uint64_t seed, const ScheduleConfig& schedule = ScheduleConfig(),
+                            const ExecutionConfig& execution = ExecutionConfig()) {
   results::RunResult result;
   result.set_env("ode");
   result.set_method("DR");
   result.set_seed(static_cast<int64_t>(seed));
-  result.set_config_text(SacConfigToText(config));
+  result.set_config_text(TrainerConfigText(schedule, EvaluationConfig(), execution));
   return result;
 }
+
+// The stored state's config is this run's when their texts are equal without execution.
+const ConfigKey kKey = &WithoutExecutionBlock;
 
 // A state of run `seed` before training step `next_step`.
 RunState StateAt(int64_t next_step, uint64_t seed = 3) {
@@ -62,7 +65,7 @@ RunState StateAt(int64_t next_step, uint64_t seed = 3) {
 
 // The next_step of the state LoadNewest finds, and where; -1 for none.
 std::pair<int64_t, std::string> Newest(RunStateStore& store, uint64_t seed = 3) {
-  absl::StatusOr<std::optional<StoredRunState>> stored = store.LoadNewest(RunKey(ResultOf(seed)));
+  absl::StatusOr<std::optional<StoredRunState>> stored = store.LoadNewest(RunKey(ResultOf(seed)), kKey);
   EXPECT_OK(stored.status());
   if (!stored.ok() || !stored->has_value()) return {-1, ""};
   return {(*stored)->state.next_step(), (*stored)->path};
@@ -72,6 +75,14 @@ TEST(RunKeyTest, NamesEnvMethodAndSeedThenTheConfig) {
   results::RunResult result = ResultOf(7);
   result.set_config_text("total_steps: 20\n");
   EXPECT_EQ(RunKey(result), "ode / DR / seed 7\ntotal_steps: 20\n");
+}
+
+TEST(WithoutExecutionBlockTest, DropsTheTopLevelExecutionBlockAlone) {
+  EXPECT_EQ(WithoutExecutionBlock("name: \"dr\"\nexecution {\n  gemm_threads: 2\n}\n"
+                                  "schedule {\n  total_steps: 3\n}\n"),
+            "name: \"dr\"\nschedule {\n  total_steps: 3\n}\n");
+  // a nested message of that name is another thing
+  EXPECT_EQ(WithoutExecutionBlock("a {\n  execution {\n  }\n}\n"), "a {\n  execution {\n  }\n}\n");
 }
 
 TEST(RunStateStoreTest, SaveKeepsThePreviousStateAtPrev) {
@@ -121,13 +132,13 @@ TEST(RunStateStoreTest, AStateOfAnotherRunIsRefusedNamingTheFile) {
   const std::string path = StatePath("another");
   ASSERT_OK_AND_ASSIGN(RunStateStore store, RunStateStore::Open(path));
   ASSERT_OK(store.Save(StateAt(60, /*seed=*/3)).status());
-  EXPECT_THAT(store.LoadNewest(RunKey(ResultOf(4))).status(),
+  EXPECT_THAT(store.LoadNewest(RunKey(ResultOf(4)), kKey).status(),
               StatusIs(absl::StatusCode::kFailedPrecondition,
                        AllOf(HasSubstr("holds the state of another run (ode / DR / seed 3"),
                              HasSubstr(path))));
-  SacConfig other;
+  ScheduleConfig other;
   other.set_batch_per_context(5);
-  EXPECT_THAT(store.LoadNewest(RunKey(ResultOf(3, other))).status(),
+  EXPECT_THAT(store.LoadNewest(RunKey(ResultOf(3, other)), kKey).status(),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("another config")));
 }
 
@@ -135,12 +146,12 @@ TEST(RunStateStoreTest, ExecutionFieldsMayDifferFromTheSavedKey) {
   const std::string path = StatePath("execution");
   ASSERT_OK_AND_ASSIGN(RunStateStore store, RunStateStore::Open(path));
   ASSERT_OK(store.Save(StateAt(120)).status());
-  SacConfig config;
-  config.set_gemm_threads(2);
-  config.set_env_threads(2);
-  config.set_compiled_updates(false);
+  ExecutionConfig execution;
+  execution.set_gemm_threads(2);
+  execution.set_env_threads(2);
+  execution.set_compiled_updates(false);
   ASSERT_OK_AND_ASSIGN(std::optional<StoredRunState> stored,
-                       store.LoadNewest(RunKey(ResultOf(3, config))));
+                       store.LoadNewest(RunKey(ResultOf(3, ScheduleConfig(), execution)), kKey));
   ASSERT_TRUE(stored.has_value());
   EXPECT_EQ(stored->state.next_step(), 120);
 }

@@ -25,8 +25,9 @@ using tensor::Tensor;
 }  // namespace
 
 SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, ContextMethod* method,
-                       uint64_t seed)
+                       uint64_t seed, bool compiled_updates)
     : config_(config),
+      compiled_updates_(compiled_updates),
       dims_(dims),
       method_(method != nullptr ? method : &no_method_),
       update_rng_(seed, 1),
@@ -104,7 +105,7 @@ SacLearner::SacLearner(const SacConfig& config, const SacDimensions& dims, Conte
   temperature_input_ = Tensor::Zeros({1});
   temperature_step_ = std::make_unique<nn::NamedStep<TemperatureInputs, TemperatureOutputs>>(
       [this](const TemperatureInputs<Var>& in) { return TemperatureLoss(log_alpha_, in); },
-      config.compiled_updates());
+      compiled_updates_);
 }
 
 SacModel SacLearner::Model(const std::vector<Var>* conditioning) const {
@@ -128,7 +129,7 @@ SacModel SacLearner::Model(const std::vector<Var>* conditioning) const {
 }
 
 void SacLearner::MakeLossSteps() {
-  const bool compiled = config_.compiled_updates();
+  const bool compiled = compiled_updates_;
   critic_step_.reset();
   next_action_step_.reset();
   soft_target_step_.reset();

@@ -85,8 +85,9 @@ class SacLearner {
   // conditions the networks and trains itself; null means none (DR). REQUIRES: a config that
   // passed ValidateSacConfig; dimensions >= 1 and bounds as stated; with the method's
   // adapter, the adapter's width is the trunk's (hidden_sizes' last).
+  // `compiled_updates` runs the losses compiled (ExecutionConfig.compiled_updates).
   SacLearner(const SacConfig& config, const SacDimensions& dims, ContextMethod* method,
-             uint64_t seed);
+             uint64_t seed, bool compiled_updates = true);
   SacLearner(const SacLearner&) = delete;
   SacLearner& operator=(const SacLearner&) = delete;
 
@@ -160,6 +161,7 @@ class SacLearner {
   std::vector<std::pair<std::string, nn::Adam*>> Optimizers() const;
 
   SacConfig config_;
+  bool compiled_updates_;
   SacDimensions dims_;
   ContextMethod* method_;
   NoContextMethod no_method_;

@@ -3,17 +3,20 @@
 #include <utility>
 
 #include "base/status_macros.h"
+#include "rl/sac_config.h"
 
 namespace ctxrl::rl {
 
-SacAgent::SacAgent(std::unique_ptr<ContextMethod> method, const AgentEnvironment& environment)
+SacAgent::SacAgent(std::unique_ptr<ContextMethod> method, const SacConfig& config,
+                   const AgentEnvironment& environment)
     : method_(std::move(method)) {
   SacDimensions dims;
   dims.observation_dim = environment.observation_dim;
   dims.action_dim = environment.action_dim;
   dims.action_minimum = environment.action_minimum;
   dims.action_maximum = environment.action_maximum;
-  learner_ = std::make_unique<SacLearner>(environment.sac, dims, method_.get(), environment.seed);
+  learner_ = std::make_unique<SacLearner>(config, dims, method_.get(), environment.seed,
+                                          environment.compiled_updates);
 }
 
 absl::Status SacAgent::Update(const TransitionBatch& batch) {
@@ -47,17 +50,25 @@ tensor::Tensor SacAgent::Representation(const TransitionBatch& inputs) {
   return method_->Representation(inputs);
 }
 
-
-AgentFactory SacAgentFactory(MethodFactory make_method) {
-  return [make_method](const AgentEnvironment& environment)
+AgentFactory SacAgentFactory(SacConfig config, MethodFactory make_method) {
+  // the method sees the learner's networks as they are built: hidden_sizes never empty
+  const std::vector<int64_t> widths = HiddenSizes(config);
+  config.clear_hidden_sizes();
+  for (int64_t width : widths) config.add_hidden_sizes(static_cast<int32_t>(width));
+  return [config, make_method](const AgentEnvironment& environment)
              -> absl::StatusOr<std::unique_ptr<Agent>> {
+    CTXRL_RETURN_IF_ERROR(ValidateSacConfig(config));
     std::unique_ptr<ContextMethod> method;
     if (make_method) {
-      CTXRL_ASSIGN_OR_RETURN(method, make_method(environment));
+      MethodEnvironment method_environment;
+      static_cast<RunEnvironment&>(method_environment) = environment;
+      method_environment.sac = config;
+      CTXRL_ASSIGN_OR_RETURN(method, make_method(method_environment));
     } else {
       method = std::make_unique<NoContextMethod>();
     }
-    return std::unique_ptr<Agent>(std::make_unique<SacAgent>(std::move(method), environment));
+    return std::unique_ptr<Agent>(
+        std::make_unique<SacAgent>(std::move(method), config, environment));
   };
 }
 

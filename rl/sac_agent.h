@@ -18,9 +18,10 @@ namespace ctxrl::rl {
 
 class SacAgent final : public Agent {
  public:
-  // The learner is built for `environment` with the method's conditioning and the run seed.
-  // REQUIRES: environment.sac passed ValidateSacConfig.
-  SacAgent(std::unique_ptr<ContextMethod> method, const AgentEnvironment& environment);
+  // The learner is built with `config` for `environment`, with the method's conditioning and
+  // the run seed. REQUIRES: `config` passed ValidateSacConfig.
+  SacAgent(std::unique_ptr<ContextMethod> method, const SacConfig& config,
+           const AgentEnvironment& environment);
 
   std::string name() const override { return method_->name(); }
   int window() const override { return method_->spec().window; }
@@ -44,8 +45,9 @@ class SacAgent final : public Agent {
   std::optional<SacMetrics> last_metrics_;
 };
 
-// An AgentFactory building `make_method`'s method (null: DR) and SAC around it.
-AgentFactory SacAgentFactory(MethodFactory make_method);
+// An AgentFactory building `make_method`'s method (null: DR) and SAC with `config` around it.
+// The agent's errors: InvalidArgument from ValidateSacConfig, the method factory's.
+AgentFactory SacAgentFactory(SacConfig config, MethodFactory make_method);
 
 }  // namespace ctxrl::rl
 

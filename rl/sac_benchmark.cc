@@ -41,13 +41,12 @@ void RunSacUpdates(benchmark::State& state, int policy_frequency, bool compiled 
   const int64_t batch_size = state.range(2);
   SacConfig config;
   config.set_policy_frequency(policy_frequency);
-  config.set_compiled_updates(compiled);
   SacDimensions dims;
   dims.observation_dim = obs;
   dims.action_dim = act;
   dims.action_minimum.assign(act, -1.0);
   dims.action_maximum.assign(act, 1.0);
-  SacLearner learner(config, dims, nullptr, 0);
+  SacLearner learner(config, dims, nullptr, 0, compiled);
   Rng rng(1);
   const TransitionBatch batch = RandomBatch(batch_size, obs, act, rng);
   // two warm-up updates (one with and one without the actor steps) trace the compiled losses
@@ -106,10 +105,10 @@ BENCHMARK(BM_SacUpdate_PeerShape) CTXRL_SAC_UPDATE_SHAPES;
 void BM_TrainEndToEnd(benchmark::State& state, const char* env, int64_t steps) {
   TrainerOptions options;
   options.env = env;
-  options.config.set_learning_starts(steps / 4);
-  options.config.set_total_steps(steps);
-  options.config.set_eval_every(steps);
-  options.config.set_eval_episodes(1);
+  options.schedule.set_learning_starts(steps / 4);
+  options.schedule.set_total_steps(steps);
+  options.evaluation.set_every(steps);
+  options.evaluation.set_episodes(1);
   options.evaluate_eval_sets = false;
   options.show_progress = false;
   for (auto _ : state) {

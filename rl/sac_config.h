@@ -6,7 +6,6 @@
 #ifndef CTXRL_RL_SAC_CONFIG_H_
 #define CTXRL_RL_SAC_CONFIG_H_
 
-#include <string>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -27,17 +26,6 @@ absl::StatusOr<SacConfig> ParseSacConfig(absl::string_view text);
 
 // hidden_sizes, or [256, 256] when empty.
 std::vector<int64_t> HiddenSizes(const SacConfig& config);
-
-// The config in text format (for RunResult.config_text).
-std::string SacConfigToText(const SacConfig& config);
-
-// A config's text (SacConfigToText, or TextProtoString of a config holding a SacConfig: one
-// field per line) without the execution fields that never change a run's numbers —
-// gemm_threads, env_threads and compiled_updates (docs/protocol.md, "Seeding") — and
-// diagnostics_every, which only chooses what is recorded. Two runs whose
-// texts are equal after this are the same run: one may resume the other's state, and a sweep
-// counts either as done.
-std::string WithoutExecutionFields(absl::string_view config_text);
 
 }  // namespace ctxrl::rl
 

@@ -1,6 +1,6 @@
 #include "rl/sac_config.h"
 
-#include "base/file_io.h"
+#include "base/text_proto.h"
 #include "base/status_matchers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -11,7 +11,7 @@ namespace {
 using ::ctxrl::testing::StatusIs;
 using ::testing::HasSubstr;
 
-TEST(SacConfigTest, DefaultsFollowThePaperAndTheReferenceSchedule) {
+TEST(SacConfigTest, DefaultsFollowThePaper) {
   const SacConfig config;
   EXPECT_OK(ValidateSacConfig(config));
   EXPECT_EQ(HiddenSizes(config), (std::vector<int64_t>{256, 256}));
@@ -22,10 +22,6 @@ TEST(SacConfigTest, DefaultsFollowThePaperAndTheReferenceSchedule) {
   EXPECT_EQ(config.alpha_learning_rate(), 3e-4);
   EXPECT_EQ(config.initial_log_alpha(), 0.0);
   EXPECT_EQ(config.policy_frequency(), 2);
-  EXPECT_EQ(config.num_train_envs() * config.batch_per_context(), 240);
-  EXPECT_EQ(config.learning_starts(), 5000);
-  EXPECT_EQ(config.eval_episodes(), 10);
-  EXPECT_FALSE(config.terminal_on_truncation());
   EXPECT_FALSE(config.has_target_entropy());
 }
 
@@ -33,13 +29,13 @@ TEST(SacConfigTest, ParsesTextFormat) {
   ASSERT_OK_AND_ASSIGN(SacConfig config, ParseSacConfig(R"pb(
                          hidden_sizes: [ 64, 32 ]
                          critic_learning_rate: 1e-3
-                         terminal_on_truncation: true
+                         autotune_alpha: false
                        )pb"));
   EXPECT_EQ(HiddenSizes(config), (std::vector<int64_t>{64, 32}));
   EXPECT_EQ(config.critic_learning_rate(), 1e-3);
-  EXPECT_TRUE(config.terminal_on_truncation());
+  EXPECT_FALSE(config.autotune_alpha());
   // round trip through the printer
-  ASSERT_OK_AND_ASSIGN(SacConfig again, ParseSacConfig(SacConfigToText(config)));
+  ASSERT_OK_AND_ASSIGN(SacConfig again, ParseSacConfig(TextProtoString(config)));
   EXPECT_EQ(again.SerializeAsString(), config.SerializeAsString());
 }
 
@@ -66,17 +62,6 @@ TEST(SacConfigTest, ValidationNamesTheFieldAndValue) {
       {"actor_learning_rate: 0", "SacConfig.actor_learning_rate = 0"},
       {"critic_learning_rate: -1", "SacConfig.critic_learning_rate = -1"},
       {"alpha_learning_rate: inf", "SacConfig.alpha_learning_rate = inf"},
-      {"num_train_envs: 21", "SacConfig.num_train_envs = 21"},
-      {"buffer_capacity: 10", "SacConfig.buffer_capacity = 10"},
-      {"batch_per_context: 0", "SacConfig.batch_per_context = 0"},
-      {"learning_starts: 0", "SacConfig.learning_starts = 0"},
-      {"total_steps: -5", "SacConfig.total_steps = -5"},
-      {"eval_every: 0", "SacConfig.eval_every = 0"},
-      {"eval_episodes: 0", "SacConfig.eval_episodes = 0"},
-      {"eval_side_by_side: 11",
-       "SacConfig.eval_side_by_side = 11; expected in [0, eval_episodes = 10]"},
-      {"eval_side_by_side: -1", "SacConfig.eval_side_by_side = -1"},
-      {"env_threads: 0", "SacConfig.env_threads = 0"},
       {"target_network_frequency: 0", "SacConfig.target_network_frequency = 0"},
   };
   for (const Case& c : cases) {
@@ -86,27 +71,10 @@ TEST(SacConfigTest, ValidationNamesTheFieldAndValue) {
   }
 }
 
-TEST(SacConfigTest, ReferenceCodePresetParsesValidatesAndDiffersFromThePaper) {
-  ASSERT_OK_AND_ASSIGN(const std::string text, ReadFile("rl/presets/reference_code.pbtxt"));
-  ASSERT_OK_AND_ASSIGN(const SacConfig preset, ParseSacConfig(text));
-  EXPECT_OK(ValidateSacConfig(preset));
-  const SacConfig paper;
-  EXPECT_EQ(preset.critic_learning_rate(), 1e-3);
-  EXPECT_EQ(paper.critic_learning_rate(), 3e-4);
-  EXPECT_TRUE(preset.terminal_on_truncation());
-  EXPECT_FALSE(paper.terminal_on_truncation());
-  EXPECT_EQ(preset.actor_learning_rate(), paper.actor_learning_rate());
-}
-
-TEST(SacConfigTest, WithoutExecutionFieldsDropsJustThemAtAnyDepth) {
-  const std::string run = "sac {\n  tau: 0.5\n  gemm_threads: 2\n  env_threads: 3\n}\n"
-                          "method {\n  compiled_updates: false\n  name: \"x\"\n}\n";
-  EXPECT_EQ(WithoutExecutionFields(run), "sac {\n  tau: 0.5\n}\nmethod {\n  name: \"x\"\n}\n");
-  SacConfig a, b;
-  a.set_gemm_threads(2);
-  EXPECT_EQ(WithoutExecutionFields(SacConfigToText(a)), WithoutExecutionFields(SacConfigToText(b)));
-  b.set_tau(0.5);
-  EXPECT_NE(WithoutExecutionFields(SacConfigToText(a)), WithoutExecutionFields(SacConfigToText(b)));
+TEST(SacConfigTest, TheScheduleIsNoLongerItsOwn) {
+  // moved to rl/trainer_config.proto; contextual/run_config.h converts old texts
+  EXPECT_THAT(ParseSacConfig("total_steps: 10").status(),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("total_steps")));
 }
 
 }  // namespace

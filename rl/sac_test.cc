@@ -326,12 +326,11 @@ TEST(SacTest, ContextFeaturesReachActorAndCritics) {
 TEST(SacTest, CompiledUpdatesAreBitIdenticalToEagerOnes) {
   // the full update (critic, two actor and two temperature steps, Polyak) with context
   // features and action bounds other than [-1, 1]; 6 updates on changing batches
-  SacConfig eager_config = SmallConfig(), compiled_config = SmallConfig();
-  eager_config.set_compiled_updates(false);
-  compiled_config.set_compiled_updates(true);
   OneHotContext eager_context, compiled_context;
-  SacLearner eager(eager_config, Dims(3, 2, -2, 3), &eager_context, 21);
-  SacLearner compiled(compiled_config, Dims(3, 2, -2, 3), &compiled_context, 21);
+  SacLearner eager(SmallConfig(), Dims(3, 2, -2, 3), &eager_context, 21,
+                   /*compiled_updates=*/false);
+  SacLearner compiled(SmallConfig(), Dims(3, 2, -2, 3), &compiled_context, 21,
+                      /*compiled_updates=*/true);
   Rng rng(22);
   for (int update = 0; update < 6; ++update) {
     // 40 rows: the compiled losses fuse their elementwise chains in blocks of 16, 16 and 8

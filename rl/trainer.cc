@@ -27,7 +27,7 @@
 #include "rl/run_state.pb.h"
 #include "rl/run_state_store.h"
 #include "rl/sac_agent.h"
-#include "rl/sac_config.h"
+#include "rl/trainer_config.h"
 #include "tensor/gemm.h"
 #include "tensor/tensor.h"
 
@@ -39,7 +39,8 @@ using Clock = std::chrono::steady_clock;
 class Trainer {
  public:
   explicit Trainer(const TrainerOptions& options)
-      : options_(options), config_(options.config), progress_(false, 0) {}
+      : options_(options), schedule_(options.schedule), evaluation_(options.evaluation),
+        execution_(options.execution), progress_(false, 0) {}
 
   absl::Status Run(results::RunResult& result);
 
@@ -66,7 +67,9 @@ class Trainer {
   absl::Status RecordDiagnostics(int64_t updates, double wall_seconds, results::RunResult& result);
 
   TrainerOptions options_;
-  SacConfig config_;
+  const ScheduleConfig schedule_;
+  const EvaluationConfig evaluation_;
+  const ExecutionConfig execution_;
   ProgressBar progress_;
   std::unique_ptr<Agent> agent_;
   std::vector<envs::ContextRange> context_ranges_;
@@ -89,17 +92,17 @@ class Trainer {
 };
 
 absl::Status Trainer::Setup() {
-  CTXRL_RETURN_IF_ERROR(ValidateSacConfig(config_));
+  CTXRL_RETURN_IF_ERROR(ValidateTrainerConfig(schedule_, evaluation_, execution_));
   envs::VectorEnvOptions env_options;
-  env_options.num_threads = config_.env_threads();
-  tensor::SetGemmThreads(config_.gemm_threads());
+  env_options.num_threads = execution_.env_threads();
+  tensor::SetGemmThreads(execution_.gemm_threads());
   // training contexts: given, or num_train_envs evenly spaced instances of the training set
   std::vector<envs::Context> contexts = options_.train_contexts;
   if (contexts.empty()) {
     CTXRL_ASSIGN_OR_RETURN(std::vector<envs::Context> all,
                            envs::MakeContextSet(options_.env, envs::ContextSetKind::kTrain));
     for (int index :
-         envs::numpy::EquidistantIndices(static_cast<int>(all.size()), config_.num_train_envs())) {
+         envs::numpy::EquidistantIndices(static_cast<int>(all.size()), schedule_.num_train_envs())) {
       contexts.push_back(all[index]);
     }
   }
@@ -119,24 +122,21 @@ absl::Status Trainer::Setup() {
   environment.observation_dim = obs_dim;
   environment.action_dim = act_dim;
   environment.context = context_ranges_;
-  environment.sac = config_;
-  environment.sac.clear_hidden_sizes();
-  for (int64_t width : HiddenSizes(config_)) {
-    environment.sac.add_hidden_sizes(static_cast<int32_t>(width));
-  }
   environment.seed = options_.seed;
+  environment.compiled_updates = execution_.compiled_updates();
   environment.action_minimum = spec.action.minimum;
   environment.action_maximum = spec.action.maximum;
   const AgentFactory make_agent =
-      options_.make_agent ? options_.make_agent : SacAgentFactory(options_.make_method);
+      options_.make_agent ? options_.make_agent : SacAgentFactory(options_.sac, options_.make_method);
   CTXRL_ASSIGN_OR_RETURN(agent_, make_agent(environment));
   train_ = MakeActingEnv(std::move(train_env), agent_->window(), context_ranges_);
-  loop_.emplace(agent_.get(), &random_actions_, config_.context_warm_up());
+  loop_.emplace(agent_.get(), &random_actions_, schedule_.context_warm_up());
 
   // the evaluation envs (rl/evaluator.h): seeded apart from the training ones
   EvaluatorOptions eval_options;
   eval_options.env = options_.env;
-  eval_options.config = config_;
+  eval_options.schedule = schedule_;
+  eval_options.evaluation = evaluation_;
   eval_options.run_seed = options_.seed;
   eval_options.train_contexts = options_.train_contexts;
   eval_options.evaluate_eval_sets = options_.evaluate_eval_sets;
@@ -148,7 +148,7 @@ absl::Status Trainer::Setup() {
   const int window = agent_->window();
   ReplayBufferOptions buffer_options;
   buffer_options.num_contexts = n;
-  buffer_options.capacity_per_context = config_.buffer_capacity() / n;
+  buffer_options.capacity_per_context = schedule_.buffer_capacity() / n;
   buffer_options.observation_dim = obs_dim;
   buffer_options.action_dim = act_dim;
   buffer_options.window = window;
@@ -159,7 +159,7 @@ absl::Status Trainer::Setup() {
   const int64_t episode_slots = spec.max_episode_steps + window;
   if (buffer_options.capacity_per_context < 2 * episode_slots) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "SacConfig.buffer_capacity = ", config_.buffer_capacity(), " gives ",
+        "schedule.buffer_capacity = ", schedule_.buffer_capacity(), " gives ",
         buffer_options.capacity_per_context, " slots per context; expected >= ", 2 * episode_slots,
         " (two episodes of ", options_.env, ")"));
   }
@@ -167,7 +167,7 @@ absl::Status Trainer::Setup() {
       MultiContextReplayBuffer::Create(buffer_options);
   if (!buffer.ok()) {
     return absl::Status(buffer.status().code(),
-                        absl::StrCat("SacConfig.buffer_capacity = ", config_.buffer_capacity(),
+                        absl::StrCat("schedule.buffer_capacity = ", schedule_.buffer_capacity(),
                                      ": ", buffer.status().message()));
   }
   buffer_ = std::move(*buffer);
@@ -182,7 +182,7 @@ absl::Status Trainer::BeginTrainingEpisodes(ActMode mode) {
   CTXRL_RETURN_IF_ERROR(
       loop_->BeginEpisodes(train_, mode, [&](int) { return train_.env->Reset(); }));
   for (int i = 0; i < train_.env->num_envs(); ++i) {
-    if (train_.windows->window() > 0 && config_.context_warm_up()) {
+    if (train_.windows->window() > 0 && schedule_.context_warm_up()) {
       buffer_->StartEpisode(i, train_.windows->Views(i));
     } else {
       buffer_->StartEpisode(i, train_.env->timestep().observation(i));
@@ -196,7 +196,7 @@ absl::Status Trainer::TrainingStep(ActMode mode) {
       loop_->Step(train_, mode, [&](int i, const TransitionView& transition, bool truncated) {
         TransitionView stored = transition;
         stored.discount =
-            StoredDiscount(transition.discount, truncated, config_.terminal_on_truncation());
+            StoredDiscount(transition.discount, truncated, schedule_.terminal_on_truncation());
         buffer_->Add(i, stored);
         episode_returns_[i] += transition.reward;
       }));
@@ -252,7 +252,7 @@ absl::Status Trainer::RecordDiagnostics(int64_t updates, double wall_seconds,
   const double updates_done = static_cast<double>(updates - diagnostics_update_);
   DiagnosticsTiming timing;
   timing.update = updates;
-  timing.vector_step = config_.learning_starts() + updates;
+  timing.vector_step = schedule_.learning_starts() + updates;
   timing.wall_seconds = wall_seconds;
   timing.updates_per_second = seconds > 0 ? updates_done / seconds : 0.0;
   timing.env_steps_per_second =
@@ -289,7 +289,8 @@ absl::Status Trainer::SaveRunState(RunStateStore& store, int64_t next_step,
 
 absl::StatusOr<bool> Trainer::Resume(RunStateStore& store, results::RunResult& result,
                                      int64_t* next_step) {
-  CTXRL_ASSIGN_OR_RETURN(std::optional<StoredRunState> stored, store.LoadNewest(RunKey(result)));
+  CTXRL_ASSIGN_OR_RETURN(std::optional<StoredRunState> stored, store.LoadNewest(
+      RunKey(result), options_.config_key ? options_.config_key : ConfigKey(&WithoutExecutionBlock)));
   if (!stored.has_value()) return false;
   const absl::Status restored = RestoreRunState(stored->state, StateFields());
   if (!restored.ok()) {
@@ -308,11 +309,12 @@ absl::Status Trainer::Run(results::RunResult& result) {
   const Clock::time_point start = Clock::now();
   result.set_env(options_.env);
   result.set_seed(static_cast<int64_t>(options_.seed));
-  result.set_config_text(options_.config_text.empty() ? SacConfigToText(config_)
+  result.set_config_text(options_.config_text.empty()
+                              ? TrainerConfigText(schedule_, evaluation_, execution_)
                                                       : options_.config_text);
   CTXRL_RETURN_IF_ERROR(Setup());
   result.set_method(options_.method_label.empty() ? agent_->name() : options_.method_label);
-  const int64_t total = config_.learning_starts() + config_.total_steps();
+  const int64_t total = schedule_.learning_starts() + schedule_.total_steps();
   progress_ = ProgressBar(options_.show_progress, total, options_.progress_label);
   auto wall = [&] {
     return wall_offset_ + std::chrono::duration<double>(Clock::now() - start).count();
@@ -338,7 +340,7 @@ absl::Status Trainer::Run(results::RunResult& result) {
   if (!resumed) {
     // learning_starts vector steps of uniformly random actions
     CTXRL_RETURN_IF_ERROR(BeginTrainingEpisodes(ActMode::kRandom));
-    for (int64_t step = 0; step < config_.learning_starts(); ++step) {
+    for (int64_t step = 0; step < schedule_.learning_starts(); ++step) {
       CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kRandom));
       progress_.Update(step + 1, "random", last_eval_);
     }
@@ -346,7 +348,7 @@ absl::Status Trainer::Run(results::RunResult& result) {
   }
 
   // the diagnostics' CSV, from the update the run resumes at
-  if (!options_.diagnostics_path.empty() && config_.diagnostics_every() > 0) {
+  if (!options_.diagnostics_path.empty() && execution_.diagnostics_every() > 0) {
     CTXRL_ASSIGN_OR_RETURN(diagnostics_csv_,
                            DiagnosticsCsv::Open(options_.diagnostics_path, first_step));
   }
@@ -356,7 +358,7 @@ absl::Status Trainer::Run(results::RunResult& result) {
   // then one update per vector step, evaluating every eval_every steps and at the end (a
   // resumed run has done the evaluation of its first step)
   for (int64_t step = first_step;; ++step) {
-    const bool due = step % config_.eval_every() == 0 || step == config_.total_steps();
+    const bool due = step % evaluation_.every() == 0 || step == schedule_.total_steps();
     if (due && !(resumed && step == first_step)) {
       RecordCurve(step, result);
       CTXRL_RETURN_IF_ERROR(Evaluate(step, result));
@@ -370,18 +372,18 @@ absl::Status Trainer::Run(results::RunResult& result) {
                                                  "; resume from '", options_.state_path, "'"));
       }
     }
-    if (step == config_.total_steps()) break;
+    if (step == schedule_.total_steps()) break;
     CTXRL_RETURN_IF_ERROR(TrainingStep(ActMode::kStochastic));
     const absl::Status updated =
-        agent_->Update(buffer_->Sample(config_.batch_per_context(), sampler_));
+        agent_->Update(buffer_->Sample(schedule_.batch_per_context(), sampler_));
     if (!updated.ok()) {
       return absl::Status(updated.code(),
                           absl::StrCat("training step ", step, ": ", updated.message()));
     }
-    if (config_.diagnostics_every() > 0 && (step + 1) % config_.diagnostics_every() == 0) {
+    if (execution_.diagnostics_every() > 0 && (step + 1) % execution_.diagnostics_every() == 0) {
       CTXRL_RETURN_IF_ERROR(RecordDiagnostics(step + 1, wall(), result));
     }
-    progress_.Update(config_.learning_starts() + step + 1, "train", progress_note_);
+    progress_.Update(schedule_.learning_starts() + step + 1, "train", progress_note_);
   }
   progress_.Finish();
   result.set_wall_time_seconds(wall());

@@ -22,7 +22,7 @@
 // the stored prefix of the episode's first transition in the replay buffer.
 //
 // Transitions are stored with the env's discount (0 terminal, 1 truncated or mid-episode),
-// or 0 on truncation too when config.terminal_on_truncation is set (the reference's choice).
+// or 0 on truncation too when schedule.terminal_on_truncation is set (the reference's choice).
 //
 // Seeding: the training VectorEnv uses the run seed (its instance seeds are EpisodeSeed's);
 // the evaluation envs use a seed derived from it, so evaluation episodes never replay training
@@ -50,6 +50,7 @@
 #include "rl/evaluator.h"
 #include "rl/run_state_store.h"
 #include "rl/sac_config.pb.h"
+#include "rl/trainer_config.pb.h"
 
 namespace ctxrl::rl {
 
@@ -57,16 +58,25 @@ struct TrainerOptions {
   // A registered environment name ("di", "di_friction", "ode", "cartpole", ...); its library
   // must be linked.
   std::string env;
-  // Learner and schedule; must pass ValidateSacConfig.
-  SacConfig config;
+  // What the loop runs; must pass ValidateTrainerConfig (rl/trainer_config.h). The agent's own
+  // config is its factory's.
+  ScheduleConfig schedule;
+  EvaluationConfig evaluation;
+  ExecutionConfig execution;
   uint64_t seed = 0;
-  // Builds SAC's context method once the env is known (null: DR)...
+  // The agent: SAC with `sac` (must pass ValidateSacConfig), conditioned by make_method's
+  // context method, built once the env is known (null: DR)...
+  SacConfig sac;
   MethodFactory make_method;
   // ... or, when set, the whole agent instead (e.g. the recurrent Amago agent). The RunResult's
   // method is the agent's name().
   AgentFactory make_agent;
-  // RunResult.config_text: the run's whole config as text; empty: the SacConfig's.
+  // RunResult.config_text: the run's whole config as text; empty: TrainerConfigText's.
   std::string config_text;
+  // What makes a saved run state's config_text this run's: equal keys (the execution fields
+  // may differ, they never change the numbers). Null: WithoutExecutionBlock (rl/run_state_store.h),
+  // for texts in the RunConfig format; contextual's RunConfigKey reads older formats too.
+  ConfigKey config_key;
   // RunResult.method; empty: the agent's name() (a sweep labels variants "DMA*-SH [mask 0.4]").
   std::string method_label;
   // Training contexts. Empty: num_train_envs instances of the env's training set, evenly
@@ -95,7 +105,7 @@ struct TrainerOptions {
   // starts afresh; a state of another run (env, seed, method or config) is an error.
   bool resume = true;
   // Where the training diagnostics go as CSV (rl/diagnostics_csv.h), every
-  // config.diagnostics_every updates; empty: into the RunResult only.
+  // execution.diagnostics_every updates; empty: into the RunResult only.
   std::string diagnostics_path;
   // >= 0: stop with Cancelled right after the state is written at the evaluation of this
   // training step, to be resumed later (schedulers that run jobs in slices; tests).

@@ -31,13 +31,13 @@ using ::testing::HasSubstr;
 TrainerOptions TinyOptions() {
   TrainerOptions options;
   options.env = "di";
-  options.config.add_hidden_sizes(16);
-  options.config.set_num_train_envs(2);
-  options.config.set_learning_starts(10);
-  options.config.set_total_steps(20);
-  options.config.set_eval_every(10);
-  options.config.set_eval_episodes(1);
-  options.config.set_batch_per_context(4);
+  options.sac.add_hidden_sizes(16);
+  options.schedule.set_num_train_envs(2);
+  options.schedule.set_learning_starts(10);
+  options.schedule.set_total_steps(20);
+  options.evaluation.set_every(10);
+  options.evaluation.set_episodes(1);
+  options.schedule.set_batch_per_context(4);
   options.seed = 3;
   options.show_progress = false;
   return options;
@@ -74,7 +74,7 @@ TEST(TrainerTest, RunsTheScheduleAndEvaluatesAllThreeSets) {
 
 TEST(TrainerTest, DiagnosticsGoIntoTheResultAndTheCsvEveryNUpdates) {
   TrainerOptions options = TinyOptions();
-  options.config.set_diagnostics_every(5);
+  options.execution.set_diagnostics_every(5);
   options.diagnostics_path = std::string(std::getenv("TEST_TMPDIR")) + "/diagnostics.csv";
   ASSERT_OK_AND_ASSIGN(results::RunResult result, Train(options));
   const results::TrainingDiagnostics& diagnostics = result.diagnostics();
@@ -88,7 +88,7 @@ TEST(TrainerTest, DiagnosticsGoIntoTheResultAndTheCsvEveryNUpdates) {
   EXPECT_TRUE(absl::StartsWith(lines[0], "update,vector_step,wall_seconds,")) << lines[0];
   EXPECT_TRUE(absl::StartsWith(lines[4], "20,30,")) << lines[4];  // 10 random steps first
   // none without diagnostics_every
-  options.config.set_diagnostics_every(0);
+  options.execution.set_diagnostics_every(0);
   ASSERT_OK_AND_ASSIGN(results::RunResult without, Train(options));
   EXPECT_FALSE(without.has_diagnostics());
 }
@@ -109,20 +109,20 @@ TEST(TrainerTest, UnknownEnvironmentIsNotFoundListingKnownNames) {
 
 TEST(TrainerTest, ReplayBufferThatCannotBeAllocatedIsResourceExhaustedNamingTheField) {
   TrainerOptions options = TinyOptions();
-  options.config.set_buffer_capacity(100'000'000'000'000);  // ~4 PB: beyond the address space
+  options.schedule.set_buffer_capacity(100'000'000'000'000);  // ~4 PB: beyond the address space
   EXPECT_THAT(Train(options).status(),
               StatusIs(absl::StatusCode::kResourceExhausted,
-                       HasSubstr("SacConfig.buffer_capacity = 100000000000000: the replay "
+                       HasSubstr("schedule.buffer_capacity = 100000000000000: the replay "
                                  "buffer needs")));
 }
 
 TEST(TrainerTest, InvalidConfigNamesTheField) {
   TrainerOptions options = TinyOptions();
-  options.config.set_tau(2.0);
+  options.sac.set_tau(2.0);
   EXPECT_THAT(Train(options).status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("SacConfig.tau = 2")));
   options = TinyOptions();
-  options.config.set_buffer_capacity(100);  // 50 slots per context < two 100-step episodes
+  options.schedule.set_buffer_capacity(100);  // 50 slots per context < two 100-step episodes
   EXPECT_THAT(Train(options).status(),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("buffer_capacity")));
 }
@@ -181,8 +181,8 @@ TEST(TrainerTest, NanLossKeepsTheCheckpointOfTheLastEvaluation) {
   dims.action_dim = 2;
   dims.action_minimum = {-1.0, -1.0};
   dims.action_maximum = {1.0, 1.0};
-  SacLearner fresh(options.config, dims, nullptr, options.seed);
-  SacLearner restored(options.config, dims, nullptr, options.seed);
+  SacLearner fresh(options.sac, dims, nullptr, options.seed);
+  SacLearner restored(options.sac, dims, nullptr, options.seed);
   ASSERT_OK(restored.LoadCheckpoint(path));
   const auto& fresh_entries = fresh.actor_parameters().entries();
   const auto& restored_entries = restored.actor_parameters().entries();
@@ -342,8 +342,8 @@ TEST(TrainerTest, EvaluationSideBySideLeavesTrainingUntouched) {
   const auto run = [](int side_by_side, bool with_window) {
     TrainerOptions options = TinyOptions();
     options.env = "ode";
-    options.config.set_eval_episodes(5);
-    options.config.set_eval_side_by_side(side_by_side);
+    options.evaluation.set_episodes(5);
+    options.evaluation.set_side_by_side(side_by_side);
     WindowCounts counts;
     if (with_window) options.make_method = WindowChecking(&counts);
     absl::StatusOr<results::RunResult> result = Train(options);
@@ -385,9 +385,9 @@ TEST(TrainerTest, FixedTrainingContextsAreUsedForTrainingAndTheTrainEvaluation) 
 TrainerOptions ResumableOptions(const std::string& name) {
   TrainerOptions options = TinyOptions();
   options.env = "ode";
-  options.config.set_learning_starts(30);
-  options.config.set_total_steps(250);
-  options.config.set_eval_every(60);
+  options.schedule.set_learning_starts(30);
+  options.schedule.set_total_steps(250);
+  options.evaluation.set_every(60);
   const std::string dir = ::testing::TempDir() + "/" + name;
   options.state_path = dir + "/run.state";
   options.checkpoint_path = dir + "/run.checkpoint";
@@ -444,9 +444,9 @@ TEST(TrainerTest, ARunResumesUnderOtherExecutionFieldsWithTheUninterruptedResult
   TrainerOptions options = ResumableOptions("execution");
   const std::string expected = Uninterrupted(options);
   Pause(options, 120);
-  options.config.set_gemm_threads(2);
-  options.config.set_env_threads(2);
-  options.config.set_compiled_updates(false);
+  options.execution.set_gemm_threads(2);
+  options.execution.set_env_threads(2);
+  options.execution.set_compiled_updates(false);
   EXPECT_TRUE(Resumed(options) == expected);
 }
 
@@ -461,7 +461,7 @@ TEST(TrainerTest, AStateOfAnotherRunIsRefused) {
                        AllOf(HasSubstr("holds the state of another run (ode / DR / seed 3"),
                              HasSubstr(options.state_path))));
   options.seed = 3;
-  options.config.set_batch_per_context(5);
+  options.schedule.set_batch_per_context(5);
   EXPECT_THAT(Train(options).status(),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("another config")));
 }

@@ -39,7 +39,7 @@ cc_library(
     deps = [
         "//base:status_macros",
         "//base:text_proto",
-        "//contextual:method_config_cc_proto",
+        "//contextual:run_config_cc_proto",
         "//contextual:registry",
         "//envs:builtin_envs",
         "//results:results_cc_proto",
@@ -214,7 +214,7 @@ cc_test(
         ":di_learning",
         "//base:status_matchers",
         "//base:text_proto",
-        "//contextual:method_config_cc_proto",
+        "//contextual:run_config_cc_proto",
         "//contextual:registry",
         "//envs:builtin_envs",
         "//results:results_cc_proto",

@@ -46,18 +46,17 @@ constexpr char kCiSizedAgent[] = R"pb(
 
 TEST(AmagoLearnsDiTest, SolvesBothActuatorSignsFromItsHistoryAlone) {
   ASSERT_OK_AND_ASSIGN(contextual::RunConfig config, contextual::MethodPreset("amago"));
-  contextual::MethodConfig overrides;
-  ASSERT_OK(ParseTextProto(kCiSizedAgent, "MethodConfig", &overrides));
-  MergeOverrides(overrides, config.mutable_method());
-  ASSERT_OK_AND_ASSIGN(rl::AgentFactory make_agent,
-                       contextual::MakeAgentFactory(config.method()));
+  contextual::RunConfig overrides;
+  ASSERT_OK(ParseTextProto(kCiSizedAgent, "RunConfig", &overrides));
+  MergeOverrides(overrides, &config);
+  ASSERT_OK_AND_ASSIGN(rl::AgentFactory make_agent, contextual::MakeAgentFactory(config));
   rl::TrainerOptions options;
   options.env = "di";
-  options.config = config.sac();
-  options.config.set_learning_starts(2000);
-  options.config.set_total_steps(50000);
-  options.config.set_eval_every(5000);
-  options.config.set_eval_episodes(2);
+  options.schedule = config.schedule();
+  options.schedule.set_learning_starts(2000);
+  options.schedule.set_total_steps(50000);
+  options.evaluation.set_every(5000);
+  options.evaluation.set_episodes(2);
   options.make_agent = make_agent;
   options.config_text = TextProtoString(config);
   options.seed = 0;

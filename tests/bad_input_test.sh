@@ -45,11 +45,19 @@ expect_bad_input "'mars'" "${T[@]}" --env=mars
 expect_bad_input "--seed=-1" "${T[@]}" --seed=-1
 expect_bad_input "bogus_field" "${T[@]}" --config_file="${TEST_TMPDIR}/bad.pbtxt"
 expect_bad_input "missing.pbtxt" "${T[@]}" --config_file="${TEST_TMPDIR}/missing.pbtxt"
-expect_bad_input "batch_per_context" "${T[@]}" --config='batch_per_context: 0'
-expect_bad_input "critic_learning_rate" "${T[@]}" --config='critic_learning_rate: -1'
+expect_bad_input "schedule.batch_per_context = 0" "${T[@]}" \
+  --config='schedule { batch_per_context: 0 }'
+expect_bad_input "critic_learning_rate" "${T[@]}" --config='method { sac { critic_learning_rate: -1 } }'
+# the old format still reads whole, a bad value in it named
+expect_bad_input "schedule.batch_per_context = 0" "${T[@]}" --config='batch_per_context: 0'
+# an old field in a new-format text names what replaced it
+expect_bad_input '`sac.total_steps` is `schedule.total_steps` now' "${T[@]}" \
+  --config='total_steps: 5 method { }'
+expect_bad_input "--method_config is gone" "${T[@]}" --method_config='encoder { mask_rate: 0.4 }'
+expect_bad_input "not \`method { ... }\`" "${T[@]}" --method=amago --config='method { }'
 expect_bad_input "num_critics_td" "${T[@]}" --method=amago \
-  --method_config='amago { num_critics: 2 num_critics_td: 3 }'
-expect_bad_input "window" "${T[@]}" --method=amago --method_config='amago { window: -3 }'
+  --config='amago { num_critics: 2 num_critics_td: 3 }'
+expect_bad_input "window" "${T[@]}" --method=amago --config='amago { window: -3 }'
 
 # //envs:rollout, //envs:print_context_sets
 expect_bad_input "'mars'" "${rollout}" --env=mars

@@ -7,7 +7,7 @@
 #include "absl/strings/str_join.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
-#include "contextual/method_config.pb.h"
+#include "contextual/run_config.pb.h"
 #include "contextual/registry.h"
 #include "results/scoring.h"
 #include "rl/trainer.h"
@@ -18,10 +18,10 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
                                              const std::string& method_overrides,
                                              const DiBudget& budget) {
   CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig config, contextual::MethodPreset(method));
-  rl::SacConfig& sac = *config.mutable_sac();
+  // the dynamics model's and the adapter's fields are read only by the methods that have them
+  contextual::MethodConfig& m = *config.mutable_method();
+  rl::SacConfig& sac = *m.mutable_sac();
   if (const int width = budget.network_width; width > 0) {
-    // the dynamics model's and the adapter's fields are read only by the methods that have them
-    contextual::MethodConfig& m = *config.mutable_method();
     sac.clear_hidden_sizes();
     m.mutable_dynamics()->clear_hidden_sizes();
     for (int layer = 0; layer < 2; ++layer) {
@@ -32,20 +32,26 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
   }
   contextual::MethodConfig overrides;
   CTXRL_RETURN_IF_ERROR(ParseTextProto(method_overrides, "MethodConfig", &overrides));
-  MergeOverrides(overrides, config.mutable_method());
-  sac.set_learning_starts(budget.learning_starts);
-  sac.set_total_steps(budget.total_steps);
-  sac.set_eval_every(std::min(budget.eval_every, budget.total_steps));
-  sac.set_eval_episodes(budget.eval_episodes);
-  sac.set_gemm_threads(budget.gemm_threads);
+  MergeOverrides(overrides, &m);
+  rl::ScheduleConfig& schedule = *config.mutable_schedule();
+  rl::EvaluationConfig& evaluation = *config.mutable_evaluation();
+  schedule.set_learning_starts(budget.learning_starts);
+  schedule.set_total_steps(budget.total_steps);
+  evaluation.set_every(std::min(budget.eval_every, budget.total_steps));
+  evaluation.set_episodes(budget.eval_episodes);
+  config.mutable_execution()->set_gemm_threads(budget.gemm_threads);
   sac.set_critic_learning_rate(1e-3);
   sac.set_alpha_learning_rate(1e-3);
-  if (budget.diagnostics_every > 0) sac.set_diagnostics_every(budget.diagnostics_every);
-  CTXRL_ASSIGN_OR_RETURN(rl::MethodFactory make, contextual::MakeMethodFactory(config.method()));
+  if (budget.diagnostics_every > 0) {
+    config.mutable_execution()->set_diagnostics_every(budget.diagnostics_every);
+  }
+  CTXRL_ASSIGN_OR_RETURN(rl::AgentFactory make, contextual::MakeAgentFactory(config));
   rl::TrainerOptions options;
   options.env = "di";
-  options.config = sac;
-  options.make_method = make;
+  options.schedule = config.schedule();
+  options.evaluation = config.evaluation();
+  options.execution = config.execution();
+  options.make_agent = make;
   options.config_text = TextProtoString(config);
   options.seed = budget.seed;
   options.show_progress = false;

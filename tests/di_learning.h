@@ -53,7 +53,7 @@ struct DiBudget {
   int total_steps = 30000;
   int eval_every = 5000;  // capped at total_steps
   int eval_episodes = 2;
-  int gemm_threads = 1;  // SacConfig.gemm_threads
+  int gemm_threads = 1;  // ExecutionConfig.gemm_threads
   // Hidden width of actor, critics and dynamics model (two layers each), the adapters'
   // bottleneck a width / 8; 0 keeps the preset's (Table 3's 256, and 32).
   int network_width = kCiNetworkWidth;

@@ -21,15 +21,15 @@ namespace {
 // episodes are 100 steps), one evaluation episode per context.
 absl::StatusOr<rl::TrainerOptions> Options(const std::string& method, const std::string& dir) {
   CTXRL_ASSIGN_OR_RETURN(contextual::RunConfig config, contextual::MethodPreset(method));
-  rl::SacConfig& sac = *config.mutable_sac();
-  sac.set_learning_starts(300);
-  sac.set_total_steps(60);
-  sac.set_eval_every(25);
-  sac.set_eval_episodes(1);
+  config.mutable_schedule()->set_learning_starts(300);
+  config.mutable_schedule()->set_total_steps(60);
+  config.mutable_evaluation()->set_every(25);
+  config.mutable_evaluation()->set_episodes(1);
   rl::TrainerOptions options;
-  CTXRL_ASSIGN_OR_RETURN(options.make_agent, contextual::MakeAgentFactory(config.method()));
+  CTXRL_ASSIGN_OR_RETURN(options.make_agent, contextual::MakeAgentFactory(config));
   options.env = "di";
-  options.config = sac;
+  options.schedule = config.schedule();
+  options.evaluation = config.evaluation();
   options.config_text = TextProtoString(config);
   options.show_progress = false;
   options.state_path = ::testing::TempDir() + "/" + dir + "/run.state";

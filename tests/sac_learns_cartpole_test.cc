@@ -30,11 +30,11 @@ TEST(SacLearnsCartpoleTest, BalancesTheDefaultPoleWithinTheBudget) {
   context.values = {{"length", 0.5}, {"action_factor", 1.0}};
   options.train_contexts = {context};
   options.evaluate_eval_sets = false;
-  options.config.set_batch_per_context(256);
-  options.config.set_learning_starts(1000);
-  options.config.set_total_steps(kSteps);
-  options.config.set_eval_every(kSteps);
-  options.config.set_eval_episodes(2);
+  options.schedule.set_batch_per_context(256);
+  options.schedule.set_learning_starts(1000);
+  options.schedule.set_total_steps(kSteps);
+  options.evaluation.set_every(kSteps);
+  options.evaluation.set_episodes(2);
   options.seed = 0;
   options.show_progress = false;
   ASSERT_OK_AND_ASSIGN(results::RunResult result, rl::Train(options));

@@ -20,13 +20,13 @@ namespace {
 TEST(SacLearnsDiFrictionTest, ReachesTheGoalOnTrainingContextsWithinTheBudget) {
   rl::TrainerOptions options;
   options.env = "di_friction";
-  options.config.set_num_train_envs(20);
-  options.config.set_learning_starts(2000);
-  options.config.set_total_steps(25000);
-  options.config.set_eval_every(25000);
-  options.config.set_critic_learning_rate(1e-3);
-  options.config.set_alpha_learning_rate(1e-3);
-  options.config.set_eval_episodes(2);
+  options.schedule.set_num_train_envs(20);
+  options.schedule.set_learning_starts(2000);
+  options.schedule.set_total_steps(25000);
+  options.evaluation.set_every(25000);
+  options.sac.set_critic_learning_rate(1e-3);
+  options.sac.set_alpha_learning_rate(1e-3);
+  options.evaluation.set_episodes(2);
   options.evaluate_eval_sets = false;
   options.seed = 0;
   options.show_progress = false;

@@ -79,7 +79,7 @@ cat > "${cartpole_sweep}" <<'PB'
 envs: ["cartpole"]
 methods: ["dr"]
 seeds: [0]
-common { sac { learning_starts: 100 total_steps: 100 eval_every: 100 eval_episodes: 1 } }
+common { schedule { learning_starts: 100 total_steps: 100 } evaluation { every: 100 episodes: 1 } }
 PB
 out_cartpole="${TEST_TMPDIR}/slurm_cartpole"
 held=(--backend=slurm --plots=false --max_concurrent=2 --slurm_arg=--hold)
@@ -169,7 +169,7 @@ cat > "${one_sweep}" <<'PB'
 envs: ["di"]
 methods: ["dr"]
 seeds: [0]
-common { sac { learning_starts: 100 total_steps: 100 } }
+common { schedule { learning_starts: 100 total_steps: 100 } }
 PB
 out_nolib="${TEST_TMPDIR}/slurm_nolib"
 if "${experiment}" --sweep="${one_sweep}" --out="${out_nolib}" --backend=slurm --slurm_wait \

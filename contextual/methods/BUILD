@@ -35,6 +35,7 @@ cc_library(
     srcs = ["amago.cc"],
     alwayslink = 1,
     deps = [
+        "//contextual:run_config_cc_proto",
         "//base:status_macros",
         "//contextual:method_config_cc_proto",
         "//contextual:method_registry",

@@ -1,5 +1,5 @@
 // Amago (paper §5.2, Table 2's "Amago"): the recurrent baseline, an agent of its own rather than
-// a context method of SAC (rl/amago/amago_agent.h), built from MethodConfig.amago. Registered
+// a context method of SAC (rl/amago/amago_agent.h), built from RunConfig.amago. Registered
 // twice: at the paper's size, and reduced to fit a 2-core machine
 // (contextual/presets/amago_reduced.pbtxt), which results label "Amago (reduced)". This file
 // only registers them: the agent is rl/amago/'s.
@@ -7,7 +7,7 @@
 
 #include "absl/status/statusor.h"
 #include "base/status_macros.h"
-#include "contextual/method_config.pb.h"
+#include "contextual/run_config.pb.h"
 #include "contextual/method_registry.h"
 #include "rl/agent.h"
 #include "rl/amago/amago_agent.h"
@@ -16,7 +16,7 @@
 namespace ctxrl::contextual {
 namespace {
 
-absl::StatusOr<rl::AgentFactory> MakeAmago(const MethodConfig& config,
+absl::StatusOr<rl::AgentFactory> MakeAmago(const RunConfig& config,
                                            const std::string& paper_name) {
   CTXRL_RETURN_IF_ERROR(rl::amago::ValidateAmagoConfig(config.amago()));
   return rl::amago::AmagoAgentFactory(config.amago(), paper_name);

@@ -89,7 +89,7 @@ InferredContextMethod::InferredContextMethod(const MethodConfig& config,
   dynamics_optimizer_ = std::make_unique<nn::Adam>(dynamics_->parameters().vars(), options);
   dynamics_step_ = std::make_unique<nn::NamedStep<DynamicsLossInputs, DynamicsLossOutputs>>(
       [this](const DynamicsLossInputs<Var>& in) { return DynamicsLoss(in); },
-      environment.sac.compiled_updates());
+      environment.compiled_updates);
 }
 
 rl::ConditioningSpec InferredContextMethod::spec() const {

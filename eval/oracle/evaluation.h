@@ -16,7 +16,7 @@
 // the start state of an evaluation episode is that of its last reset, whatever the warm-up
 // did; the oracle plays no warm-up. eval_seed is the trainer's rl::EvaluationSeed;
 // //eval/oracle:trainer_seeding_test checks the whole rule against rl::Train, episode for
-// episode. The episodes do not depend on SacConfig.eval_side_by_side
+// episode. The episodes do not depend on EvaluationConfig.side_by_side
 // (the trainer seeds each copy as if the episodes ran one after another).
 #ifndef CTXRL_EVAL_ORACLE_EVALUATION_H_
 #define CTXRL_EVAL_ORACLE_EVALUATION_H_
@@ -46,7 +46,7 @@ struct EvaluationProtocol {
   // with a context window and context_warm_up (the DMA family, K = 24 on DI and ODE). False:
   // one reset per episode (DR, Concat, DA, or context_warm_up: false).
   bool warm_up = true;
-  // SacConfig.eval_episodes (the paper's n_e), >= 1.
+  // EvaluationConfig.episodes (the paper's n_e), >= 1.
   int episodes_per_context = 10;
 };
 

@@ -50,7 +50,7 @@ ABSL_FLAG(int, evaluation, 20,
 ABSL_FLAG(bool, warm_up, true,
           "The learner plays a warm-up rollout before each episode (2 resets per episode: "
           "methods with a context window); false: 1 reset (DR, Concat, DA).");
-ABSL_FLAG(int, episodes, 10, "Evaluation episodes per context (SacConfig.eval_episodes).");
+ABSL_FLAG(int, episodes, 10, "Evaluation episodes per context (EvaluationConfig.episodes).");
 ABSL_FLAG(std::string, out, "", "Write the OracleScores here (text format); empty: print only.");
 ABSL_FLAG(bool, alternatives, false,
           "Also score the simpler controllers and (DI) the reachability upper bound.");

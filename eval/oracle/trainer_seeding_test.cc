@@ -63,10 +63,10 @@ void ExpectSameEpisodes(int window) {
   options.env = "ode";
   options.seed = 5;
   options.show_progress = false;
-  options.config.set_learning_starts(5);
-  options.config.set_total_steps(2);
-  options.config.set_eval_every(1);  // evaluations at steps 0, 1 and 2
-  options.config.set_eval_episodes(3);
+  options.schedule.set_learning_starts(5);
+  options.schedule.set_total_steps(2);
+  options.evaluation.set_every(1);  // evaluations at steps 0, 1 and 2
+  options.evaluation.set_episodes(3);
   options.make_agent =
       [window](const rl::AgentEnvironment&) -> absl::StatusOr<std::unique_ptr<rl::Agent>> {
     return std::make_unique<ConstantAgent>(window);

@@ -13,7 +13,8 @@
 #include "absl/strings/str_split.h"
 #include "base/status_macros.h"
 #include "base/text_proto.h"
-#include "contextual/method_config.pb.h"
+#include "contextual/run_config.h"
+#include "contextual/run_config.pb.h"
 #include "eval/report.h"
 #include "eval/reproduction/ledger.h"
 #include "results/scoring.h"
@@ -44,7 +45,7 @@ struct Cell {
   std::string env, label;
   CellMethod method;
   std::vector<ScoredRun> runs;
-  std::string config;  // WithoutExecutionFields(config_text) of its first run
+  std::string config;  // contextual::RunConfigKey(config_text) of its first run
 };
 
 absl::StatusOr<ScoredRun> Score(const RunResult& run) {
@@ -179,12 +180,13 @@ std::string SeedList(const Cell& cell) {
 }
 
 std::string Budget(const RunResult& run) {
-  contextual::RunConfig config;
-  if (!ParseTextProto(run.config_text(), "RunConfig", &config).ok()) return "(config unreadable)";
-  const rl::SacConfig& sac = config.sac();
-  return absl::StrCat(sac.learning_starts(), " random + ", sac.total_steps(),
-                      " training vector steps, evaluated every ", sac.eval_every(), " with ",
-                      sac.eval_episodes(), " episodes per context");
+  const absl::StatusOr<contextual::RunConfig> config =
+      contextual::ReadRunConfig(run.config_text());
+  if (!config.ok()) return "(config unreadable)";
+  return absl::StrCat(config->schedule().learning_starts(), " random + ",
+                      config->schedule().total_steps(), " training vector steps, evaluated every ",
+                      config->evaluation().every(), " with ", config->evaluation().episodes(),
+                      " episodes per context");
 }
 
 }  // namespace
@@ -203,7 +205,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
     }
     CTXRL_ASSIGN_OR_RETURN(ScoredRun scored, Score(run));
     Cell& cell = cells[{run.env(), run.method()}];
-    const std::string config = rl::WithoutExecutionFields(run.config_text());
+    const std::string config = contextual::RunConfigKey(run.config_text());
     if (cell.runs.empty()) {
       cell.env = run.env();
       cell.label = run.method();

@@ -7,7 +7,7 @@
 #   eval/reproduction/run_cell.sh CORE ENV METHOD SEED [VARIANT [TRAIN_FLAG...]]
 #
 # VARIANT names a deviation from the defaults ("" or "default" for none); its TRAIN_FLAGs
-# (e.g. --method_config='encoder { mask_rate: 0.4 }') say what it changes. The run lives in
+# (e.g. --config='method { encoder { mask_rate: 0.4 } }') say what it changes. The run lives in
 # $CTXRL_RUNS/<env>__<method>__<variant>__seed<seed>/ (default /root/ctxrl-runs), so a run
 # killed with its session resumes bit for bit when it is started again on the same machine.
 # The binary is a copy taken at the first start, keyed by commit, so a rebuild never swaps it
