@@ -68,7 +68,7 @@ for f in "${TEST_TMPDIR}/a"/*.runresult.pb; do
 done
 
 # a directory with a run of another config: refused unless --allow_mixed
-sed -i 's/eval_episodes: 1/eval_episodes: 2/' "${sweep}"
+sed -i 's/ episodes: 1 / episodes: 2 /' "${sweep}"
 if "${experiment}" --sweep="${sweep}" --out="${TEST_TMPDIR}/a" --plots=false 2> "${TEST_TMPDIR}/mixed.txt"; then
   fail "a sweep mixed configs"
 fi
