@@ -161,15 +161,20 @@ absl::StatusOr<RunConfig> ConvertLegacyRunConfig(const LegacyRunConfig& legacy) 
   return config;
 }
 
-std::string MovedFieldHint(absl::string_view parse_error) {
+UnknownField UnknownFieldOf(absl::string_view parse_error) {
   // protobuf's words: Message type "ctxrl.contextual.RunConfig" has no field named "sac".
   constexpr absl::string_view kType = "Message type \"", kField = "has no field named \"";
   const size_t type_at = parse_error.find(kType), field_at = parse_error.find(kField);
-  if (type_at == absl::string_view::npos || field_at == absl::string_view::npos) return "";
+  if (type_at == absl::string_view::npos || field_at == absl::string_view::npos) return {};
   const absl::string_view type_rest = parse_error.substr(type_at + kType.size());
   const absl::string_view field_rest = parse_error.substr(field_at + kField.size());
-  const std::string type(type_rest.substr(0, type_rest.find('"')));
-  const std::string field(field_rest.substr(0, field_rest.find('"')));
+  return {std::string(type_rest.substr(0, type_rest.find('"'))),
+          std::string(field_rest.substr(0, field_rest.find('"')))};
+}
+
+std::string MovedFieldHint(absl::string_view parse_error) {
+  const auto [type, field] = UnknownFieldOf(parse_error);
+  if (field.empty()) return "";
   const std::string where = " (a text wholly in the old format is converted; "
                             "docs/experiments.md, \"Config format\")";
   if (type == "ctxrl.contextual.RunConfig" && field == "sac") {

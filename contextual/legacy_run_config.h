@@ -33,6 +33,14 @@ const std::vector<MovedField>& MovedFields();
 // (`method { amago { } }`), which the old format accepted and ignored.
 absl::StatusOr<RunConfig> ConvertLegacyRunConfig(const LegacyRunConfig& legacy);
 
+// The message type and field a ParseTextProto error names as unknown ('Message type "T" has no
+// field named "F"'); both empty when it names none.
+struct UnknownField {
+  std::string type;
+  std::string field;
+};
+UnknownField UnknownFieldOf(absl::string_view parse_error);
+
 // For a parser error that names a field the text gives in the old format ('... has no field
 // named "total_steps"'), what replaced it: "`total_steps` is `schedule.total_steps` now (...)";
 // "" when the error names no old field.

@@ -33,12 +33,8 @@ std::pair<int, int> ErrorPosition(const absl::Status& error) {
 // Whether a parser error's unknown field ('has no field named "X"') is a field of today's
 // format, so that the text it stopped in mixes the two.
 bool NamesACurrentField(const absl::Status& error) {
-  constexpr absl::string_view kField = "has no field named \"";
-  const absl::string_view message = error.message();
-  const size_t at = message.find(kField);
-  if (at == absl::string_view::npos) return false;
-  const absl::string_view rest = message.substr(at + kField.size());
-  const std::string field(rest.substr(0, rest.find('"')));
+  const std::string field = UnknownFieldOf(error.message()).field;
+  if (field.empty()) return false;
   for (const google::protobuf::Descriptor* type :
        {RunConfig::descriptor(), MethodConfig::descriptor(), rl::ScheduleConfig::descriptor(),
         rl::EvaluationConfig::descriptor(), rl::ExecutionConfig::descriptor()}) {
