@@ -164,6 +164,13 @@ BasicVar<T> Detach(const BasicVar<T>& x) {
   return MakeViewOp<T>(kStopGradient, x.value(), x, BackwardFn<T>());
 }
 
+std::vector<Var> Constants(const std::vector<tensor::Tensor>& tensors) {
+  std::vector<Var> vars;
+  vars.reserve(tensors.size());
+  for (const tensor::Tensor& t : tensors) vars.push_back(Var::Constant(t));
+  return vars;
+}
+
 NoGradScope::NoGradScope() : previous_(grad_enabled) { grad_enabled = false; }
 NoGradScope::~NoGradScope() { grad_enabled = previous_; }
 bool GradEnabled() { return grad_enabled; }

@@ -107,6 +107,9 @@ class BasicVar {
 using Var = BasicVar<float>;
 using DVar = BasicVar<double>;
 
+// One Constant per tensor, in order (a loss's inputs, a method's conditioning).
+std::vector<Var> Constants(const std::vector<tensor::Tensor>& tensors);
+
 // The same value with no gradient path (stop-gradient).
 template <typename T>
 BasicVar<T> Detach(const BasicVar<T>& x);

@@ -561,7 +561,7 @@ TEST(ReportTest, DiagnosticsOfRunsThatHaveThemAndACountOfThoseWithout) {
   EXPECT_EQ(lines[0], "env,method,seed,update,name,value");
   EXPECT_EQ(lines[1], absl::StrCat("di,DMA*-SH,0,1000,critic_loss,",
                                    absl::StrFormat("%.10g", with.diagnostics().values(0))));
-  EXPECT_EQ(lines[2], "di,DMA*-SH,0,1000,critic1_loss,nan");  // the shared adapter's
+  EXPECT_EQ(lines[2], "di,DMA*-SH,0,1000,critic1_loss,nan");  // not measured
   ASSERT_OK_AND_ASSIGN(std::string index, ReadFile(dir + "/index.md"));
   EXPECT_THAT(index, HasSubstr("1 run carries training diagnostics (in diagnostics.csv); 2 runs "
                                "have none"));

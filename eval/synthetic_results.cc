@@ -50,6 +50,7 @@ void AddDiagnostics(results::RunResult& run, double skill, int64_t total_steps, 
                          "alpha_loss",  "method_loss"};
   results::TrainingDiagnostics* diagnostics = run.mutable_diagnostics();
   for (const char* name : names) diagnostics->add_names(name);
+  // as DMA*-SH runs written before the critics' terms were measured apart: not measured
   const bool shared_adapter = run.method() == "DMA*-SH";
   for (int64_t update = 1000; update <= total_steps; update += 1000) {
     const double t = static_cast<double>(update) / static_cast<double>(total_steps);

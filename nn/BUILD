@@ -86,6 +86,39 @@ cc_test(
     ],
 )
 
+cc_library(
+    name = "term_steps",
+    hdrs = ["term_steps.h"],
+    visibility = ["//visibility:public"],
+    deps = [
+        ":adam",
+        ":named_step",
+        "//autodiff:var",
+        "//base:check",
+        "//tensor",
+        "//tensor:gemm",
+        "@com_google_absl//absl/types:span",
+    ],
+)
+
+cc_test(
+    name = "term_steps_test",
+    size = "small",
+    srcs = ["term_steps_test.cc"],
+    deps = [
+        ":adam",
+        ":linear",
+        ":term_steps",
+        "//autodiff/ops",
+        "//autodiff:var",
+        "//base:rng",
+        "//tensor",
+        "//tensor:gemm",
+        "//tensor:random",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 cc_test(
     name = "loss_step_test",
     size = "small",

@@ -237,6 +237,7 @@ cc_library(
         "//nn:named_step",
         "//nn:parameter_set",
         "//nn:polyak",
+        "//nn:term_steps",
         "//tensor",
         "//tensor:gemm",
         "@com_google_absl//absl/status",

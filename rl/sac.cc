@@ -11,8 +11,9 @@
 #include "base/status_macros.h"
 #include "nn/checkpoint.h"
 #include "nn/named_step.h"
-#include "rl/check_finite.h"
 #include "nn/polyak.h"
+#include "nn/term_steps.h"
+#include "rl/check_finite.h"
 #include "rl/sac_config.h"
 #include "tensor/gemm.h"
 
@@ -130,28 +131,19 @@ SacModel SacLearner::Model(const std::vector<Var>* conditioning) const {
 
 void SacLearner::MakeLossSteps() {
   const bool compiled = compiled_updates_;
-  critic_step_.reset();
-  next_action_step_.reset();
-  soft_target_step_.reset();
-  for (auto& step : target_q_steps_) step.reset();
-  for (auto& step : critic_term_steps_) step.reset();
-  if (CriticsShareAdapter(Model())) {
-    critic_step_ = std::make_unique<nn::NamedStep<CriticInputs, CriticOutputs>>(
-        [this](const CriticInputs<Var>& in) { return CriticLoss(Model(), in); }, compiled);
-  } else {
-    next_action_step_ = std::make_unique<nn::NamedStep<NextActionInputs, NextActionOutputs>>(
-        [this](const NextActionInputs<Var>& in) { return NextAction(Model(), in); }, compiled);
-    soft_target_step_ = std::make_unique<nn::NamedStep<SoftTdTargetInputs, SoftTdTargetOutputs>>(
-        [this](const SoftTdTargetInputs<Var>& in) { return SoftTdTarget(Model(), in); },
-        compiled);
-    for (int i = 0; i < 2; ++i) {
-      target_q_steps_[i] = std::make_unique<nn::NamedStep<TargetQInputs, TargetQOutputs>>(
-          [this, i](const TargetQInputs<Var>& in) { return TargetQ(Model(), i, in); }, compiled);
-      critic_term_steps_[i] = std::make_unique<nn::NamedStep<CriticTermInputs, CriticTermOutputs>>(
-          [this, i](const CriticTermInputs<Var>& in) { return CriticTerm(Model(), i, in); },
-          compiled);
-    }
-  }
+  const SacModel model = Model();
+  next_action_step_ = std::make_unique<nn::NamedStep<NextActionInputs, NextActionOutputs>>(
+      [this](const NextActionInputs<Var>& in) { return NextAction(Model(), in); }, compiled);
+  target_q_steps_ = std::make_unique<nn::TermSteps<TargetQInputs, TargetQOutputs>>(
+      nn::TermStructure{2, CriticsShareAdapter(model, /*target=*/true)},
+      [this](int i, const TargetQInputs<Var>& in) { return TargetQ(Model(), i, in); },
+      [this](const TargetQInputs<Var>& in) { return TargetQs(Model(), in); }, compiled);
+  soft_target_step_ = std::make_unique<nn::NamedStep<SoftTdTargetInputs, SoftTdTargetOutputs>>(
+      [this](const SoftTdTargetInputs<Var>& in) { return SoftTdTarget(Model(), in); }, compiled);
+  critic_steps_ = std::make_unique<nn::TermSteps<CriticTermInputs, CriticTermOutputs>>(
+      nn::TermStructure{2, CriticsShareAdapter(model, /*target=*/false)},
+      [this](int i, const CriticTermInputs<Var>& in) { return CriticTerm(Model(), i, in); },
+      [this](const CriticTermInputs<Var>& in) { return CriticTerms(Model(), in); }, compiled);
   actor_step_ = std::make_unique<nn::NamedStep<PolicyInputs, ActorOutputs>>(
       [this](const PolicyInputs<Var>& in) { return ActorLoss(Model(), in); }, compiled);
   log_prob_step_ = std::make_unique<nn::NamedStep<PolicyInputs, LogProbOutputs>>(
@@ -239,8 +231,7 @@ Tensor SacLearner::TdTarget(const TransitionBatch& batch) {
   const std::vector<Tensor> conditioning = method_->ConditioningInputs(batch, /*training=*/true);
   const Tensor noise = DrawNoise(batch.size(), update_rng_);
   autodiff::NoGradScope no_grad;
-  std::vector<Var> conditioning_vars;
-  for (const Tensor& t : conditioning) conditioning_vars.push_back(Var::Constant(t));
+  const std::vector<Var> conditioning_vars = autodiff::Constants(conditioning);
   CriticInputs<Var> in;
   in.rewards = Var::Constant(batch.rewards);
   in.discounts = Var::Constant(batch.discounts);
@@ -328,21 +319,31 @@ absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metri
     update_rng_.FillNormal(absl::MakeSpan(noise.data(), noise.size()), 0.0f, 1.0f);
   };
 
-  // (1) + (2) critic step on both critics, towards the soft TD target of a' ~ pi(s')
+  // (1) the soft TD target y = r + gamma d (min_j Q'_j(s', a') - alpha log pi(a'|s')),
+  // a' ~ pi(s'), without a gradient; the two target critics side by side (or, where they share
+  // adapter weights, in one graph: nn/term_steps.h)
   fill_noise(next_noise_);
-  if (critic_step_ != nullptr) {
-    const CriticOutputs<Tensor>& critic =
-        critic_step_->Run({batch.observations, batch.actions, batch.rewards, batch.discounts,
-                           batch.next_observations, next_noise_});
-    metrics.critic_loss = critic.loss[0];
-    CTXRL_RETURN_IF_ERROR(CheckFinite("critic loss", metrics.critic_loss, updates_));
-    metrics.q1 = critic.mean_q1[0];
-    metrics.target = critic.mean_target[0];
-    nn::Adam* const both[] = {critic_optimizers_[0].get(), critic_optimizers_[1].get()};
-    critic_step_->Apply(both);
-  } else {
-    CTXRL_RETURN_IF_ERROR(CriticStepsSideBySide(batch, metrics));
-  }
+  const NextActionOutputs<Tensor>& next =
+      next_action_step_->Run({batch.next_observations, next_noise_});
+  const std::vector<TargetQOutputs<Tensor>>& q_next =
+      target_q_steps_->Run({batch.next_observations, next.next_actions});
+  const SoftTdTargetOutputs<Tensor>& y = soft_target_step_->Run(
+      {batch.rewards, batch.discounts, q_next[0].q, q_next[1].q, next.next_log_prob});
+  metrics.target = y.mean_target[0];
+
+  // (2) a step of each critic towards y: MSE(Q_j(s, a), y), side by side as above
+  const std::vector<CriticTermOutputs<Tensor>>& critics =
+      critic_steps_->Run({batch.observations, batch.actions, y.target});
+  metrics.critic1_loss = critics[0].loss[0];
+  metrics.critic2_loss = critics[1].loss[0];
+  // the sum in float, as CriticLoss adds them
+  metrics.critic_loss =
+      static_cast<float>(metrics.critic1_loss) + static_cast<float>(metrics.critic2_loss);
+  CTXRL_RETURN_IF_ERROR(CheckFinite("critic loss", metrics.critic_loss, updates_));
+  metrics.q1 = critics[0].mean_q[0];
+  nn::Adam* const critic_optimizers[] = {critic_optimizers_[0].get(),
+                                         critic_optimizers_[1].get()};
+  critic_steps_->Apply(critic_optimizers);
 
   // (3) delayed policy update, compensated by policy_frequency actor steps (CleanRL)
   if (updates_ % config_.policy_frequency() == 0) {
@@ -376,42 +377,6 @@ absl::Status SacLearner::RlSteps(const TransitionBatch& batch, SacMetrics& metri
   return absl::OkStatus();
 }
 
-absl::Status SacLearner::CriticStepsSideBySide(const TransitionBatch& batch,
-                                               SacMetrics& metrics) {
-  // y once, without a gradient: a' ~ pi(s'), the two target critics on their own GEMM threads
-  // (in turn on one), y from both; then each critic's term, backward and Adam step on its own
-  const NextActionOutputs<Tensor>& next =
-      next_action_step_->Run({batch.next_observations, next_noise_});
-  const TargetQOutputs<Tensor>* q_next[2];
-  tensor::ParallelOnGemmThreads([&](int part, int parts) {
-    for (int i = part; i < 2; i += parts) {
-      q_next[i] = &target_q_steps_[i]->Run({batch.next_observations, next.next_actions});
-    }
-  });
-  const SoftTdTargetOutputs<Tensor>& y = soft_target_step_->Run(
-      {batch.rewards, batch.discounts, q_next[0]->q, q_next[1]->q, next.next_log_prob});
-  metrics.target = y.mean_target[0];
-  double loss[2], mean_q[2];
-  tensor::ParallelOnGemmThreads([&](int part, int parts) {
-    for (int i = part; i < 2; i += parts) {
-      const CriticTermOutputs<Tensor>& term =
-          critic_term_steps_[i]->Run({batch.observations, batch.actions, y.target});
-      loss[i] = term.loss[0];
-      mean_q[i] = term.mean_q[0];
-    }
-  });
-  // the sum in float, as CriticLoss adds them
-  metrics.critic_loss = static_cast<float>(loss[0]) + static_cast<float>(loss[1]);
-  metrics.critic1_loss = loss[0];
-  metrics.critic2_loss = loss[1];
-  CTXRL_RETURN_IF_ERROR(CheckFinite("critic loss", metrics.critic_loss, updates_));
-  metrics.q1 = mean_q[0];
-  tensor::ParallelOnGemmThreads([&](int part, int parts) {
-    for (int i = part; i < 2; i += parts) critic_term_steps_[i]->Apply(*critic_optimizers_[i]);
-  });
-  return absl::OkStatus();
-}
-
 Tensor SacLearner::Act(const TransitionBatch& inputs, bool deterministic) {
   CTXRL_CHECK(inputs.observations.rank() == 2 &&
               inputs.observations.dim(1) == dims_.observation_dim)
@@ -420,8 +385,7 @@ Tensor SacLearner::Act(const TransitionBatch& inputs, bool deterministic) {
   const std::vector<Tensor> conditioning =
       method_->ConditioningInputs(inputs, /*training=*/!deterministic);
   autodiff::NoGradScope no_grad;
-  std::vector<Var> conditioning_vars;
-  for (const Tensor& t : conditioning) conditioning_vars.push_back(Var::Constant(t));
+  const std::vector<Var> conditioning_vars = autodiff::Constants(conditioning);
   const SacModel model = Model(&conditioning_vars);
   const Var observations = Var::Constant(inputs.observations);
   if (!deterministic) {

@@ -14,8 +14,8 @@
 //   alpha     exp(log alpha), learned towards the target entropy -|A| (or fixed).
 // Update(batch), CleanRL's loop body:
 //   (0) the method's own losses, and what this update's RL steps condition on
-//   (1) + (2) a critic step on CriticLoss; with two GEMM threads, the two critics' terms side
-//       by side (unless they share adapter weights, DMA*-SH's, read once for both)
+//   (1) + (2) a critic step on CriticLoss's pieces; with two GEMM threads, the two critics'
+//       terms side by side (unless they share adapter weights, DMA*-SH's, read once for both)
 //   (3) every policy_frequency-th update, policy_frequency times: an actor step on ActorLoss,
 //       then a temperature step on TemperatureLoss
 //   (4) every target_network_frequency-th update: Q'_j <- tau Q_j + (1 - tau) Q'_j
@@ -25,7 +25,6 @@
 #define CTXRL_RL_SAC_H_
 
 #include <cstdint>
-#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -43,6 +42,7 @@
 #include "nn/named_step.h"
 #include "nn/mlp.h"
 #include "nn/parameter_set.h"
+#include "nn/term_steps.h"
 #include "rl/context_method.h"
 #include "rl/replay_buffer.h"
 #include "rl/sac_config.pb.h"
@@ -56,10 +56,8 @@ namespace ctxrl::rl {
 struct SacMetrics {
   int64_t update = 0;        // index of this update, from 0
   double critic_loss = 0.0;  // MSE(Q1, y) + MSE(Q2, y)
-  // each term, where the two critics step apart (side by side); NaN where one graph steps both
-  // (a shared adapter)
-  double critic1_loss = std::numeric_limits<double>::quiet_NaN();
-  double critic2_loss = std::numeric_limits<double>::quiet_NaN();
+  double critic1_loss = 0.0;  // MSE(Q1, y)
+  double critic2_loss = 0.0;  // MSE(Q2, y)
   double q1 = 0.0;           // mean Q1(s, a)
   double target = 0.0;       // mean y
   bool actor_updated = false;
@@ -143,9 +141,8 @@ class SacLearner {
   nn::CheckpointContents Contents();
   // [rows, action_dim] standard-normal draws from `rng`.
   tensor::Tensor DrawNoise(int64_t rows, Rng& rng) const;
-  // (Re)creates the loss steps (their traces capture the conditioning buffers): one critic
-  // step on CriticLoss when the critics share adapter weights, else its pieces, to run side
-  // by side.
+  // (Re)creates the loss steps (their traces capture the conditioning buffers); the critics'
+  // terms side by side unless they share adapter weights.
   void MakeLossSteps();
   // Points conditioning_ at the method's conditioning inputs if it keeps them
   // (MethodUpdate::conditioning_kept), else copies them into buffers of its own; new loss steps
@@ -153,10 +150,6 @@ class SacLearner {
   void SetConditioning(const std::vector<tensor::Tensor>& inputs, bool kept);
   // Update's steps (1)-(4): critics, actor and temperature, targets; `metrics` filled in.
   absl::Status RlSteps(const TransitionBatch& batch, SacMetrics& metrics);
-  // Steps (1) + (2) through CriticLoss's pieces: y (the two target critics at once on two GEMM
-  // threads), then each critic's term, backward and Adam step at once (one after the other on
-  // one thread); CriticLoss's numbers.
-  absl::Status CriticStepsSideBySide(const TransitionBatch& batch, SacMetrics& metrics);
   // Every optimizer with its checkpoint name.
   std::vector<std::pair<std::string, nn::Adam*>> Optimizers() const;
 
@@ -182,12 +175,11 @@ class SacLearner {
   std::unique_ptr<nn::Adam> actor_optimizer_;
   std::unique_ptr<nn::Adam> critic_optimizers_[2];  // of online_critic_[i]
   std::unique_ptr<nn::Adam> alpha_optimizer_;
-  // the critic step: CriticLoss whole (critic_step_), or its pieces side by side
-  std::unique_ptr<nn::NamedStep<CriticInputs, CriticOutputs>> critic_step_;
+  // the critic step, CriticLoss's pieces
   std::unique_ptr<nn::NamedStep<NextActionInputs, NextActionOutputs>> next_action_step_;
-  std::unique_ptr<nn::NamedStep<TargetQInputs, TargetQOutputs>> target_q_steps_[2];
+  std::unique_ptr<nn::TermSteps<TargetQInputs, TargetQOutputs>> target_q_steps_;
   std::unique_ptr<nn::NamedStep<SoftTdTargetInputs, SoftTdTargetOutputs>> soft_target_step_;
-  std::unique_ptr<nn::NamedStep<CriticTermInputs, CriticTermOutputs>> critic_term_steps_[2];
+  std::unique_ptr<nn::TermSteps<CriticTermInputs, CriticTermOutputs>> critic_steps_;
   std::unique_ptr<nn::NamedStep<PolicyInputs, ActorOutputs>> actor_step_;
   std::unique_ptr<nn::NamedStep<PolicyInputs, LogProbOutputs>> log_prob_step_;
   std::unique_ptr<nn::NamedStep<TemperatureInputs, TemperatureOutputs>> temperature_step_;

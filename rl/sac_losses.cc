@@ -107,17 +107,18 @@ CriticOutputs<Var> CriticLoss(const SacModel& m, const CriticInputs<Var>& in) {
   // (1) the soft TD target, without a gradient
   const Var y = TdTarget(m, in);
   // (2) both critics towards it
-  const auto [q1, q2] = BothCritics(m, /*target=*/false, in.observations, in.actions,
-                                    /*no_grad=*/false, /*frozen=*/false);
-  return {autodiff::Mse(q1, y) + autodiff::Mse(q2, y), autodiff::Mean(q1), autodiff::Mean(y)};
+  const std::vector<CriticTermOutputs<Var>> terms =
+      CriticTerms(m, {in.observations, in.actions, y});
+  return {terms[0].loss + terms[1].loss, terms[0].mean_q, autodiff::Mean(y)};
 }
 
 Var TdTarget(const SacModel& m, const CriticInputs<Var>& in) {
   autodiff::NoGradScope no_grad;
   const NextActionOutputs<Var> next = NextAction(m, {in.next_observations, in.next_noise});
-  const auto [q1_next, q2_next] = BothCritics(m, /*target=*/true, in.next_observations,
-                                              next.next_actions, true, /*frozen=*/false);
-  return SoftTdTarget(m, {in.rewards, in.discounts, q1_next, q2_next, next.next_log_prob}).target;
+  const std::vector<TargetQOutputs<Var>> q_next =
+      TargetQs(m, {in.next_observations, next.next_actions});
+  return SoftTdTarget(m, {in.rewards, in.discounts, q_next[0].q, q_next[1].q, next.next_log_prob})
+      .target;
 }
 
 NextActionOutputs<Var> NextAction(const SacModel& m, const NextActionInputs<Var>& in) {
@@ -132,6 +133,13 @@ TargetQOutputs<Var> TargetQ(const SacModel& m, int i, const TargetQInputs<Var>& 
                         Condition(m, kTargetCritic[i], true), /*frozen=*/false)};
 }
 
+std::vector<TargetQOutputs<Var>> TargetQs(const SacModel& m, const TargetQInputs<Var>& in) {
+  autodiff::NoGradScope no_grad;
+  const auto [q1, q2] = BothCritics(m, /*target=*/true, in.next_observations, in.next_actions,
+                                    /*no_grad=*/true, /*frozen=*/false);
+  return {{q1}, {q2}};
+}
+
 SoftTdTargetOutputs<Var> SoftTdTarget(const SacModel& m, const SoftTdTargetInputs<Var>& in) {
   autodiff::NoGradScope no_grad;
   const Var soft_value = autodiff::Minimum(in.q1_next, in.q2_next) - in.next_log_prob * Alpha(m);
@@ -143,6 +151,14 @@ CriticTermOutputs<Var> CriticTerm(const SacModel& m, int i, const CriticTermInpu
   const Var q = CriticForward(*m.critics[i], in.observations, in.actions,
                               Condition(m, kCritic[i], false), /*frozen=*/false);
   return {autodiff::Mse(q, in.targets), autodiff::Mean(q)};
+}
+
+std::vector<CriticTermOutputs<Var>> CriticTerms(const SacModel& m,
+                                                const CriticTermInputs<Var>& in) {
+  const auto [q1, q2] = BothCritics(m, /*target=*/false, in.observations, in.actions,
+                                    /*no_grad=*/false, /*frozen=*/false);
+  return {{autodiff::Mse(q1, in.targets), autodiff::Mean(q1)},
+          {autodiff::Mse(q2, in.targets), autodiff::Mean(q2)}};
 }
 
 ActorOutputs<Var> ActorLoss(const SacModel& m, const PolicyInputs<Var>& in) {
@@ -163,10 +179,11 @@ TemperatureOutputs<Var> TemperatureLoss(const Var& log_alpha, const TemperatureI
   return {autodiff::Sum(autodiff::Exp(log_alpha) * in.entropy_gap)};
 }
 
-bool CriticsShareAdapter(const SacModel& m) {
+bool CriticsShareAdapter(const SacModel& m, bool target) {
   // no conditioning yet (a method that conditions on inputs has none before its first update)
   if (m.conditioning == nullptr || m.conditioning->empty()) return false;
-  return SharedAdapterWeights(Condition(m, kCritic[0], true), Condition(m, kCritic[1], true)) !=
+  const SacNetwork* networks = target ? kTargetCritic : kCritic;
+  return SharedAdapterWeights(Condition(m, networks[0], true), Condition(m, networks[1], true)) !=
          nullptr;
 }
 

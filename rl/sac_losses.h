@@ -11,9 +11,10 @@
 //
 // `d` is the stored discount: 0 at a terminal state, 1 otherwise (a truncation bootstraps).
 // The context of s' is that of s (one episode, one context), so every network reads the same
-// conditioning. The pieces of CriticLoss (NextAction, TargetQ, SoftTdTarget, CriticTerm) are
-// public so that the learner can run the two critics' parts side by side; composed, they
-// compute CriticLoss's numbers bit for bit.
+// conditioning. CriticLoss is composed of pieces, which the learner runs as steps of their own
+// (nn/term_steps.h): NextAction; TargetQ, each target critic's value (TargetQs: both); then
+// SoftTdTarget; then CriticTerm, each critic's term (CriticTerms: both). Composed, they compute
+// CriticLoss's numbers bit for bit.
 #ifndef CTXRL_RL_SAC_LOSSES_H_
 #define CTXRL_RL_SAC_LOSSES_H_
 
@@ -144,6 +145,10 @@ struct TargetQOutputs {
 };
 TargetQOutputs<autodiff::Var> TargetQ(const SacModel& model, int i,
                                       const TargetQInputs<autodiff::Var>& in);
+// Both target critics' values, the adapter applied once for the pair where they share its
+// weights (CriticsShareAdapter(model, /*target=*/true)).
+std::vector<TargetQOutputs<autodiff::Var>> TargetQs(const SacModel& model,
+                                                    const TargetQInputs<autodiff::Var>& in);
 
 // y = r + gamma d (min(Q'_1, Q'_2) - alpha log pi(a'|s')), [B, 1].
 template <typename T>
@@ -178,6 +183,9 @@ struct CriticTermOutputs {
 };
 CriticTermOutputs<autodiff::Var> CriticTerm(const SacModel& model, int i,
                                             const CriticTermInputs<autodiff::Var>& in);
+// Both critics' terms, the adapter applied once for the pair where they share its weights.
+std::vector<CriticTermOutputs<autodiff::Var>> CriticTerms(
+    const SacModel& model, const CriticTermInputs<autodiff::Var>& in);
 
 // y of CriticLoss for the given inputs ([B, 1], no gradient).
 autodiff::Var TdTarget(const SacModel& model, const CriticInputs<autodiff::Var>& in);
@@ -190,10 +198,10 @@ SquashedGaussianSample SamplePolicy(const SacModel& model, const autodiff::Var& 
 // deterministic action is tanh(mean) * scale + bias.
 autodiff::Var PolicyMean(const SacModel& model, const autodiff::Var& observations);
 
-// Whether the method's conditioning gives both critics the same adapter weights (DMA*-SH's
-// shared ones): then the critic loss reads them once for the pair, and its two terms cannot
-// run apart.
-bool CriticsShareAdapter(const SacModel& model);
+// Whether the method's conditioning gives both critics (the online ones, or with `target` the
+// target ones) the same adapter weights (DMA*-SH's shared ones): then their terms read them
+// once for the pair, in one graph (nn::TermStructure's `shared`), and cannot run apart.
+bool CriticsShareAdapter(const SacModel& model, bool target);
 
 }  // namespace ctxrl::rl
 

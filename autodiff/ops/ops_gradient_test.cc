@@ -105,6 +105,7 @@ std::vector<OpCase> AllCases() {
       {"mean", {Shape({2, 3, 4})}, [](V v) { return Mean(v[0], 0) + Mean(v[0]); }},
       {"max_along", {Shape({3, 5})},
        [](V v) { return Max(v[0], 1, true) + Max(v[0], 0, true) + Sum(Max(v[0], 1, false)); }},
+      {"min_along", {Shape({3, 5})}, [](V v) { return Min(v[0], 1, true) + Min(v[0], 0, true); }},
       {"softmax", {Shape({3, 4})}, [](V v) { return Softmax(v[0], -1) + Softmax(v[0], 0); }},
       {"softmax_groups", {Shape({5, 2, 4})}, [](V v) { return Softmax(v[0], 2); }},
       {"logsumexp", {Shape({3, 4})},

@@ -78,12 +78,18 @@ BasicVar<T> Mean(const BasicVar<T>& x, int axis, bool keep_dims) {
   return MulScalar(Sum(x, axis, keep_dims), 1.0 / static_cast<double>(x.dim(axis)));
 }
 
+template <typename T>
+BasicVar<T> Min(const BasicVar<T>& x, int axis, bool keep_dims) {
+  return Neg(Max(Neg(x), axis, keep_dims));
+}
+
 #define CTXRL_INSTANTIATE(T)                                        \
   template BasicVar<T> Sum<T>(const BasicVar<T>&);                  \
   template BasicVar<T> Sum<T>(const BasicVar<T>&, int, bool);       \
   template BasicVar<T> Max<T>(const BasicVar<T>&, int, bool);       \
   template BasicVar<T> Mean<T>(const BasicVar<T>&);                 \
-  template BasicVar<T> Mean<T>(const BasicVar<T>&, int, bool);
+  template BasicVar<T> Mean<T>(const BasicVar<T>&, int, bool);      \
+  template BasicVar<T> Min<T>(const BasicVar<T>&, int, bool);
 CTXRL_INSTANTIATE(float)
 CTXRL_INSTANTIATE(double)
 #undef CTXRL_INSTANTIATE

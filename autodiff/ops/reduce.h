@@ -1,6 +1,6 @@
 // File: autodiff/ops/reduce.h
 //
-// Sums, means and maxima over all elements or along one axis.
+// Sums, means, maxima and minima over all elements or along one axis.
 #ifndef CTXRL_AUTODIFF_OPS_REDUCE_H_
 #define CTXRL_AUTODIFF_OPS_REDUCE_H_
 
@@ -23,6 +23,9 @@ template <typename T>
 BasicVar<T> Mean(const BasicVar<T>& x);
 template <typename T>
 BasicVar<T> Mean(const BasicVar<T>& x, int axis, bool keep_dims = false);
+// Min along `axis`, as -Max(-x) (ties share the gradient likewise).
+template <typename T>
+BasicVar<T> Min(const BasicVar<T>& x, int axis, bool keep_dims = false);
 
 }  // namespace ctxrl::autodiff
 

@@ -15,15 +15,9 @@
 namespace ctxrl::contextual {
 namespace {
 
+using autodiff::Constants;
 using autodiff::Var;
 using tensor::Tensor;
-
-std::vector<Var> Constants(const std::vector<Tensor>& tensors) {
-  std::vector<Var> vars;
-  vars.reserve(tensors.size());
-  for (const Tensor& t : tensors) vars.push_back(Var::Constant(t));
-  return vars;
-}
 
 }  // namespace
 

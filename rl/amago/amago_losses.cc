@@ -99,8 +99,7 @@ LossOutputs<Var> LossGraph(const AmagoNetworks& networks, const AmagoConfig& con
                                             TiledGammas(networks, k), /*frozen=*/true),
                   networks, config),
         k);
-    const Var least = autodiff::Reshape(
-        autodiff::Neg(autodiff::Max(autodiff::Neg(q), 0)), {r, g, 1});
+    const Var least = autodiff::Reshape(autodiff::Min(q, 0), {r, g, 1});
     const Var normalised = config.critic_kind() == CRITIC_KIND_SCALAR_POPART
                                ? least * v.popart_w + v.popart_b
                                : (least - v.popart_mu) / v.popart_sigma;
