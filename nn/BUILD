@@ -119,6 +119,42 @@ cc_test(
     ],
 )
 
+cc_library(
+    name = "numerics_fingerprint",
+    srcs = ["numerics_fingerprint.cc"],
+    hdrs = ["numerics_fingerprint.h"],
+    visibility = ["//visibility:public"],
+    deps = [
+        ":adam",
+        ":loss_step",
+        ":mlp",
+        "//autodiff/ops",
+        "//autodiff:var",
+        "//base:file_io",
+        "//base:rng",
+        "//tensor",
+        "//tensor:random",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/strings",
+    ],
+)
+
+# ctxrl's fingerprint per instruction set, for this test and a consumer workspace's
+exports_files(["testdata/numerics_fingerprint.txt"])
+
+cc_test(
+    name = "numerics_fingerprint_test",
+    size = "small",
+    srcs = ["numerics_fingerprint_test.cc"],
+    data = ["testdata/numerics_fingerprint.txt"],
+    deps = [
+        ":numerics_fingerprint",
+        "//base:status_matchers",
+        "@com_google_absl//absl/status",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
+
 cc_test(
     name = "loss_step_test",
     size = "small",

@@ -28,3 +28,15 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_test(
+    name = "numerics_fingerprint_test",
+    size = "small",
+    srcs = ["numerics_fingerprint_test.cc"],
+    data = ["@ctxrl//nn:testdata/numerics_fingerprint.txt"],
+    deps = [
+        "@ctxrl//nn:numerics_fingerprint",
+        "@com_google_absl//absl/status",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
