@@ -89,6 +89,9 @@ std::string RunConfigKey(absl::string_view config_text) {
   absl::StatusOr<RunConfig> config = ReadRunConfig(config_text);
   if (!config.ok()) return std::string(config_text);
   config->clear_execution();
+  // an empty schedule or evaluation block (today's binaries write them) is their defaults
+  if (config->schedule().ByteSizeLong() == 0) config->clear_schedule();
+  if (config->evaluation().ByteSizeLong() == 0) config->clear_evaluation();
   if (config->agent_case() == RunConfig::kMethod && config->method().ByteSizeLong() == 0) {
     config->clear_agent();
   }

@@ -37,9 +37,9 @@ absl::StatusOr<RunConfig> ParseRunConfig(absl::string_view text);
 
 // What makes two config texts the same run: the config read (any format), without its
 // execution fields (they never change the numbers, docs/protocol.md "Seeding") and with an
-// empty agent message dropped (the same defaults), printed. Runs whose texts have equal keys
-// are one run: one may resume the other's state, and reports count them as one configuration.
-// A text that does not read is its own key.
+// empty agent, schedule or evaluation message dropped (the same defaults), printed. Runs
+// whose texts have equal keys are one run: one may resume the other's state, and reports
+// count them as one configuration. A text that does not read is its own key.
 std::string RunConfigKey(absl::string_view config_text);
 
 }  // namespace ctxrl::contextual

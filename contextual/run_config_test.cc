@@ -190,6 +190,12 @@ TEST(RunConfigTest, TheKeyOfARunIsTheSameInEitherFormatAndIgnoresExecution) {
             RunConfigKey(absl::StrCat(new_text, "execution {\n  compiled_updates: false\n}\n")));
   EXPECT_NE(RunConfigKey(new_text), RunConfigKey("name: \"dr\"\nschedule {\n  total_steps: 60\n}\n"));
   EXPECT_EQ(RunConfigKey("not a config"), "not a config");
+  // a default run as the binaries before the split wrote it, and as today's write it (empty
+  // blocks spelled out): one configuration
+  EXPECT_EQ(RunConfigKey("sac {\n}\nmethod {\n  name: \"dma_star_sh\"\n  encoder {\n"
+                         "    mask_rate: 0.15\n  }\n}\n"),
+            RunConfigKey("name: \"dma_star_sh\"\nmethod {\n  encoder {\n    mask_rate: 0.15\n"
+                         "  }\n}\nschedule {\n}\nevaluation {\n}\n"));
 }
 
 TEST(RunConfigTest, TheReferenceCodePresetsHoldTheReferencesValues) {
