@@ -33,6 +33,14 @@ const std::vector<EnvRanges>& AllRanges() {
       {"di_friction",
        {{"mass", 1.0, 0.5, 1.5, 0.1, 2.0, {}}, {"friction", 1.0, 0.5, 1.5, 0.1, 2.0, {}}}},
       {"ode", {{"c0", 1.0, -5.0, 5.0, -10.0, 10.0, {}}, {"c1", 0.0, -5.0, 5.0, -10.0, 10.0, {}}}},
+      // the later release's morphology ranges (`dmash/contexts/context.py`), the same for both
+      // reacher variants
+      {"reacher_easy",
+       {{"length", 1.0, 0.8, 1.2, 0.4, 1.6, {}},
+        {"action_factor", 1.0, 0.0, 0.0, 0.0, 0.0, {-1.0, 1.0}}}},
+      {"reacher_hard",
+       {{"length", 1.0, 0.8, 1.2, 0.4, 1.6, {}},
+        {"action_factor", 1.0, 0.0, 0.0, 0.0, 0.0, {-1.0, 1.0}}}},
       {"walker",
        {{"gravity", 9.81, 4.91, 14.71, 0.98, 19.62, {}},
         {"actuator_strength", 1.0, 0.5, 1.5, 0.1, 2.0, {}}}},
@@ -110,7 +118,8 @@ std::vector<std::string> ContextSetEnvNames() {
 }
 
 bool IsMujocoEnv(absl::string_view env) {
-  return env == "ball_in_cup" || env == "cartpole" || env == "walker";
+  return env == "ball_in_cup" || env == "cartpole" || env == "walker" || env == "reacher_easy" ||
+         env == "reacher_hard";
 }
 
 absl::StatusOr<std::vector<ContextRange>> ContextRanges(absl::string_view env) {

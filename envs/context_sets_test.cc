@@ -138,6 +138,38 @@ TEST(ContextSetsTest, WalkerTrainMatchesTheListedInstances) {
        {12.71, 0.949},  {13.31, 0.5816}, {13.71, 1.2143}, {14.31, 0.8469}, {14.71, 1.5}});
 }
 
+// The reachers' length x action_factor sets (the later release's ranges: train [0.8, 1.2],
+// eval_out [0.4, 1.6]), every instance of all three sets as docs/environments.md lists them: the
+// picks land on mesh indices 0, 5, 10, 15, 20, 26, ..., 93, 99, so an even index (factor -1)
+// eleven times and an odd one (+1) nine times, in the same pattern in every set.
+TEST(ContextSetsTest, ReacherSetsMatchTheListedInstances) {
+  const std::vector<double> factors = {-1, 1, -1, 1, -1, -1, 1, -1, 1, -1,
+                                       -1, 1, -1, 1, -1, -1, 1, -1, 1, 1};
+  auto with_factors = [&](const std::vector<double>& lengths) {
+    Pairs pairs;
+    for (size_t i = 0; i < lengths.size(); ++i) pairs.emplace_back(lengths[i], factors[i]);
+    return pairs;
+  };
+  const Pairs train = with_factors({0.8, 0.8163, 0.8408, 0.8571, 0.8816, 0.9061, 0.9224,
+                                    0.9469, 0.9633, 0.9878, 1.0122, 1.0286, 1.0531, 1.0694,
+                                    1.0939, 1.1184, 1.1347, 1.1592, 1.1755, 1.2});
+  // linspace(0.804, 1.196, 50): step 0.008
+  const Pairs eval_in = with_factors({0.804, 0.82, 0.844, 0.86, 0.884, 0.908, 0.924, 0.948,
+                                      0.964, 0.988, 1.012, 1.028, 1.052, 1.068, 1.092, 1.116,
+                                      1.132, 1.156, 1.172, 1.196});
+  const Pairs eval_out = with_factors({0.4, 0.433, 0.4825, 0.5155, 0.565, 0.6145, 0.6475,
+                                       0.697, 0.73, 0.7795, 1.2205, 1.2535, 1.303, 1.336,
+                                       1.3855, 1.435, 1.468, 1.5175, 1.5505, 1.6});
+  for (const char* env : {"reacher_easy", "reacher_hard"}) {
+    SCOPED_TRACE(env);
+    ExpectPairsEq(SetOf(env, ContextSetKind::kTrain), train);
+    ExpectPairsEq(SetOf(env, ContextSetKind::kEvalIn), eval_in);
+    ExpectPairsEq(SetOf(env, ContextSetKind::kEvalOut), eval_out);
+    ASSERT_OK_AND_ASSIGN(std::vector<Context> set, MakeContextSet(env, ContextSetKind::kTrain));
+    EXPECT_EQ(set[1].ToString(), "length=0.8163,action_factor=1");
+  }
+}
+
 TEST(ContextSetsTest, ContextVectorFollowsTheRangesOrderAndFillsDefaults) {
   ASSERT_OK_AND_ASSIGN(std::vector<ContextRange> ranges, ContextRanges("di"));
   Context context;
@@ -219,7 +251,10 @@ INSTANTIATE_TEST_SUITE_P(
         TableRow{"ode", {-5, -5}, {5, 5}, {-10, -10}, {10, 10}, {false, false}},
         TableRow{"cartpole", {0.3, 0}, {0.85, 0}, {0.1, 0}, {2.0, 0}, {false, true}},
         TableRow{"ball_in_cup", {8, 0.24}, {12, 0.36}, {1, 0.1}, {20, 0.5}, {false, false}},
-        TableRow{"walker", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0}, {false, false}}),
+        TableRow{"walker", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0}, {false, false}},
+        // not in Table 1: the later release's reachers
+        TableRow{"reacher_easy", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}},
+        TableRow{"reacher_hard", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}}),
     [](const ::testing::TestParamInfo<TableRow>& param_info) {
       return std::string(param_info.param.env);
     });
@@ -240,12 +275,13 @@ TEST(ContextSetsTest, SetsAreSeedIndependentAndDistinct) {
   }
 }
 
-TEST(ContextSetsTest, TheMujocoEnvsAreTheThreeDmControlTasks) {
+TEST(ContextSetsTest, TheMujocoEnvsAreTheDmControlTasks) {
   std::vector<std::string> mujoco;
   for (const std::string& env : ContextSetEnvNames()) {
     if (IsMujocoEnv(env)) mujoco.push_back(env);
   }
-  EXPECT_EQ(mujoco, (std::vector<std::string>{"ball_in_cup", "cartpole", "walker"}));
+  EXPECT_EQ(mujoco, (std::vector<std::string>{"ball_in_cup", "cartpole", "reacher_easy",
+                                              "reacher_hard", "walker"}));
   EXPECT_FALSE(IsMujocoEnv("Cartpole"));
 }
 

@@ -292,7 +292,7 @@ TEST_P(VectorEnvRestoreTest, ARestoredEnvContinuesBitForBit) {
 
 INSTANTIATE_TEST_SUITE_P(AllEnvs, VectorEnvRestoreTest,
                          ::testing::Values("di", "di_friction", "ode", "cartpole", "ball_in_cup",
-                                           "walker"));
+                                           "walker", "reacher_easy", "reacher_hard"));
 
 TEST(VectorEnvTest, RestoreRefusesAStateOfAnotherShape) {
   ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> env,

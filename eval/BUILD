@@ -542,6 +542,7 @@ cc_library(
         "//base:checksummed_file",
         "//base:file_io",
         "//base:status_macros",
+        "//envs:context_sets",
         "//results:results_io",
         "@com_google_absl//absl/status:statusor",
         "@com_google_absl//absl/strings",

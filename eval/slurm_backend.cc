@@ -28,6 +28,7 @@
 #include "base/checksummed_file.h"
 #include "base/file_io.h"
 #include "base/status_macros.h"
+#include "envs/context_sets.h"
 #include "eval/run_launcher.h"
 #include "results/results_io.h"
 
@@ -288,7 +289,10 @@ int TaskMemoryMb(const std::string& env) {
   // between DI's and walker's.
   static const std::map<std::string, int> kMemoryMb = {
       {"di", 1024},       {"di_friction", 1024}, {"ode", 1024},
-      {"cartpole", 1536}, {"ball_in_cup", 1536}, {"walker", 2048}};
+      {"cartpole", 1536}, {"ball_in_cup", 1536}, {"walker", 2048},
+      // not measured: an estimate, as cartpole's (transitions of a similar size: 6 observation
+      // and 2 action values against 5 and 1, the same window of 128)
+      {"reacher_easy", 1536}, {"reacher_hard", 1536}};
   auto it = kMemoryMb.find(env);
   return it != kMemoryMb.end() ? it->second : 2048;
 }
@@ -307,17 +311,20 @@ double MeasuredRunMinutes(const std::string& env, const std::string& method) {
   // DMA* 12.2, DMA*-SH 92.8 beside benchmarks against DI's 91.0), cartpole's too (Concat 10.6,
   // DA 55.8); ball_in_cup and walker train twice the steps on costlier physics (DR 30 and 41
   // minutes, README.md) and get 2.5x and 3x.
+  // The reachers are not measured; estimated at 2x: cartpole's cost per step (the same window
+  // of 128; one Euler step of a 2-joint arm per control step costs less than cartpole's RK4
+  // step, and the physics is a small part of a step either way) for twice the steps.
   static const std::map<std::string, double> kEnvFactor = {
       {"di", 1},       {"di_friction", 1},   {"ode", 1},
-      {"cartpole", 1}, {"ball_in_cup", 2.5}, {"walker", 3}};
+      {"cartpole", 1}, {"ball_in_cup", 2.5}, {"walker", 3},
+      {"reacher_easy", 2}, {"reacher_hard", 2}};
   auto method_it = kDiMinutes.find(method);
   const double di_minutes = method_it != kDiMinutes.end() ? method_it->second : 66;
   auto env_it = kEnvFactor.find(env);
   double factor = env_it != kEnvFactor.end() ? env_it->second : 3;
   // Amago's backbone reads the last K steps: K = 128 on the MuJoCo envs' (the paper's cartpole
   // value) against DI's 24, 6.2x the update (BENCHMARKS.md: 0.52 against 3.22 updates/s)
-  if (absl::StartsWith(method, "amago") &&
-      (env == "cartpole" || env == "ball_in_cup" || env == "walker")) {
+  if (absl::StartsWith(method, "amago") && envs::IsMujocoEnv(env)) {
     factor *= 6.2;
   }
   return di_minutes * factor;
@@ -326,7 +333,7 @@ double MeasuredRunMinutes(const std::string& env, const std::string& method) {
 int TaskTimeLimitMinutes(const std::string& env, const std::string& method,
                          int64_t total_steps) {
   CTXRL_CHECK_GE(total_steps, 0) << "TaskTimeLimitMinutes(" << env << ", " << method << ")";
-  const int64_t reference = (env == "ball_in_cup" || env == "walker") ? 200000 : 100000;
+  const int64_t reference = ReferenceTotalSteps(env);
   const double budget = std::max(1.0, static_cast<double>(total_steps) / reference);
   const double minutes = (3 * MeasuredRunMinutes(env, method) + 30) * budget;
   return static_cast<int>(std::ceil(minutes / 15) * 15);

@@ -259,6 +259,12 @@ TEST(SlurmBackendTest, TimeLimitsFollowTheMeasuredCosts) {
             TaskTimeLimitMinutes("walker", "dma_star_sh", 200000));
   EXPECT_LT(TaskTimeLimitMinutes("di", "amago", 100000),
             TaskTimeLimitMinutes("cartpole", "amago", 100000));
+  // the reachers (estimated, 2x DI's cost at their 200 000 steps; K = 128 for Amago)
+  EXPECT_EQ(TaskTimeLimitMinutes("reacher_easy", "dr", 200000), 135);  // 3 * 34 + 30 = 132
+  EXPECT_EQ(TaskTimeLimitMinutes("reacher_hard", "dr", 200000), 135);
+  EXPECT_EQ(TaskTimeLimitMinutes("reacher_easy", "dr", 400000), 270);
+  EXPECT_GT(MeasuredRunMinutes("reacher_easy", "amago"), 6 * MeasuredRunMinutes("di", "amago"));
+  EXPECT_EQ(TaskMemoryMb("reacher_easy"), TaskMemoryMb("cartpole"));
   // an unknown method costs as DMA*-SH
   EXPECT_EQ(TaskTimeLimitMinutes("di", "new_method", 100000), 240);
   EXPECT_EQ(SlurmDuration(90), "01:30:00");

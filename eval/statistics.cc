@@ -28,6 +28,9 @@ struct EnvBounds {
 constexpr EnvBounds kEnvBounds[] = {
     {"di", {0.0, 100.0}},        {"di_friction", {0.0, 100.0}},  {"ode", {0.0, 200.0}},
     {"cartpole", {0.0, 1000.0}}, {"ball_in_cup", {0.0, 1000.0}}, {"walker", {0.0, 1000.0}},
+    // the later release's reachers: 1000 steps of a reward in {0, 1}, as the DM Control tasks
+    // above
+    {"reacher_easy", {0.0, 1000.0}}, {"reacher_hard", {0.0, 1000.0}},
 };
 
 double MeanOf(absl::Span<const double> values) {

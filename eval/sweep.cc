@@ -17,6 +17,8 @@
 namespace ctxrl::eval {
 namespace {
 
+constexpr int64_t kPaperTotalSteps = 100000;
+
 // "line L: " for repeated field `name` entry `index` of `sweep`, or "" without locations.
 std::string Where(const google::protobuf::TextFormat::ParseInfoTree* locations,
                   const Sweep& sweep, const char* name, int index) {
@@ -70,8 +72,9 @@ absl::Status Validate(const Sweep& sweep,
 contextual::RunConfig RunOverrides(const Sweep& sweep, const std::string& env,
                                    const Variant& variant) {
   contextual::RunConfig overrides;
-  if (sweep.reference_budgets() && (env == "ball_in_cup" || env == "walker")) {
-    overrides.mutable_schedule()->set_total_steps(200000);
+  // the presets already train for the paper's 100 000 steps: only a longer budget is written
+  if (sweep.reference_budgets() && ReferenceTotalSteps(env) != kPaperTotalSteps) {
+    overrides.mutable_schedule()->set_total_steps(ReferenceTotalSteps(env));
   }
   MergeOverrides(sweep.common(), &overrides);
   MergeOverrides(variant.config(), &overrides);
@@ -139,6 +142,12 @@ absl::StatusOr<Sweep> ConvertLegacySweep(const LegacySweep& legacy) {
 }
 
 }  // namespace
+
+int64_t ReferenceTotalSteps(absl::string_view env) {
+  const bool longer = env == "ball_in_cup" || env == "walker" || env == "reacher_easy" ||
+                      env == "reacher_hard";
+  return longer ? 200000 : kPaperTotalSteps;
+}
 
 absl::StatusOr<Sweep> ParseSweep(absl::string_view text) {
   Sweep sweep;

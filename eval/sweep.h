@@ -36,6 +36,11 @@ struct PlannedRun {
   contextual::RunConfig config;
 };
 
+// The reference code's training budget of `env` in vector steps: 200 000 for ball_in_cup,
+// walker, reacher_easy and reacher_hard, 100 000 (the paper's, and the presets' default) for the
+// others (docs/protocol.md). A sweep with reference_budgets gives each run this budget.
+int64_t ReferenceTotalSteps(absl::string_view env);
+
 // Parses and validates a sweep. InvalidArgument naming the line (and column) of the first
 // problem: malformed text or an unknown field; an unknown env or method (listing the known
 // ones); a negative or repeated seed; an empty envs, methods or seeds list; two variants of one

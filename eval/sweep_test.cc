@@ -52,6 +52,22 @@ TEST(SweepTest, PlansEveryEnvMethodSeedAndVariantWithItsLabelAndConfig) {
   EXPECT_EQ(runs[0].config.schedule().total_steps(), 100000);
 }
 
+TEST(SweepTest, ReferenceBudgetsAreLongerForTheMujocoTasksOfTheReference) {
+  for (const char* env : {"ball_in_cup", "walker", "reacher_easy", "reacher_hard"}) {
+    EXPECT_EQ(ReferenceTotalSteps(env), 200000) << env;
+  }
+  for (const char* env : {"di", "di_friction", "ode", "cartpole"}) {
+    EXPECT_EQ(ReferenceTotalSteps(env), 100000) << env;
+  }
+  ASSERT_OK_AND_ASSIGN(const std::string text, ReadFile("eval/sweeps/reacher.pbtxt"));
+  ASSERT_OK_AND_ASSIGN(const Sweep sweep, ParseSweep(text));
+  ASSERT_OK_AND_ASSIGN(const std::vector<PlannedRun> runs, PlanSweep(sweep));
+  for (const PlannedRun& run : runs) {
+    EXPECT_EQ(run.config.schedule().total_steps(), 200000) << run.env << " " << run.method;
+    EXPECT_EQ(run.overrides.schedule().total_steps(), 200000) << run.env << " " << run.method;
+  }
+}
+
 TEST(SweepTest, ASweepInTheOldConfigFormatPlansTheSameRuns) {
   std::string old = kSweep;
   const std::string common = "common { evaluation { episodes: 5 } }";
@@ -120,7 +136,8 @@ TEST(SweepTest, BadEntriesNameTheirLine) {
 TEST(SweepTest, EveryCommittedPresetPlansItsRuns) {
   const std::pair<const char*, size_t> presets[] = {
       {"smoke", 2 * 3 * 2},          {"main", 6 * 7 * 10},          {"amago", 6 * 10},
-      {"mask_ratios", 0},            {"dma_star_norms", 0},         {"dma_star_sh_norms", 0}};
+      {"mask_ratios", 0},            {"dma_star_norms", 0},         {"dma_star_sh_norms", 0},
+      {"reacher", 2 * 7 * 10}};
   for (const auto& [name, runs] : presets) {
     SCOPED_TRACE(name);
     ASSERT_OK_AND_ASSIGN(const std::string text,

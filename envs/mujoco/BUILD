@@ -1,6 +1,7 @@
 # MuJoCo 2.2.2 contextual environments (docs/environments.md): cartpole, ball_in_cup, walker,
-# with our own MJCF files beside the code (Bazel `data`, read through runfiles). Each env library
-# registers itself (envs/registry.h), hence `alwayslink = 1`; :all_envs links all three.
+# reacher_easy and reacher_hard, with our own MJCF files beside the code (Bazel `data`, read
+# through runfiles). Each env library registers itself (envs/registry.h), hence
+# `alwayslink = 1`; :all_envs links them all.
 package(default_visibility = ["//:__subpackages__"])
 
 cc_library(
@@ -186,10 +187,53 @@ cc_test(
 )
 
 cc_library(
+    name = "reacher",
+    srcs = ["reacher.cc"],
+    hdrs = ["reacher.h"],
+    data = ["reacher.xml"],
+    alwayslink = 1,
+    deps = [
+        ":model",
+        ":mujoco_env",
+        ":tolerance",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:env",
+        "//envs:registry",
+        "//envs/mujoco/internal:mjcf_edit",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@mujoco",
+    ],
+)
+
+cc_test(
+    name = "reacher_test",
+    size = "small",
+    srcs = ["reacher_test.cc"],
+    deps = [
+        ":model",
+        ":reacher",
+        "//base:check",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+        "@mujoco",
+    ],
+)
+
+cc_library(
     name = "all_envs",
     deps = [
         ":ball_in_cup",
         ":cartpole",
+        ":reacher",
         ":walker",
     ],
 )
@@ -204,6 +248,7 @@ cc_binary(
         ":cartpole",
         ":model",
         ":mujoco_env",
+        ":reacher",
         ":walker",
         "//base:rng",
         "//envs:env",

@@ -1,4 +1,4 @@
-// Env steps/s of the three MuJoCo envs against raw mj_step x substeps on the same compiled
+// Env steps/s of the MuJoCo envs against raw mj_step x substeps on the same compiled
 // model in the same run: BM_<Env>Step is the full Env::Step (action checks, clipping, the
 // step1/step2 split, health check, reward, observation) with a Reset every 1000 steps (timing
 // paused); BM_<Env>RawMjStep writes the same controls and calls mj_step `substeps` times.
@@ -19,6 +19,7 @@
 #include "envs/mujoco/cartpole.h"
 #include "envs/mujoco/model.h"
 #include "envs/mujoco/mujoco_env.h"
+#include "envs/mujoco/reacher.h"
 #include "envs/mujoco/walker.h"
 
 namespace ctxrl::envs::mujoco {
@@ -38,6 +39,14 @@ absl::StatusOr<std::unique_ptr<MujocoEnv>> MakeByName(const std::string& name) {
     absl::StatusOr<std::string> xml = ReadRunfile(BallInCupEnv::kRunfile);
     if (!xml.ok()) return xml.status();
     absl::StatusOr<std::unique_ptr<BallInCupEnv>> env = BallInCupEnv::Create(*xml);
+    if (!env.ok()) return env.status();
+    return std::unique_ptr<MujocoEnv>(std::move(*env));
+  }
+  if (name == "reacher_easy" || name == "reacher_hard") {
+    absl::StatusOr<std::string> xml = ReadRunfile(ReacherEnv::kRunfile);
+    if (!xml.ok()) return xml.status();
+    absl::StatusOr<std::unique_ptr<ReacherEnv>> env = ReacherEnv::Create(
+        *xml, name == "reacher_easy" ? ReacherVariant::kEasy : ReacherVariant::kHard);
     if (!env.ok()) return env.status();
     return std::unique_ptr<MujocoEnv>(std::move(*env));
   }
@@ -109,6 +118,7 @@ void RawMjStep(benchmark::State& state, const std::string& name) {
   auto start_episode = [&] {
     mju_copy(d->qpos, env.data().qpos, m->nq);
     mju_copy(d->qvel, env.data().qvel, m->nv);
+    mju_copy(d->mocap_pos, env.data().mocap_pos, 3 * m->nmocap);  // reacher's target
     d->time = 0;
     mj_forward(m, d);
   };
@@ -140,6 +150,10 @@ void BM_BallInCupStep(benchmark::State& state) { EnvStep(state, "ball_in_cup"); 
 void BM_BallInCupRawMjStep(benchmark::State& state) { RawMjStep(state, "ball_in_cup"); }
 void BM_WalkerStep(benchmark::State& state) { EnvStep(state, "walker"); }
 void BM_WalkerRawMjStep(benchmark::State& state) { RawMjStep(state, "walker"); }
+void BM_ReacherEasyStep(benchmark::State& state) { EnvStep(state, "reacher_easy"); }
+void BM_ReacherEasyRawMjStep(benchmark::State& state) { RawMjStep(state, "reacher_easy"); }
+void BM_ReacherHardStep(benchmark::State& state) { EnvStep(state, "reacher_hard"); }
+void BM_ReacherHardRawMjStep(benchmark::State& state) { RawMjStep(state, "reacher_hard"); }
 
 BENCHMARK(BM_CartpoleStep);
 BENCHMARK(BM_CartpoleRawMjStep);
@@ -147,9 +161,13 @@ BENCHMARK(BM_BallInCupStep);
 BENCHMARK(BM_BallInCupRawMjStep);
 BENCHMARK(BM_WalkerStep);
 BENCHMARK(BM_WalkerRawMjStep);
+BENCHMARK(BM_ReacherEasyStep);
+BENCHMARK(BM_ReacherEasyRawMjStep);
+BENCHMARK(BM_ReacherHardStep);
+BENCHMARK(BM_ReacherHardRawMjStep);
 
-// Compiling a model for a new context (SetContext with a changed value): cartpole and
-// ball_in_cup recompile their MJCF, walker copies and edits the compiled model.
+// Compiling a model for a new context (SetContext with a changed value): cartpole, ball_in_cup
+// and reacher recompile their MJCF, walker copies and edits the compiled model.
 void BM_SetContext(benchmark::State& state, const std::string& name, const std::string& key,
                    double a, double b) {
   absl::StatusOr<std::unique_ptr<MujocoEnv>> made = MakeByName(name);
@@ -172,6 +190,9 @@ BENCHMARK_CAPTURE(BM_SetContext, CartpoleLength, std::string("cartpole"), std::s
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SetContext, BallInCupDistance, std::string("ball_in_cup"),
                   std::string("distance"), 0.24, 0.36)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SetContext, ReacherLength, std::string("reacher_easy"),
+                  std::string("length"), 0.8, 1.2)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SetContext, WalkerGravity, std::string("walker"), std::string("gravity"), 4.91,
                   14.71)
