@@ -9,6 +9,15 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
+// The sanitizer build (.bazelrc's asan: clang at -O1) computes other bits by design.
+#if defined(__SANITIZE_ADDRESS__)
+#define CTXRL_SANITIZER_BUILD 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CTXRL_SANITIZER_BUILD 1
+#endif
+#endif
+
 namespace ctxrl::nn {
 namespace {
 
@@ -23,6 +32,9 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 // This build (ctxrl's own flags) computes the committed fingerprint; the consumer example runs
 // the same check from its own workspace.
 TEST(NumericsFingerprintTest, CtxrlsBuildMatchesTheCommittedFingerprint) {
+#ifdef CTXRL_SANITIZER_BUILD
+  GTEST_SKIP() << "a sanitizer build is not built with ctxrl's numeric flags";
+#endif
   const std::string golden = std::string(std::getenv("TEST_SRCDIR")) +
                              "/ctxrl/nn/testdata/numerics_fingerprint.txt";
   EXPECT_OK(CheckNumericsFingerprint(golden));
