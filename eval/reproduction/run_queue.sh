@@ -9,6 +9,11 @@
 set -uo pipefail
 [ $# -eq 2 ] || { sed -n '2,8p' "$0" >&2; exit 2; }
 core=$1 queue=$2
+# With the kernel's autogroup scheduling, CPU is shared first between sessions, so `nice` alone
+# gives the cells half the machine against a build started from another shell; lowering this
+# session's group lets builds and tests beside the grid run at full speed (the cells take what
+# is left).
+[ -w /proc/self/autogroup ] && echo 19 >/proc/self/autogroup 2>/dev/null
 here=$(dirname "$0")
 touch "$queue.taken"
 while true; do
