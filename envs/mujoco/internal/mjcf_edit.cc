@@ -7,9 +7,11 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
 #include "base/check.h"
 
 namespace ctxrl::envs::mujoco::internal {
@@ -116,6 +118,27 @@ absl::StatusOr<std::string> GetMjcfAttribute(absl::string_view xml, absl::string
   }
   return absl::NotFoundError(
       absl::StrCat("MJCF <", tag, " name=\"", name, "\"> has no '", attribute, "' attribute"));
+}
+
+absl::StatusOr<std::vector<double>> GetMjcfNumbers(absl::string_view xml, absl::string_view tag,
+                                                   absl::string_view name,
+                                                   absl::string_view attribute, size_t count) {
+  absl::StatusOr<std::string> text = GetMjcfAttribute(xml, tag, name, attribute);
+  if (!text.ok()) return text.status();
+  std::vector<double> values;
+  bool numeric = true;
+  for (absl::string_view part :
+       absl::StrSplit(*text, absl::ByAnyChar(" \t\n\r"), absl::SkipWhitespace())) {
+    double v = 0;
+    numeric = numeric && absl::SimpleAtod(part, &v);
+    values.push_back(v);
+  }
+  if (!numeric || values.size() != count) {
+    return absl::InvalidArgumentError(absl::StrCat("MJCF <", tag, " name=\"", name, "\"> ",
+                                                   attribute, "=\"", *text, "\" is not ", count,
+                                                   " numbers"));
+  }
+  return values;
 }
 
 absl::StatusOr<std::string> SetMjcfAttribute(absl::string_view xml, absl::string_view tag,

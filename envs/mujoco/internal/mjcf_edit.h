@@ -8,7 +8,10 @@
 #ifndef CTXRL_ENVS_MUJOCO_INTERNAL_MJCF_EDIT_H_
 #define CTXRL_ENVS_MUJOCO_INTERNAL_MJCF_EDIT_H_
 
+#include <cstddef>
+#include <initializer_list>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
@@ -20,6 +23,13 @@ namespace ctxrl::envs::mujoco::internal {
 // text is malformed.
 absl::StatusOr<std::string> GetMjcfAttribute(absl::string_view xml, absl::string_view tag,
                                              absl::string_view name, absl::string_view attribute);
+
+// The value of `attribute` on <tag name="name" ...> read as exactly `count` numbers separated by
+// white space ("0.1 0 -0.13"). The errors of GetMjcfAttribute, and InvalidArgument naming the
+// element, the attribute and its text if that is not `count` numbers.
+absl::StatusOr<std::vector<double>> GetMjcfNumbers(absl::string_view xml, absl::string_view tag,
+                                                   absl::string_view name,
+                                                   absl::string_view attribute, size_t count);
 
 // `xml` with `attribute` of the element <tag name="name" ...> set to `value` (replaced if
 // present, appended to the element's attributes otherwise). NotFound / InvalidArgument as

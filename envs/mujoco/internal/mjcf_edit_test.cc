@@ -1,6 +1,7 @@
 #include "envs/mujoco/internal/mjcf_edit.h"
 
 #include <string>
+#include <vector>
 
 #include "base/status_matchers.h"
 #include "gmock/gmock.h"
@@ -61,6 +62,21 @@ TEST(MjcfEditTest, AmbiguousNameIsInvalidArgument) {
   const std::string twice = "<a><geom name='g' size='1'/><geom name='g' size='2'/></a>";
   EXPECT_THAT(GetMjcfAttribute(twice, "geom", "g", "size"),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("2 <geom>")));
+}
+
+TEST(MjcfEditTest, ReadsAnAttributeAsNumbers) {
+  ASSERT_OK_AND_ASSIGN(std::vector<double> fromto,
+                       GetMjcfNumbers(kXml, "geom", "pole", "fromto", 6));
+  EXPECT_EQ(fromto, (std::vector<double>{0, 0, 0, 0, 0, 1}));
+  ASSERT_OK_AND_ASSIGN(std::vector<double> size, GetMjcfNumbers(kXml, "geom", "pole", "size", 1));
+  EXPECT_EQ(size, (std::vector<double>{0.045}));
+  EXPECT_THAT(
+      GetMjcfNumbers(kXml, "geom", "pole", "size", 2),
+      StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("size=\"0.045\" is not 2 numbers")));
+  EXPECT_THAT(GetMjcfNumbers(kXml, "geom", "floor", "type", 1),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("plane")));
+  EXPECT_THAT(GetMjcfNumbers(kXml, "geom", "floor", "pos", 3),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("pos")));
 }
 
 TEST(MjcfEditTest, NumbersRoundTripExactly) {
