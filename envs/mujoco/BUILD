@@ -1,6 +1,6 @@
 # MuJoCo 2.2.2 contextual environments (docs/environments.md): cartpole, ball_in_cup, walker,
-# reacher_easy and reacher_hard, with our own MJCF files beside the code (Bazel `data`, read
-# through runfiles). Each env library registers itself (envs/registry.h), hence
+# reacher_easy, reacher_hard and cheetah_run, with our own MJCF files beside the code (Bazel
+# `data`, read through runfiles). Each env library registers itself (envs/registry.h), hence
 # `alwayslink = 1`; :all_envs links them all.
 package(default_visibility = ["//:__subpackages__"])
 
@@ -229,10 +229,52 @@ cc_test(
 )
 
 cc_library(
+    name = "cheetah",
+    srcs = ["cheetah.cc"],
+    hdrs = ["cheetah.h"],
+    data = ["cheetah.xml"],
+    alwayslink = 1,
+    deps = [
+        ":model",
+        ":mujoco_env",
+        ":tolerance",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:env",
+        "//envs:registry",
+        "//envs/mujoco/internal:mjcf_edit",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@mujoco",
+    ],
+)
+
+cc_test(
+    name = "cheetah_test",
+    size = "small",
+    srcs = ["cheetah_test.cc"],
+    deps = [
+        ":cheetah",
+        ":model",
+        "//base:check",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+        "@mujoco",
+    ],
+)
+
+cc_library(
     name = "all_envs",
     deps = [
         ":ball_in_cup",
         ":cartpole",
+        ":cheetah",
         ":reacher",
         ":walker",
     ],
@@ -246,6 +288,7 @@ cc_binary(
     deps = [
         ":ball_in_cup",
         ":cartpole",
+        ":cheetah",
         ":model",
         ":mujoco_env",
         ":reacher",

@@ -17,6 +17,7 @@
 #include "envs/env.h"
 #include "envs/mujoco/ball_in_cup.h"
 #include "envs/mujoco/cartpole.h"
+#include "envs/mujoco/cheetah.h"
 #include "envs/mujoco/model.h"
 #include "envs/mujoco/mujoco_env.h"
 #include "envs/mujoco/reacher.h"
@@ -47,6 +48,13 @@ absl::StatusOr<std::unique_ptr<MujocoEnv>> MakeByName(const std::string& name) {
     if (!xml.ok()) return xml.status();
     absl::StatusOr<std::unique_ptr<ReacherEnv>> env = ReacherEnv::Create(
         *xml, name == "reacher_easy" ? ReacherVariant::kEasy : ReacherVariant::kHard);
+    if (!env.ok()) return env.status();
+    return std::unique_ptr<MujocoEnv>(std::move(*env));
+  }
+  if (name == "cheetah_run") {
+    absl::StatusOr<std::string> xml = ReadRunfile(CheetahEnv::kRunfile);
+    if (!xml.ok()) return xml.status();
+    absl::StatusOr<std::unique_ptr<CheetahEnv>> env = CheetahEnv::Create(*xml);
     if (!env.ok()) return env.status();
     return std::unique_ptr<MujocoEnv>(std::move(*env));
   }
@@ -154,6 +162,8 @@ void BM_ReacherEasyStep(benchmark::State& state) { EnvStep(state, "reacher_easy"
 void BM_ReacherEasyRawMjStep(benchmark::State& state) { RawMjStep(state, "reacher_easy"); }
 void BM_ReacherHardStep(benchmark::State& state) { EnvStep(state, "reacher_hard"); }
 void BM_ReacherHardRawMjStep(benchmark::State& state) { RawMjStep(state, "reacher_hard"); }
+void BM_CheetahRunStep(benchmark::State& state) { EnvStep(state, "cheetah_run"); }
+void BM_CheetahRunRawMjStep(benchmark::State& state) { RawMjStep(state, "cheetah_run"); }
 
 BENCHMARK(BM_CartpoleStep);
 BENCHMARK(BM_CartpoleRawMjStep);
@@ -165,9 +175,11 @@ BENCHMARK(BM_ReacherEasyStep);
 BENCHMARK(BM_ReacherEasyRawMjStep);
 BENCHMARK(BM_ReacherHardStep);
 BENCHMARK(BM_ReacherHardRawMjStep);
+BENCHMARK(BM_CheetahRunStep);
+BENCHMARK(BM_CheetahRunRawMjStep);
 
-// Compiling a model for a new context (SetContext with a changed value): cartpole, ball_in_cup
-// and reacher recompile their MJCF, walker copies and edits the compiled model.
+// Compiling a model for a new context (SetContext with a changed value): cartpole, ball_in_cup,
+// reacher and cheetah recompile their MJCF, walker copies and edits the compiled model.
 void BM_SetContext(benchmark::State& state, const std::string& name, const std::string& key,
                    double a, double b) {
   absl::StatusOr<std::unique_ptr<MujocoEnv>> made = MakeByName(name);
@@ -193,6 +205,9 @@ BENCHMARK_CAPTURE(BM_SetContext, BallInCupDistance, std::string("ball_in_cup"),
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SetContext, ReacherLength, std::string("reacher_easy"),
                   std::string("length"), 0.8, 1.2)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SetContext, CheetahLength, std::string("cheetah_run"), std::string("length"),
+                  0.8, 1.2)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SetContext, WalkerGravity, std::string("walker"), std::string("gravity"), 4.91,
                   14.71)
