@@ -27,6 +27,10 @@ const std::vector<EnvRanges>& AllRanges() {
       {"cartpole",
        {{"length", 0.5, 0.3, 0.85, 0.1, 2.0, {}},
         {"action_factor", 1.0, 0.0, 0.0, 0.0, 0.0, {-1.0, 1.0}}}},
+      // the later release's morphology ranges (`dmash/contexts/context.py`), as for the reachers
+      {"cheetah_run",
+       {{"length", 1.0, 0.8, 1.2, 0.4, 1.6, {}},
+        {"action_factor", 1.0, 0.0, 0.0, 0.0, 0.0, {-1.0, 1.0}}}},
       {"di",
        {{"mass", 1.0, 0.5, 1.5, 0.1, 2.0, {}},
         {"action_factor", 1.0, 0.0, 0.0, 0.0, 0.0, {-1.0, 1.0}}}},
@@ -119,7 +123,7 @@ std::vector<std::string> ContextSetEnvNames() {
 
 bool IsMujocoEnv(absl::string_view env) {
   return env == "ball_in_cup" || env == "cartpole" || env == "walker" || env == "reacher_easy" ||
-         env == "reacher_hard";
+         env == "reacher_hard" || env == "cheetah_run";
 }
 
 absl::StatusOr<std::vector<ContextRange>> ContextRanges(absl::string_view env) {

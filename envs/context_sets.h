@@ -3,8 +3,8 @@
 // The paper's context sets (Table 1): for each of the six envs, a training set and the two
 // evaluation sets (interpolation "eval_in", extrapolation "eval_out"), 20 instances each,
 // built by DMASH's deterministic rule (`dmash/contexts/context.py`,
-// docs/protocol.md); and the same for the reacher envs of the authors' later release
-// (length x action_factor). Pure data: defined here by env name, so the MuJoCo envs'
+// docs/protocol.md); and the same for the reacher and cheetah envs of the authors' later
+// release (length x action_factor). Pure data: defined here by env name, so the MuJoCo envs'
 // sets need no MuJoCo.
 //
 // Per continuous parameter with training range [lo, hi], extrapolation range [out_lo, out_hi]
@@ -57,14 +57,14 @@ struct ContextRange {
   std::vector<double> listed_values;
 };
 
-// The envs that have context sets: "ball_in_cup", "cartpole", "di", "di_friction", "ode",
-// "reacher_easy", "reacher_hard", "walker" (in this order).
+// The envs that have context sets: "ball_in_cup", "cartpole", "cheetah_run", "di",
+// "di_friction", "ode", "reacher_easy", "reacher_hard", "walker" (in this order).
 std::vector<std::string> ContextSetEnvNames();
 
 // Whether `env` is one of the MuJoCo (dm_control) tasks, "ball_in_cup", "cartpole", "walker",
-// "reacher_easy" and "reacher_hard": long episodes (the paper's context window of 128, Table 3;
-// the later release uses 128 for the reachers too) on simulator instances that are costly to
-// run many of at once.
+// "reacher_easy", "reacher_hard" and "cheetah_run": long episodes (the paper's context window of
+// 128, Table 3; the later release uses 128 for the reachers and the cheetah too) on simulator
+// instances that are costly to run many of at once.
 bool IsMujocoEnv(absl::string_view env);
 
 // The varied parameters of `env`, in Table 1 order. NotFound naming `env` and the known names.

@@ -138,11 +138,12 @@ TEST(ContextSetsTest, WalkerTrainMatchesTheListedInstances) {
        {12.71, 0.949},  {13.31, 0.5816}, {13.71, 1.2143}, {14.31, 0.8469}, {14.71, 1.5}});
 }
 
-// The reachers' length x action_factor sets (the later release's ranges: train [0.8, 1.2],
-// eval_out [0.4, 1.6]), every instance of all three sets as docs/environments.md lists them: the
-// picks land on mesh indices 0, 5, 10, 15, 20, 26, ..., 93, 99, so an even index (factor -1)
-// eleven times and an odd one (+1) nine times, in the same pattern in every set.
-TEST(ContextSetsTest, ReacherSetsMatchTheListedInstances) {
+// The length x action_factor sets of the reachers and the cheetah (the later release's ranges,
+// the same for all three: train [0.8, 1.2], eval_out [0.4, 1.6]), every instance of all three
+// sets as docs/environments.md lists them: the picks land on mesh indices 0, 5, 10, 15, 20, 26,
+// ..., 93, 99, so an even index (factor -1) eleven times and an odd one (+1) nine times, in the
+// same pattern in every set.
+TEST(ContextSetsTest, MorphologySetsMatchTheListedInstances) {
   const std::vector<double> factors = {-1, 1, -1, 1, -1, -1, 1, -1, 1, -1,
                                        -1, 1, -1, 1, -1, -1, 1, -1, 1, 1};
   auto with_factors = [&](const std::vector<double>& lengths) {
@@ -160,7 +161,7 @@ TEST(ContextSetsTest, ReacherSetsMatchTheListedInstances) {
   const Pairs eval_out = with_factors({0.4, 0.433, 0.4825, 0.5155, 0.565, 0.6145, 0.6475,
                                        0.697, 0.73, 0.7795, 1.2205, 1.2535, 1.303, 1.336,
                                        1.3855, 1.435, 1.468, 1.5175, 1.5505, 1.6});
-  for (const char* env : {"reacher_easy", "reacher_hard"}) {
+  for (const char* env : {"reacher_easy", "reacher_hard", "cheetah_run"}) {
     SCOPED_TRACE(env);
     ExpectPairsEq(SetOf(env, ContextSetKind::kTrain), train);
     ExpectPairsEq(SetOf(env, ContextSetKind::kEvalIn), eval_in);
@@ -252,9 +253,10 @@ INSTANTIATE_TEST_SUITE_P(
         TableRow{"cartpole", {0.3, 0}, {0.85, 0}, {0.1, 0}, {2.0, 0}, {false, true}},
         TableRow{"ball_in_cup", {8, 0.24}, {12, 0.36}, {1, 0.1}, {20, 0.5}, {false, false}},
         TableRow{"walker", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0}, {false, false}},
-        // not in Table 1: the later release's reachers
+        // not in Table 1: the later release's reachers and cheetah
         TableRow{"reacher_easy", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}},
-        TableRow{"reacher_hard", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}}),
+        TableRow{"reacher_hard", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}},
+        TableRow{"cheetah_run", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}}),
     [](const ::testing::TestParamInfo<TableRow>& param_info) {
       return std::string(param_info.param.env);
     });
@@ -280,8 +282,8 @@ TEST(ContextSetsTest, TheMujocoEnvsAreTheDmControlTasks) {
   for (const std::string& env : ContextSetEnvNames()) {
     if (IsMujocoEnv(env)) mujoco.push_back(env);
   }
-  EXPECT_EQ(mujoco, (std::vector<std::string>{"ball_in_cup", "cartpole", "reacher_easy",
-                                              "reacher_hard", "walker"}));
+  EXPECT_EQ(mujoco, (std::vector<std::string>{"ball_in_cup", "cartpole", "cheetah_run",
+                                              "reacher_easy", "reacher_hard", "walker"}));
   EXPECT_FALSE(IsMujocoEnv("Cartpole"));
 }
 

@@ -16,7 +16,7 @@
 #include "envs/env.h"
 
 ABSL_FLAG(std::string, env, "di",
-          "environment: ball_in_cup, cartpole, di, di_friction, ode, reacher_easy, "
+          "environment: ball_in_cup, cartpole, cheetah_run, di, di_friction, ode, reacher_easy, "
           "reacher_hard or walker");
 ABSL_FLAG(std::string, set, "all", "'train', 'eval_in', 'eval_out' or 'all'");
 ABSL_FLAG(int, instances, 20, "instances per set");

@@ -292,7 +292,9 @@ int TaskMemoryMb(const std::string& env) {
       {"cartpole", 1536}, {"ball_in_cup", 1536}, {"walker", 2048},
       // not measured: an estimate, as cartpole's (transitions of a similar size: 6 observation
       // and 2 action values against 5 and 1, the same window of 128)
-      {"reacher_easy", 1536}, {"reacher_hard", 1536}};
+      {"reacher_easy", 1536}, {"reacher_hard", 1536},
+      // not measured either: as walker's (17 observation and 6 action values against 24 and 6)
+      {"cheetah_run", 2048}};
   auto it = kMemoryMb.find(env);
   return it != kMemoryMb.end() ? it->second : 2048;
 }
@@ -313,11 +315,14 @@ double MeasuredRunMinutes(const std::string& env, const std::string& method) {
   // minutes, README.md) and get 2.5x and 3x.
   // The reachers are not measured; estimated at 2x: cartpole's cost per step (the same window
   // of 128; one Euler step of a 2-joint arm per control step costs less than cartpole's RK4
-  // step, and the physics is a small part of a step either way) for twice the steps.
+  // step, and the physics is a small part of a step either way) for twice the steps. The
+  // cheetah is not measured either; estimated as walker (3x): the same 200 000 steps with
+  // networks of about walker's size (17 + 6 against 24 + 6 inputs); its physics is one MuJoCo
+  // step per control step against walker's 10, which errs on the safe side.
   static const std::map<std::string, double> kEnvFactor = {
-      {"di", 1},       {"di_friction", 1},   {"ode", 1},
-      {"cartpole", 1}, {"ball_in_cup", 2.5}, {"walker", 3},
-      {"reacher_easy", 2}, {"reacher_hard", 2}};
+      {"di", 1},           {"di_friction", 1},   {"ode", 1},
+      {"cartpole", 1},     {"ball_in_cup", 2.5}, {"walker", 3},
+      {"reacher_easy", 2}, {"reacher_hard", 2},  {"cheetah_run", 3}};
   auto method_it = kDiMinutes.find(method);
   const double di_minutes = method_it != kDiMinutes.end() ? method_it->second : 66;
   auto env_it = kEnvFactor.find(env);

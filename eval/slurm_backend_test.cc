@@ -265,6 +265,12 @@ TEST(SlurmBackendTest, TimeLimitsFollowTheMeasuredCosts) {
   EXPECT_EQ(TaskTimeLimitMinutes("reacher_easy", "dr", 400000), 270);
   EXPECT_GT(MeasuredRunMinutes("reacher_easy", "amago"), 6 * MeasuredRunMinutes("di", "amago"));
   EXPECT_EQ(TaskMemoryMb("reacher_easy"), TaskMemoryMb("cartpole"));
+  // the cheetah (estimated as walker: 3x DI's cost at 200 000 steps)
+  EXPECT_EQ(TaskTimeLimitMinutes("cheetah_run", "dr", 200000), 195);  // 3 * 51 + 30 = 183
+  EXPECT_EQ(TaskTimeLimitMinutes("cheetah_run", "dr", 200000),
+            TaskTimeLimitMinutes("walker", "dr", 200000));
+  EXPECT_GT(MeasuredRunMinutes("cheetah_run", "amago"), 6 * MeasuredRunMinutes("di", "amago"));
+  EXPECT_EQ(TaskMemoryMb("cheetah_run"), TaskMemoryMb("walker"));
   // an unknown method costs as DMA*-SH
   EXPECT_EQ(TaskTimeLimitMinutes("di", "new_method", 100000), 240);
   EXPECT_EQ(SlurmDuration(90), "01:30:00");

@@ -31,6 +31,8 @@ constexpr EnvBounds kEnvBounds[] = {
     // the later release's reachers: 1000 steps of a reward in {0, 1}, as the DM Control tasks
     // above
     {"reacher_easy", {0.0, 1000.0}}, {"reacher_hard", {0.0, 1000.0}},
+    // and cheetah: 1000 steps of a reward in [0, 1]
+    {"cheetah_run", {0.0, 1000.0}},
 };
 
 double MeanOf(absl::Span<const double> values) {

@@ -50,11 +50,12 @@ struct NormalizationBounds {
 };
 
 // The bounds of a known environment: di 0-100, di_friction 0-100, ode 0-200,
-// cartpole / ball_in_cup / walker 0-1000, and reacher_easy / reacher_hard 0-1000.
+// cartpole / ball_in_cup / walker 0-1000, and reacher_easy / reacher_hard / cheetah_run 0-1000.
 // NotFound for any other name; the message names the known environments.
 absl::StatusOr<NormalizationBounds> BoundsForEnv(absl::string_view env);
 
-// The environments BoundsForEnv knows, in the paper's table order, then the reachers.
+// The environments BoundsForEnv knows, in the paper's table order, then the reachers and the
+// cheetah.
 std::vector<std::string> KnownEnvs();
 
 // (score - lower) / (upper - lower). Not clipped: a return above the bound stays > 1.

@@ -35,7 +35,8 @@ TEST(NormalizationTest, UsesPaperBounds) {
   EXPECT_DOUBLE_EQ(Normalize(73.0, di_friction), 0.73);
   ASSERT_OK_AND_ASSIGN(NormalizationBounds ode, BoundsForEnv("ode"));
   EXPECT_DOUBLE_EQ(Normalize(179.0, ode), 0.895);
-  for (const char* env : {"cartpole", "ball_in_cup", "walker", "reacher_easy", "reacher_hard"}) {
+  for (const char* env :
+       {"cartpole", "ball_in_cup", "walker", "reacher_easy", "reacher_hard", "cheetah_run"}) {
     ASSERT_OK_AND_ASSIGN(NormalizationBounds bounds, BoundsForEnv(env));
     EXPECT_DOUBLE_EQ(Normalize(740.0, bounds), 0.74) << env;
   }

@@ -145,7 +145,7 @@ absl::StatusOr<Sweep> ConvertLegacySweep(const LegacySweep& legacy) {
 
 int64_t ReferenceTotalSteps(absl::string_view env) {
   const bool longer = env == "ball_in_cup" || env == "walker" || env == "reacher_easy" ||
-                      env == "reacher_hard";
+                      env == "reacher_hard" || env == "cheetah_run";
   return longer ? 200000 : kPaperTotalSteps;
 }
 

@@ -53,18 +53,21 @@ TEST(SweepTest, PlansEveryEnvMethodSeedAndVariantWithItsLabelAndConfig) {
 }
 
 TEST(SweepTest, ReferenceBudgetsAreLongerForTheMujocoTasksOfTheReference) {
-  for (const char* env : {"ball_in_cup", "walker", "reacher_easy", "reacher_hard"}) {
+  for (const char* env : {"ball_in_cup", "walker", "reacher_easy", "reacher_hard", "cheetah_run"}) {
     EXPECT_EQ(ReferenceTotalSteps(env), 200000) << env;
   }
   for (const char* env : {"di", "di_friction", "ode", "cartpole"}) {
     EXPECT_EQ(ReferenceTotalSteps(env), 100000) << env;
   }
-  ASSERT_OK_AND_ASSIGN(const std::string text, ReadFile("eval/sweeps/reacher.pbtxt"));
-  ASSERT_OK_AND_ASSIGN(const Sweep sweep, ParseSweep(text));
-  ASSERT_OK_AND_ASSIGN(const std::vector<PlannedRun> runs, PlanSweep(sweep));
-  for (const PlannedRun& run : runs) {
-    EXPECT_EQ(run.config.schedule().total_steps(), 200000) << run.env << " " << run.method;
-    EXPECT_EQ(run.overrides.schedule().total_steps(), 200000) << run.env << " " << run.method;
+  for (const char* grid : {"eval/sweeps/reacher.pbtxt", "eval/sweeps/cheetah.pbtxt"}) {
+    SCOPED_TRACE(grid);
+    ASSERT_OK_AND_ASSIGN(const std::string text, ReadFile(grid));
+    ASSERT_OK_AND_ASSIGN(const Sweep sweep, ParseSweep(text));
+    ASSERT_OK_AND_ASSIGN(const std::vector<PlannedRun> runs, PlanSweep(sweep));
+    for (const PlannedRun& run : runs) {
+      EXPECT_EQ(run.config.schedule().total_steps(), 200000) << run.env << " " << run.method;
+      EXPECT_EQ(run.overrides.schedule().total_steps(), 200000) << run.env << " " << run.method;
+    }
   }
 }
 
@@ -135,9 +138,9 @@ TEST(SweepTest, BadEntriesNameTheirLine) {
 
 TEST(SweepTest, EveryCommittedPresetPlansItsRuns) {
   const std::pair<const char*, size_t> presets[] = {
-      {"smoke", 2 * 3 * 2},          {"main", 6 * 7 * 10},          {"amago", 6 * 10},
-      {"mask_ratios", 0},            {"dma_star_norms", 0},         {"dma_star_sh_norms", 0},
-      {"reacher", 2 * 7 * 10}};
+      {"smoke", 2 * 3 * 2},    {"main", 6 * 7 * 10},  {"amago", 6 * 10},
+      {"mask_ratios", 0},      {"dma_star_norms", 0}, {"dma_star_sh_norms", 0},
+      {"reacher", 2 * 7 * 10}, {"cheetah", 7 * 10}};
   for (const auto& [name, runs] : presets) {
     SCOPED_TRACE(name);
     ASSERT_OK_AND_ASSIGN(const std::string text,
