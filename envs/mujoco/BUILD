@@ -1,6 +1,6 @@
 # MuJoCo 2.2.2 contextual environments (docs/environments.md): cartpole, ball_in_cup, walker,
-# reacher_easy, reacher_hard and cheetah_run, with our own MJCF files beside the code (Bazel
-# `data`, read through runfiles). Each env library registers itself (envs/registry.h), hence
+# reacher_easy, reacher_hard, cheetah_run and walker2d, with our own MJCF files beside the code
+# (Bazel `data`, read through runfiles). Each env library registers itself (envs/registry.h), hence
 # `alwayslink = 1`; :all_envs links them all.
 package(default_visibility = ["//:__subpackages__"])
 
@@ -270,6 +270,44 @@ cc_test(
 )
 
 cc_library(
+    name = "walker2d",
+    srcs = ["walker2d.cc"],
+    hdrs = ["walker2d.h"],
+    data = ["walker2d.xml"],
+    alwayslink = 1,
+    deps = [
+        ":model",
+        ":mujoco_env",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@mujoco",
+    ],
+)
+
+cc_test(
+    name = "walker2d_test",
+    size = "small",
+    srcs = ["walker2d_test.cc"],
+    deps = [
+        ":model",
+        ":walker2d",
+        "//base:check",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_googletest//:gtest_main",
+        "@mujoco",
+    ],
+)
+
+cc_library(
     name = "all_envs",
     deps = [
         ":ball_in_cup",
@@ -277,6 +315,7 @@ cc_library(
         ":cheetah",
         ":reacher",
         ":walker",
+        ":walker2d",
     ],
 )
 
@@ -293,6 +332,7 @@ cc_binary(
         ":mujoco_env",
         ":reacher",
         ":walker",
+        ":walker2d",
         "//base:rng",
         "//envs:env",
         "@com_github_google_benchmark//:benchmark_main",

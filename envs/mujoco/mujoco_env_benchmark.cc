@@ -22,6 +22,7 @@
 #include "envs/mujoco/mujoco_env.h"
 #include "envs/mujoco/reacher.h"
 #include "envs/mujoco/walker.h"
+#include "envs/mujoco/walker2d.h"
 
 namespace ctxrl::envs::mujoco {
 namespace {
@@ -55,6 +56,13 @@ absl::StatusOr<std::unique_ptr<MujocoEnv>> MakeByName(const std::string& name) {
     absl::StatusOr<std::string> xml = ReadRunfile(CheetahEnv::kRunfile);
     if (!xml.ok()) return xml.status();
     absl::StatusOr<std::unique_ptr<CheetahEnv>> env = CheetahEnv::Create(*xml);
+    if (!env.ok()) return env.status();
+    return std::unique_ptr<MujocoEnv>(std::move(*env));
+  }
+  if (name == "walker2d") {
+    absl::StatusOr<std::string> xml = ReadRunfile(Walker2dEnv::kRunfile);
+    if (!xml.ok()) return xml.status();
+    absl::StatusOr<std::unique_ptr<Walker2dEnv>> env = Walker2dEnv::Create(*xml);
     if (!env.ok()) return env.status();
     return std::unique_ptr<MujocoEnv>(std::move(*env));
   }
@@ -164,6 +172,8 @@ void BM_ReacherHardStep(benchmark::State& state) { EnvStep(state, "reacher_hard"
 void BM_ReacherHardRawMjStep(benchmark::State& state) { RawMjStep(state, "reacher_hard"); }
 void BM_CheetahRunStep(benchmark::State& state) { EnvStep(state, "cheetah_run"); }
 void BM_CheetahRunRawMjStep(benchmark::State& state) { RawMjStep(state, "cheetah_run"); }
+void BM_Walker2dStep(benchmark::State& state) { EnvStep(state, "walker2d"); }
+void BM_Walker2dRawMjStep(benchmark::State& state) { RawMjStep(state, "walker2d"); }
 
 BENCHMARK(BM_CartpoleStep);
 BENCHMARK(BM_CartpoleRawMjStep);
@@ -177,9 +187,11 @@ BENCHMARK(BM_ReacherHardStep);
 BENCHMARK(BM_ReacherHardRawMjStep);
 BENCHMARK(BM_CheetahRunStep);
 BENCHMARK(BM_CheetahRunRawMjStep);
+BENCHMARK(BM_Walker2dStep);
+BENCHMARK(BM_Walker2dRawMjStep);
 
 // Compiling a model for a new context (SetContext with a changed value): cartpole, ball_in_cup,
-// reacher and cheetah recompile their MJCF, walker copies and edits the compiled model.
+// reacher and cheetah recompile their MJCF, walker and walker2d copy and edit the compiled model.
 void BM_SetContext(benchmark::State& state, const std::string& name, const std::string& key,
                    double a, double b) {
   absl::StatusOr<std::unique_ptr<MujocoEnv>> made = MakeByName(name);
