@@ -48,6 +48,10 @@ const std::vector<EnvRanges>& AllRanges() {
       {"walker",
        {{"gravity", 9.81, 4.91, 14.71, 0.98, 19.62, {}},
         {"actuator_strength", 1.0, 0.5, 1.5, 0.1, 2.0, {}}}},
+      // the later release's Gymnasium walker: walker's ranges
+      {"walker2d",
+       {{"gravity", 9.81, 4.91, 14.71, 0.98, 19.62, {}},
+        {"actuator_strength", 1.0, 0.5, 1.5, 0.1, 2.0, {}}}},
   };
   return *all;
 }
@@ -123,7 +127,7 @@ std::vector<std::string> ContextSetEnvNames() {
 
 bool IsMujocoEnv(absl::string_view env) {
   return env == "ball_in_cup" || env == "cartpole" || env == "walker" || env == "reacher_easy" ||
-         env == "reacher_hard" || env == "cheetah_run";
+         env == "reacher_hard" || env == "cheetah_run" || env == "walker2d";
 }
 
 absl::StatusOr<std::vector<ContextRange>> ContextRanges(absl::string_view env) {

@@ -171,6 +171,20 @@ TEST(ContextSetsTest, MorphologySetsMatchTheListedInstances) {
   }
 }
 
+// The later release's Walker2d uses walker's ranges, so walker's sets; eval_out as
+// docs/environments.md lists it.
+TEST(ContextSetsTest, Walker2dSetsAreWalkersAndMatchTheListedInstances) {
+  for (ContextSetKind kind : kAllContextSetKinds) {
+    EXPECT_EQ(SetOf("walker2d", kind), SetOf("walker", kind)) << ContextSetKindName(kind);
+  }
+  ExpectPairsEq(SetOf("walker2d", ContextSetKind::kEvalOut),
+                {{0.98, 0.1},      {1.2993, 1.6325},  {1.7783, 0.3113},  {2.0977, 1.8979},
+                 {2.5767, 1.5304}, {3.0557, 0.2138},  {3.375, 1.7958},   {3.854, 0.425},
+                 {4.333, 0.1325},  {4.6523, 1.6733},  {15.0085, 0.3438}, {15.4095, 1.9388},
+                 {16.011, 1.5712}, {16.6125, 0.2462}, {17.0135, 1.8367}, {17.615, 0.4575},
+                 {18.2165, 0.165}, {18.6175, 1.7142}, {19.219, 0.3762},  {19.62, 2.0}});
+}
+
 TEST(ContextSetsTest, ContextVectorFollowsTheRangesOrderAndFillsDefaults) {
   ASSERT_OK_AND_ASSIGN(std::vector<ContextRange> ranges, ContextRanges("di"));
   Context context;
@@ -256,7 +270,8 @@ INSTANTIATE_TEST_SUITE_P(
         // not in Table 1: the later release's reachers and cheetah
         TableRow{"reacher_easy", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}},
         TableRow{"reacher_hard", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}},
-        TableRow{"cheetah_run", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}}),
+        TableRow{"cheetah_run", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}},
+        TableRow{"walker2d", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0}, {false, false}}),
     [](const ::testing::TestParamInfo<TableRow>& param_info) {
       return std::string(param_info.param.env);
     });
@@ -282,8 +297,9 @@ TEST(ContextSetsTest, TheMujocoEnvsAreTheDmControlTasks) {
   for (const std::string& env : ContextSetEnvNames()) {
     if (IsMujocoEnv(env)) mujoco.push_back(env);
   }
-  EXPECT_EQ(mujoco, (std::vector<std::string>{"ball_in_cup", "cartpole", "cheetah_run",
-                                              "reacher_easy", "reacher_hard", "walker"}));
+  EXPECT_EQ(mujoco,
+            (std::vector<std::string>{"ball_in_cup", "cartpole", "cheetah_run", "reacher_easy",
+                                      "reacher_hard", "walker", "walker2d"}));
   EXPECT_FALSE(IsMujocoEnv("Cartpole"));
 }
 

@@ -17,7 +17,7 @@
 
 ABSL_FLAG(std::string, env, "di",
           "environment: ball_in_cup, cartpole, cheetah_run, di, di_friction, ode, reacher_easy, "
-          "reacher_hard or walker");
+          "reacher_hard, walker or walker2d");
 ABSL_FLAG(std::string, set, "all", "'train', 'eval_in', 'eval_out' or 'all'");
 ABSL_FLAG(int, instances, 20, "instances per set");
 

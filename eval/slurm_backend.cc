@@ -294,7 +294,8 @@ int TaskMemoryMb(const std::string& env) {
       // and 2 action values against 5 and 1, the same window of 128)
       {"reacher_easy", 1536}, {"reacher_hard", 1536},
       // not measured either: as walker's (17 observation and 6 action values against 24 and 6)
-      {"cheetah_run", 2048}};
+      {"cheetah_run", 2048},
+      {"walker2d", 2048}};
   auto it = kMemoryMb.find(env);
   return it != kMemoryMb.end() ? it->second : 2048;
 }
@@ -318,11 +319,15 @@ double MeasuredRunMinutes(const std::string& env, const std::string& method) {
   // step, and the physics is a small part of a step either way) for twice the steps. The
   // cheetah is not measured either; estimated as walker (3x): the same 200 000 steps with
   // networks of about walker's size (17 + 6 against 24 + 6 inputs); its physics is one MuJoCo
-  // step per control step against walker's 10, which errs on the safe side.
+  // step per control step against walker's 10, which errs on the safe side. Walker2d, not
+  // measured: walker's per step (networks of the same size; 4 RK4 steps per control step cost
+  // about walker's 10 Euler steps: 83 us per step in mujoco_env_benchmark) for 2.5 times the
+  // steps (500 000), so 7.5x.
   static const std::map<std::string, double> kEnvFactor = {
       {"di", 1},           {"di_friction", 1},   {"ode", 1},
       {"cartpole", 1},     {"ball_in_cup", 2.5}, {"walker", 3},
-      {"reacher_easy", 2}, {"reacher_hard", 2},  {"cheetah_run", 3}};
+      {"reacher_easy", 2}, {"reacher_hard", 2},  {"cheetah_run", 3},
+      {"walker2d", 7.5}};
   auto method_it = kDiMinutes.find(method);
   const double di_minutes = method_it != kDiMinutes.end() ? method_it->second : 66;
   auto env_it = kEnvFactor.find(env);

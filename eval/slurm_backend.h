@@ -68,10 +68,11 @@ struct TrainBinary {
 int TaskMemoryMb(const std::string& env);
 
 // Minutes a run of `method` on `env` took at its env's reference budget (ReferenceTotalSteps:
-// 100 000 training steps, 200 000 on ball_in_cup, walker, the reachers and cheetah_run) on one
+// 100 000 training steps, 200 000 on ball_in_cup, walker, the reachers and cheetah_run, 500 000
+// on walker2d) on one
 // core of the 2-core AMD EPYC of docs/experiments.md and BENCHMARKS.md; where a cell was not
-// measured, the method's DI cost times the env's cost over DI's (for the reachers and the
-// cheetah an estimate, not yet measured). An unknown method costs as the dearest SAC method,
+// measured, the method's DI cost times the env's cost over DI's (for the reachers, the cheetah
+// and walker2d an estimate, not yet measured). An unknown method costs as the dearest SAC method,
 // DMA*-SH.
 double MeasuredRunMinutes(const std::string& env, const std::string& method);
 

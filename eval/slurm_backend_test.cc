@@ -271,6 +271,9 @@ TEST(SlurmBackendTest, TimeLimitsFollowTheMeasuredCosts) {
             TaskTimeLimitMinutes("walker", "dr", 200000));
   EXPECT_GT(MeasuredRunMinutes("cheetah_run", "amago"), 6 * MeasuredRunMinutes("di", "amago"));
   EXPECT_EQ(TaskMemoryMb("cheetah_run"), TaskMemoryMb("walker"));
+  // walker2d (estimated: 7.5x DI's cost at its 500 000 steps)
+  EXPECT_EQ(TaskTimeLimitMinutes("walker2d", "dr", 500000), 420);  // 3 * 127.5 + 30 = 412.5
+  EXPECT_EQ(TaskTimeLimitMinutes("walker2d", "dr", 1000000), 825);
   // an unknown method costs as DMA*-SH
   EXPECT_EQ(TaskTimeLimitMinutes("di", "new_method", 100000), 240);
   EXPECT_EQ(SlurmDuration(90), "01:30:00");

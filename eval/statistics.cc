@@ -33,6 +33,8 @@ constexpr EnvBounds kEnvBounds[] = {
     {"reacher_easy", {0.0, 1000.0}}, {"reacher_hard", {0.0, 1000.0}},
     // and cheetah: 1000 steps of a reward in [0, 1]
     {"cheetah_run", {0.0, 1000.0}},
+    // Gymnasium's Walker2d has no bound: D4RL's expert return (docs/decisions.md)
+    {"walker2d", {0.0, 4592.3}},
 };
 
 double MeanOf(absl::Span<const double> values) {

@@ -40,6 +40,10 @@ TEST(NormalizationTest, UsesPaperBounds) {
     ASSERT_OK_AND_ASSIGN(NormalizationBounds bounds, BoundsForEnv(env));
     EXPECT_DOUBLE_EQ(Normalize(740.0, bounds), 0.74) << env;
   }
+  // walker2d: D4RL's expert return as the upper bound, not clipped either way
+  ASSERT_OK_AND_ASSIGN(NormalizationBounds walker2d, BoundsForEnv("walker2d"));
+  EXPECT_DOUBLE_EQ(Normalize(4592.3, walker2d), 1.0);
+  EXPECT_LT(Normalize(-190.0, walker2d), 0.0);
 }
 
 TEST(NormalizationTest, MinMaxWithNonZeroLowerBound) {
