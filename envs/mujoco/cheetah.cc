@@ -44,16 +44,6 @@ EnvSpec MakeSpec() {
   return spec;
 }
 
-template <size_t N>
-absl::StatusOr<std::array<double, N>> ReadNumbers(const std::string& xml, const char* tag,
-                                                  const char* name, const char* attribute) {
-  CTXRL_ASSIGN_OR_RETURN(std::vector<double> values,
-                         internal::GetMjcfNumbers(xml, tag, name, attribute, N));
-  std::array<double, N> out{};
-  for (size_t i = 0; i < N; ++i) out[i] = values[i];
-  return out;
-}
-
 // a position in the x-z plane scaled by `length` (y, across the plane, unchanged)
 std::string ScaledPos(const std::array<double, 3>& pos, double length) {
   return internal::MjcfNumbers({length * pos[0], pos[1], length * pos[2]});
@@ -67,12 +57,15 @@ CheetahEnv::CheetahEnv(std::string xml)
 absl::StatusOr<std::unique_ptr<CheetahEnv>> CheetahEnv::Create(std::string xml) {
   std::unique_ptr<CheetahEnv> env(new CheetahEnv(std::move(xml)));
   for (int i = 0; i < 6; ++i) {
-    CTXRL_ASSIGN_OR_RETURN(env->geom_pos_[i], ReadNumbers<3>(env->xml_, "geom", kLegs[i], "pos"));
-    CTXRL_ASSIGN_OR_RETURN(env->geom_size_[i], ReadNumbers<2>(env->xml_, "geom", kLegs[i], "size"));
+    CTXRL_ASSIGN_OR_RETURN(env->geom_pos_[i],
+                           internal::GetMjcfArray<3>(env->xml_, "geom", kLegs[i], "pos"));
+    CTXRL_ASSIGN_OR_RETURN(env->geom_size_[i],
+                           internal::GetMjcfArray<2>(env->xml_, "geom", kLegs[i], "size"));
   }
   for (int i = 0; i < 4; ++i) {
-    CTXRL_ASSIGN_OR_RETURN(env->body_pos_[i],
-                           ReadNumbers<3>(env->xml_, "body", kLegs[kScaledBodies[i]], "pos"));
+    CTXRL_ASSIGN_OR_RETURN(
+        env->body_pos_[i],
+        internal::GetMjcfArray<3>(env->xml_, "body", kLegs[kScaledBodies[i]], "pos"));
   }
   CTXRL_RETURN_IF_ERROR(env->Initialize());
   const mjModel& m = env->context_model();

@@ -12,9 +12,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
 #include "base/check.h"
 #include "base/rng.h"
 #include "base/status_macros.h"
@@ -46,29 +44,6 @@ EnvSpec MakeSpec(ReacherVariant variant) {
   return spec;
 }
 
-// The N numbers of attribute `attribute` of <tag name="name">.
-template <size_t N>
-absl::StatusOr<std::array<double, N>> ReadNumbers(const std::string& xml, const char* tag,
-                                                  const char* name, const char* attribute) {
-  CTXRL_ASSIGN_OR_RETURN(std::string text, internal::GetMjcfAttribute(xml, tag, name, attribute));
-  std::array<double, N> values{};
-  size_t count = 0;
-  for (absl::string_view part : absl::StrSplit(text, ' ', absl::SkipWhitespace())) {
-    double v = 0;
-    if (count == N || !absl::SimpleAtod(part, &v)) {
-      count = N + 1;
-      break;
-    }
-    values[count++] = v;
-  }
-  if (count != N) {
-    return absl::InvalidArgumentError(absl::StrCat("reacher MJCF: <", tag, " name=\"", name, "\"> ",
-                                                   attribute, "=\"", text, "\" is not ", N,
-                                                   " numbers"));
-  }
-  return values;
-}
-
 // `a` with its x (index 3 of a fromto, 0 of a pos) multiplied by `length`.
 std::string ScaledFromto(const std::array<double, 6>& a, double length) {
   return internal::MjcfNumbers({a[0], a[1], a[2], length * a[3], a[4], a[5]});
@@ -95,10 +70,14 @@ ReacherEnv::ReacherEnv(std::string xml, ReacherVariant variant)
 absl::StatusOr<std::unique_ptr<ReacherEnv>> ReacherEnv::Create(std::string xml,
                                                                ReacherVariant variant) {
   std::unique_ptr<ReacherEnv> env(new ReacherEnv(std::move(xml), variant));
-  CTXRL_ASSIGN_OR_RETURN(env->arm_fromto_, ReadNumbers<6>(env->xml_, "geom", "arm", "fromto"));
-  CTXRL_ASSIGN_OR_RETURN(env->hand_fromto_, ReadNumbers<6>(env->xml_, "geom", "hand", "fromto"));
-  CTXRL_ASSIGN_OR_RETURN(env->hand_pos_, ReadNumbers<3>(env->xml_, "body", "hand", "pos"));
-  CTXRL_ASSIGN_OR_RETURN(env->finger_pos_, ReadNumbers<3>(env->xml_, "body", "finger", "pos"));
+  CTXRL_ASSIGN_OR_RETURN(env->arm_fromto_,
+                         internal::GetMjcfArray<6>(env->xml_, "geom", "arm", "fromto"));
+  CTXRL_ASSIGN_OR_RETURN(env->hand_fromto_,
+                         internal::GetMjcfArray<6>(env->xml_, "geom", "hand", "fromto"));
+  CTXRL_ASSIGN_OR_RETURN(env->hand_pos_,
+                         internal::GetMjcfArray<3>(env->xml_, "body", "hand", "pos"));
+  CTXRL_ASSIGN_OR_RETURN(env->finger_pos_,
+                         internal::GetMjcfArray<3>(env->xml_, "body", "finger", "pos"));
   CTXRL_RETURN_IF_ERROR(env->Initialize());
   const mjModel& m = env->context_model();
   env->finger_geom_ = mj_name2id(&m, mjOBJ_GEOM, "finger");
@@ -124,17 +103,17 @@ absl::StatusOr<MjModelPtr> ReacherEnv::BuildModel(const Context& context) const 
                                                     internal::MjcfNumbers({target_radius_})));
   CTXRL_ASSIGN_OR_RETURN(xml, internal::SetMjcfAttribute(xml, "geom", "arm", "fromto",
                                                          ScaledFromto(arm_fromto_, length)));
-  CTXRL_ASSIGN_OR_RETURN(xml, internal::SetMjcfAttribute(xml, "body", "hand", "pos",
-                                                         ScaledPos(hand_pos_, length)));
+  CTXRL_ASSIGN_OR_RETURN(
+      xml, internal::SetMjcfAttribute(xml, "body", "hand", "pos", ScaledPos(hand_pos_, length)));
   CTXRL_ASSIGN_OR_RETURN(xml, internal::SetMjcfAttribute(xml, "geom", "hand", "fromto",
                                                          ScaledFromto(hand_fromto_, length)));
   CTXRL_ASSIGN_OR_RETURN(xml, internal::SetMjcfAttribute(xml, "body", "finger", "pos",
                                                          ScaledPos(finger_pos_, length)));
   absl::StatusOr<MjModelPtr> model = LoadModelFromString(xml);
   if (!model.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "context ", Context{{{"length", length}}}.ToString(), " for ", spec().name,
-        " gives a model that does not compile: ", model.status().message()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("context ", Context{{{"length", length}}}.ToString(), " for ", spec().name,
+                     " gives a model that does not compile: ", model.status().message()));
   }
   return model;
 }

@@ -8,6 +8,8 @@
 #ifndef CTXRL_ENVS_MUJOCO_INTERNAL_MJCF_EDIT_H_
 #define CTXRL_ENVS_MUJOCO_INTERNAL_MJCF_EDIT_H_
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <initializer_list>
 #include <string>
@@ -30,6 +32,18 @@ absl::StatusOr<std::string> GetMjcfAttribute(absl::string_view xml, absl::string
 absl::StatusOr<std::vector<double>> GetMjcfNumbers(absl::string_view xml, absl::string_view tag,
                                                    absl::string_view name,
                                                    absl::string_view attribute, size_t count);
+
+// GetMjcfNumbers as a fixed-size array, for attributes of a known arity (pos 3, fromto 6).
+template <size_t N>
+absl::StatusOr<std::array<double, N>> GetMjcfArray(absl::string_view xml, absl::string_view tag,
+                                                   absl::string_view name,
+                                                   absl::string_view attribute) {
+  absl::StatusOr<std::vector<double>> values = GetMjcfNumbers(xml, tag, name, attribute, N);
+  if (!values.ok()) return values.status();
+  std::array<double, N> array{};
+  std::copy(values->begin(), values->end(), array.begin());
+  return array;
+}
 
 // `xml` with `attribute` of the element <tag name="name" ...> set to `value` (replaced if
 // present, appended to the element's attributes otherwise). NotFound / InvalidArgument as

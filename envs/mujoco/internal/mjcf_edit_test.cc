@@ -1,5 +1,6 @@
 #include "envs/mujoco/internal/mjcf_edit.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,14 @@ TEST(MjcfEditTest, ReadsAnAttributeAsNumbers) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("plane")));
   EXPECT_THAT(GetMjcfNumbers(kXml, "geom", "floor", "pos", 3),
               StatusIs(absl::StatusCode::kNotFound, HasSubstr("pos")));
+}
+
+TEST(MjcfEditTest, ReadsAnAttributeAsAnArray) {
+  using Fromto = std::array<double, 6>;
+  ASSERT_OK_AND_ASSIGN(Fromto fromto, GetMjcfArray<6>(kXml, "geom", "pole", "fromto"));
+  EXPECT_EQ(fromto, (Fromto{0, 0, 0, 0, 0, 1}));
+  EXPECT_THAT(GetMjcfArray<3>(kXml, "geom", "pole", "fromto"),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("is not 3 numbers")));
 }
 
 TEST(MjcfEditTest, NumbersRoundTripExactly) {
