@@ -35,10 +35,15 @@ TEST(NormalizationTest, UsesPaperBounds) {
   EXPECT_DOUBLE_EQ(Normalize(73.0, di_friction), 0.73);
   ASSERT_OK_AND_ASSIGN(NormalizationBounds ode, BoundsForEnv("ode"));
   EXPECT_DOUBLE_EQ(Normalize(179.0, ode), 0.895);
-  for (const char* env : {"cartpole", "ball_in_cup", "walker", "reacher_easy", "reacher_hard"}) {
+  for (const char* env :
+       {"cartpole", "ball_in_cup", "walker", "reacher_easy", "reacher_hard", "cheetah_run"}) {
     ASSERT_OK_AND_ASSIGN(NormalizationBounds bounds, BoundsForEnv(env));
     EXPECT_DOUBLE_EQ(Normalize(740.0, bounds), 0.74) << env;
   }
+  // walker2d: D4RL's expert return as the upper bound, not clipped either way
+  ASSERT_OK_AND_ASSIGN(NormalizationBounds walker2d, BoundsForEnv("walker2d"));
+  EXPECT_DOUBLE_EQ(Normalize(4592.3, walker2d), 1.0);
+  EXPECT_LT(Normalize(-190.0, walker2d), 0.0);
 }
 
 TEST(NormalizationTest, MinMaxWithNonZeroLowerBound) {
