@@ -1,7 +1,7 @@
 # MuJoCo 2.2.2 contextual environments (docs/environments.md): cartpole, ball_in_cup, walker,
-# reacher_easy, reacher_hard, cheetah_run and walker2d, with our own MJCF files beside the code
-# (Bazel `data`, read through runfiles). Each env library registers itself (envs/registry.h), hence
-# `alwayslink = 1`; :all_envs links them all.
+# reacher_easy, reacher_hard, cheetah_run, walker2d and hopper, with our own MJCF files beside the
+# code (Bazel `data`, read through runfiles). Each env library registers itself (envs/registry.h),
+# hence `alwayslink = 1`; :all_envs links them all.
 package(default_visibility = ["//:__subpackages__"])
 
 cc_library(
@@ -308,11 +308,52 @@ cc_test(
 )
 
 cc_library(
+    name = "hopper",
+    srcs = ["hopper.cc"],
+    hdrs = ["hopper.h"],
+    data = ["hopper.xml"],
+    alwayslink = 1,
+    deps = [
+        ":model",
+        ":mujoco_env",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@mujoco",
+    ],
+)
+
+cc_test(
+    name = "hopper_test",
+    size = "small",
+    srcs = ["hopper_test.cc"],
+    deps = [
+        ":hopper",
+        ":model",
+        "//base:check",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_absl//absl/types:span",
+        "@com_google_googletest//:gtest_main",
+        "@mujoco",
+    ],
+)
+
+cc_library(
     name = "all_envs",
     deps = [
         ":ball_in_cup",
         ":cartpole",
         ":cheetah",
+        ":hopper",
         ":reacher",
         ":walker",
         ":walker2d",
@@ -328,6 +369,7 @@ cc_binary(
         ":ball_in_cup",
         ":cartpole",
         ":cheetah",
+        ":hopper",
         ":model",
         ":mujoco_env",
         ":reacher",

@@ -18,6 +18,7 @@
 #include "envs/mujoco/ball_in_cup.h"
 #include "envs/mujoco/cartpole.h"
 #include "envs/mujoco/cheetah.h"
+#include "envs/mujoco/hopper.h"
 #include "envs/mujoco/model.h"
 #include "envs/mujoco/mujoco_env.h"
 #include "envs/mujoco/reacher.h"
@@ -63,6 +64,13 @@ absl::StatusOr<std::unique_ptr<MujocoEnv>> MakeByName(const std::string& name) {
     absl::StatusOr<std::string> xml = ReadRunfile(Walker2dEnv::kRunfile);
     if (!xml.ok()) return xml.status();
     absl::StatusOr<std::unique_ptr<Walker2dEnv>> env = Walker2dEnv::Create(*xml);
+    if (!env.ok()) return env.status();
+    return std::unique_ptr<MujocoEnv>(std::move(*env));
+  }
+  if (name == "hopper") {
+    absl::StatusOr<std::string> xml = ReadRunfile(HopperEnv::kRunfile);
+    if (!xml.ok()) return xml.status();
+    absl::StatusOr<std::unique_ptr<HopperEnv>> env = HopperEnv::Create(*xml);
     if (!env.ok()) return env.status();
     return std::unique_ptr<MujocoEnv>(std::move(*env));
   }
@@ -174,6 +182,8 @@ void BM_CheetahRunStep(benchmark::State& state) { EnvStep(state, "cheetah_run");
 void BM_CheetahRunRawMjStep(benchmark::State& state) { RawMjStep(state, "cheetah_run"); }
 void BM_Walker2dStep(benchmark::State& state) { EnvStep(state, "walker2d"); }
 void BM_Walker2dRawMjStep(benchmark::State& state) { RawMjStep(state, "walker2d"); }
+void BM_HopperStep(benchmark::State& state) { EnvStep(state, "hopper"); }
+void BM_HopperRawMjStep(benchmark::State& state) { RawMjStep(state, "hopper"); }
 
 BENCHMARK(BM_CartpoleStep);
 BENCHMARK(BM_CartpoleRawMjStep);
@@ -189,9 +199,12 @@ BENCHMARK(BM_CheetahRunStep);
 BENCHMARK(BM_CheetahRunRawMjStep);
 BENCHMARK(BM_Walker2dStep);
 BENCHMARK(BM_Walker2dRawMjStep);
+BENCHMARK(BM_HopperStep);
+BENCHMARK(BM_HopperRawMjStep);
 
 // Compiling a model for a new context (SetContext with a changed value): cartpole, ball_in_cup,
-// reacher and cheetah recompile their MJCF, walker and walker2d copy and edit the compiled model.
+// reacher and cheetah recompile their MJCF, walker, walker2d and hopper copy and edit the compiled
+// model.
 void BM_SetContext(benchmark::State& state, const std::string& name, const std::string& key,
                    double a, double b) {
   absl::StatusOr<std::unique_ptr<MujocoEnv>> made = MakeByName(name);
