@@ -57,7 +57,7 @@ std::string MethodFlagHelp() {
 
 ABSL_FLAG(std::string, env, "di",
           "environment: di, di_friction, ode, cartpole, ball_in_cup, walker, reacher_easy, "
-          "reacher_hard, cheetah_run, walker2d");
+          "reacher_hard, cheetah_run, walker2d, hopper");
 ABSL_FLAG(std::string, method, "dr", ctxrl::contextual::MethodFlagHelp());
 ABSL_FLAG(int64_t, steps, -1,
           "training vector steps after learning_starts (-1: the config's total_steps)");

@@ -36,6 +36,10 @@ const std::vector<EnvRanges>& AllRanges() {
         {"action_factor", 1.0, 0.0, 0.0, 0.0, 0.0, {-1.0, 1.0}}}},
       {"di_friction",
        {{"mass", 1.0, 0.5, 1.5, 0.1, 2.0, {}}, {"friction", 1.0, 0.5, 1.5, 0.1, 2.0, {}}}},
+      // the later release's Gymnasium hopper: walker's ranges, as for walker2d
+      {"hopper",
+       {{"gravity", 9.81, 4.91, 14.71, 0.98, 19.62, {}},
+        {"actuator_strength", 1.0, 0.5, 1.5, 0.1, 2.0, {}}}},
       {"ode", {{"c0", 1.0, -5.0, 5.0, -10.0, 10.0, {}}, {"c1", 0.0, -5.0, 5.0, -10.0, 10.0, {}}}},
       // the later release's morphology ranges (`dmash/contexts/context.py`), the same for both
       // reacher variants
@@ -127,7 +131,7 @@ std::vector<std::string> ContextSetEnvNames() {
 
 bool IsMujocoEnv(absl::string_view env) {
   return env == "ball_in_cup" || env == "cartpole" || env == "walker" || env == "reacher_easy" ||
-         env == "reacher_hard" || env == "cheetah_run" || env == "walker2d";
+         env == "reacher_hard" || env == "cheetah_run" || env == "walker2d" || env == "hopper";
 }
 
 absl::StatusOr<std::vector<ContextRange>> ContextRanges(absl::string_view env) {

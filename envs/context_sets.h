@@ -4,7 +4,7 @@
 // evaluation sets (interpolation "eval_in", extrapolation "eval_out"), 20 instances each,
 // built by DMASH's deterministic rule (`dmash/contexts/context.py`,
 // docs/protocol.md); and the same for the reacher and cheetah envs of the authors' later
-// release (length x action_factor) and its Gymnasium walker2d (walker's gravity x
+// release (length x action_factor) and its Gymnasium walker2d and hopper (walker's gravity x
 // actuator_strength). Pure data: defined here by env name, so the MuJoCo envs'
 // sets need no MuJoCo.
 //
@@ -59,13 +59,14 @@ struct ContextRange {
 };
 
 // The envs that have context sets: "ball_in_cup", "cartpole", "cheetah_run", "di",
-// "di_friction", "ode", "reacher_easy", "reacher_hard", "walker", "walker2d" (in this order).
+// "di_friction", "hopper", "ode", "reacher_easy", "reacher_hard", "walker", "walker2d" (in this
+// order).
 std::vector<std::string> ContextSetEnvNames();
 
 // Whether `env` is one of the MuJoCo tasks, "ball_in_cup", "cartpole", "walker", "reacher_easy",
-// "reacher_hard", "cheetah_run" (dm_control) and "walker2d" (Gymnasium): long episodes (the
-// paper's context window of 128, Table 3; the later release uses 128 for its new envs too) on
-// simulator instances that are costly to run many of at once.
+// "reacher_hard", "cheetah_run" (dm_control), "walker2d" and "hopper" (Gymnasium): long episodes
+// (the paper's context window of 128, Table 3; the later release uses 128 for its new envs too)
+// on simulator instances that are costly to run many of at once.
 bool IsMujocoEnv(absl::string_view env);
 
 // The varied parameters of `env`, in Table 1 order. NotFound naming `env` and the known names.

@@ -185,6 +185,34 @@ TEST(ContextSetsTest, Walker2dSetsAreWalkersAndMatchTheListedInstances) {
                  {18.2165, 0.165}, {18.6175, 1.7142}, {19.219, 0.3762},  {19.62, 2.0}});
 }
 
+// The later release's Hopper uses walker's ranges too, so walker's sets; every instance of the
+// three sets as docs/environments.md lists them.
+TEST(ContextSetsTest, HopperSetsAreWalkersAndMatchTheListedInstances) {
+  for (ContextSetKind kind : kAllContextSetKinds) {
+    EXPECT_EQ(SetOf("hopper", kind), SetOf("walker", kind)) << ContextSetKindName(kind);
+  }
+  ExpectPairsEq(
+      SetOf("hopper", ContextSetKind::kTrain),
+      {{4.91, 0.5},     {5.31, 1.1327},  {5.91, 0.7653},  {6.31, 1.398},   {6.91, 1.0306},
+       {7.51, 0.6429},  {7.91, 1.2959},  {8.51, 0.9082},  {9.11, 0.5408},  {9.51, 1.1735},
+       {10.11, 0.8061}, {10.51, 1.4388}, {11.11, 1.0714}, {11.71, 0.6837}, {12.11, 1.3367},
+       {12.71, 0.949},  {13.31, 0.5816}, {13.71, 1.2143}, {14.31, 0.8469}, {14.71, 1.5}});
+  ExpectPairsEq(
+      SetOf("hopper", ContextSetKind::kEvalIn),
+      {{5.008, 0.51},   {5.4, 1.13},     {5.988, 0.77},   {6.38, 1.39},    {6.968, 1.03},
+       {7.556, 0.65},   {7.948, 1.29},   {8.536, 0.91},   {9.124, 0.55},   {9.516, 1.17},
+       {10.104, 0.81},  {10.496, 1.43},  {11.084, 1.07},  {11.672, 0.69},  {12.064, 1.33},
+       {12.652, 0.95},  {13.24, 0.59},   {13.632, 1.21},  {14.22, 0.85},   {14.612, 1.49}});
+  ExpectPairsEq(SetOf("hopper", ContextSetKind::kEvalOut),
+                {{0.98, 0.1},      {1.2993, 1.6325},  {1.7783, 0.3113},  {2.0977, 1.8979},
+                 {2.5767, 1.5304}, {3.0557, 0.2138},  {3.375, 1.7958},   {3.854, 0.425},
+                 {4.333, 0.1325},  {4.6523, 1.6733},  {15.0085, 0.3438}, {15.4095, 1.9388},
+                 {16.011, 1.5712}, {16.6125, 0.2462}, {17.0135, 1.8367}, {17.615, 0.4575},
+                 {18.2165, 0.165}, {18.6175, 1.7142}, {19.219, 0.3762},  {19.62, 2.0}});
+  ASSERT_OK_AND_ASSIGN(std::vector<Context> set, MakeContextSet("hopper", ContextSetKind::kTrain));
+  EXPECT_EQ(set[1].ToString(), "gravity=5.31,actuator_strength=1.1327");
+}
+
 TEST(ContextSetsTest, ContextVectorFollowsTheRangesOrderAndFillsDefaults) {
   ASSERT_OK_AND_ASSIGN(std::vector<ContextRange> ranges, ContextRanges("di"));
   Context context;
@@ -267,11 +295,12 @@ INSTANTIATE_TEST_SUITE_P(
         TableRow{"cartpole", {0.3, 0}, {0.85, 0}, {0.1, 0}, {2.0, 0}, {false, true}},
         TableRow{"ball_in_cup", {8, 0.24}, {12, 0.36}, {1, 0.1}, {20, 0.5}, {false, false}},
         TableRow{"walker", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0}, {false, false}},
-        // not in Table 1: the later release's reachers and cheetah
+        // not in Table 1: the later release's reachers, cheetah, walker2d and hopper
         TableRow{"reacher_easy", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}},
         TableRow{"reacher_hard", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}},
         TableRow{"cheetah_run", {0.8, 0}, {1.2, 0}, {0.4, 0}, {1.6, 0}, {false, true}},
-        TableRow{"walker2d", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0}, {false, false}}),
+        TableRow{"walker2d", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0}, {false, false}},
+        TableRow{"hopper", {4.91, 0.5}, {14.71, 1.5}, {0.98, 0.1}, {19.62, 2.0}, {false, false}}),
     [](const ::testing::TestParamInfo<TableRow>& param_info) {
       return std::string(param_info.param.env);
     });
@@ -298,8 +327,8 @@ TEST(ContextSetsTest, TheMujocoEnvsAreTheDmControlTasks) {
     if (IsMujocoEnv(env)) mujoco.push_back(env);
   }
   EXPECT_EQ(mujoco,
-            (std::vector<std::string>{"ball_in_cup", "cartpole", "cheetah_run", "reacher_easy",
-                                      "reacher_hard", "walker", "walker2d"}));
+            (std::vector<std::string>{"ball_in_cup", "cartpole", "cheetah_run", "hopper",
+                                      "reacher_easy", "reacher_hard", "walker", "walker2d"}));
   EXPECT_FALSE(IsMujocoEnv("Cartpole"));
 }
 

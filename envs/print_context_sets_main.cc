@@ -16,8 +16,8 @@
 #include "envs/env.h"
 
 ABSL_FLAG(std::string, env, "di",
-          "environment: ball_in_cup, cartpole, cheetah_run, di, di_friction, ode, reacher_easy, "
-          "reacher_hard, walker or walker2d");
+          "environment: ball_in_cup, cartpole, cheetah_run, di, di_friction, hopper, ode, "
+          "reacher_easy, reacher_hard, walker or walker2d");
 ABSL_FLAG(std::string, set, "all", "'train', 'eval_in', 'eval_out' or 'all'");
 ABSL_FLAG(int, instances, 20, "instances per set");
 

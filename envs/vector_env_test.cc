@@ -293,7 +293,7 @@ TEST_P(VectorEnvRestoreTest, ARestoredEnvContinuesBitForBit) {
 INSTANTIATE_TEST_SUITE_P(AllEnvs, VectorEnvRestoreTest,
                          ::testing::Values("di", "di_friction", "ode", "cartpole", "ball_in_cup",
                                            "walker", "reacher_easy", "reacher_hard", "cheetah_run",
-                                           "walker2d"));
+                                           "walker2d", "hopper"));
 
 TEST(VectorEnvTest, RestoreRefusesAStateOfAnotherShape) {
   ASSERT_OK_AND_ASSIGN(std::unique_ptr<VectorEnv> env,

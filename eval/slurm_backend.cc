@@ -295,7 +295,9 @@ int TaskMemoryMb(const std::string& env) {
       {"reacher_easy", 1536}, {"reacher_hard", 1536},
       // not measured either: as walker's (17 observation and 6 action values against 24 and 6)
       {"cheetah_run", 2048},
-      {"walker2d", 2048}};
+      {"walker2d", 2048},
+      // and as walker2d's (11 observation and 3 action values against 17 and 6: on the safe side)
+      {"hopper", 2048}};
   auto it = kMemoryMb.find(env);
   return it != kMemoryMb.end() ? it->second : 2048;
 }
@@ -322,12 +324,14 @@ double MeasuredRunMinutes(const std::string& env, const std::string& method) {
   // step per control step against walker's 10, which errs on the safe side. Walker2d, not
   // measured: walker's per step (networks of the same size; 4 RK4 steps per control step cost
   // about walker's 10 Euler steps: 83 us per step in mujoco_env_benchmark) for 2.5 times the
-  // steps (500 000), so 7.5x.
+  // steps (500 000), so 7.5x. Hopper, not measured: as walker2d (the same budget; its networks
+  // are a little smaller, 11 + 3 inputs against 17 + 6, and its physics cheaper, which errs on
+  // the safe side).
   static const std::map<std::string, double> kEnvFactor = {
       {"di", 1},           {"di_friction", 1},   {"ode", 1},
       {"cartpole", 1},     {"ball_in_cup", 2.5}, {"walker", 3},
       {"reacher_easy", 2}, {"reacher_hard", 2},  {"cheetah_run", 3},
-      {"walker2d", 7.5}};
+      {"walker2d", 7.5},   {"hopper", 7.5}};
   auto method_it = kDiMinutes.find(method);
   const double di_minutes = method_it != kDiMinutes.end() ? method_it->second : 66;
   auto env_it = kEnvFactor.find(env);

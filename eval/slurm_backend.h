@@ -69,11 +69,10 @@ int TaskMemoryMb(const std::string& env);
 
 // Minutes a run of `method` on `env` took at its env's reference budget (ReferenceTotalSteps:
 // 100 000 training steps, 200 000 on ball_in_cup, walker, the reachers and cheetah_run, 500 000
-// on walker2d) on one
-// core of the 2-core AMD EPYC of docs/experiments.md and BENCHMARKS.md; where a cell was not
-// measured, the method's DI cost times the env's cost over DI's (for the reachers, the cheetah
-// and walker2d an estimate, not yet measured). An unknown method costs as the dearest SAC method,
-// DMA*-SH.
+// on walker2d and hopper) on one core of the 2-core AMD EPYC of docs/experiments.md and
+// BENCHMARKS.md; where a cell was not measured, the method's DI cost times the env's cost over
+// DI's (for the reachers, the cheetah, walker2d and hopper an estimate, not yet measured). An
+// unknown method costs as the dearest SAC method, DMA*-SH.
 double MeasuredRunMinutes(const std::string& env, const std::string& method);
 
 // The time limit of a task: 3x MeasuredRunMinutes (for slower nodes: the 2.6 GHz Xeon takes

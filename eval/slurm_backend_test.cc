@@ -274,6 +274,9 @@ TEST(SlurmBackendTest, TimeLimitsFollowTheMeasuredCosts) {
   // walker2d (estimated: 7.5x DI's cost at its 500 000 steps)
   EXPECT_EQ(TaskTimeLimitMinutes("walker2d", "dr", 500000), 420);  // 3 * 127.5 + 30 = 412.5
   EXPECT_EQ(TaskTimeLimitMinutes("walker2d", "dr", 1000000), 825);
+  // hopper (estimated as walker2d)
+  EXPECT_EQ(TaskTimeLimitMinutes("hopper", "dr", 500000), 420);
+  EXPECT_EQ(TaskMemoryMb("hopper"), TaskMemoryMb("walker2d"));
   // an unknown method costs as DMA*-SH
   EXPECT_EQ(TaskTimeLimitMinutes("di", "new_method", 100000), 240);
   EXPECT_EQ(SlurmDuration(90), "01:30:00");

@@ -35,6 +35,8 @@ constexpr EnvBounds kEnvBounds[] = {
     {"cheetah_run", {0.0, 1000.0}},
     // Gymnasium's Walker2d has no bound: D4RL's expert return (docs/decisions.md)
     {"walker2d", {0.0, 4592.3}},
+    // nor Hopper: D4RL's expert return for it, by the same rule (docs/decisions.md)
+    {"hopper", {0.0, 3234.3}},
 };
 
 double MeanOf(absl::Span<const double> values) {

@@ -51,12 +51,12 @@ struct NormalizationBounds {
 
 // The bounds of a known environment: di 0-100, di_friction 0-100, ode 0-200,
 // cartpole / ball_in_cup / walker 0-1000, reacher_easy / reacher_hard / cheetah_run 0-1000,
-// walker2d 0-4592.3 (docs/decisions.md).
+// walker2d 0-4592.3 and hopper 0-3234.3 (docs/decisions.md).
 // NotFound for any other name; the message names the known environments.
 absl::StatusOr<NormalizationBounds> BoundsForEnv(absl::string_view env);
 
 // The environments BoundsForEnv knows, in the paper's table order, then the reachers, the
-// cheetah and walker2d.
+// cheetah, walker2d and hopper.
 std::vector<std::string> KnownEnvs();
 
 // (score - lower) / (upper - lower). Not clipped: a return above the bound stays > 1.

@@ -44,6 +44,10 @@ TEST(NormalizationTest, UsesPaperBounds) {
   ASSERT_OK_AND_ASSIGN(NormalizationBounds walker2d, BoundsForEnv("walker2d"));
   EXPECT_DOUBLE_EQ(Normalize(4592.3, walker2d), 1.0);
   EXPECT_LT(Normalize(-190.0, walker2d), 0.0);
+  // hopper: D4RL's expert return too
+  ASSERT_OK_AND_ASSIGN(NormalizationBounds hopper, BoundsForEnv("hopper"));
+  EXPECT_DOUBLE_EQ(Normalize(3234.3, hopper), 1.0);
+  EXPECT_DOUBLE_EQ(Normalize(1617.15, hopper), 0.5);
 }
 
 TEST(NormalizationTest, MinMaxWithNonZeroLowerBound) {

@@ -144,7 +144,7 @@ absl::StatusOr<Sweep> ConvertLegacySweep(const LegacySweep& legacy) {
 }  // namespace
 
 int64_t ReferenceTotalSteps(absl::string_view env) {
-  if (env == "walker2d") return 500000;  // the later release's Gymnasium task
+  if (env == "walker2d" || env == "hopper") return 500000;  // the later release's Gymnasium tasks
   const bool longer = env == "ball_in_cup" || env == "walker" || env == "reacher_easy" ||
                       env == "reacher_hard" || env == "cheetah_run";
   return longer ? 200000 : kPaperTotalSteps;

@@ -36,10 +36,10 @@ struct PlannedRun {
   contextual::RunConfig config;
 };
 
-// The reference code's training budget of `env` in vector steps: 500 000 for walker2d, 200 000
-// for ball_in_cup, walker, reacher_easy, reacher_hard and cheetah_run, 100 000 (the paper's, and
-// the presets' default) for the others (docs/protocol.md). A sweep with reference_budgets gives
-// each run this budget.
+// The reference code's training budget of `env` in vector steps: 500 000 for walker2d and hopper,
+// 200 000 for ball_in_cup, walker, reacher_easy, reacher_hard and cheetah_run, 100 000 (the
+// paper's, and the presets' default) for the others (docs/protocol.md). A sweep with
+// reference_budgets gives each run this budget.
 int64_t ReferenceTotalSteps(absl::string_view env);
 
 // Parses and validates a sweep. InvalidArgument naming the line (and column) of the first

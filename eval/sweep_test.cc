@@ -60,8 +60,10 @@ TEST(SweepTest, ReferenceBudgetsAreLongerForTheMujocoTasksOfTheReference) {
     EXPECT_EQ(ReferenceTotalSteps(env), 100000) << env;
   }
   EXPECT_EQ(ReferenceTotalSteps("walker2d"), 500000);
-  {
-    ASSERT_OK_AND_ASSIGN(const std::string text, ReadFile("eval/sweeps/walker2d.pbtxt"));
+  EXPECT_EQ(ReferenceTotalSteps("hopper"), 500000);
+  for (const char* grid : {"eval/sweeps/walker2d.pbtxt", "eval/sweeps/hopper.pbtxt"}) {
+    SCOPED_TRACE(grid);
+    ASSERT_OK_AND_ASSIGN(const std::string text, ReadFile(grid));
     ASSERT_OK_AND_ASSIGN(const Sweep sweep, ParseSweep(text));
     ASSERT_OK_AND_ASSIGN(const std::vector<PlannedRun> runs, PlanSweep(sweep));
     for (const PlannedRun& run : runs) {
@@ -149,7 +151,8 @@ TEST(SweepTest, EveryCommittedPresetPlansItsRuns) {
   const std::pair<const char*, size_t> presets[] = {
       {"smoke", 2 * 3 * 2},    {"main", 6 * 7 * 10},  {"amago", 6 * 10},
       {"mask_ratios", 0},      {"dma_star_norms", 0}, {"dma_star_sh_norms", 0},
-      {"reacher", 2 * 7 * 10}, {"cheetah", 7 * 10},   {"walker2d", 7 * 10}};
+      {"reacher", 2 * 7 * 10}, {"cheetah", 7 * 10},   {"walker2d", 7 * 10},
+      {"hopper", 7 * 10}};
   for (const auto& [name, runs] : presets) {
     SCOPED_TRACE(name);
     ASSERT_OK_AND_ASSIGN(const std::string text,
