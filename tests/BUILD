@@ -302,3 +302,38 @@ sh_test(
         "no-sandbox",  # the daemons need the real /tmp and network
     ],
 )
+
+cc_library(
+    name = "mujoco_learning",
+    testonly = True,
+    srcs = ["mujoco_learning.cc"],
+    hdrs = ["mujoco_learning.h"],
+    deps = [
+        "//base:rng",
+        "//base:status_macros",
+        "//base:text_proto",
+        "//contextual:registry",
+        "//contextual:run_config_cc_proto",
+        "//envs:context_sets",
+        "//envs:env",
+        "//envs:registry",
+        "//envs/mujoco:all_envs",
+        "//results:results_cc_proto",
+        "//results:scoring",
+        "//rl:trainer",
+        "@com_google_absl//absl/status:statusor",
+    ],
+)
+
+cc_test(
+    name = "dr_learns_later_envs_test",
+    size = "large",
+    srcs = ["dr_learns_later_envs_test.cc"],
+    deps = [
+        ":mujoco_learning",
+        "//base:status_matchers",
+        "//envs:env",
+        "//results:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
