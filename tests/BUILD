@@ -337,3 +337,15 @@ cc_test(
         "@com_google_googletest//:gtest_main",
     ],
 )
+
+cc_test(
+    name = "concat_beats_dr_on_reacher_test",
+    size = "large",
+    srcs = ["concat_beats_dr_on_reacher_test.cc"],
+    deps = [
+        ":mujoco_learning",
+        "//base:status_matchers",
+        "//results:results_cc_proto",
+        "@com_google_googletest//:gtest_main",
+    ],
+)
