@@ -176,6 +176,7 @@ cc_test(
     deps = [
         ":ball_in_cup",
         ":model",
+        ":model_ids",
         "//base:check",
         "//base:rng",
         "//base:status_matchers",
@@ -216,6 +217,7 @@ cc_test(
     srcs = ["reacher_test.cc"],
     deps = [
         ":model",
+        ":model_ids",
         ":reacher",
         "//base:check",
         "//base:rng",
@@ -258,6 +260,7 @@ cc_test(
     deps = [
         ":cheetah",
         ":model",
+        ":model_ids",
         "//base:check",
         "//base:rng",
         "//base:status_matchers",
@@ -296,6 +299,7 @@ cc_test(
     srcs = ["walker2d_test.cc"],
     deps = [
         ":model",
+        ":model_ids",
         ":walker2d",
         "//base:check",
         "//base:rng",
@@ -336,6 +340,7 @@ cc_test(
     deps = [
         ":hopper",
         ":model",
+        ":model_ids",
         "//base:check",
         "//base:rng",
         "//base:status_matchers",
@@ -379,6 +384,17 @@ cc_binary(
         "//envs:env",
         "@com_github_google_benchmark//:benchmark_main",
         "@com_google_absl//absl/status:statusor",
+        "@mujoco",
+    ],
+)
+
+# Test helper: the id of a named element of a compiled model.
+cc_library(
+    name = "model_ids",
+    testonly = True,
+    hdrs = ["model_ids.h"],
+    deps = [
+        "//base:check",
         "@mujoco",
     ],
 )

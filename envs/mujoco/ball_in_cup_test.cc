@@ -12,6 +12,7 @@
 #include "base/status_matchers.h"
 #include "envs/env.h"
 #include "envs/mujoco/model.h"
+#include "envs/mujoco/model_ids.h"
 #include "envs/registry.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -39,12 +40,6 @@ std::unique_ptr<BallInCupEnv> MakeEnv() {
 
 Context Ctx(double gravity, double distance) {
   return Context{{{"gravity", gravity}, {"distance", distance}}};
-}
-
-int Id(const mjModel& m, mjtObj type, const char* name) {
-  const int id = mj_name2id(&m, type, name);
-  CTXRL_CHECK_GE(id, 0) << name;
-  return id;
 }
 
 // The distance between the ball's centre and the string's end on the cup, from the site

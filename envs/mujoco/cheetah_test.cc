@@ -17,6 +17,7 @@
 #include "base/status_matchers.h"
 #include "envs/env.h"
 #include "envs/mujoco/model.h"
+#include "envs/mujoco/model_ids.h"
 #include "envs/registry.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -48,12 +49,6 @@ std::unique_ptr<CheetahEnv> MakeEnv(const std::string& xml_override = "") {
 
 Context Ctx(double length, double action_factor) {
   return Context{{{"length", length}, {"action_factor", action_factor}}};
-}
-
-int Id(const mjModel& m, mjtObj type, const char* name) {
-  const int id = mj_name2id(&m, type, name);
-  CTXRL_CHECK_GE(id, 0) << name;
-  return id;
 }
 
 // The volume of a capsule of radius 0.046 and half-length h: pi r^2 (2h + 4r/3).

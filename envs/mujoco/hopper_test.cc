@@ -17,6 +17,7 @@
 #include "base/status_matchers.h"
 #include "envs/env.h"
 #include "envs/mujoco/model.h"
+#include "envs/mujoco/model_ids.h"
 #include "envs/registry.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -37,12 +38,6 @@ std::unique_ptr<HopperEnv> MakeEnv() {
   absl::StatusOr<std::unique_ptr<HopperEnv>> env = HopperEnv::Create(*xml);
   CTXRL_CHECK(env.ok()) << env.status().ToString();
   return *std::move(env);
-}
-
-int Id(const mjModel& m, mjtObj type, const char* name) {
-  const int id = mj_name2id(&m, type, name);
-  CTXRL_CHECK_GE(id, 0) << name;
-  return id;
 }
 
 // The mass of a capsule of radius r and half-length h at density 1000.

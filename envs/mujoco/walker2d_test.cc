@@ -16,6 +16,7 @@
 #include "base/status_matchers.h"
 #include "envs/env.h"
 #include "envs/mujoco/model.h"
+#include "envs/mujoco/model_ids.h"
 #include "envs/registry.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -36,12 +37,6 @@ std::unique_ptr<Walker2dEnv> MakeEnv() {
   absl::StatusOr<std::unique_ptr<Walker2dEnv>> env = Walker2dEnv::Create(*xml);
   CTXRL_CHECK(env.ok()) << env.status().ToString();
   return *std::move(env);
-}
-
-int Id(const mjModel& m, mjtObj type, const char* name) {
-  const int id = mj_name2id(&m, type, name);
-  CTXRL_CHECK_GE(id, 0) << name;
-  return id;
 }
 
 // The mass of a capsule of radius r and half-length h at density 1000.
