@@ -272,6 +272,62 @@ cc_test(
     ],
 )
 
+# Gymnasium's planar runners: hopper and walker2d share their dynamics, contexts, observation
+# and reward (planar_runner.h) and differ in their MJCF and healthy test.
+cc_library(
+    name = "planar_runner",
+    srcs = ["planar_runner.cc"],
+    hdrs = ["planar_runner.h"],
+    deps = [
+        ":model",
+        ":mujoco_env",
+        "//base:check",
+        "//base:rng",
+        "//base:status_macros",
+        "//envs:env",
+        "@com_google_absl//absl/status",
+        "@com_google_absl//absl/status:statusor",
+        "@com_google_absl//absl/strings",
+        "@com_google_absl//absl/types:span",
+        "@mujoco",
+    ],
+)
+
+# Test helpers: a runner from its runfile, a state held in the air.
+cc_library(
+    name = "planar_runner_testing",
+    testonly = True,
+    hdrs = ["planar_runner_testing.h"],
+    deps = [
+        ":planar_runner",
+        "//base:check",
+        "@com_google_absl//absl/status:statusor",
+        "@mujoco",
+    ],
+)
+
+# What the two runners share, tested on both.
+cc_test(
+    name = "planar_runner_test",
+    size = "small",
+    srcs = ["planar_runner_test.cc"],
+    deps = [
+        ":hopper",
+        ":model",
+        ":planar_runner",
+        ":planar_runner_testing",
+        ":walker2d",
+        "//base:check",
+        "//base:rng",
+        "//base:status_matchers",
+        "//envs:env",
+        "//envs:registry",
+        "@com_google_absl//absl/strings",
+        "@com_google_googletest//:gtest_main",
+        "@mujoco",
+    ],
+)
+
 cc_library(
     name = "walker2d",
     srcs = ["walker2d.cc"],
@@ -279,17 +335,11 @@ cc_library(
     data = ["walker2d.xml"],
     alwayslink = 1,
     deps = [
-        ":model",
-        ":mujoco_env",
-        "//base:rng",
-        "//base:status_macros",
+        ":planar_runner",
         "//envs:env",
         "//envs:registry",
-        "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
-        "@com_google_absl//absl/strings",
         "@com_google_absl//absl/types:span",
-        "@mujoco",
     ],
 )
 
@@ -300,12 +350,9 @@ cc_test(
     deps = [
         ":model",
         ":model_ids",
+        ":planar_runner",
+        ":planar_runner_testing",
         ":walker2d",
-        "//base:check",
-        "//base:rng",
-        "//base:status_matchers",
-        "//envs:env",
-        "//envs:registry",
         "@com_google_googletest//:gtest_main",
         "@mujoco",
     ],
@@ -318,18 +365,12 @@ cc_library(
     data = ["hopper.xml"],
     alwayslink = 1,
     deps = [
-        ":model",
-        ":mujoco_env",
+        ":planar_runner",
         "//base:check",
-        "//base:rng",
-        "//base:status_macros",
         "//envs:env",
         "//envs:registry",
-        "@com_google_absl//absl/status",
         "@com_google_absl//absl/status:statusor",
-        "@com_google_absl//absl/strings",
         "@com_google_absl//absl/types:span",
-        "@mujoco",
     ],
 )
 
@@ -341,12 +382,10 @@ cc_test(
         ":hopper",
         ":model",
         ":model_ids",
-        "//base:check",
-        "//base:rng",
+        ":planar_runner",
+        ":planar_runner_testing",
         "//base:status_matchers",
         "//envs:env",
-        "//envs:registry",
-        "@com_google_absl//absl/types:span",
         "@com_google_googletest//:gtest_main",
         "@mujoco",
     ],
@@ -377,6 +416,7 @@ cc_binary(
         ":hopper",
         ":model",
         ":mujoco_env",
+        ":planar_runner",
         ":reacher",
         ":walker",
         ":walker2d",

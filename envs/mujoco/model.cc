@@ -142,6 +142,17 @@ MjModelPtr CopyModel(const mjModel& model) {
   return copy;
 }
 
+MjModelPtr WithGravityAndGearScale(const mjModel& model, double gravity, double gear_scale) {
+  MjModelPtr edited = CopyModel(model);
+  edited->opt.gravity[0] = 0.0;
+  edited->opt.gravity[1] = 0.0;
+  edited->opt.gravity[2] = -gravity;
+  for (int i = 0; i < edited->nu; ++i) edited->actuator_gear[6 * i] *= gear_scale;  // (nu x 6)
+  MjDataPtr scratch = MakeData(*edited);
+  mj_setConst(edited.get(), scratch.get());
+  return edited;
+}
+
 WarningCounts WarningCounts::Of(const mjData& data) {
   WarningCounts counts;
   for (int i = 0; i < mjNWARNING; ++i) counts.number[i] = data.warning[i].number;

@@ -68,6 +68,12 @@ MjDataPtr MakeData(const mjModel& model);
 // A deep copy of `model` (mj_copyModel), e.g. to edit one field.
 MjModelPtr CopyModel(const mjModel& model);
 
+// A copy of `model` under gravity (0, 0, -`gravity`) m/s^2 with every actuator's gear scaled by
+// `gear_scale`, its derived constants (actuator_acc0 ...) recomputed: the gravity and
+// actuator-strength contexts of walker, walker2d and hopper, which edit the compiled model as the
+// reference does.
+MjModelPtr WithGravityAndGearScale(const mjModel& model, double gravity, double gear_scale);
+
 // mjData's warning counters (mjData::warning[i].number) as last seen.
 struct WarningCounts {
   std::array<int, mjNWARNING> number{};

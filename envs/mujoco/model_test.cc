@@ -66,6 +66,26 @@ TEST(CopyModelTest, CopyIsIndependent) {
   EXPECT_DOUBLE_EQ(copy->actuator_gear[0], 7.0);
 }
 
+// The slider's motor of gear 2, scaled by 1.5, pushes the 1 kg block at 3 m/s^2 per unit
+// control; gravity becomes (0, 0, -4.91); the model it was copied from keeps its own values.
+TEST(WithGravityAndGearScaleTest, EditsACopyAndItsDerivedConstants) {
+  ASSERT_OK_AND_ASSIGN(MjModelPtr base, LoadModelFromString(SliderXml("2")));
+  MjModelPtr edited = WithGravityAndGearScale(*base, 4.91, 1.5);
+  EXPECT_EQ(edited->opt.gravity[0], 0.0);
+  EXPECT_EQ(edited->opt.gravity[1], 0.0);
+  EXPECT_EQ(edited->opt.gravity[2], -4.91);
+  EXPECT_EQ(edited->actuator_gear[0], 3.0);
+  EXPECT_EQ(base->actuator_gear[0], 2.0);
+  EXPECT_DOUBLE_EQ(base->opt.gravity[2], -9.81);
+  // actuator_acc0 (the acceleration of a unit control) follows the edited gear
+  EXPECT_NEAR(edited->actuator_acc0[0], 3.0, 1e-9);
+  EXPECT_NEAR(base->actuator_acc0[0], 2.0, 1e-9);
+  MjDataPtr data = MakeData(*edited);
+  data->ctrl[0] = 1.0;
+  mj_forward(edited.get(), data.get());
+  EXPECT_NEAR(data->qacc[0], 3.0, 1e-9);
+}
+
 TEST(CheckSimulatorHealthTest, HealthyStepsPass) {
   ASSERT_OK_AND_ASSIGN(MjModelPtr model, LoadModelFromString(SliderXml("1")));
   MjDataPtr data = MakeData(*model);

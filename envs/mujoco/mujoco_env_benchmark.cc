@@ -21,6 +21,7 @@
 #include "envs/mujoco/hopper.h"
 #include "envs/mujoco/model.h"
 #include "envs/mujoco/mujoco_env.h"
+#include "envs/mujoco/planar_runner.h"
 #include "envs/mujoco/reacher.h"
 #include "envs/mujoco/walker.h"
 #include "envs/mujoco/walker2d.h"
@@ -60,20 +61,8 @@ absl::StatusOr<std::unique_ptr<MujocoEnv>> MakeByName(const std::string& name) {
     if (!env.ok()) return env.status();
     return std::unique_ptr<MujocoEnv>(std::move(*env));
   }
-  if (name == "walker2d") {
-    absl::StatusOr<std::string> xml = ReadRunfile(Walker2dEnv::kRunfile);
-    if (!xml.ok()) return xml.status();
-    absl::StatusOr<std::unique_ptr<Walker2dEnv>> env = Walker2dEnv::Create(*xml);
-    if (!env.ok()) return env.status();
-    return std::unique_ptr<MujocoEnv>(std::move(*env));
-  }
-  if (name == "hopper") {
-    absl::StatusOr<std::string> xml = ReadRunfile(HopperEnv::kRunfile);
-    if (!xml.ok()) return xml.status();
-    absl::StatusOr<std::unique_ptr<HopperEnv>> env = HopperEnv::Create(*xml);
-    if (!env.ok()) return env.status();
-    return std::unique_ptr<MujocoEnv>(std::move(*env));
-  }
+  if (name == "walker2d") return MakePlanarRunner(Walker2dBody(), kWalker2dRunfile);
+  if (name == "hopper") return MakePlanarRunner(HopperBody(), kHopperRunfile);
   absl::StatusOr<std::string> xml = ReadRunfile(WalkerEnv::kRunfile);
   if (!xml.ok()) return xml.status();
   absl::StatusOr<std::unique_ptr<WalkerEnv>> env = WalkerEnv::Create(*xml);

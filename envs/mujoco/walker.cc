@@ -74,17 +74,9 @@ absl::StatusOr<std::unique_ptr<WalkerEnv>> WalkerEnv::Create(const std::string& 
 }
 
 absl::StatusOr<MjModelPtr> WalkerEnv::BuildModel(const Context& context) const {
-  // gravity and gear enter the dynamics directly: edit a copy of the compiled model
-  MjModelPtr model = CopyModel(*base_);
-  model->opt.gravity[0] = 0.0;
-  model->opt.gravity[1] = 0.0;
-  model->opt.gravity[2] = -context.values[kGravity].second;
-  const double strength = context.values[kActuatorStrength].second;
-  for (int i = 0; i < model->nu; ++i) model->actuator_gear[6 * i] *= strength;  // (nu x 6)
-  // keep the derived constants (actuator_acc0 ...) those of the edited model
-  MjDataPtr scratch = MakeData(*model);
-  mj_setConst(model.get(), scratch.get());
-  return model;
+  // gravity and gear enter the dynamics directly: an edited copy of the compiled model
+  return WithGravityAndGearScale(*base_, context.values[kGravity].second,
+                                 context.values[kActuatorStrength].second);
 }
 
 absl::Status WalkerEnv::InitializeEpisode(const mjModel& model, const Context& context, Rng& rng,
