@@ -234,11 +234,16 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
   // the paper's cells and the known envs and methods, in the paper's order
   std::map<std::pair<std::string, std::string>, double> paper;
   for (const PaperCell& cell : inputs.paper.cells()) paper[{cell.env(), cell.method()}] = cell.aer();
-  std::vector<std::string> envs;
+  // every env with a cell; of them, those the paper's Table 2 has (Table 2, Norm. Mean, the
+  // headline and Figure 2 are about these) and the later release's, which it does not
+  std::set<std::string> in_table2;
+  for (const PaperCell& cell : inputs.paper.cells()) in_table2.insert(cell.env());
+  std::vector<std::string> envs, paper_envs, later_envs;
   for (const std::string& env : KnownEnvs()) {
     for (const auto& [key, cell] : cells) {
       if (key.first == env) {
         envs.push_back(env);
+        (in_table2.count(env) > 0 ? paper_envs : later_envs).push_back(env);
         break;
       }
     }
@@ -315,7 +320,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
   for (const OracleAer& row : inputs.oracle) oracle_by_env[row.env][row.set] = row.aer;
   int inside = 0, outside = 0;
   std::vector<std::string> outside_cells;
-  for (const std::string& env : envs) {
+  for (const std::string& env : paper_envs) {
     for (const std::string& label : labels) {
       const Cell* cell = find_cell(env, label);
       if (cell == nullptr || cell->method.variant != "default") continue;
@@ -346,6 +351,26 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
                      outside_cells.empty() ? "" : absl::StrCat(" (", absl::StrJoin(outside_cells, "; "), ")"),
                      ".\n");
 
+  // ---- the later release's envs ----
+  if (!later_envs.empty()) {
+    md += "\n## The later release's environments\n\n"
+          "Envs of the authors' later release that Table 2 does not have (docs/environments.md), "
+          "so no paper value stands beside them and they enter neither Norm. Mean, the headline "
+          "nor Figure 2. *Normalised* divides the cell by the env's upper bound "
+          "(eval/statistics.h).\n\n";
+    md += Header({"env", "method", "seeds", "ours [95 % CI]", "normalised", "bound"});
+    for (const std::string& env : later_envs) {
+      CTXRL_ASSIGN_OR_RETURN(NormalizationBounds bounds, BoundsForEnv(env));
+      for (const std::string& label : labels) {
+        const Cell* cell = find_cell(env, label);
+        if (cell == nullptr || cell->method.variant != "default") continue;
+        const MeanCi ci = MeanWithCi(all_scores(*cell), bootstrap);
+        md += Row({env, label, SeedList(*cell), CiText(ci), F2(Normalize(ci.mean, bounds)),
+                   F1(bounds.upper)});
+      }
+    }
+  }
+
   // ---- Norm. Mean ----
   md += "\n## Norm. Mean\n\n"
         "Each method's mean over the envs it has cells on of its min-max normalised cell "
@@ -359,7 +384,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
     std::vector<std::string> used;
     double ours = 0.0, theirs = 0.0;
     int theirs_n = 0;
-    for (const std::string& env : envs) {
+    for (const std::string& env : paper_envs) {
       const Cell* cell = find_cell(env, label);
       if (cell == nullptr) continue;
       CTXRL_ASSIGN_OR_RETURN(NormalizationBounds bounds, BoundsForEnv(env));
@@ -374,6 +399,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
       }
       used.push_back(env);
     }
+    if (used.empty()) continue;  // cells on the later envs alone
     const double n = static_cast<double>(used.size());
     auto pr = printed.find(PaperColumn(label));
     md += Row({label, absl::StrJoin(used, ", "), F2(ours / n),
@@ -395,7 +421,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
   for (const std::string& other : labels) {
     if (other == kHeadlineMethod || SplitMethodLabel(other).variant != "default") continue;
     std::vector<std::string> common;
-    for (const std::string& env : envs) {
+    for (const std::string& env : paper_envs) {
       if (find_cell(env, kHeadlineMethod) != nullptr && find_cell(env, other) != nullptr) {
         common.push_back(env);
       }
@@ -473,7 +499,7 @@ absl::StatusOr<ReproductionFiles> BuildReproductionReport(const ReproductionInpu
   // ---- Figure 2: IQM per set, from eval/report.h over the default cells ----
   std::vector<RunResult> default_runs;
   for (const auto& [key, cell] : cells) {
-    if (cell.method.variant != "default") continue;
+    if (cell.method.variant != "default" || in_table2.count(key.first) == 0) continue;
     for (const ScoredRun& run : cell.runs) default_runs.push_back(*run.run);
   }
   std::vector<std::string> report_warnings;

@@ -123,6 +123,30 @@ TEST(ReproductionReportTest, TheReducedAmagoStandsInThePapersAmagoColumnUnderIts
               HasSubstr("| di | Amago (reduced) | 0 | 50.0 (one seed) | 60 | -10.0 | – |"));
 }
 
+// A later env (no Table 2 cell) gets its own table and stays out of Table 2, Norm. Mean and
+// the headline: DR's Norm. Mean is DI's 0.20 alone, not its mean with reacher_easy's 0.50.
+TEST(ReproductionReportTest, TheLaterReleasesEnvsStandApartFromTable2) {
+  ReproductionInputs inputs = Inputs();
+  inputs.runs.push_back(MakeRun("di", "DR", 0, 0.0, 20.0));
+  inputs.runs.push_back(MakeRun("di", "DMA*-SH", 0, 0.0, 70.0));
+  inputs.runs.push_back(MakeRun("reacher_easy", "DR", 0, 0.0, 500.0));
+  inputs.runs.push_back(MakeRun("reacher_easy", "DR", 1, 0.0, 500.0));
+  ASSERT_OK_AND_ASSIGN(ReproductionFiles files, BuildReproductionReport(inputs, FastOptions()));
+  const std::string& md = files.markdown;
+  EXPECT_THAT(md, HasSubstr("## The later release's environments"));
+  EXPECT_THAT(md, HasSubstr("| reacher_easy | DR | 0, 1 | 500.0 [500.0, 500.0] | 0.50 | 1000.0 |"));
+  EXPECT_THAT(md, Not(HasSubstr("| reacher_easy | DR | 0, 1 | 500.0 [500.0, 500.0] | – |")));
+  EXPECT_THAT(md, HasSubstr("| DR | di | 0.20 |"));
+  EXPECT_THAT(md, HasSubstr("| DR | di | 0.70 | 0.20 |"));  // the headline: DI alone
+  // the per-cell tables still list it
+  EXPECT_THAT(md, HasSubstr("| reacher_easy | DR | 2 | 500.0 ± 0.0 | 500.0 ± 0.0 | 500.0 ± 0.0 |"));
+  // without a later env's run there is no such section
+  inputs.runs.pop_back();
+  inputs.runs.pop_back();
+  ASSERT_OK_AND_ASSIGN(files, BuildReproductionReport(inputs, FastOptions()));
+  EXPECT_THAT(files.markdown, Not(HasSubstr("## The later release's environments")));
+}
+
 TEST(ReproductionReportTest, ACellOfTwoConfigurationsIsRefusedUnlessAllowed) {
   ReproductionInputs inputs = Inputs();
   inputs.runs.push_back(MakeRun("di", "DR", 0, 0.0, 20.0));
