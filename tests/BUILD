@@ -22,11 +22,8 @@ cc_test(
     size = "large",
     srcs = ["sac_learns_di_friction_test.cc"],
     deps = [
+        ":di_learning",
         "//base:status_matchers",
-        "//envs:builtin_envs",
-        "//results:results_cc_proto",
-        "//results:scoring",
-        "//rl:trainer",
         "@com_google_googletest//:gtest_main",
     ],
 )

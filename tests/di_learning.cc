@@ -47,7 +47,7 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
   }
   CTXRL_ASSIGN_OR_RETURN(rl::AgentFactory make, contextual::MakeAgentFactory(config));
   rl::TrainerOptions options;
-  options.env = "di";
+  options.env = budget.env;
   options.schedule = config.schedule();
   options.evaluation = config.evaluation();
   options.execution = config.execution();

@@ -49,6 +49,8 @@ inline constexpr int kCiNetworkWidth = 64;
 
 // The budget above; tests that check something other than learning shorten it.
 struct DiBudget {
+  // "di", or "di_friction": the same budget on DI's friction variant
+  std::string env = "di";
   int learning_starts = 2000;
   int total_steps = 30000;
   int eval_every = 5000;  // capped at total_steps
@@ -72,7 +74,7 @@ inline DiBudget PaperNetworks() {
 }
 
 // Trains `method` (a registry name, with its preset and the overrides above, then
-// `method_overrides`, MethodConfig text) on DI with `budget`, evaluating every
+// `method_overrides`, MethodConfig text) on budget.env with `budget`, evaluating every
 // budget.eval_every steps; prints the result table and returns the run.
 absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
                                              const std::string& method_overrides = "",

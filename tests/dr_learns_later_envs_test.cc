@@ -1,5 +1,5 @@
-// Learning test: SAC (DR, no context input) learns three of the later release's MuJoCo envs,
-// reacher_easy, cheetah_run and hopper, each under one fixed context (the default: length 1 and
+// Learning test: SAC (DR, no context input) learns four of the later release's MuJoCo envs,
+// reacher_easy, cheetah_run, hopper and walker2d, each under one fixed context (the default: length 1 and
 // actuator factor +1; gravity 9.81 and actuator strength 1), well beyond what uniformly random
 // actions score there.
 // Budget (tests/mujoco_learning.h), the reference's schedule reduced to fit CI: one env, 1 000
@@ -58,6 +58,14 @@ TEST(DrLearnsLaterEnvsTest, RunsTheCheetahWithinTheBudget) {
 TEST(DrLearnsLaterEnvsTest, HopsForwardWithinTheBudget) {
   ExpectDrLearns("hopper", envs::Context{{{"gravity", 9.81}, {"actuator_strength", 1.0}}},
                  300.0);
+}
+
+// random actions 52 (//envs:rollout), the untrained policy about -27 to 88; at this budget the
+// curve is noisy (seeds 0 / 1 at 30 000, 35 000, 40 000 steps: 416 / 391 / 443 and 585 / 451 /
+// 483), and the protocol's better-of-the-last-two score keeps it well above the bound
+TEST(DrLearnsLaterEnvsTest, WalksWithinTheBudget) {
+  ExpectDrLearns("walker2d", envs::Context{{{"gravity", 9.81}, {"actuator_strength", 1.0}}},
+                 250.0);
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 // Learning test: SAC (DR, i.e. no context input) learns cartpole balance under one fixed
 // context (the default pole, length 0.5, actuator factor +1) within a bounded budget.
-// Budget, the paper's schedule reduced to fit CI on a loaded 2-core machine: one env, 1000 random
-// steps, then 20 000 training steps of one update at batch 256, two deterministic evaluation
-// episodes at step 0 and at the end, seed 0; 20 000 because at 15 000 one seed was too close to
-// the bound. Everything else is the paper's default (Table 3 learning rates 3e-4, 2 x 256
-// networks, autotuned alpha, tau 0.005).
+// Budget, the paper's schedule reduced to fit CI: one env, 1 000 random steps, then 30 000
+// training steps of one update at batch 256, a deterministic evaluation of two episodes every
+// 5 000 steps, seed 0; actor and critics of two hidden layers of 64 (Table 3: 256) with the
+// reference code's critic and temperature learning rates (1e-3; the actor's 3e-4), as in the
+// other learning tests. Everything else is the paper's default (autotuned alpha, tau 0.005).
 // Measurements and the history of its budget: docs/learning_tests.md
 #include <cstdio>
 #include <string>
@@ -19,8 +19,9 @@
 namespace ctxrl {
 namespace {
 
-constexpr int64_t kSteps = 20000;
-// The untrained policy scores ~220 here; balancing most of the 1000 steps scores > 550.
+constexpr int64_t kSteps = 30000;
+constexpr int kNetworkWidth = 64;
+// The untrained policy scores ~310 here; balancing most of the 1000 steps scores > 550.
 constexpr double kRequiredReturn = 550.0;
 
 TEST(SacLearnsCartpoleTest, BalancesTheDefaultPoleWithinTheBudget) {
@@ -33,7 +34,11 @@ TEST(SacLearnsCartpoleTest, BalancesTheDefaultPoleWithinTheBudget) {
   options.schedule.set_batch_per_context(256);
   options.schedule.set_learning_starts(1000);
   options.schedule.set_total_steps(kSteps);
-  options.evaluation.set_every(kSteps);
+  options.evaluation.set_every(5000);
+  options.sac.clear_hidden_sizes();
+  for (int layer = 0; layer < 2; ++layer) options.sac.add_hidden_sizes(kNetworkWidth);
+  options.sac.set_critic_learning_rate(1e-3);
+  options.sac.set_alpha_learning_rate(1e-3);
   options.evaluation.set_episodes(2);
   options.seed = 0;
   options.show_progress = false;
