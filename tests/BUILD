@@ -230,6 +230,7 @@ cc_test(
     tags = ["no_sanitizers"],  # whole training runs: ~10x slower under ASan
     deps = [
         ":di_learning",
+        "//base:file_io",
         "//base:status_matchers",
         "//results:results_cc_proto",
         "@com_google_googletest//:gtest_main",
@@ -249,6 +250,7 @@ cc_test(
     ],
     deps = [
         ":di_learning",
+        "//base:file_io",
         "//base:status_matchers",
         "//results:results_cc_proto",
         "@com_google_googletest//:gtest_main",

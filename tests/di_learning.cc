@@ -56,6 +56,7 @@ absl::StatusOr<results::RunResult> TrainOnDi(const std::string& method,
   options.seed = budget.seed;
   options.show_progress = false;
   options.diagnostics_path = budget.diagnostics_path;
+  options.checkpoint_path = budget.checkpoint_path;
   CTXRL_ASSIGN_OR_RETURN(results::RunResult run, rl::Train(options));
   std::printf("%s", rl::ResultTable(run).c_str());
   return run;

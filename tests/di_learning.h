@@ -64,6 +64,8 @@ struct DiBudget {
   // (empty: none).
   int diagnostics_every = 0;
   std::string diagnostics_path;
+  // Where the final agent's checkpoint goes (empty: nowhere).
+  std::string checkpoint_path;
 };
 
 // The budget above with the preset's networks (network_width 0).

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "Eigen/Core"
+#include "base/file_io.h"
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"
 #include "results/results.pb.h"
@@ -25,14 +26,18 @@ constexpr std::array<std::array<std::ptrdiff_t, 3>, 2> kCacheConfigs = {{
     {16 << 10, 256 << 10, 4 << 20},
 }};
 
+// The run's result and its final agent (every weight, moment and stream), as bytes.
 std::string RunUnder(const std::array<std::ptrdiff_t, 3>& caches, const std::string& method,
-                     const DiBudget& budget) {
+                     DiBudget budget) {
   Eigen::setCpuCacheSizes(caches[0], caches[1], caches[2]);
+  budget.checkpoint_path = ::testing::TempDir() + "/" + method + ".checkpoint";
   absl::StatusOr<results::RunResult> run = TrainOnDi(method, "", budget);
   EXPECT_OK(run.status());
   if (!run.ok()) return "";
   run->clear_wall_time_seconds();
-  return run->SerializeAsString();
+  absl::StatusOr<std::string> agent = ReadFile(budget.checkpoint_path);
+  EXPECT_OK(agent.status());
+  return run->SerializeAsString() + agent.value_or("");
 }
 
 void ExpectSameBitsUnderEveryCacheConfig(const std::string& method, const DiBudget& budget) {
@@ -43,11 +48,12 @@ void ExpectSameBitsUnderEveryCacheConfig(const std::string& method, const DiBudg
   }
 }
 
-// a short run: `updates` updates after 1 000 random vector steps, one evaluation episode
+// a short run: `updates` updates after 1 000 random vector steps, one evaluation episode. The
+// final agent's bytes show any difference in any product from the first update on.
 DiBudget ShortRun(int updates) {
   DiBudget budget;
   budget.learning_starts = 1000;
-  budget.total_steps = budget.learning_starts + updates;
+  budget.total_steps = updates;
   budget.eval_episodes = 1;
   budget.network_width = 0;  // the paper's networks: products that span several cache blocks
   return budget;

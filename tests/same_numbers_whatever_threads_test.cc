@@ -6,6 +6,7 @@
 // relay of an ended half's thread into the other's products.
 #include <string>
 
+#include "base/file_io.h"
 #include "base/status_matchers.h"
 #include "gtest/gtest.h"
 #include "results/results.pb.h"
@@ -19,7 +20,8 @@ TEST(SameNumbersWhateverThreadsTest, DmaStarShOnTwoThreadsTrainsAsOnOne) {
   for (const int threads : {1, 2}) {
     DiBudget budget;
     budget.learning_starts = 1000;
-    budget.total_steps = 1100;  // 100 updates
+    budget.total_steps = 100;  // updates
+    budget.checkpoint_path = ::testing::TempDir() + "/threads" + std::to_string(threads);
     budget.eval_episodes = 1;
     budget.gemm_threads = threads;
     budget.network_width = 0;  // the paper's networks: products large enough to be split
@@ -27,7 +29,10 @@ TEST(SameNumbersWhateverThreadsTest, DmaStarShOnTwoThreadsTrainsAsOnOne) {
     ASSERT_OK(run.status());
     run->clear_wall_time_seconds();
     run->clear_config_text();  // which names the thread count
-    results[threads - 1] = run->SerializeAsString();
+    // and the final agent (every weight, moment and stream): any difference in any product
+    // shows from the first update on
+    ASSERT_OK_AND_ASSIGN(const std::string agent, ReadFile(budget.checkpoint_path));
+    results[threads - 1] = run->SerializeAsString() + agent;
   }
   EXPECT_TRUE(results[0] == results[1]) << "two GEMM threads train to other numbers than one";
 }
