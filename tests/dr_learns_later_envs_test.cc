@@ -1,5 +1,5 @@
-// Learning test: SAC (DR, no context input) learns four of the later release's MuJoCo envs,
-// reacher_easy, cheetah_run, hopper and walker2d, each under one fixed context (the default: length 1 and
+// Learning test: SAC (DR, no context input) learns the later release's five MuJoCo envs,
+// reacher_easy, reacher_hard, cheetah_run, hopper and walker2d, each under one fixed context (the default: length 1 and
 // actuator factor +1; gravity 9.81 and actuator strength 1), well beyond what uniformly random
 // actions score there.
 // Budget (tests/mujoco_learning.h), the reference's schedule reduced to fit CI: one env, 1 000
@@ -47,6 +47,14 @@ void ExpectDrLearns(const std::string& env, const envs::Context& context, double
 TEST(DrLearnsLaterEnvsTest, ReachesTheReacherEasyTargetWithinTheBudget) {
   ExpectDrLearns("reacher_easy", envs::Context{{{"length", 1.0}, {"action_factor", 1.0}}},
                  250.0);
+}
+
+// random actions 5, the untrained policy 0: the finger must come within 0.025 m of the target
+// centre (reacher_easy: 0.06), so returns stay a lottery for longer; seeds 0 / 1 at 30 000,
+// 35 000, 40 000 steps: 97.1 / 290.5 / 199.2 and 0.7 / 0.0 / 191.9
+TEST(DrLearnsLaterEnvsTest, ReachesTheReacherHardTargetWithinTheBudget) {
+  ExpectDrLearns("reacher_hard", envs::Context{{{"length", 1.0}, {"action_factor", 1.0}}},
+                 100.0);
 }
 
 // random actions 3, the untrained policy 0.3
