@@ -13,12 +13,11 @@ targets=$(bazel query --noshow_progress 'attr(tags, "\bfuzz\b", tests(//...))') 
 # shellcheck disable=SC2086
 bazel build --config=fuzz $targets || exit 1
 bin=$(bazel info --config=fuzz bazel-bin)
-failed=0
-for target in $targets; do
+# One fuzz target for SECONDS; prints its line and fails if it crashed.
+fuzz_one() {
+  local target=$1 seeds=$2 package name out log rc runs size
   package=${target#//}; package=${package%%:*}; name=${target##*:}
-  seeds=$(bazel query --noshow_progress --output=build "$target" |
-          sed -n 's/.*"-runs=0", "\([^"]*\)".*/\1/p')
-  [ -d "$seeds" ] || { echo "$target: no corpus directory found"; failed=1; continue; }
+  [ -d "$seeds" ] || { echo "$target: no corpus directory found"; return 1; }
   out=runs/fuzz/$name
   mkdir -p "$out/corpus"
   log=$out/fuzz.log
@@ -28,11 +27,33 @@ for target in $targets; do
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
   size=$(ls "$out/corpus" | wc -l)
   if [ "$rc" -ne 0 ]; then
-    failed=1
     echo "$target: CRASHED after ${runs:-?} inputs; see $log and $out/crash-*"
     grep -m5 -E "ERROR|Check failed|runtime error" "$log"
-  else
-    echo "$target: ${runs:-?} inputs in ${seconds} s, no crash (${size} new corpus inputs)"
+    return 1
   fi
+  echo "$target: ${runs:-?} inputs in ${seconds} s, no crash (${size} new corpus inputs)"
+}
+# each target's corpus directory, asked of Bazel before the targets run side by side
+declare -A seeds_of
+for target in $targets; do
+  seeds_of[$target]=$(bazel query --noshow_progress --output=build "$target" |
+                      sed -n 's/.*"-runs=0", "\([^"]*\)".*/\1/p')
+done
+# one target per core at a time (each is single-threaded): the same effort per target, in half
+# the wall time on two cores
+cores=$(nproc)
+failed=0
+running=0
+for target in $targets; do
+  if [ "$running" -ge "$cores" ]; then
+    wait -n || failed=1
+    running=$((running - 1))
+  fi
+  fuzz_one "$target" "${seeds_of[$target]}" &
+  running=$((running + 1))
+done
+while [ "$running" -gt 0 ]; do
+  wait -n || failed=1
+  running=$((running - 1))
 done
 exit "$failed"
